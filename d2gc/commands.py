@@ -1,0 +1,163 @@
+"""The subcommands of ``d2gc``, each a (configure, handler) pair in the COMMANDS registry.
+
+Handlers only parse arguments, call the pure core and print; they return an exit code.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import yaml
+
+from d2gc.cli import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, Command, Streams, UsageError, write_atomic
+from d2gc.codes import explain, registry
+from d2gc.diagnostics import Diagnostic, has_errors
+from d2gc.render import format_summary, format_text, json_report, summary_counts
+from d2gc.spec.body import Body, read_body
+from d2gc.spec.documents import check_path, expand_paths, iter_checked
+from d2gc.spec.schema import PROFILES, body_schema, design_schema, dumps
+from d2gc.spec.source import load_path
+from d2gc.spec.values import suggest
+
+
+def _print_diagnostics(streams: Streams, items: list[tuple[str | None, tuple[Diagnostic, ...], str | None]],
+                       fmt: str, kinds: list[str | None]) -> None:
+    if fmt == "json":
+        streams.stdout.write(json_report([{"path": p, "kind": k, "diagnostics": list(d)}
+                                          for (p, d, _), k in zip(items, kinds)]))
+        return
+    for _, diagnostics, source in items:
+        for d in diagnostics:
+            streams.stdout.write(format_text(d, source) + "\n")
+    all_diags = [d for _, ds, _ in items for d in ds]
+    streams.stdout.write(format_summary(summary_counts(all_diags), len(items)) + "\n")
+
+
+def load_body_option(path: str | None) -> tuple[Body | None, list[Diagnostic]]:
+    """The body given with --body, or (None, []) to use the embedded default."""
+    if path is None:
+        return None, []
+    doc, problems = load_path(path)
+    if doc is None:
+        return None, problems
+    body, found = read_body(doc)
+    return body, problems + found
+
+
+# --- validate ----------------------------------------------------------------------------
+
+def _configure_validate(p: argparse.ArgumentParser) -> None:
+    p.add_argument("paths", nargs="+", metavar="PATH", help="design or body files, folders, or glob patterns")
+    p.add_argument("--body", help="body file for the rules that depend on measurements (default: mean body)")
+    p.add_argument("--format", choices=("text", "json"), default="text", help="output format (default text)")
+
+
+def _validate(args: argparse.Namespace, streams: Streams) -> int:
+    expansion = expand_paths(args.paths)
+    for missing in expansion.missing:
+        streams.stderr.write(f"d2gc: no such file or folder: {missing}\n")
+    body, body_problems = load_body_option(args.body)
+    if has_errors(body_problems):
+        _print_diagnostics(streams, [(args.body, tuple(body_problems), None)], args.format, ["body"])
+        return EXIT_USAGE
+    explicit = {a for a in args.paths if Path(a).is_file()}
+    from_folder = set(expansion.files) - explicit
+    checked = list(iter_checked(expansion.files, from_folder=from_folder, default_body=body))
+    _print_diagnostics(streams, [(c.path, c.diagnostics, c.source) for c in checked], args.format,
+                       [c.kind for c in checked])
+    if expansion.missing or any(c.io_failure for c in checked):
+        return EXIT_USAGE
+    return EXIT_ERRORS if any(not c.ok for c in checked) else EXIT_OK
+
+
+# --- normalize ---------------------------------------------------------------------------
+
+def _configure_normalize(p: argparse.ArgumentParser) -> None:
+    p.add_argument("file", metavar="FILE", help="a design file (GarmentCode's format or the plain one)")
+    p.add_argument("--to", choices=("plain", "garmentcode"), default="plain",
+                   help="output format: plain values (default) or GarmentCode's {v, range, type} leaves")
+    p.add_argument("--sparse", action="store_true", help="plain format: only the values that differ from defaults")
+    p.add_argument("--json", action="store_true", help="write JSON instead of YAML")
+    p.add_argument("-o", "--output", help="output file (default: standard output); never the input file")
+    p.add_argument("--format", choices=("text", "json"), default="text", help="diagnostics format")
+
+
+def _dump_document(data: dict, as_json: bool) -> str:
+    if as_json:
+        return json.dumps(data, indent=2, ensure_ascii=False) + "\n"
+    return yaml.safe_dump(data, sort_keys=False, allow_unicode=True, default_flow_style=False)
+
+
+def _normalize(args: argparse.Namespace, streams: Streams) -> int:
+    checked = check_path(args.file)
+    if not checked.ok or checked.design is None:
+        if checked.ok and checked.kind != "design":
+            streams.stderr.write(f"d2gc: {args.file} is not a design (kind: {checked.kind})\n")
+            return EXIT_USAGE
+        _print_diagnostics(streams if args.format == "json" else Streams(streams.stderr, streams.stderr),
+                           [(checked.path, checked.diagnostics, checked.source)], args.format, [checked.kind])
+        return EXIT_USAGE if checked.io_failure else EXIT_ERRORS
+    design = checked.design
+    data = design.to_gc() if args.to == "garmentcode" else design.to_plain(sparse=args.sparse)
+    if checked.body is not None:
+        data["body"] = dict(checked.body.to_gc()["body"])
+    text = _dump_document(data, args.json)
+    for d in checked.diagnostics:
+        streams.stderr.write(format_text(d, checked.source) + "\n")
+    if args.output:
+        write_atomic(Path(args.output), text.encode("utf-8"), protect=[Path(args.file)])
+    else:
+        streams.stdout.write(text)
+    return EXIT_OK
+
+
+# --- schema ------------------------------------------------------------------------------
+
+def _configure_schema(p: argparse.ArgumentParser) -> None:
+    p.add_argument("which", choices=("design", "body"), help="which schema")
+    p.add_argument("--profile", choices=PROFILES, default="standard",
+                   help="standard (editors, validators) or llm (a strict output contract for an LLM)")
+    p.add_argument("-o", "--output", help="output file (default: standard output)")
+
+
+def _schema(args: argparse.Namespace, streams: Streams) -> int:
+    schema = (design_schema if args.which == "design" else body_schema)(args.profile)
+    text = dumps(schema)
+    if args.output:
+        write_atomic(Path(args.output), text.encode("utf-8"))
+    else:
+        streams.stdout.write(text)
+    return EXIT_OK
+
+
+# --- explain -----------------------------------------------------------------------------
+
+def _configure_explain(p: argparse.ArgumentParser) -> None:
+    p.add_argument("code", nargs="?", metavar="CODE", help="a diagnostic code, e.g. out-of-range")
+    p.add_argument("--list", action="store_true", help="list every code with its title")
+
+
+def _explain(args: argparse.Namespace, streams: Streams) -> int:
+    if args.list or not args.code:
+        for entry in registry().values():
+            streams.stdout.write(f"{entry.code:40} {entry.severity.value:8} {entry.title}\n")
+        return EXIT_OK
+    text = explain(args.code)
+    if text is None:
+        close = suggest(args.code, registry())
+        extra = f"; did you mean {' or '.join(close)}?" if close else "; `d2gc explain --list` lists them"
+        raise UsageError(f"unknown diagnostic code {args.code!r}{extra}")
+    streams.stdout.write(text + "\n")
+    return EXIT_OK
+
+
+COMMANDS: tuple[Command, ...] = (
+    Command("validate", "check design and body files (exit 0 clean, 1 errors, 2 usage/I/O)",
+            _configure_validate, _validate),
+    Command("normalize", "write the effective full design (plain or GarmentCode format)",
+            _configure_normalize, _normalize),
+    Command("schema", "print the JSON Schema of designs or bodies", _configure_schema, _schema),
+    Command("explain", "explain a diagnostic code", _configure_explain, _explain),
+)

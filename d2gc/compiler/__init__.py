@@ -1,0 +1,1 @@
+"""The compiler: check -> evaluate -> lower -> validate -> emit, over the pattern IR."""

@@ -1,0 +1,609 @@
+"""The geometry kernel: GarmentCode's 2-D edge geometry and rotation conventions as pure math.
+
+Everything here is a pure function of numbers (no I/O, no state) and follows
+/work/shared/reference/construction/bottoms_assembly.md §2 and §10.3 literally, because the
+compiler is measured against GarmentCode's own output:
+
+* the **edge frame** ``abs(u, w) = s + u·d + w·perp(d)`` with ``perp(d) = (-d_y, d_x)``
+  (u along the chord, w to its left, both in chord lengths) and GarmentCode's inverse ``rel``;
+* **circular arcs** stored as in the IR / JSON (``Curvature.circle(radius, large_arc, right)``)
+  and evaluated the way svgpathtools does (SVG endpoint parametrisation, radius scaled up to half
+  the chord when too small, angle-linear parameter); GarmentCode's internal "control y" ``c`` is
+  available through :func:`arc_c_from_radius` / :func:`arc_radius_from_c`;
+* **Bézier** edges with control points relative to the chord, Bernstein evaluation with absolute
+  controls, exact arc length (quadratic closed form of §2.1, cubic by adaptive Gauss-Legendre to
+  ~1e-12) and the inverse arc length ("ilength");
+* **rotations**: intrinsic XYZ Euler angles in degrees, composed and extracted exactly like scipy
+  1.17's ``Rotation.from_euler('XYZ')`` / ``as_euler('XYZ')`` (quaternion method, §10.3).
+
+Failures raise :class:`GeometryError` (one reason string + the numbers that explain it), which the
+evaluator turns into diagnostics. Higher-level values and operators (``Seg``, subdivision, cuts,
+darts, curve fits) live in :mod:`d2gc.compiler.operators`.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Callable, Sequence
+
+import numpy as np
+
+from d2gc.compiler.ir import Curvature
+
+Point2 = tuple[float, float]
+Matrix3 = tuple[tuple[float, float, float], tuple[float, float, float], tuple[float, float, float]]
+
+#: GarmentCode: an edge whose ends agree within this in both coordinates is refused.
+SAME_POINT_TOL = 1e-4
+#: GarmentCode's circle-from-radius rule: h = 0 when |r² − ℓ0²/4| is below this (§2.7).
+ARC_HALF_CIRCLE_TOL = 1e-3
+#: Target accuracy of arc-length integration and inversion (cm).
+LENGTH_TOL = 1e-12
+ILENGTH_TOL = 1e-12
+
+
+class GeometryError(Exception):
+    """A geometric operation that cannot be carried out.
+
+    ``reason`` is a short stable kebab-case string (the lead maps reasons to diagnostic codes);
+    ``numbers`` are the values that explain the failure (lengths, parameters, residuals).
+    """
+
+    def __init__(self, reason: str, **numbers: float):
+        self.reason = reason
+        self.numbers = dict(numbers)
+        detail = ", ".join(f"{k}={_fmt(v)}" for k, v in self.numbers.items())
+        super().__init__(f"{reason}: {detail}" if detail else reason)
+
+
+def _fmt(value) -> str:
+    return f"{value:.6g}" if isinstance(value, float) else repr(value)
+
+
+# --------------------------------------------------------------------------------------
+# small vector helpers (tuples, scalar math: faster than numpy for 2-vectors)
+
+
+def add(a: Point2, b: Point2) -> Point2:
+    return (a[0] + b[0], a[1] + b[1])
+
+
+def sub(a: Point2, b: Point2) -> Point2:
+    return (a[0] - b[0], a[1] - b[1])
+
+
+def scale(a: Point2, k: float) -> Point2:
+    return (a[0] * k, a[1] * k)
+
+
+def dot(a: Point2, b: Point2) -> float:
+    return a[0] * b[0] + a[1] * b[1]
+
+
+def cross(a: Point2, b: Point2) -> float:
+    """2-D cross product a × b = a_x·b_y − a_y·b_x."""
+    return a[0] * b[1] - a[1] * b[0]
+
+
+def norm(a: Point2) -> float:
+    return math.hypot(a[0], a[1])
+
+
+def perp(a: Point2) -> Point2:
+    """Rotation by +90°: (−a_y, a_x)."""
+    return (-a[1], a[0])
+
+
+def lerp_point(a: Point2, b: Point2, t: float) -> Point2:
+    return (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]))
+
+
+def same_point(a: Point2, b: Point2, tol: float = SAME_POINT_TOL) -> bool:
+    """GarmentCode's "start and end should differ" test: close in *both* coordinates."""
+    return abs(a[0] - b[0]) < tol and abs(a[1] - b[1]) < tol
+
+
+def signed_angle(v1: Point2, v2: Point2) -> float:
+    """GarmentCode's ``vector_angle``: acos of the normalised dot product (no clamping, so a
+    rounding overshoot gives NaN exactly as GarmentCode does), signed by the cross product when
+    |cross| > 1e-5 (radians, positive = counter-clockwise from v1 to v2)."""
+    cos = dot(v1, v2) / (norm(v1) * norm(v2))
+    angle = math.acos(cos) if -1.0 <= cos <= 1.0 else math.nan
+    c = cross(v1, v2)
+    if abs(c) > 1e-5:
+        angle *= math.copysign(1.0, c)
+    return angle
+
+
+# --------------------------------------------------------------------------------------
+# the edge frame
+
+
+def abs_point(start: Point2, end: Point2, rel: Point2) -> Point2:
+    """Panel point of relative coordinates ``rel = (u, w)``: ``start + u·d + w·perp(d)``, d = end − start."""
+    dx, dy = end[0] - start[0], end[1] - start[1]
+    u, w = rel
+    return (start[0] + u * dx - w * dy, start[1] + u * dy + w * dx)
+
+
+def rel_point(start: Point2, end: Point2, p: Point2) -> tuple[float, float]:
+    """Inverse of :func:`abs_point`, computed as GarmentCode does:
+    ``u = d·(p−s)/ℓ0²``, ``w = sign(d × (p−s))·|p − s − u·d| / ℓ0``."""
+    return rel_vector(start, end, (p[0] - start[0], p[1] - start[1]))
+
+
+def rel_vector(start: Point2, end: Point2, v: Point2) -> tuple[float, float]:
+    """Relative coordinates of a *free* vector v in the frame of start→end."""
+    d = (end[0] - start[0], end[1] - start[1])
+    l2 = d[0] * d[0] + d[1] * d[1]
+    u = dot(d, v) / l2
+    resid = (v[0] - u * d[0], v[1] - u * d[1])
+    c = cross(d, v)
+    sign = 0.0 if c == 0 else math.copysign(1.0, c)
+    return (u, sign * norm(resid) / math.sqrt(l2))
+
+
+def abs_vector(start: Point2, end: Point2, rel: Point2) -> Point2:
+    """Panel vector of a free relative vector (no translation by start)."""
+    dx, dy = end[0] - start[0], end[1] - start[1]
+    return (rel[0] * dx - rel[1] * dy, rel[0] * dy + rel[1] * dx)
+
+
+# --------------------------------------------------------------------------------------
+# circular arcs
+
+
+def arc_radius_from_c(start: Point2, end: Point2, c: float) -> tuple[float, bool, bool]:
+    """GarmentCode's JSON encoding (radius, large_arc, right) of an arc stored by its
+    "control y" c (§2.1): relative radius by Heron's formula on (0,0), (1,0), (0.5, c)."""
+    if c == 0:
+        raise GeometryError("arc-is-straight", c=c)
+    a = 1.0
+    b = math.sqrt(0.25 + c * c)
+    p = (a + b + b) / 2
+    rel_radius = a * b * b / (4 * math.sqrt(p * (p - a) * (p - b) * (p - b)))
+    chord = norm(sub(end, start))
+    return rel_radius * chord, abs(c) > rel_radius, c < 0
+
+
+def arc_c_from_radius(start: Point2, end: Point2, radius: float, large_arc: bool, right: bool) -> float:
+    """GarmentCode's "circle from points and radius" (§2.7): the control y ``c`` of the arc.
+    ``h = 0`` when |r² − ℓ0²/4| < 1e-3; a radius below half the chord (beyond that tolerance)
+    has no arc and is refused here (GarmentCode would produce NaN)."""
+    chord = norm(sub(end, start))
+    disc = radius * radius - chord * chord / 4
+    if abs(disc) < ARC_HALF_CIRCLE_TOL:
+        h = 0.0
+    elif disc < 0:
+        raise GeometryError("arc-radius-too-small", radius=radius, half_chord=chord / 2)
+    else:
+        h = math.sqrt(disc)
+    c = (radius + h) / chord if large_arc else (radius - h) / chord
+    return -c if right else c
+
+
+def circle_geometry(
+    start: Point2, end: Point2, radius: float, large_arc: bool, right: bool
+) -> tuple[Point2, float, float, float]:
+    """(centre, radius, start_angle_rad, signed_sweep_rad) of an arc in GarmentCode's encoding,
+    computed with svgpathtools' SVG endpoint parametrisation (sweep flag = ``right``; positive
+    sweep = counter-clockwise travel). A radius below half the chord is scaled up to it."""
+    centre, r, theta, delta = _svg_arc(start, end, radius, large_arc, right)
+    return centre, r, math.radians(theta), math.radians(delta)
+
+
+def _svg_arc(
+    start: Point2, end: Point2, radius: float, large_arc: bool, right: bool
+) -> tuple[Point2, float, float, float]:
+    """svgpathtools' ``Arc._parameterize`` for a circle (rx = ry, no rotation), same operation
+    order so that points agree to the last bits: (centre, radius, theta_deg, delta_deg)."""
+    if same_point(start, end, 0.0):
+        raise GeometryError("arc-degenerate-chord", x=start[0], y=start[1])
+    x1p = (start[0] - end[0]) / 2
+    y1p = (start[1] - end[1]) / 2
+    r = float(radius)
+    if r <= 0 or not math.isfinite(r):
+        raise GeometryError("arc-bad-radius", radius=r)
+    r2 = r * r
+    check = (x1p * x1p) / r2 + (y1p * y1p) / r2
+    if check > 1:
+        r = r * math.sqrt(check)
+        r2 = r * r
+    tmp = r2 * (y1p * y1p) + r2 * (x1p * x1p)
+    radicand = (r2 * r2 - tmp) / tmp
+    radical = math.sqrt(radicand) if radicand >= 0 else 0.0
+    if bool(large_arc) == bool(right):
+        radical = -radical
+    cpx = radical * (r * y1p / r)
+    cpy = radical * -(r * x1p / r)
+    center = (cpx + (start[0] + end[0]) / 2, cpy + (start[1] + end[1]) / 2)
+    u1 = (_clip((x1p - cpx) / r), _clip((y1p - cpy) / r))
+    u2 = (_clip((-x1p - cpx) / r), _clip((-y1p - cpy) / r))
+    return center, r, _svg_start_angle(u1), _svg_sweep(u1, u2, bool(large_arc), bool(right))
+
+
+def _clip(x: float) -> float:
+    return -1.0 if x < -1 else (1.0 if x > 1 else x)
+
+
+def _svg_start_angle(u1: Point2) -> float:
+    """Polar angle (degrees) of the transformed start point, svgpathtools' case analysis."""
+    if u1[1] > 0:
+        return math.degrees(math.acos(u1[0]))
+    if u1[1] < 0:
+        return -math.degrees(math.acos(u1[0]))
+    return 0.0 if u1[0] > 0 else 180.0
+
+
+def _svg_sweep(u1: Point2, u2: Point2, large_arc: bool, sweep: bool) -> float:
+    """Signed angular extent (degrees) between the transformed end points, svgpathtools' rules."""
+    det = u1[0] * u2[1] - u1[1] * u2[0]
+    cos = _clip(u1[0] * u2[0] + u1[1] * u2[1])
+    if det > 0:
+        delta = math.degrees(math.acos(cos))
+    elif det < 0:
+        delta = -math.degrees(math.acos(cos))
+    else:
+        delta = 0.0 if u1[0] * u2[0] + u1[1] * u2[1] > 0 else 180.0
+    if not sweep and delta >= 0:
+        delta -= 360.0
+    elif large_arc and delta <= 0:
+        delta += 360.0
+    return delta
+
+
+def arc_angle(start: Point2, end: Point2, radius: float, large_arc: bool) -> float:
+    """Unsigned subtended angle θ of the arc (GarmentCode's length formula of §2.1)."""
+    chord = norm(sub(end, start))
+    r = max(float(radius), chord / 2)
+    theta = 2 * math.asin(min(max(chord / (2 * r), -1.0), 1.0))
+    return 2 * math.pi - theta if large_arc else theta
+
+
+def arc_from_three_points(start: Point2, end: Point2, q: Point2) -> Curvature:
+    """GarmentCode's "circle from three points" (§2.7): the arc from start to end through q."""
+    x, y, z = complex(*start), complex(*q), complex(*end)
+    if y == x:
+        raise GeometryError("arc-collinear-points", qx=q[0], qy=q[1])
+    w = (z - x) / (y - x)
+    if w.imag == 0:
+        raise GeometryError("arc-collinear-points", qx=q[0], qy=q[1])
+    centre_shift = (x - y) * (w - abs(w) ** 2) / (2j * w.imag) - x
+    radius = abs(centre_shift + x)
+    mid = ((start[0] + end[0]) / 2, (start[1] + end[1]) / 2)
+    large = norm(sub(q, mid)) > radius
+    right = signed_angle(sub(q, start), sub(end, start)) > 0
+    return Curvature.circle(radius, large, right)
+
+
+# --------------------------------------------------------------------------------------
+# Bézier helpers
+
+
+def bezier_controls(start: Point2, end: Point2, curvature: Curvature) -> tuple[Point2, ...]:
+    """Absolute control polygon [start, c1, (c2,) end] of a Bézier edge."""
+    return (start, *(abs_point(start, end, p) for p in curvature.params), end)
+
+
+def bezier_point(ctrl: Sequence[Point2], t: float) -> Point2:
+    """Bernstein evaluation (quadratic or cubic) at t."""
+    s = 1.0 - t
+    if len(ctrl) == 3:
+        a, b, c = s * s, 2 * s * t, t * t
+        return (a * ctrl[0][0] + b * ctrl[1][0] + c * ctrl[2][0], a * ctrl[0][1] + b * ctrl[1][1] + c * ctrl[2][1])
+    a, b, c, d = s * s * s, 3 * s * s * t, 3 * s * t * t, t * t * t
+    return (
+        a * ctrl[0][0] + b * ctrl[1][0] + c * ctrl[2][0] + d * ctrl[3][0],
+        a * ctrl[0][1] + b * ctrl[1][1] + c * ctrl[2][1] + d * ctrl[3][1],
+    )
+
+
+def bezier_derivative(ctrl: Sequence[Point2], t: float) -> Point2:
+    """dB/dt of a quadratic or cubic Bézier."""
+    s = 1.0 - t
+    if len(ctrl) == 3:
+        d0, d1 = sub(ctrl[1], ctrl[0]), sub(ctrl[2], ctrl[1])
+        return (2 * (s * d0[0] + t * d1[0]), 2 * (s * d0[1] + t * d1[1]))
+    d0, d1, d2 = sub(ctrl[1], ctrl[0]), sub(ctrl[2], ctrl[1]), sub(ctrl[3], ctrl[2])
+    a, b, c = 3 * s * s, 6 * s * t, 3 * t * t
+    return (a * d0[0] + b * d1[0] + c * d2[0], a * d0[1] + b * d1[1] + c * d2[1])
+
+
+def bezier_second_derivative(ctrl: Sequence[Point2], t: float) -> Point2:
+    """d²B/dt² of a quadratic or cubic Bézier."""
+    if len(ctrl) == 3:
+        return (2 * (ctrl[0][0] - 2 * ctrl[1][0] + ctrl[2][0]), 2 * (ctrl[0][1] - 2 * ctrl[1][1] + ctrl[2][1]))
+    s = 1.0 - t
+    a0 = (ctrl[0][0] - 2 * ctrl[1][0] + ctrl[2][0], ctrl[0][1] - 2 * ctrl[1][1] + ctrl[2][1])
+    a1 = (ctrl[1][0] - 2 * ctrl[2][0] + ctrl[3][0], ctrl[1][1] - 2 * ctrl[2][1] + ctrl[3][1])
+    return (6 * (s * a0[0] + t * a1[0]), 6 * (s * a0[1] + t * a1[1]))
+
+
+def quadratic_length(ctrl: Sequence[Point2], t0: float = 0.0, t1: float = 1.0) -> float:
+    """svgpathtools' closed-form arc length of a quadratic Bézier over [t0, t1] (§2.1)."""
+    p0, p1, p2 = ctrl
+    a = (p0[0] - 2 * p1[0] + p2[0], p0[1] - 2 * p1[1] + p2[1])
+    b = (2 * (p1[0] - p0[0]), 2 * (p1[1] - p0[1]))
+    if norm(a) < 1e-12:
+        return norm(b) * (t1 - t0)
+    c2 = 4 * dot(a, a)
+    c1 = 4 * dot(a, b)
+    c0 = dot(b, b)
+    beta = c1 / (2 * c2)
+    gamma = c0 / c2 - beta * beta
+    q0 = math.sqrt(max(c2 * t0 * t0 + c1 * t0 + c0, 0.0))
+    q1 = math.sqrt(max(c2 * t1 * t1 + c1 * t1 + c0, 0.0))
+    sc = math.sqrt(c2)
+    num, den = sc * (t1 + beta) + q1, sc * (t0 + beta) + q0
+    if num > 0 and den > 0 and abs(gamma) > 1e-15:
+        value = 0.5 * ((t1 + beta) * q1 - (t0 + beta) * q0 + gamma * sc * math.log(num / den))
+        if math.isfinite(value):
+            return value
+    # control point collinear with the chord: the log form breaks down; integrate instead
+    return _integrate(lambda t: norm(bezier_derivative(ctrl, t)), t0, t1, LENGTH_TOL)
+
+
+_GL_NODES = (
+    (-0.9739065285171717, 0.0666713443086881),
+    (-0.8650633666889845, 0.1494513491505806),
+    (-0.6794095682990244, 0.2190863625159820),
+    (-0.4333953941292472, 0.2692667193099963),
+    (-0.1488743389816312, 0.2955242247147529),
+    (0.1488743389816312, 0.2955242247147529),
+    (0.4333953941292472, 0.2692667193099963),
+    (0.6794095682990244, 0.2190863625159820),
+    (0.8650633666889845, 0.1494513491505806),
+    (0.9739065285171717, 0.0666713443086881),
+)
+
+
+def _gauss(f: Callable[[float], float], a: float, b: float) -> float:
+    half, mid = (b - a) / 2, (a + b) / 2
+    return half * sum(w * f(mid + half * x) for x, w in _GL_NODES)
+
+
+def _integrate(f: Callable[[float], float], a: float, b: float, tol: float, depth: int = 0) -> float:
+    """Adaptive 10-point Gauss-Legendre: split until the two halves agree with the whole."""
+    whole = _gauss(f, a, b)
+    mid = (a + b) / 2
+    left, right = _gauss(f, a, mid), _gauss(f, mid, b)
+    if abs(left + right - whole) <= tol or depth >= 30:
+        return left + right
+    return _integrate(f, a, mid, tol / 2, depth + 1) + _integrate(f, mid, b, tol / 2, depth + 1)
+
+
+def bezier_length(ctrl: Sequence[Point2], t0: float = 0.0, t1: float = 1.0) -> float:
+    """Arc length of a quadratic (closed form) or cubic (quadrature to ~1e-12) over [t0, t1]."""
+    if t1 == t0:
+        return 0.0
+    if len(ctrl) == 3:
+        return quadratic_length(ctrl, t0, t1)
+    return _integrate(lambda t: norm(bezier_derivative(ctrl, t)), t0, t1, LENGTH_TOL)
+
+
+# --------------------------------------------------------------------------------------
+# edges given as (start, end, curvature)
+
+
+def _check_curvature(curvature: Curvature | None) -> None:
+    if curvature is not None and curvature.kind not in ("quadratic", "cubic", "circle"):
+        raise GeometryError("unknown-curve-kind", kind=curvature.kind)
+
+
+def edge_point(start: Point2, end: Point2, curvature: Curvature | None, t: float) -> Point2:
+    """Point of the edge at parameter t (line: linear; arc: angle-linear as svgpathtools,
+    exact ends at t = 0 and 1; Bézier: Bernstein with absolute controls). t outside [0, 1]
+    extrapolates with the same formula (GarmentCode's cut placement relies on it)."""
+    _check_curvature(curvature)
+    if curvature is None:
+        return lerp_point(start, end, t)
+    if curvature.kind == "circle":
+        if t == 0:
+            return (float(start[0]), float(start[1]))
+        if t == 1:
+            return (float(end[0]), float(end[1]))
+        centre, r, theta, delta = _svg_arc(start, end, *curvature.params)
+        angle = math.radians(theta + t * delta)
+        return (r * math.cos(angle) + centre[0], r * math.sin(angle) + centre[1])
+    return bezier_point(bezier_controls(start, end, curvature), t)
+
+
+def edge_derivative(start: Point2, end: Point2, curvature: Curvature | None, t: float) -> Point2:
+    """dP/dt of the edge at parameter t."""
+    _check_curvature(curvature)
+    if curvature is None:
+        return sub(end, start)
+    if curvature.kind == "circle":
+        _, r, phi0, sweep = circle_geometry(start, end, *curvature.params)
+        angle = phi0 + t * sweep
+        return (-r * sweep * math.sin(angle), r * sweep * math.cos(angle))
+    return bezier_derivative(bezier_controls(start, end, curvature), t)
+
+
+def edge_tangent(start: Point2, end: Point2, curvature: Curvature | None, t: float) -> Point2:
+    """Unit tangent of the edge at parameter t (direction of travel)."""
+    d = edge_derivative(start, end, curvature, t)
+    n = norm(d)
+    if n == 0:
+        raise GeometryError("tangent-undefined", t=t)
+    return (d[0] / n, d[1] / n)
+
+
+def edge_length(start: Point2, end: Point2, curvature: Curvature | None) -> float:
+    """Length of the edge: chord, r·θ for arcs (§2.1), exact arc length for Béziers."""
+    _check_curvature(curvature)
+    if curvature is None:
+        return norm(sub(end, start))
+    if curvature.kind == "circle":
+        radius, large, _ = curvature.params
+        chord = norm(sub(end, start))
+        return max(float(radius), chord / 2) * arc_angle(start, end, radius, large)
+    return bezier_length(bezier_controls(start, end, curvature))
+
+
+def edge_length_between(start: Point2, end: Point2, curvature: Curvature | None, t0: float, t1: float) -> float:
+    """Arc length of the edge between parameters t0 ≤ t1."""
+    _check_curvature(curvature)
+    if curvature is None or curvature.kind == "circle":
+        return (t1 - t0) * edge_length(start, end, curvature)
+    return bezier_length(bezier_controls(start, end, curvature), t0, t1)
+
+
+def edge_inverse_length(start: Point2, end: Point2, curvature: Curvature | None, s: float) -> float:
+    """GarmentCode's "ilength": the parameter where the arc length from the start equals s.
+    Exactly 0 for s = 0 and 1 for s = length; GeometryError outside [0, length]."""
+    total = edge_length(start, end, curvature)
+    if s == 0:
+        return 0.0
+    if s == total:
+        return 1.0
+    if s < 0 or s > total:
+        raise GeometryError("length-outside-edge", length=s, edge_length=total)
+    if curvature is None or curvature.kind == "circle":
+        return s / total
+    ctrl = bezier_controls(start, end, curvature)
+    return _invert_length(ctrl, s, total)
+
+
+def _invert_length(ctrl: Sequence[Point2], s: float, total: float) -> float:
+    """Safeguarded Newton on L(t) − s = 0 (monotone L), bracketed by bisection."""
+    lo, hi = 0.0, 1.0
+    t = s / total
+    for _ in range(100):
+        err = bezier_length(ctrl, 0.0, t) - s
+        if abs(err) <= ILENGTH_TOL:
+            return t
+        if err > 0:
+            hi = t
+        else:
+            lo = t
+        speed = norm(bezier_derivative(ctrl, t))
+        step = t - err / speed if speed > 0 else -1.0
+        t = step if lo < step < hi else (lo + hi) / 2
+        if hi - lo < 1e-16:
+            return t
+    return t
+
+
+def sample_edge(
+    start: Point2, end: Point2, curvature: Curvature | None, n: int, *, by_length: bool = False
+) -> tuple[Point2, ...]:
+    """n+1 points from start to end inclusive along the true curve, uniform in the curve
+    parameter (angle for arcs) or, with ``by_length``, uniform in arc length."""
+    if n < 1:
+        raise GeometryError("sample-count-too-small", n=n)
+    ts = [k / n for k in range(n + 1)]
+    if by_length and curvature is not None and curvature.kind != "circle":
+        total = edge_length(start, end, curvature)
+        ts = [0.0] + [edge_inverse_length(start, end, curvature, total * k / n) for k in range(1, n)] + [1.0]
+    points = [edge_point(start, end, curvature, t) for t in ts]
+    points[0], points[-1] = (float(start[0]), float(start[1])), (float(end[0]), float(end[1]))
+    return tuple(points)
+
+
+# --------------------------------------------------------------------------------------
+# rotations (intrinsic XYZ Euler angles in degrees, scipy's quaternion conventions)
+
+Quat = tuple[float, float, float, float]  # scalar last: (x, y, z, w)
+
+
+def _quat_mul(p: Quat, q: Quat) -> Quat:
+    """Hamilton product p·q (scalar last), as scipy composes rotations."""
+    cx = p[1] * q[2] - p[2] * q[1]
+    cy = p[2] * q[0] - p[0] * q[2]
+    cz = p[0] * q[1] - p[1] * q[0]
+    return (
+        p[3] * q[0] + q[3] * p[0] + cx,
+        p[3] * q[1] + q[3] * p[1] + cy,
+        p[3] * q[2] + q[3] * p[2] + cz,
+        p[3] * q[3] - p[0] * q[0] - p[1] * q[1] - p[2] * q[2],
+    )
+
+
+def _axis_quat(axis: int, angle_rad: float) -> Quat:
+    q = [0.0, 0.0, 0.0, math.cos(angle_rad / 2)]
+    q[axis] = math.sin(angle_rad / 2)
+    return tuple(q)  # type: ignore[return-value]
+
+
+def quat_to_matrix(q: Quat) -> Matrix3:
+    """Rotation matrix of a unit quaternion (scalar last)."""
+    x, y, z, w = q
+    x2, y2, z2, w2 = x * x, y * y, z * z, w * w
+    xy, zw, xz, yw, yz, xw = x * y, z * w, x * z, y * w, y * z, x * w
+    return (
+        (x2 - y2 - z2 + w2, 2 * (xy - zw), 2 * (xz + yw)),
+        (2 * (xy + zw), -x2 + y2 - z2 + w2, 2 * (yz - xw)),
+        (2 * (xz - yw), 2 * (yz + xw), -x2 - y2 + z2 + w2),
+    )
+
+
+def matrix_to_quat(m: Sequence[Sequence[float]]) -> Quat:
+    """Unit quaternion of a rotation matrix (Shepperd's method, scipy's branch choice)."""
+    trace = m[0][0] + m[1][1] + m[2][2]
+    decision = (m[0][0], m[1][1], m[2][2], trace)
+    choice = max(range(4), key=lambda i: (decision[i], -i))
+    q = [0.0, 0.0, 0.0, 0.0]
+    if choice != 3:
+        i = choice
+        j, k = (i + 1) % 3, (i + 2) % 3
+        q[i] = 1 - trace + 2 * m[i][i]
+        q[j] = m[j][i] + m[i][j]
+        q[k] = m[k][i] + m[i][k]
+        q[3] = m[k][j] - m[j][k]
+    else:
+        q = [m[2][1] - m[1][2], m[0][2] - m[2][0], m[1][0] - m[0][1], 1 + trace]
+    n = math.sqrt(sum(v * v for v in q))
+    return (q[0] / n, q[1] / n, q[2] / n, q[3] / n)
+
+
+def euler_xyz_quat(rx: float, ry: float, rz: float) -> Quat:
+    """Quaternion of intrinsic XYZ Euler angles (degrees): qx·qy·qz."""
+    qx = _axis_quat(0, math.radians(rx))
+    qy = _axis_quat(1, math.radians(ry))
+    qz = _axis_quat(2, math.radians(rz))
+    return _quat_mul(_quat_mul(qx, qy), qz)
+
+
+def euler_xyz_to_matrix(rx: float, ry: float, rz: float) -> Matrix3:
+    """R = Rx(rx)·Ry(ry)·Rz(rz) for angles in degrees (scipy ``from_euler('XYZ', degrees=True)``)."""
+    return quat_to_matrix(euler_xyz_quat(rx, ry, rz))
+
+
+def _wrap(angle: float) -> float:
+    """scipy's (Cython backend) wrap into [-π, π]: a single conditional ±2π, so that ±π and
+    -0.0 survive unchanged (identity -> -0.0, y-rotation 107.03° -> (-180, 72.97, 180))."""
+    if angle < -math.pi:
+        return angle + 2 * math.pi
+    if angle > math.pi:
+        return angle - 2 * math.pi
+    return angle
+
+
+def matrix_to_euler_xyz(m: Sequence[Sequence[float]]) -> tuple[float, float, float]:
+    """Intrinsic XYZ Euler angles (degrees) of a rotation matrix, extracted exactly as scipy
+    1.17's ``as_euler('XYZ')`` does for numpy input (§10.3): identity -> (-0.0, 0.0, 0.0)."""
+    x, y, z, w = matrix_to_quat(m)
+    alpha, beta, gamma, delta = w - y, z - x, y + w, -x - z
+    half_sum = math.atan2(beta, alpha)
+    half_diff = math.atan2(delta, gamma)
+    # libm's hypot (numpy), not Python's correctly rounded math.hypot: scipy's bits differ otherwise
+    theta2 = 2 * math.atan2(float(np.hypot(gamma, delta)), float(np.hypot(alpha, beta)))
+    if abs(theta2) <= 1e-7:
+        a, c = -2 * half_sum, 0.0
+    elif abs(theta2 - math.pi) <= 1e-7:
+        a, c = -2 * half_diff, 0.0
+    else:
+        a, c = -(half_sum + half_diff), half_sum - half_diff
+    b = theta2 - math.pi / 2
+    return tuple(math.degrees(_wrap(v)) for v in (a, b, c))  # type: ignore[return-value]
+
+
+def matmul3(a: Sequence[Sequence[float]], b: Sequence[Sequence[float]]) -> Matrix3:
+    """3×3 matrix product a·b."""
+    return tuple(tuple(sum(a[i][k] * b[k][j] for k in range(3)) for j in range(3)) for i in range(3))  # type: ignore[return-value]
+
+
+def apply3(m: Sequence[Sequence[float]], v: Sequence[float]) -> tuple[float, float, float]:
+    """m·v for a 3×3 matrix and a 3-vector."""
+    return tuple(m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2] for i in range(3))  # type: ignore[return-value]

@@ -1,0 +1,1 @@
+"""Input models: the design parameters, body measurements, their loaders and schemas."""

@@ -1,0 +1,116 @@
+"""Telling design and body documents apart, and checking one document completely.
+
+A document's kind comes from its content, not its name: a top-level ``design:`` key makes
+a design (a ``body:`` key beside it is that design's body), a ``body:`` key alone makes a
+body. This is the pure core of ``d2gc validate``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Iterable, Iterator
+
+from d2gc.diagnostics import Diagnostic, Location, make, sorted_diagnostics
+from d2gc.spec.body import Body, read_body
+from d2gc.spec.design import Design, read_design
+from d2gc.spec.rules import apply_rules
+from d2gc.spec.source import Document, load_path
+
+DOCUMENT_SUFFIXES = (".yaml", ".yml", ".json")
+
+
+def document_kind(doc: Document) -> str | None:
+    data = doc.data
+    if not isinstance(data, dict):
+        return None
+    if "design" in data:
+        return "design"
+    # A `body:` that is not a mapping, beside other keys, is some other file's field (e.g. a
+    # corpus meta.json naming its body), not a body document.
+    if "body" in data and (isinstance(data["body"], dict) or len(data) == 1):
+        return "body"
+    return None
+
+
+@dataclass(frozen=True)
+class Checked:
+    """A checked document: its kind, what was read from it, and every problem found."""
+
+    path: str | None
+    kind: str | None
+    diagnostics: tuple[Diagnostic, ...]
+    source: str | None = None
+    design: Design | None = None
+    body: Body | None = None
+    io_failure: bool = False
+
+    @property
+    def ok(self) -> bool:
+        return not any(d.is_error for d in self.diagnostics)
+
+
+def check_document(doc: Document, load_problems: Iterable[Diagnostic] = (), default_body: Body | None = None) -> Checked:
+    problems = list(load_problems)
+    kind = document_kind(doc)
+    design = body = None
+    if kind is None:
+        problems.append(make("document-kind-unknown", "the document has neither a `design:` nor a `body:` key",
+                             Location(file=doc.path, line=1, column=1, pointer="")))
+    elif kind == "body":
+        body, found = read_body(doc)
+        problems += found
+    else:
+        design, found = read_design(doc)
+        problems += found
+        if isinstance(doc.data, dict) and doc.data.get("body") is not None:
+            body, found = read_body(doc)
+            problems += found
+        if design is not None:
+            problems += apply_rules(design, body or default_body, doc)
+    return Checked(doc.path, kind, tuple(sorted_diagnostics(problems)), doc.text, design, body)
+
+
+def check_path(path: str, default_body: Body | None = None) -> Checked:
+    doc, problems = load_path(path)
+    if doc is None:
+        io = any(p.code in ("file-not-found", "file-unreadable") for p in problems)
+        return Checked(path, None, tuple(problems), None, io_failure=io)
+    return check_document(doc, problems, default_body)
+
+
+@dataclass
+class Expansion:
+    files: list[str] = field(default_factory=list)
+    missing: list[str] = field(default_factory=list)
+
+
+def expand_paths(args: Iterable[str]) -> Expansion:
+    """Files, folders (searched recursively for .yaml/.yml/.json) and glob patterns, in a stable order."""
+    out = Expansion()
+    for arg in args:
+        p = Path(arg)
+        if p.is_dir():
+            out.files += sorted(str(f) for f in p.rglob("*") if f.suffix.lower() in DOCUMENT_SUFFIXES and f.is_file())
+        elif p.exists():
+            out.files.append(arg)
+        elif any(ch in arg for ch in "*?["):
+            matches = sorted(str(f) for f in Path().glob(arg) if f.is_file()) if not p.is_absolute() else \
+                sorted(str(f) for f in Path(p.anchor).glob(str(p.relative_to(p.anchor))) if f.is_file())
+            if matches:
+                out.files += matches
+            else:
+                out.missing.append(arg)
+        else:
+            out.missing.append(arg)
+    return out
+
+
+def iter_checked(paths: Iterable[str], *, from_folder: set[str], default_body: Body | None = None) -> Iterator[Checked]:
+    """Check each path; documents found by folder search that are neither designs nor bodies are skipped."""
+    for path in paths:
+        checked = check_path(path, default_body)
+        unknown_only = checked.kind is None and all(d.code == "document-kind-unknown" for d in checked.diagnostics)
+        if path in from_folder and unknown_only:
+            continue
+        yield checked

@@ -1,0 +1,308 @@
+"""Safe loading of YAML and JSON documents, keeping where every value came from.
+
+The loader composes the YAML node graph (PyYAML's composer never constructs objects) and
+builds plain Python values from it itself, so that:
+  * only plain data comes out (no tags, no objects),
+  * every value's key and value span is known by its JSON pointer (for diagnostics),
+  * duplicate keys, over-deep nesting and alias bombs become diagnostics, not hangs,
+  * numbers are read as YAML 1.2 does (``1e-3`` is a number, not a string).
+JSON is checked by the JSON parser first (its syntax is stricter), then read the same way.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any, Mapping
+
+import yaml
+
+from d2gc.diagnostics import Diagnostic, Location, make
+
+MAX_BYTES = 2_000_000
+MAX_DEPTH = 64
+MAX_NODES = 200_000
+
+_Loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+_TAG = "tag:yaml.org,2002:"
+_SCALAR_TAGS = {_TAG + t for t in ("str", "int", "float", "bool", "null")}
+# YAML 1.2 numbers that PyYAML (YAML 1.1) leaves as strings, e.g. 1e-3, 5e+2, 1E6.
+_NUMBER_12 = re.compile(r"^[-+]?(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?$")
+
+
+@dataclass(frozen=True, slots=True)
+class Span:
+    line: int
+    column: int
+    end_line: int
+    end_column: int
+
+
+@dataclass(frozen=True)
+class Document:
+    """A loaded document: its plain data and the spans of its keys and values by pointer."""
+
+    path: str | None
+    text: str
+    data: Any
+    value_spans: Mapping[str, Span] = field(default_factory=dict)
+    key_spans: Mapping[str, Span] = field(default_factory=dict)
+
+    def location(self, pointer: str, *, key: bool = False) -> Location:
+        """The location of the value (or key) at ``pointer``, falling back to its parent."""
+        spans = self.key_spans if key else self.value_spans
+        probe = pointer
+        while True:
+            span = spans.get(probe) or (self.value_spans.get(probe) if key else None)
+            if span is not None or probe == "":
+                break
+            probe = probe.rsplit("/", 1)[0]
+        if span is None:
+            return Location(file=self.path, pointer=pointer)
+        return Location(self.path, span.line, span.column, span.end_line, span.end_column, pointer)
+
+
+def pointer_join(parent: str, key: str | int) -> str:
+    """RFC 6901: append one reference token to a JSON pointer."""
+    token = str(key).replace("~", "~0").replace("/", "~1")
+    return f"{parent}/{token}"
+
+
+def pointer_to_path(pointer: str, *, skip: int = 0) -> str:
+    """``/design/sleeve/cuff/type`` -> ``sleeve.cuff.type`` (with skip=1)."""
+    tokens = [t.replace("~1", "/").replace("~0", "~") for t in pointer.split("/")[1:]]
+    return ".".join(tokens[skip:])
+
+
+def _span(node: yaml.Node) -> Span:
+    start, end = node.start_mark, node.end_mark
+    return Span(start.line + 1, start.column + 1, end.line + 1, end.column + 1)
+
+
+class _Budget(Exception):
+    def __init__(self, code: str, node: yaml.Node, limit: int):
+        self.code, self.node, self.limit = code, node, limit
+
+
+class _Builder:
+    """Turns a composed node graph into plain data, recording spans and problems."""
+
+    def __init__(self, path: str | None):
+        self.path = path
+        self.value_spans: dict[str, Span] = {}
+        self.key_spans: dict[str, Span] = {}
+        self.diagnostics: list[Diagnostic] = []
+        self.nodes = 0
+
+    def _loc(self, node: yaml.Node, pointer: str) -> Location:
+        s = _span(node)
+        return Location(self.path, s.line, s.column, s.end_line, s.end_column, pointer)
+
+    def build(self, node: yaml.Node, pointer: str = "", depth: int = 0) -> Any:
+        self.nodes += 1
+        if self.nodes > MAX_NODES:
+            raise _Budget("input-too-many-nodes", node, MAX_NODES)
+        if depth > MAX_DEPTH:
+            raise _Budget("input-too-deep", node, MAX_DEPTH)
+        self.value_spans.setdefault(pointer, _span(node))
+        if isinstance(node, yaml.MappingNode):
+            return self._mapping(node, pointer, depth)
+        if isinstance(node, yaml.SequenceNode):
+            self._check_tag(node, _TAG + "seq", pointer)
+            return [self.build(n, pointer_join(pointer, i), depth + 1) for i, n in enumerate(node.value)]
+        return self._scalar(node, pointer)
+
+    def _check_tag(self, node: yaml.Node, expected: str, pointer: str) -> None:
+        if node.tag != expected:
+            self.diagnostics.append(make(
+                "yaml-unsupported-tag", f"tag {node.tag!r} is not allowed here",
+                self._loc(node, pointer), tag=node.tag))
+
+    def _mapping(self, node: yaml.MappingNode, pointer: str, depth: int) -> dict:
+        self._check_tag(node, _TAG + "map", pointer)
+        out: dict[str, Any] = {}
+        for key_node, value_node in node.value:
+            key = self._scalar(key_node, pointer) if isinstance(key_node, yaml.ScalarNode) else None
+            if not isinstance(key, str):
+                self.diagnostics.append(make(
+                    "key-not-string", f"mapping key {key!r} is not a name",
+                    self._loc(key_node, pointer), key=repr(key)))
+                key = str(key)
+            child = pointer_join(pointer, key)
+            if key in out:
+                self.diagnostics.append(make(
+                    "duplicate-key", f"key {key!r} is given twice; the last value is kept",
+                    self._loc(key_node, child), key=key))
+            self.key_spans[child] = _span(key_node)
+            self.value_spans.pop(child, None)
+            out[key] = self.build(value_node, child, depth + 1)
+        return out
+
+    def _scalar(self, node: yaml.ScalarNode, pointer: str) -> Any:
+        tag, text = node.tag, node.value
+        if tag not in _SCALAR_TAGS:
+            self._check_tag(node, _TAG + "str", pointer)
+            return text
+        if tag == _TAG + "str":
+            if node.style is None and _NUMBER_12.match(text):
+                return _number(text)
+            return text
+        if tag == _TAG + "null":
+            return None
+        if tag == _TAG + "bool":
+            return text.lower() in ("true", "yes", "on", "y")
+        if tag == _TAG + "int":
+            return _yaml_int(text)
+        return _yaml_float(text)
+
+
+def _number(text: str) -> int | float:
+    if re.fullmatch(r"[-+]?\d+", text):
+        return int(text)
+    return float(text)
+
+
+def _yaml_int(text: str) -> int:
+    clean = text.replace("_", "")
+    for prefix, base in (("0x", 16), ("0o", 8), ("0b", 2)):
+        if clean.lower().lstrip("+-").startswith(prefix):
+            sign = -1 if clean.startswith("-") else 1
+            return sign * int(clean.lstrip("+-")[2:], base)
+    if ":" in clean:  # YAML 1.1 sexagesimal; keep it rather than guess
+        raise ValueError(text)
+    return int(clean)
+
+
+def _yaml_float(text: str) -> float:
+    lowered = text.lower().replace("_", "")
+    if lowered in (".nan",):
+        return math.nan
+    if lowered in (".inf", "+.inf"):
+        return math.inf
+    if lowered == "-.inf":
+        return -math.inf
+    return float(lowered)
+
+
+def _syntax_location(path: str | None, mark: Any) -> Location:
+    if mark is None:
+        return Location(file=path)
+    return Location(path, mark.line + 1, mark.column + 1, mark.line + 1, mark.column + 2)
+
+
+def _decode(raw: bytes, path: str | None) -> tuple[str | None, list[Diagnostic]]:
+    if len(raw) > MAX_BYTES:
+        return None, [make("file-too-large", f"the file has {len(raw)} bytes; at most {MAX_BYTES} are read",
+                           Location(file=path), value=len(raw), max=MAX_BYTES, unit="bytes")]
+    if b"\x00" in raw:
+        return None, [make("file-not-text", "the file contains NUL bytes (binary data)", Location(file=path))]
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        return None, [make("file-not-text", f"the file is not UTF-8 (byte {exc.start})",
+                           Location(file=path), offset=exc.start)]
+    return text, []
+
+
+def read_bytes(path: str) -> tuple[bytes | None, list[Diagnostic]]:
+    """Read a file within the size limit, turning OS errors into diagnostics."""
+    p = Path(path)
+    try:
+        size = p.stat().st_size
+        if p.is_dir():
+            return None, [make("file-unreadable", f"{path} is a folder, not a file", Location(file=path))]
+        if size > MAX_BYTES:
+            return None, [make("file-too-large", f"the file has {size} bytes; at most {MAX_BYTES} are read",
+                               Location(file=path), value=size, max=MAX_BYTES, unit="bytes")]
+        with p.open("rb") as f:
+            return f.read(MAX_BYTES + 1), []
+    except FileNotFoundError:
+        return None, [make("file-not-found", f"no such file: {path}", Location(file=path))]
+    except OSError as exc:
+        return None, [make("file-unreadable", f"cannot read {path}: {exc.strerror or exc}", Location(file=path))]
+
+
+def load_path(path: str) -> tuple[Document | None, list[Diagnostic]]:
+    raw, problems = read_bytes(path)
+    if raw is None:
+        return None, problems
+    return load_bytes(raw, path)
+
+
+def load_bytes(raw: bytes, path: str | None = None) -> tuple[Document | None, list[Diagnostic]]:
+    text, problems = _decode(raw, path)
+    if text is None:
+        return None, problems
+    return load_text(text, path)
+
+
+def load_text(text: str, path: str | None = None) -> tuple[Document | None, list[Diagnostic]]:
+    """Load YAML or JSON text (JSON when the path ends in .json or the text starts with ``{``)."""
+    if len(text.encode("utf-8", "surrogatepass")) > MAX_BYTES:
+        return None, [make("file-too-large", f"the document is larger than {MAX_BYTES} bytes",
+                           Location(file=path), max=MAX_BYTES, unit="bytes")]
+    is_json = (path or "").lower().endswith(".json") or text.lstrip().startswith(("{", "["))
+    if is_json:
+        problem = _json_syntax(text, path)
+        if problem is not None:
+            return None, [problem]
+    return _load_yaml(text, path, is_json)
+
+
+def _json_syntax(text: str, path: str | None) -> Diagnostic | None:
+    try:
+        json.loads(text, parse_constant=float)
+    except json.JSONDecodeError as exc:
+        return make("json-syntax", exc.msg, Location(path, exc.lineno, exc.colno, exc.lineno, exc.colno + 1))
+    except RecursionError:
+        return make("input-too-deep", f"the document nests deeper than {MAX_DEPTH} levels",
+                    Location(file=path), max=MAX_DEPTH)
+    return None
+
+
+def _load_yaml(text: str, path: str | None, is_json: bool) -> tuple[Document | None, list[Diagnostic]]:
+    try:
+        node = yaml.compose(_json_as_yaml(text) if is_json else text, Loader=_Loader)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        message = " ".join(p for p in (exc.context, exc.problem) if p) or "cannot parse"
+        if is_json:  # valid JSON that PyYAML cannot compose: fall back to the JSON parser
+            return _load_json_plain(text, path)
+        return None, [make("yaml-syntax", message, _syntax_location(path, mark))]
+    except yaml.YAMLError as exc:
+        return None, [make("yaml-syntax", str(exc).splitlines()[0], Location(file=path))]
+    except RecursionError:
+        return None, [make("input-too-deep", f"the document nests deeper than {MAX_DEPTH} levels",
+                           Location(file=path), max=MAX_DEPTH)]
+    if node is None:
+        return None, [make("file-empty", "the document is empty", Location(file=path))]
+    builder = _Builder(path)
+    try:
+        data = builder.build(node)
+    except _Budget as stop:
+        return None, [make(stop.code, _BUDGET_MESSAGES[stop.code].format(limit=stop.limit),
+                           builder._loc(stop.node, ""), max=stop.limit)]
+    except (ValueError, OverflowError) as exc:
+        return None, [make("yaml-syntax", f"cannot read a number: {exc}", Location(file=path))]
+    doc = Document(path, text, data, MappingProxyType(builder.value_spans), MappingProxyType(builder.key_spans))
+    return doc, builder.diagnostics
+
+
+_BUDGET_MESSAGES = {
+    "input-too-many-nodes": "the document expands to more than {limit} values (alias expansion counted)",
+    "input-too-deep": "the document nests deeper than {limit} levels",
+}
+
+
+def _json_as_yaml(text: str) -> str:
+    # JSON allows tabs between tokens; YAML's flow context accepts spaces everywhere tabs may be.
+    return text.replace("\t", " ")
+
+
+def _load_json_plain(text: str, path: str | None) -> tuple[Document | None, list[Diagnostic]]:
+    return Document(path, text, json.loads(text, parse_constant=float)), []

@@ -1,0 +1,3 @@
+design:
+  shirt:
+    length: !cm 120

@@ -1,0 +1,4 @@
+design:
+  meta:
+    upper: Shirt
+  sleeve: 0.5

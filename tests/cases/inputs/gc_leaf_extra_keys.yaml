@@ -1,0 +1,6 @@
+design:
+  meta:
+    upper:
+      v: Shirt
+      type: select_null
+      value: FittedShirt

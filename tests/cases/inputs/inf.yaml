@@ -1,0 +1,6 @@
+design:
+  meta:
+    upper: Shirt
+  shirt:
+    length: .inf
+    width: -.inf

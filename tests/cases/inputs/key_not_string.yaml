@@ -1,0 +1,5 @@
+design:
+  meta:
+    upper: Shirt
+  1: 2
+  [a, b]: 3

@@ -1,0 +1,5 @@
+design:
+  meta:
+    upper: Shirt
+  collar:
+    length: 1.5

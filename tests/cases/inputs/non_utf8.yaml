@@ -1,0 +1,3 @@
+design:
+  meta:
+    upper: Shirt  # für den Sommer

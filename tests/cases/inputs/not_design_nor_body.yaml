@@ -1,0 +1,3 @@
+garment:
+  upper: Shirt
+  bottom: Skirt2

@@ -1,0 +1,3 @@
+design:
+  meta:
+    bottom: Skrit2

@@ -1,0 +1,5 @@
+design:
+  meta:
+    upper: Shirt
+  collar:
+    f_collar: None

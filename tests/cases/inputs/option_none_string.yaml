@@ -1,0 +1,6 @@
+design:
+  meta:
+    upper: Shirt
+  collar:
+    component:
+      style: "None"

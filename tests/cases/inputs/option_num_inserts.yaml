@@ -1,0 +1,5 @@
+design:
+  meta:
+    bottom: GodetSkirt
+  godet-skirt:
+    num_inserts: 7

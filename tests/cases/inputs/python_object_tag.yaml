@@ -1,0 +1,3 @@
+design:
+  meta:
+    upper: !!python/object/apply:os.system ["echo pwned"]

@@ -1,0 +1,5 @@
+design:
+  meta:
+    upper: Shirt
+  sleve:
+    length: 0.5

@@ -1,0 +1,4 @@
+design:
+  meta:
+    upper: Shirt
+desgin_notes: a loose tee

@@ -1,0 +1,6 @@
+design:
+  meta:
+    upper: Shirt
+  sleeve:
+    sleeveless: false
+    lenght: 0.5

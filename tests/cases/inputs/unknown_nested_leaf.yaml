@@ -1,0 +1,7 @@
+design:
+  meta:
+    upper: Shirt
+  sleeve:
+    sleeveless: false
+    cuff:
+      typ: CuffBand

@@ -1,0 +1,6 @@
+design:
+  meta:
+    upper: Shirt
+  sleeve:
+    sleeveless: false
+    armhole_shape: ArmholeSquare

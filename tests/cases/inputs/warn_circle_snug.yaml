@@ -1,0 +1,5 @@
+design:
+  meta:
+    bottom: SkirtCircle
+  flare-skirt:
+    length: 0.7

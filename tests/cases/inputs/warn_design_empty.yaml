@@ -1,0 +1,3 @@
+design:
+  shirt:
+    length: 1.5

@@ -1,0 +1,6 @@
+design:
+  meta:
+    upper: FittedShirt
+    bottom: Pants
+  pants:
+    rise: 0.7

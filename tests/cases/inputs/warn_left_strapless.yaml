@@ -1,0 +1,7 @@
+design:
+  meta:
+    upper: Shirt
+  left:
+    enable_asym: true
+    shirt:
+      strapless: true

@@ -1,0 +1,5 @@
+design:
+  meta:
+    bottom: Skirt2
+  skirt:
+    ruffle: 1.5

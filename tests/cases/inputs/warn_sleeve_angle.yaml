@@ -1,0 +1,6 @@
+design:
+  meta:
+    upper: Shirt
+  sleeve:
+    sleeveless: false
+    sleeve_angle: 15

@@ -1,0 +1,7 @@
+design:
+  meta:
+    upper: Shirt
+  sleeve:
+    sleeveless: false
+    sleeve_angle: 20
+    standing_shoulder: true

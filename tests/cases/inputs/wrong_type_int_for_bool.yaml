@@ -1,0 +1,5 @@
+design:
+  meta:
+    upper: Shirt
+  sleeve:
+    sleeveless: 0

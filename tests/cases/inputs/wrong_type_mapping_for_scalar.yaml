@@ -1,0 +1,5 @@
+design:
+  meta:
+    upper: Shirt
+  shirt:
+    width: {value: 1.1}

@@ -1,0 +1,3 @@
+design:
+  meta:
+    upper: 1

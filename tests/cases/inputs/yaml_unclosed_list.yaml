@@ -1,0 +1,3 @@
+body:
+  waist: [80, 81
+  hips: 100

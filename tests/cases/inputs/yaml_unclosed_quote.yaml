@@ -1,0 +1,5 @@
+design:
+  meta:
+    upper: "Shirt
+  shirt:
+    length: 1.2

@@ -1,0 +1,56 @@
+"""Shared helpers for the spec tests: running `d2gc validate` in-process, finding ../shared."""
+
+from __future__ import annotations
+
+import io
+import json
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+from d2gc.cli import run
+
+REPO = Path(__file__).resolve().parents[2]
+SHARED = (REPO / ".." / "shared").resolve()
+CASES = REPO / "tests" / "cases" / "inputs"
+
+
+@dataclass(frozen=True)
+class Validation:
+    """One `d2gc validate --format json` run: exit code, parsed report, stderr, wall time."""
+
+    exit_code: int
+    report: dict | None
+    stdout: str
+    stderr: str
+    seconds: float
+
+    @property
+    def diagnostics(self) -> list[dict]:
+        if not self.report:
+            return []
+        return [d for f in self.report["files"] for d in f["diagnostics"]]
+
+
+def validate(*paths: str | Path, extra: tuple[str, ...] = ()) -> Validation:
+    out, err = io.StringIO(), io.StringIO()
+    start = time.perf_counter()
+    code = run(["validate", "--format", "json", *extra, *map(str, paths)], out, err)
+    seconds = time.perf_counter() - start
+    text = out.getvalue()
+    return Validation(code, json.loads(text) if text.strip() else None, text, err.getvalue(), seconds)
+
+
+@pytest.fixture(scope="session")
+def validate_json():
+    """`validate(*paths)` -> Validation, running the CLI in-process with StringIO streams."""
+    return validate
+
+
+@pytest.fixture(scope="session")
+def shared() -> Path:
+    if not (SHARED / "garmentcode").is_dir():
+        pytest.skip(f"reference material not found at {SHARED} (only CI and the project workspace have ../shared)")
+    return SHARED
