@@ -11,6 +11,7 @@ from pathlib import Path
 
 import yaml
 
+from d2gc import compile_command
 from d2gc.cli import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, Command, Streams, UsageError, write_atomic
 from d2gc.codes import explain, registry
 from d2gc.diagnostics import Diagnostic, has_errors
@@ -154,6 +155,10 @@ def _explain(args: argparse.Namespace, streams: Streams) -> int:
 
 
 COMMANDS: tuple[Command, ...] = (
+    Command("compile", "compile designs to sewing patterns (GarmentCode JSON, SVG, DXF)",
+            compile_command.configure_compile, compile_command.run_compile),
+    Command("check", "lint garment programs (syntax, names, types and units, bounds)",
+            compile_command.configure_check, compile_command.run_check),
     Command("validate", "check design and body files (exit 0 clean, 1 errors, 2 usage/I/O)",
             _configure_validate, _validate),
     Command("normalize", "write the effective full design (plain or GarmentCode format)",

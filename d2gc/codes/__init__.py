@@ -24,6 +24,8 @@ TABLE_MODULES: tuple[str, ...] = (
     "d2gc.codes.design",
     "d2gc.codes.body",
     "d2gc.codes.pattern",
+    "d2gc.codes.lang",
+    "d2gc.codes.sim",
 )
 
 _CODE_SHAPE = re.compile(r"^[a-z][a-z0-9]*(-[a-z0-9]+)+$")
@@ -76,3 +78,18 @@ def explain(name: str) -> str | None:
     if entry.default_hint:
         lines += ["", f"Usual fix: {entry.default_hint}"]
     return "\n".join(lines)
+
+
+def reference_markdown() -> str:
+    """docs/codes.md: every code with its severity, title, explanation and usual fix."""
+    out = ["# Diagnostic codes", "",
+           "Generated from the registry (`python -m d2gc.codes docs/codes.md`); `d2gc explain CODE` prints one.", ""]
+    for module_name in TABLE_MODULES:
+        module = importlib.import_module(module_name)
+        out += [f"## {(module.__doc__ or module_name).strip().splitlines()[0]}", ""]
+        for entry in module.CODES:
+            out += [f"### `{entry.code}` ({entry.severity.value})", "", f"**{entry.title}.** {entry.explanation}", ""]
+            if entry.default_hint:
+                out += [f"Usual fix: {entry.default_hint}", ""]
+    return "\n".join(out)
+

@@ -97,16 +97,26 @@ _PANEL = (
          sensitive as GarmentCode's own check (10-segment polylines). Such a panel cannot be
          cut from fabric, and GarmentCode marks the design as failed.""",
          "Change the parameters that shape these edges (lengths, widths, dart depths, curve bulges)."),
+    code("pattern-corner-fold", "warning", "Two consecutive edges cross near their corner",
+         """Edges ctx.edges meet at a corner, and one of them (a curve) leaves the corner on the
+         wrong side of the other and crosses it again near ctx.point: the outline folds over
+         itself in a small loop next to the corner. GarmentCode's own check (10-segment
+         polylines) is too coarse to see such folds and accepts the pattern (2 of the 492 valid
+         corpus patterns have one), so this is a warning; a crossing GarmentCode would see, or
+         one between edges that are not neighbours, is the error pattern-self-intersection.""",
+         "Reduce the curve's bulge near the corner, or the angle between the two edges."),
     code("pattern-panel-area-zero", "error", "A panel encloses no area",
          """The panel's outline encloses less than ctx.min cm^2 (ctx.value): all its vertices lie
          on a line or the outline folds back on itself.""",
          "Check the panel's width and length parameters."),
-    code("pattern-winding-clockwise", "warning", "A panel outline runs clockwise",
-         """d2gc's convention, which every GarmentCode panel in the reference corpus follows, is
-         an outline that runs counter-clockwise in the panel's own frame (x right, y up):
-         positive signed area. A clockwise panel shows its wrong side towards its normal, so
-         the simulator would place and sew it inside out.""",
-         "Reverse the panel's edge loop (and its curves), or mirror it."),
+    code("pattern-winding-inward", "warning", "A panel outline runs clockwise seen from outside",
+         """GarmentCode does not fix the sense of a panel's edge loop in its own frame (about half
+         of its panels run clockwise there), but in every valid GarmentCode pattern the loop runs
+         counter-clockwise seen from outside the body: the oriented normal R·(0, 0, sign(area))
+         (R the panel rotation, area the signed area in the panel frame, y up) points away from
+         the body's vertical axis (world x = z = 0). Here it points towards it (ctx.value is the
+         cosine), so the simulator would place the panel with its wrong side out.""",
+         "Reverse the panel's edge loop (and its curves), or mirror the panel."),
     code("pattern-rotation-range", "warning", "A panel rotation is outside GarmentCode's Euler ranges",
          """GarmentCode writes rotations as intrinsic XYZ Euler angles with the first and last in
          [-180, 180] and the middle one in [-90, 90] (ctx.value). d2gc rewrites the rotation

@@ -181,7 +181,10 @@ def read_pattern(text: str, path: str | None = None, *, name: str | None = None
     doc, problems = load_text(text, path if path else "<pattern>.json")
     if doc is None:
         return None, [_drop_placeholder(d, path) for d in problems]
-    doc = doc if path else Document(None, doc.text, doc.data, doc.value_spans, doc.key_spans)
+    # The values come from the JSON parser itself (exact JSON numbers: the YAML-based loader
+    # reads some exponent forms such as 1e-05 as strings); the loader gives the spans.
+    data = json.loads(text, parse_constant=float)
+    doc = Document(path or None, doc.text, data, doc.value_spans, doc.key_spans)
     reader = _Reader(doc)
     pattern = reader.pattern(name or pattern_name_from_path(path))
     diagnostics = [_drop_placeholder(d, path) for d in problems] + reader.diagnostics
@@ -249,11 +252,12 @@ class _Reader:
         self.wrong(pointer, what, value)
         return None
 
-    def required(self, obj: dict, key: str, pointer: str) -> Any:
+    def field(self, obj: dict, key: str, pointer: str, parse: Callable[[Any, str], Any]) -> Any:
+        """``parse(obj[key], its pointer)``; a missing key is reported and gives None."""
         if key not in obj:
             self.report("pattern-missing-key", f"missing key {key!r}", pointer, key=key)
             return None
-        return obj[key]
+        return parse(obj[key], pointer_join(pointer, key))
 
     def unknown_keys(self, obj: dict, allowed: tuple[str, ...], pointer: str) -> None:
         for key in obj:
@@ -304,23 +308,25 @@ class _Reader:
     # -- the document
 
     def pattern(self, name: str) -> Pattern | None:
-        top = self.obj(self.doc.data, "", "a JSON object with a `pattern` key")
-        if top is None:
+        top = self.doc.data
+        if not isinstance(top, dict) or not isinstance(top.get("pattern"), dict):
+            found, pointer = _describe(top), ""
+            if isinstance(top, dict):
+                found = "no `pattern` key" if "pattern" not in top else f"`pattern` is {_describe(top['pattern'])}"
+                pointer = "/pattern" if "pattern" in top else ""
+            self.report("pattern-not-object", "not a GarmentCode pattern: expected an object with a "
+                        f"`pattern` object, found {found}", pointer, got=found)
             return None
         self.unknown_keys(top, ("pattern", "parameters", "parameter_order", "properties", MARKER_KEY), "")
         self.properties(top)
         self.marker(top)
-        body = self.required(top, "pattern", "")
-        body = None if body is None else self.obj(body, "/pattern", "an object with `panels` and `stitches`")
-        if body is None:
-            return None
+        body = top["pattern"]
         self.unknown_keys(body, ("panels", "stitches", "panel_order"), "/pattern")
-        panels = self.panels(self.required(body, "panels", "/pattern"))
-        stitch_list = self.required(body, "stitches", "/pattern")
-        stitches = None if stitch_list is None else self.each(
-            stitch_list, "/pattern/stitches", "a list of stitches", self.stitch)
+        panels = self.field(body, "panels", "/pattern", self.panels)
+        stitches = self.field(body, "stitches", "/pattern",
+                              lambda v, p: self.each(v, p, "a list of stitches", self.stitch))
         if panels is not None and "panel_order" in body:
-            self.check_panel_order(body["panel_order"], [p.name for p in panels if p is not None])
+            self.check_panel_order(body["panel_order"], list(body["panels"]))
         if panels is None or stitches is None or None in panels or None in stitches:
             return None
         return Pattern(name=name, panels=tuple(panels), stitches=tuple(stitches))
@@ -355,27 +361,22 @@ class _Reader:
             self.report("pattern-panel-order-mismatch", "panel_order is not a permutation of the panels",
                         "/pattern/panel_order", missing=missing, extra=extra)
 
-    def panels(self, value: Any) -> list | None:
-        if value is None:
-            return None
-        panels = self.obj(value, "/pattern/panels", "an object of panel name -> panel")
+    def panels(self, value: Any, pointer: str) -> list | None:
+        panels = self.obj(value, pointer, "an object of panel name -> panel")
         if panels is None:
             return None
-        return [self.panel(name, item, pointer_join("/pattern/panels", name)) for name, item in panels.items()]
+        return [self.panel(name, item, pointer_join(pointer, name)) for name, item in panels.items()]
 
     def panel(self, name: str, value: Any, pointer: str) -> Panel | None:
         obj = self.obj(value, pointer, "a panel object")
         if obj is None:
             return None
         self.unknown_keys(obj, ("translation", "rotation", "vertices", "edges", "label"), pointer)
-        parts = {key: self.required(obj, key, pointer) for key in ("translation", "rotation", "vertices", "edges")}
-        translation = self.vector(parts["translation"], pointer + "/translation", 3) \
-            if "translation" in obj else None
-        rotation = self.vector(parts["rotation"], pointer + "/rotation", 3) if "rotation" in obj else None
-        vertices = self.each(parts["vertices"], pointer + "/vertices", "a list of [x, y] vertices",
-                             lambda v, p: self.vector(v, p, 2)) if "vertices" in obj else None
-        edges = self.each(parts["edges"], pointer + "/edges", "a list of edges", self.edge) \
-            if "edges" in obj else None
+        translation = self.field(obj, "translation", pointer, lambda v, p: self.vector(v, p, 3))
+        rotation = self.field(obj, "rotation", pointer, lambda v, p: self.vector(v, p, 3))
+        vertices = self.field(obj, "vertices", pointer, lambda v, p: self.each(
+            v, p, "a list of [x, y] vertices", lambda item, q: self.vector(item, q, 2)))
+        edges = self.field(obj, "edges", pointer, lambda v, p: self.each(v, p, "a list of edges", self.edge))
         label = self.label(obj, pointer)
         if None in (translation, rotation, vertices, edges) or None in vertices or None in edges:
             return None
@@ -387,13 +388,7 @@ class _Reader:
         if obj is None:
             return None
         self.unknown_keys(obj, ("endpoints", "label", "curvature"), pointer)
-        endpoints = self.required(obj, "endpoints", pointer)
-        ends = None
-        if endpoints is not None:
-            if isinstance(endpoints, list) and len(endpoints) == 2:
-                ends = [self.index(v, pointer_join(pointer + "/endpoints", i)) for i, v in enumerate(endpoints)]
-            else:
-                self.wrong(pointer + "/endpoints", "a list of two vertex indices", endpoints)
+        ends = self.field(obj, "endpoints", pointer, self.endpoints)
         curvature = self.curvature(obj["curvature"], pointer + "/curvature") if "curvature" in obj else False
         label = self.label(obj, pointer)
         if ends is None or None in ends or curvature is None:
@@ -401,14 +396,23 @@ class _Reader:
         return Edge(start=ends[0], end=ends[1], curvature=curvature or None, label=label,
                     provenance=self.loc(pointer))
 
+    def endpoints(self, value: Any, pointer: str) -> list | None:
+        if not isinstance(value, list) or len(value) != 2:
+            self.wrong(pointer, "a list of two vertex indices", value)
+            return None
+        return [self.index(v, pointer_join(pointer, i)) for i, v in enumerate(value)]
+
     def curvature(self, value: Any, pointer: str) -> Curvature | None:
         obj = self.obj(value, pointer, "a curvature object {type, params}")
         if obj is None:
             return None
         self.unknown_keys(obj, ("type", "params"), pointer)
-        kind, params = self.required(obj, "type", pointer), self.required(obj, "params", pointer)
-        if kind is None or params is None:
+        missing = [key for key in ("type", "params") if key not in obj]
+        for key in missing:
+            self.report("pattern-missing-key", f"missing key {key!r}", pointer, key=key)
+        if missing:
             return None
+        kind, params = obj["type"], obj["params"]
         build = _CURVATURE_READERS.get(kind) if isinstance(kind, str) else None
         if build is None:
             self.report("pattern-curvature-unknown", f"unknown curvature type {kind!r}", pointer + "/type",
@@ -457,14 +461,18 @@ class _Reader:
         if obj is None:
             return None
         self.unknown_keys(obj, ("panel", "edge"), pointer)
-        panel, edge = self.required(obj, "panel", pointer), self.required(obj, "edge", pointer)
-        if panel is not None and not isinstance(panel, str):
-            self.wrong(pointer + "/panel", "a panel name", panel)
-            panel = None
-        edge = self.index(edge, pointer + "/edge") if edge is not None else None
+        panel = self.field(obj, "panel", pointer, self.panel_name)
+        edge = self.field(obj, "edge", pointer, self.index)
         if panel is None or edge is None:
             return None
         return EdgeRef(panel=panel, edge=edge)
+
+
+    def panel_name(self, value: Any, pointer: str) -> str | None:
+        if isinstance(value, str):
+            return value
+        self.wrong(pointer, "a panel name", value)
+        return None
 
 
 _CURVATURE_READERS: dict[str, Callable[[_Reader, Any, str], Curvature | None]] = {

@@ -133,14 +133,19 @@ def rel_point(start: Point2, end: Point2, p: Point2) -> tuple[float, float]:
 
 
 def rel_vector(start: Point2, end: Point2, v: Point2) -> tuple[float, float]:
-    """Relative coordinates of a *free* vector v in the frame of start→end."""
-    d = (end[0] - start[0], end[1] - start[1])
-    l2 = d[0] * d[0] + d[1] * d[1]
-    u = dot(d, v) / l2
-    resid = (v[0] - u * d[0], v[1] - u * d[1])
-    c = cross(d, v)
-    sign = 0.0 if c == 0 else math.copysign(1.0, c)
-    return (u, sign * norm(resid) / math.sqrt(l2))
+    """Relative coordinates of a *free* vector v in the frame of start→end, with GarmentCode's
+    ``abs_to_rel_2d`` operations (numpy dot/norm, two divisions by the chord length) so that
+    re-expressed control points agree to the last bit."""
+    d = np.array(end, dtype=float) - np.array(start, dtype=float)
+    vec = np.array(v, dtype=float)
+    chord = np.linalg.norm(d)
+    if chord == 0:
+        raise GeometryError("edge-frame-degenerate", x=float(start[0]), y=float(start[1]))
+    u = d.dot(vec) / chord / chord
+    w = np.linalg.norm(vec - d * u) / chord
+    c = d[0] * vec[1] - d[1] * vec[0]
+    w *= np.sign(c)
+    return (float(u), float(w))
 
 
 def abs_vector(start: Point2, end: Point2, rel: Point2) -> Point2:

@@ -142,7 +142,7 @@ class _Reader:
         hint = f"did you mean {' or '.join(suggestions)}?" if suggestions else \
             "see `d2gc schema design` for the 122 parameter names"
         self.diagnostics.append(make(
-            "unknown-key", f"unknown design parameter {path!r}", self.loc(pointer, key=True),
+            "unknown-key", f"unknown design parameter {describe(path)}", self.loc(pointer, key=True),
             hint=hint, key=path, suggestions=suggestions))
 
 

@@ -13,9 +13,10 @@ from typing import Iterable, Iterator
 
 from d2gc.diagnostics import Diagnostic, Location, make, sorted_diagnostics
 from d2gc.spec.body import Body, read_body
+from d2gc.spec.body import default_body as mean_body
 from d2gc.spec.design import Design, read_design
 from d2gc.spec.rules import apply_rules
-from d2gc.spec.source import Document, load_path
+from d2gc.spec.source import Document, load_path, pointer_to_path
 
 DOCUMENT_SUFFIXES = (".yaml", ".yml", ".json")
 
@@ -67,8 +68,41 @@ def check_document(doc: Document, load_problems: Iterable[Diagnostic] = (), defa
             body, found = read_body(doc)
             problems += found
         if design is not None:
-            problems += apply_rules(design, body or default_body, doc)
+            # Rules that read measurements use the mean body when no body is given (as --body documents).
+            rules = apply_rules(design, body or default_body or mean_body(), doc)
+            problems += _about_valid_values(rules, problems)
+    problems = _without_tag_followups(problems)
     return Checked(doc.path, kind, tuple(sorted_diagnostics(problems)), doc.text, design, body)
+
+
+def _errored_params(problems: Iterable[Diagnostic]) -> set[str]:
+    """Dotted paths of the design parameters whose value was refused."""
+    out = set()
+    for d in problems:
+        pointer = d.location.pointer or ""
+        if d.is_error and pointer.startswith("/design/"):
+            path = pointer_to_path(pointer, skip=1)
+            out.add(path[:-2] if path.endswith(".v") else path)
+    return out
+
+
+def _about_valid_values(rules: Iterable[Diagnostic], problems: Iterable[Diagnostic]) -> list[Diagnostic]:
+    # A refused value is replaced by its default; a rule about that default would confuse
+    # whoever wrote the value (a misspelt meta.bottom is not an "empty design").
+    errored = _errored_params(problems)
+    def involved(d: Diagnostic) -> set[str]:
+        return set(d.ctx.get("params", ())) | ({d.ctx["param"]} if "param" in d.ctx else set())
+    return [d for d in rules if not involved(d) & errored]
+
+
+def _without_tag_followups(problems: list[Diagnostic]) -> list[Diagnostic]:
+    # A value under a refused tag (`!!python/object`, `!cm`) is reported once, by the tag.
+    tagged = {d.location.pointer for d in problems if d.code == "yaml-unsupported-tag"}
+    def follows(d: Diagnostic) -> bool:
+        pointer = d.location.pointer
+        return d.code != "yaml-unsupported-tag" and pointer is not None and \
+            any(pointer == t or pointer.startswith(t + "/") for t in tagged)
+    return [d for d in problems if not follows(d)]
 
 
 def check_path(path: str, default_body: Body | None = None) -> Checked:

@@ -53,7 +53,7 @@ def parse_program(text: str, file: str = "<program>") -> tuple[ast.Program | Non
 _WORDS = {
     "NAME": "a name", "NUMBER": "a number", "STRING": "a string", "LPAR": "(", "RPAR": ")",
     "LSQB": "[", "RSQB": "]", "LBRACE": "{", "RBRACE": "}", "COMMA": ",", "COLON": ":",
-    "EQUAL": "=", "DOT": ".", "COMPARE": "a comparison", "ADD": "+ or -", "MUL": "* or /",
+    "EQUAL": "=", "DOT": ".", "COMPARE": "a comparison", "PLUS": "+", "MUL": "* or /",
     "MINUS": "-", "VBAR": "|", "OPTIONAL": "?", "__ANON_0": "->", "__ANON_1": "=>", "$END": "end of file",
 }
 
@@ -300,7 +300,7 @@ class _ToAst(Transformer):
         return int(number.value) if number.is_integer else number.value
 
     def neg_number(self, meta, c):
-        number = _number(c[0])
+        number = _number(c[-1])
         return -int(number.value) if number.is_integer else -number.value
 
     def pat_none(self, meta, c):
@@ -335,7 +335,7 @@ class _ToAst(Transformer):
         return ast.Binary(str(c[1]), c[0], c[2], _span(meta))
 
     def neg(self, meta, c):
-        return ast.Unary("-", c[0], _span(meta))
+        return ast.Unary("-", c[-1], _span(meta))
 
     def member(self, meta, c):
         return ast.Member(c[0], str(c[1]), _span(meta), _tok_span(c[1]))

@@ -176,6 +176,7 @@ def _sleeve_angle(design: Design, body: Body | None, doc: Document | None) -> It
                        f"{path} is on but the sleeve angle {max(angle, slope):.2f} deg is not more than 5 deg above "
                        f"the shoulder slope {slope:.2f} deg; it takes effect as false",
                        _loc(design, doc, path), params=[path, angle_path, "body.shoulder_incl"],
+                       hint=f"raise {angle_path} above {slope + 5:.2f} deg, or turn the standing shoulder off",
                        value=True, effective=False, needed=round(slope + 5, 2), unit="deg")
 
 
@@ -194,7 +195,7 @@ def apply_rules(design: Design, body: Body | None = None, doc: Document | None =
     out: list[Diagnostic] = []
     if not design["meta.upper"] and not design["meta.bottom"] and not design["meta.wb"]:
         out.append(make("design-empty", "meta.upper, meta.wb and meta.bottom are all null: nothing to build",
-                        _loc(design, doc, "meta.upper"), params=["meta.upper", "meta.bottom"]))
+                        _loc(design, doc, "meta.upper"), params=["meta.upper", "meta.bottom", "meta.wb"]))
     for rule in RULES:
         out.extend(rule(design, body, doc))
     explained = {d.location.pointer for d in out}

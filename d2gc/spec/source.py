@@ -33,6 +33,8 @@ _TAG = "tag:yaml.org,2002:"
 _SCALAR_TAGS = {_TAG + t for t in ("str", "int", "float", "bool", "null")}
 # YAML 1.2 numbers that PyYAML (YAML 1.1) leaves as strings, e.g. 1e-3, 5e+2, 1E6.
 _NUMBER_12 = re.compile(r"^[-+]?(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?$")
+# Python's json module reads these bare words as numbers; YAML sees plain strings.
+_JSON_CONSTANTS = {"NaN": math.nan, "Infinity": math.inf, "-Infinity": -math.inf}
 
 
 @dataclass(frozen=True, slots=True)
@@ -92,8 +94,9 @@ class _Budget(Exception):
 class _Builder:
     """Turns a composed node graph into plain data, recording spans and problems."""
 
-    def __init__(self, path: str | None):
+    def __init__(self, path: str | None, is_json: bool = False):
         self.path = path
+        self.is_json = is_json
         self.value_spans: dict[str, Span] = {}
         self.key_spans: dict[str, Span] = {}
         self.diagnostics: list[Diagnostic] = []
@@ -127,12 +130,18 @@ class _Builder:
         self._check_tag(node, _TAG + "map", pointer)
         out: dict[str, Any] = {}
         for key_node, value_node in node.value:
-            key = self._scalar(key_node, pointer) if isinstance(key_node, yaml.ScalarNode) else None
+            if not isinstance(key_node, yaml.ScalarNode):
+                kind = "a list" if isinstance(key_node, yaml.SequenceNode) else "a mapping"
+                self.diagnostics.append(make(
+                    "key-not-string", f"a mapping key is {kind}, not a name",
+                    self._loc(key_node, pointer), key=kind))
+                continue
+            key = self._scalar(key_node, pointer)
             if not isinstance(key, str):
                 self.diagnostics.append(make(
                     "key-not-string", f"mapping key {key!r} is not a name",
                     self._loc(key_node, pointer), key=repr(key)))
-                key = str(key)
+                continue
             child = pointer_join(pointer, key)
             if key in out:
                 self.diagnostics.append(make(
@@ -149,8 +158,11 @@ class _Builder:
             self._check_tag(node, _TAG + "str", pointer)
             return text
         if tag == _TAG + "str":
-            if node.style is None and _NUMBER_12.match(text):
+            plain = node.style in (None, "")  # libyaml writes '' for plain, PyYAML None
+            if plain and _NUMBER_12.match(text):
                 return _number(text)
+            if plain and self.is_json and text in _JSON_CONSTANTS:
+                return _JSON_CONSTANTS[text]
             return text
         if tag == _TAG + "null":
             return None
@@ -199,14 +211,29 @@ def _decode(raw: bytes, path: str | None) -> tuple[str | None, list[Diagnostic]]
     if len(raw) > MAX_BYTES:
         return None, [make("file-too-large", f"the file has {len(raw)} bytes; at most {MAX_BYTES} are read",
                            Location(file=path), value=len(raw), max=MAX_BYTES, unit="bytes")]
+    if raw.startswith(_UTF16_BOMS):
+        return None, [make("file-not-text", "the file is UTF-16 text; d2gc reads UTF-8",
+                           Location(file=path), encoding="utf-16")]
     if b"\x00" in raw:
-        return None, [make("file-not-text", "the file contains NUL bytes (binary data)", Location(file=path))]
+        return None, [make("file-not-text", "the file contains NUL bytes (binary data)",
+                           _byte_location(raw, raw.index(b"\x00"), path), offset=raw.index(b"\x00"))]
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
-        return None, [make("file-not-text", f"the file is not UTF-8 (byte {exc.start})",
-                           Location(file=path), offset=exc.start)]
+        return None, [make("file-not-text", f"the file is not UTF-8 (byte {exc.start}: 0x{raw[exc.start]:02x})",
+                           _byte_location(raw, exc.start, path), offset=exc.start)]
     return text, []
+
+
+_UTF16_BOMS = (b"\xff\xfe", b"\xfe\xff")
+
+
+def _byte_location(raw: bytes, offset: int, path: str | None) -> Location:
+    """Line and column (in characters of the valid text before it) of a byte offset."""
+    line_start = raw.rfind(b"\n", 0, offset) + 1
+    column = len(raw[line_start:offset].decode("utf-8", "replace")) + 1
+    line = raw.count(b"\n", 0, offset) + 1
+    return Location(path, line, column, line, column + 1)
 
 
 def read_bytes(path: str) -> tuple[bytes | None, list[Diagnostic]]:
@@ -216,6 +243,8 @@ def read_bytes(path: str) -> tuple[bytes | None, list[Diagnostic]]:
         size = p.stat().st_size
         if p.is_dir():
             return None, [make("file-unreadable", f"{path} is a folder, not a file", Location(file=path))]
+        if not p.is_file():  # a named pipe or a device would block or never end
+            return None, [make("file-unreadable", f"{path} is not a regular file", Location(file=path))]
         if size > MAX_BYTES:
             return None, [make("file-too-large", f"the file has {size} bytes; at most {MAX_BYTES} are read",
                                Location(file=path), value=size, max=MAX_BYTES, unit="bytes")]
@@ -246,6 +275,9 @@ def load_text(text: str, path: str | None = None) -> tuple[Document | None, list
     if len(text.encode("utf-8", "surrogatepass")) > MAX_BYTES:
         return None, [make("file-too-large", f"the document is larger than {MAX_BYTES} bytes",
                            Location(file=path), max=MAX_BYTES, unit="bytes")]
+    if not text.strip():
+        what = "the file is empty" if not text else "the document is empty (whitespace only)"
+        return None, [make("file-empty", what, Location(file=path))]
     is_json = (path or "").lower().endswith(".json") or text.lstrip().startswith(("{", "["))
     if is_json:
         problem = _json_syntax(text, path)
@@ -269,11 +301,9 @@ def _load_yaml(text: str, path: str | None, is_json: bool) -> tuple[Document | N
     try:
         node = yaml.compose(_json_as_yaml(text) if is_json else text, Loader=_Loader)
     except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        message = " ".join(p for p in (exc.context, exc.problem) if p) or "cannot parse"
         if is_json:  # valid JSON that PyYAML cannot compose: fall back to the JSON parser
             return _load_json_plain(text, path)
-        return None, [make("yaml-syntax", message, _syntax_location(path, mark))]
+        return None, [_yaml_syntax(exc, text, path)]
     except yaml.YAMLError as exc:
         return None, [make("yaml-syntax", str(exc).splitlines()[0], Location(file=path))]
     except RecursionError:
@@ -281,8 +311,9 @@ def _load_yaml(text: str, path: str | None, is_json: bool) -> tuple[Document | N
                            Location(file=path), max=MAX_DEPTH)]
     if node is None:
         return None, [make("file-empty", "the document is empty", Location(file=path))]
-    builder = _Builder(path)
+    builder = _Builder(path, is_json)
     try:
+        _check_expansion(node)
         data = builder.build(node)
     except _Budget as stop:
         return None, [make(stop.code, _BUDGET_MESSAGES[stop.code].format(limit=stop.limit),
@@ -291,6 +322,61 @@ def _load_yaml(text: str, path: str | None, is_json: bool) -> tuple[Document | N
         return None, [make("yaml-syntax", f"cannot read a number: {exc}", Location(file=path))]
     doc = Document(path, text, data, MappingProxyType(builder.value_spans), MappingProxyType(builder.key_spans))
     return doc, builder.diagnostics
+
+
+def _yaml_syntax(exc: yaml.MarkedYAMLError, text: str, path: str | None) -> Diagnostic:
+    mark = exc.problem_mark or exc.context_mark
+    message = " ".join(p for p in (exc.context, exc.problem) if p) or "cannot parse"
+    hint = None
+    lines = text.splitlines()
+    line = lines[mark.line] if mark is not None and mark.line < len(lines) else ""
+    at = line[mark.column] if mark is not None and mark.column < len(line) else ""
+    if at == "\t" or (mark is not None and line[:mark.column + 1].strip(" ") == "" and "\t" in line[:mark.column + 1]):
+        message = "a tab character where YAML expects spaces (" + message + ")"
+        hint = "indent with spaces only; YAML does not allow tabs for indentation"
+    elif "end of stream" in (exc.problem or "") and exc.context_mark is not None:
+        mark = exc.context_mark  # the unclosed quote or bracket, not the end of the file
+        message += f" (opened at line {mark.line + 1}, column {mark.column + 1})"
+        hint = "close the quote or bracket that starts here"
+    elif at == ":" and mark is not None and mark.column > _YAML_KEY_LIMIT:
+        message = f"a key longer than {_YAML_KEY_LIMIT} characters ({message})"
+        hint = f"YAML limits implicit keys to {_YAML_KEY_LIMIT} characters; use a real parameter name"
+    return make("yaml-syntax", message, _syntax_location(path, mark), hint=hint)
+
+
+_YAML_KEY_LIMIT = 1024
+
+def _children(node: yaml.Node) -> list[yaml.Node]:
+    if isinstance(node, yaml.MappingNode):
+        return [n for pair in node.value for n in pair]
+    if isinstance(node, yaml.SequenceNode):
+        return list(node.value)
+    return []
+
+
+def _check_expansion(root: yaml.Node) -> None:
+    """Refuse an alias bomb before building anything: its expanded size, from the shared node graph.
+
+    An alias is the same node object as its anchor, so sizes are memoized by identity and
+    the check is linear in the text, however large the expansion.
+    """
+    sizes: dict[int, int] = {}
+
+    def size(node: yaml.Node, depth: int) -> int:
+        if id(node) not in sizes:
+            # Over-deep documents are left to the builder, which reports input-too-deep.
+            kids = _children(node) if depth <= MAX_DEPTH else []
+            sizes[id(node)] = 1 + sum(size(k, depth + 1) for k in kids)
+        return sizes[id(node)]
+
+    if size(root, 0) <= MAX_NODES:
+        return
+    node = root
+    while True:  # the innermost value that alone is too big: where the aliases fan out
+        bigger = [k for k in _children(node) if sizes.get(id(k), 0) > MAX_NODES]
+        if not bigger:
+            raise _Budget("input-too-many-nodes", node, MAX_NODES)
+        node = bigger[0]
 
 
 _BUDGET_MESSAGES = {

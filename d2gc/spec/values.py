@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 from typing import Any, Iterable
 
 from d2gc.diagnostics import Diagnostic, Location, make
@@ -53,11 +54,9 @@ def check_number(
     """A number within [low, high]; returns the value (int for integer kinds) or None."""
     expected = "a whole number" if integer else "a number"
     if not is_number(value):
-        hint = None
-        if isinstance(value, str) and _looks_numeric(value):
-            hint = f"write {value.strip()} without quotes"
         return None, [make("wrong-type", f"{name} expects {expected}, got {describe(value)}", loc,
-                           hint=hint, value=_json_value(value), expected=expected, unit=unit)]
+                           hint=_number_hint(value, expected, low, high, unit),
+                           value=_json_value(value), expected=expected, unit=unit)]
     if not math.isfinite(value):
         return None, [make("number-not-finite", f"{name} is {value}, not a finite number", loc,
                            value=_json_value(value), min=low, max=high, unit=unit)]
@@ -73,10 +72,28 @@ def check_number(
     return number, []
 
 
+_LEADING_NUMBER = re.compile(r"^\s*([-+]?(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?)\s*[^\d\s.].*$")
+
+
+def _number_hint(value: Any, expected: str, low: float | None, high: float | None, unit: str) -> str:
+    """How to write the value: the usual mistakes (quotes, a unit, true/false) named."""
+    span = f" from {low} to {high}" if low is not None and high is not None else ""
+    if isinstance(value, str) and _looks_numeric(value):
+        return f"write {value.strip()} without quotes"
+    if isinstance(value, str) and _LEADING_NUMBER.match(value):
+        number = _LEADING_NUMBER.match(value).group(1)
+        return f"write {number} without the unit or quotes (the unit is {unit})"
+    if isinstance(value, bool):
+        return f"write {expected}{span}, not true/false"
+    return f"write {expected}{span} ({unit})"
+
+
 def _looks_numeric(text: str) -> bool:
     try:
-        float(text)
+        number = float(text)
     except ValueError:
+        return False
+    if not math.isfinite(number):  # 'nan', 'inf': a word, not a quoted number
         return False
     return True
 
@@ -122,6 +139,8 @@ def _check_select(param: Param, value: Any, loc: Location):
 
 
 def _select_hint(param: Param, value: Any) -> str:
+    if value is False and param.kind is Kind.SELECT_NULL:
+        return "write null (not false) for none"
     if isinstance(value, str) and value.strip().lower() in ("none", "null", "~", ""):
         if param.kind is Kind.SELECT_NULL:
             return "write null (without quotes) for none"

@@ -1,10 +1,11 @@
 """Every code the source can emit is registered and documented."""
 
 import re
+from pathlib import Path
 
 from d2gc.codes import explain, registry
 
-from conftest import REPO
+REPO = Path(__file__).resolve().parents[2]
 
 _EMIT = re.compile(r"""(?:make|Diagnostic)\(\s*\n?\s*["']([a-z][a-z0-9-]+)["']""")
 

@@ -1,13 +1,14 @@
 """The committed schemas/ files are exactly what the parameter table generates."""
 
 import json
+from pathlib import Path
 
 import jsonschema
 
 from d2gc.spec.params import PARAMS
 from d2gc.spec.schema import SCHEMAS, design_schema, dumps
 
-from conftest import REPO
+REPO = Path(__file__).resolve().parents[2]
 
 
 def test_committed_schemas_equal_generated():

@@ -46,6 +46,8 @@ def validate(*paths: str | Path, extra: tuple[str, ...] = ()) -> Validation:
 @pytest.fixture(scope="session")
 def validate_json():
     """`validate(*paths)` -> Validation, running the CLI in-process with StringIO streams."""
+    # The first call imports every subcommand's modules; keep that out of the per-case timings.
+    run(["explain", "--list"], io.StringIO(), io.StringIO())
     return validate
 
 

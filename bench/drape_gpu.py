@@ -1,0 +1,118 @@
+"""Drape every `ok` case of ../shared/corpus and print SSR and drape times.
+
+    python bench/drape_gpu.py --device cuda --out DIR [--resolution 1.0] [--limit N] [--cases GLOB]
+
+For each case: mesh at the resolution, simulate on the device, run the success checks;
+per-case report.json under DIR/<case>/ (with pictures if --pictures), and a summary
+(SSR, every failure with its reason, median/p95 time with its breakdown: meshing, model
+build + kernel compile, the first frame, the remaining steps, checks; vertex counts) on
+stdout and in DIR/summary.json. The first case pays Warp's kernel compilation; its
+build time is reported separately and left out of the medians.
+
+Every case is draped on GarmentCode's mean_all.obj (the corpus' mean_female and
+mean_male cases too, since GarmentCode ships no mesh for them), unless --body names
+another mesh.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from d2gc.compiler.gcjson import read_pattern_file  # noqa: E402
+from d2gc.sim.bodymesh import read_body_mesh  # noqa: E402
+from d2gc.sim.drape import DrapeOptions, drape, write_drape  # noqa: E402
+from d2gc.sim.solver import SimOptions  # noqa: E402
+
+SHARED = ROOT / ".." / "shared"
+
+
+def ok_cases(pattern_glob: str) -> list[Path]:
+    out = []
+    for meta in sorted((SHARED / "corpus").glob(f"{pattern_glob}/meta.json")):
+        if json.loads(meta.read_text()).get("status") == "ok" and (meta.parent / "specification.json").exists():
+            out.append(meta.parent)
+    return out
+
+
+def pct(values, q):
+    return float(np.percentile(values, q)) if len(values) else float("nan")
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--device", default="cuda")
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--resolution", type=float, default=1.0)
+    ap.add_argument("--solver", default="vbd")
+    ap.add_argument("--frames", type=int, default=None)
+    ap.add_argument("--limit", type=int, default=0, help="only the first N cases (0: all)")
+    ap.add_argument("--cases", default="*/*", help="glob of case folders under corpus/")
+    ap.add_argument("--body", default=str(SHARED / "garmentcode" / "bodies" / "mean_all.obj"))
+    ap.add_argument("--pictures", action="store_true")
+    args = ap.parse_args()
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    body = read_body_mesh(args.body)
+    sim = SimOptions(device=args.device, solver=args.solver)
+    if args.frames:
+        sim = SimOptions(device=args.device, solver=args.solver, max_frames=args.frames)
+    options = DrapeOptions(args.resolution, sim)
+    cases = ok_cases(args.cases)
+    if args.limit:
+        cases = cases[: args.limit]
+    rows = []
+    for k, case in enumerate(cases):
+        name = f"{case.parent.name}/{case.name}"
+        pattern, diags = read_pattern_file(str(case / "specification.json"))
+        if pattern is None:
+            rows.append({"case": name, "success": False, "reason": "unreadable"})
+            continue
+        t0 = time.perf_counter()
+        result = drape(pattern, body, options)
+        wall = time.perf_counter() - t0
+        write_drape(result, body, out / name, pictures=args.pictures)
+        row = {"case": name, "success": result.success, "reason": result.reason, "wall_s": wall,
+               "vertices": result.garment.vertex_count if result.garment else 0,
+               "frames": result.run.frames if result.run else 0, **result.timings}
+        rows.append(row)
+        print(f"[{k + 1}/{len(cases)}] {name}: {'ok' if result.success else 'FAIL ' + str(result.reason)} "
+              f"{wall:.2f} s, {row['vertices']} vertices, {row['frames']} frames", flush=True)
+    summarize(rows, args, out)
+    return 0
+
+
+def summarize(rows, args, out: Path) -> None:
+    done = [r for r in rows if "wall_s" in r]
+    steady = done[1:] if len(done) > 1 else done  # the first case compiles the kernels
+    ok = [r for r in rows if r["success"]]
+    summary = {
+        "device": args.device, "resolution_cm": args.resolution, "solver": args.solver,
+        "cases": len(rows), "succeeded": len(ok), "ssr": len(ok) / max(len(rows), 1),
+        "failures": {r["case"]: r["reason"] for r in rows if not r["success"]},
+        "first_case_build_s": done[0].get("build_s") if done else None,
+    }
+    for key in ("wall_s", "meshing_s", "build_s", "first_frame_s", "steps_s", "checks_s", "vertices", "frames"):
+        vals = [r.get(key, 0.0) for r in steady]
+        summary[key] = {"median": pct(vals, 50), "p95": pct(vals, 95), "max": float(max(vals)) if vals else None}
+    (out / "summary.json").write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
+    print(f"\nSSR {summary['ssr'] * 100:.1f}% ({len(ok)}/{len(rows)}) on {args.device} at {args.resolution} cm")
+    print(f"first case build + kernel compile: {summary['first_case_build_s']}")
+    for key in ("wall_s", "meshing_s", "build_s", "first_frame_s", "steps_s", "checks_s", "vertices", "frames"):
+        s = summary[key]
+        print(f"  {key:14s} median {s['median']:10.3f}  p95 {s['p95']:10.3f}  max {s['max']}")
+    for case, reason in summary["failures"].items():
+        print(f"  FAILED {case}: {reason}")
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,125 @@
+"""Finding and loading garment program files, with imports confined to the library roots.
+
+The roots are the built-in library (``d2gc/library``, package data), the folders given with
+``--library``, and the folder of an explicitly named entry program. ``import "bands.d2g" as
+bands`` names a file relative to a root; absolute paths, ``..`` components and links that
+resolve outside every root are refused (``import-outside-library``), so a program can never
+read an arbitrary file. Parsed files are cached per process by path, size and mtime, so the
+built-in library is parsed once.
+"""
+
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass, field
+from pathlib import Path, PurePosixPath
+
+from d2gc.compiler.evaluate import Module
+from d2gc.diagnostics import Diagnostic, Location, make
+from d2gc.spec import ast
+from d2gc.spec.parse import parse_program
+
+BUILTIN_LIBRARY = Path(__file__).resolve().parent.parent / "library"
+ENTRY_FILE = "garment.d2g"
+MAX_FILE_BYTES = 1_000_000
+
+_PARSED: dict[tuple[str, int, int], tuple[ast.Program | None, tuple[Diagnostic, ...]]] = {}
+
+
+def parse_file(path: Path, display: str) -> tuple[ast.Program | None, list[Diagnostic]]:
+    try:
+        stat = path.stat()
+    except OSError:
+        return None, [make("file-not-found", f"no such program file: {display}", Location(file=display))]
+    key = (str(path), stat.st_size, stat.st_mtime_ns)
+    if key not in _PARSED:
+        if stat.st_size > MAX_FILE_BYTES:
+            result = (None, (make("file-too-large", f"{display} has {stat.st_size} bytes",
+                                  Location(file=display), max=MAX_FILE_BYTES),))
+        else:
+            try:
+                text = path.read_bytes().decode("utf-8")
+            except (OSError, UnicodeDecodeError):
+                result = (None, (make("file-not-text", f"{display} is not UTF-8 text", Location(file=display)),))
+            else:
+                program, problems = parse_program(text, display)
+                result = (program, tuple(problems))
+        _PARSED[key] = result
+    program, problems = _PARSED[key]
+    return program, list(problems)
+
+
+@dataclass
+class LoadedProgram:
+    """An entry module with every module it imports (transitively), keyed by display name."""
+
+    entry: Module | None
+    modules: dict[str, Module] = field(default_factory=dict)
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+
+
+def library_roots(library_dirs=(), entry: Path | None = None) -> tuple[Path, ...]:
+    roots = [BUILTIN_LIBRARY] + [Path(d).resolve() for d in library_dirs]
+    if entry is not None:
+        roots.append(entry.resolve().parent)
+    return tuple(dict.fromkeys(roots))
+
+
+def display_name(path: Path, roots: tuple[Path, ...]) -> str:
+    for root in roots:
+        if path.is_relative_to(root):
+            return str(path.relative_to(root)) if root != BUILTIN_LIBRARY else "library/" + \
+                str(path.relative_to(root))
+    return str(path)
+
+
+def resolve_import(spec: str, roots: tuple[Path, ...], location: Location) -> tuple[Path | None, Diagnostic | None]:
+    pure = PurePosixPath(spec)
+    if pure.is_absolute() or ".." in pure.parts or spec.startswith(("~", "\\")) or ":" in spec:
+        return None, make("import-outside-library", f"import {spec!r} leaves the library", location,
+                          path=spec, roots=[str(r) for r in roots])
+    for root in roots:
+        candidate = (root / pure).resolve()
+        if not candidate.is_relative_to(root):
+            return None, make("import-outside-library", f"import {spec!r} leads outside the library "
+                              "(through a link)", location, path=spec)
+        if candidate.is_file():
+            return candidate, None
+    known = sorted({str(p.relative_to(r)) for r in roots if r.is_dir() for p in r.rglob("*.d2g")})
+    close = difflib.get_close_matches(spec, known, n=3, cutoff=0.5)
+    return None, make("import-not-found", f"no library file {spec!r}", location, path=spec, suggestions=close,
+                      hint=f"did you mean {' or '.join(close)}?" if close else None)
+
+
+def load(entry: Path, roots: tuple[Path, ...]) -> LoadedProgram:
+    """Parse the entry file and everything it imports; report every problem found."""
+    result = LoadedProgram(entry=None)
+    result.entry = _load(entry.resolve(), roots, result, stack=())
+    return result
+
+
+def _load(path: Path, roots, result: LoadedProgram, stack: tuple[str, ...]) -> Module | None:
+    name = display_name(path, roots)
+    if name in result.modules:
+        return result.modules[name]
+    program, problems = parse_file(path, name)
+    result.diagnostics.extend(problems)
+    if program is None:
+        return None
+    module = Module(program, name)
+    result.modules[name] = module
+    for imp in program.imports():
+        location = imp.span.location(name)
+        target, problem = resolve_import(imp.path, roots, location)
+        if problem is not None:
+            result.diagnostics.append(problem)
+            continue
+        target_name = display_name(target, roots)
+        if target_name in stack or target_name == name:
+            result.diagnostics.append(make("import-cycle", f"{name} imports {target_name}, which imports it back",
+                                           location, cycle=list(stack) + [name, target_name]))
+            continue
+        imported = _load(target, roots, result, stack + (name,))
+        if imported is not None:
+            module.imports[imp.alias] = imported
+    return module

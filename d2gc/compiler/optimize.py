@@ -1,0 +1,292 @@
+"""A small deterministic BFGS minimiser that retraces scipy's ``minimize(method='BFGS')``.
+
+Why: GarmentCode fits some curves with scipy's default minimiser, and for ill-posed fits (a
+single target tangent, bottoms_assembly.md §2.9) the answer *is* the BFGS iterate sequence.
+Following the same algorithm and the same floating-point operations (numpy arrays, forward
+differences with the exactly representable step, the MINPACK-2 strong-Wolfe line search
+``dcsrch``, the inverse-Hessian update, the stopping rules) reproduces GarmentCode's control
+points (Appendix A test vectors) without depending on scipy at run time.
+
+Scope: unconstrained, forward-difference gradient, ``gtol`` on the ∞-norm, ``maxiter =
+200·n``. scipy falls back to a second line search (Nocedal-Wright zoom) when ``dcsrch`` fails;
+here a failed line search ends the iteration with ``success = False`` (GarmentCode only warns
+and uses the current point in that case too).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Callable, Sequence
+
+import numpy as np
+
+SQRT_EPS = 1.4901161193847656e-08  # scipy's default finite-difference step for BFGS
+
+
+@dataclass(frozen=True)
+class MinimizeResult:
+    x: tuple[float, ...]
+    fun: float
+    iterations: int
+    evaluations: int
+    success: bool
+
+
+class _Counted:
+    def __init__(self, fun: Callable[[np.ndarray], float]):
+        self.fun, self.calls = fun, 0
+
+    def __call__(self, x: np.ndarray) -> float:
+        self.calls += 1
+        return float(self.fun(x))
+
+
+def _gradient(fun: _Counted, x0: np.ndarray, f0: float, step: float) -> np.ndarray:
+    """Forward differences with absolute step h, divided by the representable (x + h) − x."""
+    h = np.full(x0.shape, step)
+    dx = (x0 + h) - x0
+    sign = (x0 >= 0).astype(float) * 2 - 1
+    h = np.where(dx == 0, np.finfo(float).eps ** 0.5 * sign * np.maximum(1.0, np.abs(x0)), h)
+    grad = np.empty(x0.shape)
+    for i in range(x0.size):
+        x = x0.copy()
+        x[i] = x0[i] + h[i]
+        grad[i] = (fun(x) - f0) / (x[i] - x0[i])
+    return grad
+
+
+def bfgs(fun: Callable[[np.ndarray], float], x0: Sequence[float], *, gtol: float = 1e-5,
+         step: float = SQRT_EPS, maxiter: int | None = None) -> MinimizeResult:
+    """Minimise ``fun`` from ``x0`` the way scipy 1.17's BFGS does (see module docstring)."""
+    f = _Counted(fun)
+    xk = np.asarray(x0, dtype=float).flatten()
+    n = xk.size
+    maxiter = 200 * n if maxiter is None else maxiter
+    fk = f(xk)
+    gk = _gradient(f, xk, fk, step)
+    identity = np.eye(n, dtype=int)
+    hk = identity
+    f_prev = fk + np.linalg.norm(gk) / 2  # scipy: initial step guess dx ~ 1
+    k, success = 0, True
+    gnorm = np.amax(np.abs(gk))
+    while gnorm > gtol and k < maxiter:
+        pk = -np.dot(hk, gk)
+        search = _line_search(f, xk, pk, gk, fk, f_prev, step)
+        if search is None:
+            success = False
+            break
+        alpha, f_new, g_new = search
+        sk = alpha * pk
+        xk = xk + sk
+        yk = g_new - gk
+        gk = g_new
+        f_prev, fk = fk, f_new
+        k += 1
+        gnorm = np.amax(np.abs(gk))
+        if gnorm <= gtol:
+            break
+        if not np.isfinite(fk):
+            success = False
+            break
+        rho_inv = np.dot(yk, sk)
+        rho = 1000.0 if rho_inv == 0.0 else 1.0 / rho_inv
+        a1 = identity - sk[:, np.newaxis] * yk[np.newaxis, :] * rho
+        a2 = identity - yk[:, np.newaxis] * sk[np.newaxis, :] * rho
+        hk = np.dot(a1, np.dot(hk, a2)) + (rho * sk[:, np.newaxis] * sk[np.newaxis, :])
+    if k >= maxiter:
+        success = False
+    return MinimizeResult(tuple(float(v) for v in xk), float(fk), k, f.calls, success)
+
+
+def _line_search(f: _Counted, xk: np.ndarray, pk: np.ndarray, gk: np.ndarray, f0: float,
+                 f_prev: float, step: float):
+    """scipy's ``line_search_wolfe1``: strong Wolfe (c1 = 1e-4, c2 = 0.9) by MINPACK-2 dcsrch.
+    Returns (alpha, f(x + alpha·p), grad(x + alpha·p)) or None on failure."""
+    last_grad = [gk]
+
+    def phi(s: float) -> float:
+        return f(xk + s * pk)
+
+    def derphi(s: float, fval: float) -> float:
+        last_grad[0] = _gradient(f, xk + s * pk, fval, step)
+        return float(np.dot(last_grad[0], pk))
+
+    d0 = float(np.dot(gk, pk))
+    alpha1 = 1.0
+    if d0 != 0:
+        alpha1 = min(1.0, 1.01 * 2 * (f0 - f_prev) / d0)
+        if alpha1 < 0:
+            alpha1 = 1.0
+    search = _Dcsrch(ftol=1e-4, gtol=0.9, xtol=1e-14, stpmin=1e-100, stpmax=1e100)
+    stp, fval, dval, task = alpha1, f0, d0, "START"
+    for _ in range(100):
+        stp, task = search.iterate(stp, fval, dval, task)
+        if not math.isfinite(stp):
+            return None
+        if task != "FG":
+            break
+        fval = phi(stp)
+        dval = derphi(stp, fval)
+    else:
+        return None
+    if task.startswith(("ERROR", "WARN")):
+        return None
+    return stp, fval, last_grad[0]
+
+
+class _Dcsrch:
+    """Moré-Thuente line search (MINPACK-2 ``dcsrch``), driven by reverse communication."""
+
+    XTRAPL, XTRAPU, P5, P66 = 1.1, 4.0, 0.5, 0.66
+
+    def __init__(self, ftol: float, gtol: float, xtol: float, stpmin: float, stpmax: float):
+        self.ftol, self.gtol, self.xtol = ftol, gtol, xtol
+        self.stpmin, self.stpmax = stpmin, stpmax
+
+    def iterate(self, stp: float, f: float, g: float, task: str) -> tuple[float, str]:
+        if task == "START":
+            return self._start(stp, f, g)
+        ftest = self.finit + stp * self.gtest
+        if self.stage == 1 and f <= ftest and g >= 0:
+            self.stage = 2
+        task = self._warning(stp, f, g, ftest)
+        if f <= ftest and abs(g) <= self.gtol * (-self.ginit):
+            task = "CONVERGENCE"
+        if task.startswith(("WARN", "CONV")):
+            return stp, task
+        self._step(stp, f, g, ftest)
+        return self._next_step(), "FG"
+
+    def _start(self, stp: float, f: float, g: float) -> tuple[float, str]:
+        if stp < self.stpmin or stp > self.stpmax or g >= 0:
+            return stp, "ERROR"
+        self.brackt, self.stage = False, 1
+        self.finit, self.ginit = f, g
+        self.gtest = self.ftol * self.ginit
+        self.width = self.stpmax - self.stpmin
+        self.width1 = self.width / self.P5
+        self.stx, self.fx, self.gx = 0.0, f, g
+        self.sty, self.fy, self.gy = 0.0, f, g
+        self.stmin, self.stmax = 0.0, stp + self.XTRAPU * stp
+        self.stp = stp
+        return stp, "FG"
+
+    def _warning(self, stp: float, f: float, g: float, ftest: float) -> str:
+        task = "FG"
+        if self.brackt and (stp <= self.stmin or stp >= self.stmax):
+            task = "WARNING: ROUNDING ERRORS PREVENT PROGRESS"
+        if self.brackt and self.stmax - self.stmin <= self.xtol * self.stmax:
+            task = "WARNING: XTOL TEST SATISFIED"
+        if stp == self.stpmax and f <= ftest and g <= self.gtest:
+            task = "WARNING: STP = STPMAX"
+        if stp == self.stpmin and (f > ftest or g >= self.gtest):
+            task = "WARNING: STP = STPMIN"
+        return task
+
+    def _step(self, stp: float, f: float, g: float, ftest: float) -> None:
+        self.stp = stp
+        if self.stage == 1 and f <= self.fx and f > ftest:
+            # modified function psi(stp) = f − f0 − stp·gtest until a Wolfe point is bracketed
+            gt = self.gtest
+            fm, fxm, fym = f - stp * gt, self.fx - self.stx * gt, self.fy - self.sty * gt
+            gm, gxm, gym = g - gt, self.gx - gt, self.gy - gt
+            self.stx, fxm, gxm, self.sty, fym, gym, self.stp, self.brackt = _dcstep(
+                self.stx, fxm, gxm, self.sty, fym, gym, stp, fm, gm, self.brackt, self.stmin, self.stmax)
+            self.fx, self.fy = fxm + self.stx * gt, fym + self.sty * gt
+            self.gx, self.gy = gxm + gt, gym + gt
+        else:
+            self.stx, self.fx, self.gx, self.sty, self.fy, self.gy, self.stp, self.brackt = _dcstep(
+                self.stx, self.fx, self.gx, self.sty, self.fy, self.gy, stp, f, g, self.brackt,
+                self.stmin, self.stmax)
+
+    def _next_step(self) -> float:
+        if self.brackt:
+            if abs(self.sty - self.stx) >= self.P66 * self.width1:
+                self.stp = self.stx + self.P5 * (self.sty - self.stx)
+            self.width1 = self.width
+            self.width = abs(self.sty - self.stx)
+            self.stmin, self.stmax = min(self.stx, self.sty), max(self.stx, self.sty)
+        else:
+            self.stmin = self.stp + self.XTRAPL * (self.stp - self.stx)
+            self.stmax = self.stp + self.XTRAPU * (self.stp - self.stx)
+        self.stp = min(max(self.stp, self.stpmin), self.stpmax)
+        if (self.brackt and (self.stp <= self.stmin or self.stp >= self.stmax)) or (
+                self.brackt and self.stmax - self.stmin <= self.xtol * self.stmax):
+            self.stp = self.stx
+        return self.stp
+
+
+def _dcstep(stx, fx, dx, sty, fy, dy, stp, fp, dp, brackt, stpmin, stpmax):
+    """MINPACK-2 ``dcstep``: safeguarded cubic/quadratic step and bracket update."""
+    sgnd = dp * (dx / abs(dx))
+    if fp > fx:  # higher value: the minimum is bracketed
+        theta = 3.0 * (fx - fp) / (stp - stx) + dx + dp
+        s = max(abs(theta), abs(dx), abs(dp))
+        gamma = s * math.sqrt((theta / s) ** 2 - (dx / s) * (dp / s))
+        if stp < stx:
+            gamma = -gamma
+        p = (gamma - dx) + theta
+        q = ((gamma - dx) + gamma) + dp
+        stpc = stx + (p / q) * (stp - stx)
+        stpq = stx + ((dx / ((fx - fp) / (stp - stx) + dx)) / 2.0) * (stp - stx)
+        stpf = stpc if abs(stpc - stx) < abs(stpq - stx) else stpc + (stpq - stpc) / 2.0
+        brackt = True
+    elif sgnd < 0:  # lower value, derivatives of opposite sign
+        theta = 3.0 * (fx - fp) / (stp - stx) + dx + dp
+        s = max(abs(theta), abs(dx), abs(dp))
+        gamma = s * math.sqrt((theta / s) ** 2 - (dx / s) * (dp / s))
+        if stp > stx:
+            gamma = -gamma
+        p = (gamma - dp) + theta
+        q = ((gamma - dp) + gamma) + dx
+        stpc = stp + (p / q) * (stx - stp)
+        stpq = stp + (dp / (dp - dx)) * (stx - stp)
+        stpf = stpc if abs(stpc - stp) > abs(stpq - stp) else stpq
+        brackt = True
+    elif abs(dp) < abs(dx):  # lower value, same sign, derivative magnitude decreases
+        theta = 3.0 * (fx - fp) / (stp - stx) + dx + dp
+        s = max(abs(theta), abs(dx), abs(dp))
+        gamma = s * math.sqrt(max(0.0, (theta / s) ** 2 - (dx / s) * (dp / s)))
+        if stp > stx:
+            gamma = -gamma
+        p = (gamma - dp) + theta
+        q = (gamma + (dx - dp)) + gamma
+        r = p / q
+        if r < 0 and gamma != 0:
+            stpc = stp + r * (stx - stp)
+        elif stp > stx:
+            stpc = stpmax
+        else:
+            stpc = stpmin
+        stpq = stp + (dp / (dp - dx)) * (stx - stp)
+        if brackt:
+            stpf = stpc if abs(stpc - stp) < abs(stpq - stp) else stpq
+            if stp > stx:
+                stpf = min(stp + 0.66 * (sty - stp), stpf)
+            else:
+                stpf = max(stp + 0.66 * (sty - stp), stpf)
+        else:
+            stpf = stpc if abs(stpc - stp) > abs(stpq - stp) else stpq
+            stpf = max(stpmin, min(stpmax, stpf))
+    else:  # lower value, same sign, derivative magnitude does not decrease
+        if brackt:
+            theta = 3.0 * (fp - fy) / (sty - stp) + dy + dp
+            s = max(abs(theta), abs(dy), abs(dp))
+            gamma = s * math.sqrt((theta / s) ** 2 - (dy / s) * (dp / s))
+            if stp > sty:
+                gamma = -gamma
+            p = (gamma - dp) + theta
+            q = ((gamma - dp) + gamma) + dy
+            stpf = stp + (p / q) * (sty - stp)
+        elif stp > stx:
+            stpf = stpmax
+        else:
+            stpf = stpmin
+    if fp > fx:
+        sty, fy, dy = stp, fp, dp
+    else:
+        if sgnd < 0:
+            sty, fy, dy = stx, fx, dx
+        stx, fx, dx = stp, fp, dp
+    return stx, fx, dx, sty, fy, dy, stpf, brackt

@@ -1,0 +1,95 @@
+"""The success checks that decide whether a drape succeeded (SSR), each a named reason.
+
+A drape fails for the first reason in :data:`CHECK_ORDER` that applies (all that apply
+are reported). The thresholds follow GarmentCodeData's simulation checks where it has
+one (body penetration and self-intersection counted on the final mesh, a frame cap,
+NaN); d2gc adds seams that did not close and garments that slid off. ``docs/drape.md``
+lists and justifies every number.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from d2gc.sim.mesh import GarmentMesh
+from d2gc.sim.queries import BodyQueries, mesh_edges, self_crossing_edges
+from d2gc.sim.solver import SimRun
+
+CM = 0.01
+
+
+@dataclass(frozen=True)
+class Thresholds:
+    inside_depth_m: float = 0.005  # a vertex this deep inside the body is penetrating
+    inside_fraction: float = 0.01  # ... and this share of vertices may be
+    body_crossing_fraction: float = 0.01  # cloth edges passing through the body
+    seam_crossing_fraction: float = 0.05  # seam vertex pairs whose segment passes through the body
+    self_crossing_fraction: float = 0.005  # cloth edges crossing a cloth triangle
+    seam_gap_m: float = 0.02  # a seam pair farther apart than this is open
+    seam_open_fraction: float = 0.05  # ... and this share of pairs may be
+    slide_drop_m: float = 0.10  # the garment's top fell farther than this
+    floor_m: float = 0.02  # a vertex this close to the body's lowest point lies on the floor
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    reason: str | None  # None: success
+    reasons: tuple[str, ...]
+    measures: dict
+
+    @property
+    def success(self) -> bool:
+        return self.reason is None
+
+
+CHECK_ORDER = (
+    "explosion", "timeout", "penetration", "self-intersection", "slid-off", "seam-open", "not-settled",
+)
+
+
+def _top(y: np.ndarray) -> float:
+    return float(np.quantile(y, 0.95))
+
+
+def measure(run: SimRun, garment: GarmentMesh, body_min_y: float, signed_dist: np.ndarray,
+            queries: BodyQueries, device: str) -> dict:
+    """The numbers the checks decide on (all also written to the report)."""
+    x = run.positions
+    tris = garment.triangles()
+    edges = mesh_edges(tris)
+    seams = garment.seam_pairs
+    start = garment.positions() * CM
+    gaps = np.linalg.norm(x[seams[:, 0]] - x[seams[:, 1]], axis=1) if len(seams) else np.zeros(0)
+    finite = np.isfinite(x).all()
+    out = {
+        "frames": run.frames,
+        "moving_fraction": run.moving_fraction,
+        "inside_fraction": float((signed_dist < -Thresholds.inside_depth_m).mean()),
+        "body_crossing_fraction": float(queries.segments_through(x[edges[:, 0]], x[edges[:, 1]]).mean()),
+        "seam_crossing_fraction": float(queries.segments_through(x[seams[:, 0]], x[seams[:, 1]]).mean())
+        if len(seams) else 0.0,
+        "self_crossing_fraction": float(self_crossing_edges(x, tris, seams, device).mean()) if finite else 1.0,
+        "seam_gap_max_m": float(gaps.max()) if len(gaps) else 0.0,
+        "seam_open_fraction": float((gaps > Thresholds.seam_gap_m).mean()) if len(gaps) else 0.0,
+        "top_drop_m": _top(start[:, 1]) - _top(x[:, 1]),
+        "on_floor_fraction": float((x[:, 1] < body_min_y + Thresholds.floor_m).mean()),
+    }
+    return out
+
+
+def decide(run: SimRun, m: dict, t: Thresholds = Thresholds()) -> CheckResult:
+    failed = {
+        "explosion": run.exploded,
+        "timeout": run.timed_out,
+        "penetration": m["inside_fraction"] > t.inside_fraction
+        or m["body_crossing_fraction"] > t.body_crossing_fraction
+        or m["seam_crossing_fraction"] > t.seam_crossing_fraction,
+        "self-intersection": m["self_crossing_fraction"] > t.self_crossing_fraction,
+        "slid-off": m["top_drop_m"] > t.slide_drop_m or m["on_floor_fraction"] > 0.0,
+        "seam-open": m["seam_open_fraction"] > t.seam_open_fraction,
+        "not-settled": not run.settled and not run.exploded and not run.timed_out,
+    }
+    reasons = tuple(name for name in CHECK_ORDER if failed[name])
+    return CheckResult(reasons[0] if reasons else None, reasons, m)

@@ -1,0 +1,118 @@
+"""``d2gc drape DESIGN_OR_PATTERN [--body BODY] [--device cpu|cuda] [--resolution CM] [-o DIR]``.
+
+``drape_command(args, stdout, stderr) -> int`` is registered by d2gc/cli.py; ``configure``
+adds the arguments to its sub-parser. A GarmentCode specification JSON is draped as is.
+A design (YAML) has to be compiled into a pattern first: that branch is the lead's to
+connect to the compiler (:func:`_pattern_from_design` says so with a diagnostic).
+
+Exit codes follow d2gc's: 0 drape succeeded, 1 the drape failed or the input has
+errors (diagnostics printed, files still written), 2 a file could not be read/written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import TextIO
+
+from d2gc.diagnostics import Diagnostic, Location, has_errors, make
+
+EXIT_OK, EXIT_ERRORS, EXIT_USAGE = 0, 1, 2
+DEFAULT_BODY = Path(__file__).resolve().parents[2] / ".." / "shared" / "garmentcode" / "bodies" / "mean_all.obj"
+
+
+def configure(p: argparse.ArgumentParser) -> None:
+    p.add_argument("input", metavar="DESIGN_OR_PATTERN", help="GarmentCode specification JSON (or a design)")
+    p.add_argument("--body", help="body mesh (OBJ/PLY, metres, Y up); default: GarmentCode's mean_all.obj")
+    p.add_argument("--device", choices=("cpu", "cuda"), default="cpu")
+    p.add_argument("--resolution", type=float, default=1.0, metavar="CM", help="target edge length (cm)")
+    p.add_argument("-o", "--out", default="drape_out", metavar="DIR", help="output folder")
+    p.add_argument("--frames", type=int, default=None, help="frame cap (default: the simulator's)")
+    p.add_argument("--no-pictures", action="store_true", help="skip the PNG renders")
+
+
+def _print(stream: TextIO, diags: list[Diagnostic]) -> None:
+    from d2gc.render import format_text
+
+    for d in diags:
+        stream.write(format_text(d) + "\n")
+
+
+def _pattern_from_design(path: Path):
+    """A design must be compiled first; the compiler's entry point is connected by the lead."""
+    return None, [make("drape-design-not-compiled",
+                       f"{path.name} is a design; `d2gc drape` drapes a compiled pattern for now",
+                       Location(str(path)))]
+
+
+def _read_pattern(path: Path):
+    if path.suffix.lower() != ".json":
+        return _pattern_from_design(path)
+    from d2gc.compiler.gcjson import read_pattern_file
+
+    pattern, diags = read_pattern_file(str(path))
+    return pattern, list(diags)
+
+
+def _read_body(path: Path | None):
+    from d2gc.sim.bodymesh import BodyMeshError, read_body_mesh
+
+    path = path or DEFAULT_BODY
+    try:
+        return read_body_mesh(path), []
+    except BodyMeshError as exc:
+        return None, [make("drape-body-unreadable", f"body mesh {path}: {exc.reason}", Location(str(path)))]
+
+
+class _Progress:
+    """A one-line progress bar on stderr when it is a terminal; silent otherwise."""
+
+    def __init__(self, stream: TextIO):
+        self.stream = stream
+        self.tty = hasattr(stream, "isatty") and stream.isatty()
+
+    def __call__(self, frame: int, total: int) -> None:
+        if self.tty and (frame % 5 == 0 or frame == total):
+            filled = int(30 * frame / max(total, 1))
+            self.stream.write(f"\rdraping [{'#' * filled}{'.' * (30 - filled)}] frame {frame}/{total}")
+            self.stream.flush()
+
+    def done(self) -> None:
+        if self.tty:
+            self.stream.write("\n")
+
+
+def drape_command(args: argparse.Namespace, stdout: TextIO = sys.stdout, stderr: TextIO = sys.stderr) -> int:
+    from dataclasses import replace
+
+    from d2gc.sim.drape import DrapeOptions, drape, write_drape
+    from d2gc.sim.solver import SimOptions
+
+    src = Path(args.input)
+    if not src.exists():
+        stderr.write(f"d2gc drape: {src}: no such file\n")
+        return EXIT_USAGE
+    pattern, diags = _read_pattern(src)
+    body, body_diags = _read_body(Path(args.body) if args.body else None)
+    diags += body_diags
+    if pattern is None or body is None or has_errors(diags):
+        _print(stderr, diags)
+        return EXIT_ERRORS
+    sim = SimOptions(device=args.device)
+    if getattr(args, "frames", None):
+        sim = replace(sim, max_frames=args.frames)
+    progress = _Progress(stderr)
+    result = drape(pattern, body, DrapeOptions(args.resolution, sim), progress)
+    progress.done()
+    try:
+        diags += result.diagnostics + write_drape(result, body, Path(args.out), not args.no_pictures)
+    except OSError as exc:
+        stderr.write(f"d2gc drape: cannot write {args.out}: {exc}\n")
+        return EXIT_USAGE
+    _print(stderr, diags)
+    verdict = "ok" if result.success else f"FAILED ({result.reason})"
+    stdout.write(f"drape {verdict}: {result.report().get('frames', 0)} frames, "
+                 f"{result.report().get('vertex_count', 0)} vertices, "
+                 f"{result.timings.get('total_s', 0.0):.1f} s; wrote {args.out}/\n")
+    return EXIT_OK if result.success else EXIT_ERRORS

@@ -1,0 +1,175 @@
+"""The drape pipeline as one pure function: ``drape(pattern, body, options) -> DrapeResult``.
+
+mesh the panels -> simulate on newton -> measure and decide success -> strain and
+pressure maps. Writing files (meshes, pictures, report) is :func:`write_drape`'s job, so
+``drape`` itself does no I/O and can be called in a loop (the GPU benchmark does).
+Expected failures come back as diagnostics, never as exceptions.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from d2gc.compiler.ir import Pattern
+from d2gc.diagnostics import Diagnostic, Location, make
+from d2gc.sim.bodymesh import BodyMesh
+from d2gc.sim.checks import CheckResult, decide, measure
+from d2gc.sim.maps import Maps, compute_maps
+from d2gc.sim.mesh import GarmentMesh, MeshingError, mesh_pattern
+from d2gc.sim.solver import SimOptions, SimRun, simulate
+
+# Edges held at their height during the first frames (GarmentCodeData's attachments).
+ATTACHED_LABELS = ("lower_interface", "right_collar", "left_collar", "strapless_top")
+
+FAILURE_CODES = {
+    "explosion": "drape-explosion",
+    "timeout": "drape-timeout",
+    "penetration": "drape-penetration",
+    "self-intersection": "drape-self-intersection",
+    "slid-off": "drape-slid-off",
+    "seam-open": "drape-seam-open",
+    "not-settled": "drape-not-settled",
+}
+
+
+@dataclass(frozen=True)
+class DrapeOptions:
+    resolution_cm: float = 1.0
+    sim: SimOptions = field(default_factory=SimOptions)
+
+
+@dataclass
+class DrapeResult:
+    success: bool
+    reason: str | None
+    diagnostics: list[Diagnostic]
+    garment: GarmentMesh | None = None
+    run: SimRun | None = None
+    checks: CheckResult | None = None
+    maps: Maps | None = None
+    timings: dict[str, float] = field(default_factory=dict)
+
+    def report(self) -> dict:
+        """The JSON report (numbers rounded so that the file is stable to read)."""
+        out = {
+            "success": self.success,
+            "failure_reason": self.reason,
+            "failure_reasons": list(self.checks.reasons) if self.checks else ([self.reason] if self.reason else []),
+            "diagnostics": [d.to_json() for d in self.diagnostics],
+            "timings_s": {k: round(v, 3) for k, v in self.timings.items()},
+        }
+        if self.garment is not None:
+            out["vertex_count"] = self.garment.vertex_count
+            out["triangle_count"] = int(len(self.garment.triangles()))
+            out["resolution_cm"] = self.garment.resolution_cm
+        if self.run is not None:
+            out.update(frames=self.run.frames, settled=self.run.settled, device=self.run.device)
+        if self.checks is not None:
+            out["measures"] = {k: (round(v, 6) if isinstance(v, float) else v) for k, v in self.checks.measures.items()}
+        if self.maps is not None:
+            out["panels"] = {p.name: p.to_json() for p in self.maps.panels}
+        return out
+
+
+def held_vertices(pattern: Pattern, garment: GarmentMesh) -> np.ndarray:
+    ids = [
+        garment.global_edge_vertices(pi, k)
+        for pi, panel in enumerate(pattern.panels)
+        for k, edge in enumerate(panel.edges)
+        if edge.label in ATTACHED_LABELS
+    ]
+    return np.unique(np.concatenate(ids)) if ids else np.zeros(0, dtype=int)
+
+
+def _mesh_failure(pattern: Pattern, exc: MeshingError) -> Diagnostic:
+    panel = next((p for p in pattern.panels if p.name == exc.panel), None)
+    loc = panel.provenance if panel is not None and panel.provenance else Location(pointer=f"/pattern/panels/{exc.panel}")
+    return make("drape-meshing-failed", f"panel {exc.panel!r} cannot be meshed: {exc.reason}", loc,
+                panel=exc.panel, reason=exc.reason)
+
+
+def _failure_diagnostic(checks: CheckResult) -> Diagnostic:
+    m = checks.measures
+    message = f"the drape failed: {checks.reason} (all failed checks: {', '.join(checks.reasons)})"
+    return make(FAILURE_CODES[checks.reason], message, Location(), reasons=list(checks.reasons),
+                **{k: v for k, v in m.items() if isinstance(v, (int, float))})
+
+
+def drape(pattern: Pattern, body: BodyMesh, options: DrapeOptions = DrapeOptions(),
+          progress: Callable[[int, int], None] | None = None) -> DrapeResult:
+    timings: dict[str, float] = {}
+    t0 = time.perf_counter()
+    try:
+        garment = mesh_pattern(pattern, options.resolution_cm)
+    except MeshingError as exc:
+        return DrapeResult(False, "meshing", [_mesh_failure(pattern, exc)], timings=timings)
+    timings["meshing_s"] = time.perf_counter() - t0
+    try:
+        run = simulate(garment, body, held_vertices(pattern, garment), options.sim, progress)
+    except ImportError as exc:
+        diag = make("drape-simulator-missing", f"the cloth simulator cannot be loaded ({exc})", Location(),
+                    missing=str(exc))
+        return DrapeResult(False, "simulator-missing", [diag], garment, timings=timings)
+    timings.update(run.timings)
+    t1 = time.perf_counter()
+    from d2gc.sim.queries import BodyQueries
+
+    queries = BodyQueries(body.vertices, body.triangles, options.sim.device)
+    signed = queries.signed_distance(run.positions) if np.isfinite(run.positions).all() else np.full(len(run.positions), -1.0)
+    checks = decide(run, measure(run, garment, float(body.vertices[:, 1].min()), signed, queries, options.sim.device))
+    band = options.sim.body_gap + options.sim.particle_radius
+    maps = compute_maps(garment, run.positions, signed, band, options.sim.contact_ke)
+    timings["checks_s"] = time.perf_counter() - t1
+    timings["total_s"] = time.perf_counter() - t0
+    diags = [] if checks.success else [_failure_diagnostic(checks)]
+    return DrapeResult(checks.success, checks.reason, diags, garment, run, checks, maps, timings)
+
+
+def write_drape(result: DrapeResult, body: BodyMesh, out_dir: Path, pictures: bool = True) -> list[Diagnostic]:
+    """Write drape.obj, drape.glb, report.json and the four PNG views into ``out_dir``."""
+    from d2gc.sim.export import write_outputs
+
+    diags: list[Diagnostic] = []
+    out_dir = Path(out_dir)
+    report = result.report()
+    if result.garment is None or result.run is None:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        (out_dir / "report.json").write_text(__import__("json").dumps(report, indent=2, sort_keys=True) + "\n")
+        return diags
+    if pictures:
+        diags += _write_pictures(result, body, out_dir)
+    report["diagnostics"] = [d.to_json() for d in result.diagnostics + diags]
+    write_outputs(out_dir, result.garment, result.run.positions, report)
+    return diags
+
+
+STRAIN_LEGEND_MAX = 0.10  # the colour scale's top: 10 % stretch and more is red
+
+
+def _write_pictures(result: DrapeResult, body: BodyMesh, out_dir: Path) -> list[Diagnostic]:
+    from d2gc.sim.render import GARMENT_RGB, RenderError, render_views, strain_colors
+
+    garment, x = result.garment, result.run.positions
+    tris = garment.triangles()
+    shade = 0.85 + 0.15 * (garment.triangle_panel() % 2)  # neighbouring panels told apart
+    plain = np.asarray(GARMENT_RGB)[None, :] * shade[:, None]
+    strain = strain_colors(np.clip(result.maps.strain, 0, None), STRAIN_LEGEND_MAX)
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        render_views(body.vertices, body.triangles, x, tris, plain,
+                     {"front": out_dir / "front.png", "back": out_dir / "back.png"})
+        render_views(body.vertices, body.triangles, x, tris, strain,
+                     {"front": out_dir / "front_strain.png", "back": out_dir / "back_strain.png"},
+                     legend=("stretch", STRAIN_LEGEND_MAX))
+    except RenderError as exc:
+        return [make("drape-render-unavailable", f"no pictures: {exc}", Location(out_dir.as_posix()))]
+    return []
+
+
+def with_device(options: DrapeOptions, device: str) -> DrapeOptions:
+    return replace(options, sim=replace(options.sim, device=device))

@@ -1,0 +1,215 @@
+"""The cloth simulation on newton (Warp): a garment mesh dropped and sewn onto a body.
+
+Units are SI (metres, kilograms, seconds); the pattern's centimetres are converted on the
+way in. The garment is one newton model: every panel is a cloth mesh (its rest shape is
+its flat pattern), every stitch vertex pair a zero-rest-length spring, the body a static
+triangle-mesh collider. The run has two phases, as GarmentCodeData's simulation does:
+sewing (no gravity, seams pulled shut, labelled edges held at their height) and drape
+(gravity on, holds released), until the garment is static or a frame cap is reached.
+
+Solvers are a registry; ``docs/drape.md`` records the measured comparison that picked
+the default.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from d2gc.sim.bodymesh import BodyMesh
+from d2gc.sim.mesh import GarmentMesh
+
+CM = 0.01
+
+
+@dataclass(frozen=True)
+class SimOptions:
+    solver: str = "vbd"
+    device: str = "cpu"
+    fps: float = 60.0
+    substeps: int = 6
+    iterations: int = 6
+    sew_frames: int = 40  # no gravity, seams pulled shut
+    hold_frames: int = 60  # labelled edges held at their height
+    max_frames: int = 400
+    timeout_s: float = 600.0
+    # fabric (a light cotton): areal density kg/m^2, membrane and bending stiffness
+    density: float = 0.15
+    tri_ke: float = 3.0e3
+    tri_ka: float = 3.0e3
+    tri_kd: float = 1.0e-2
+    edge_ke: float = 2.0e-3
+    edge_kd: float = 1.0e-4
+    seam_ke: float = 2.0e3
+    seam_kd: float = 1.0e-2
+    particle_radius: float = 0.004
+    body_gap: float = 0.004  # collision distance kept to the body
+    friction: float = 0.5
+    contact_ke: float = 1.0e4
+    contact_kd: float = 1.0e-2
+    damping: float = 0.05  # fraction of velocity removed per frame
+    self_contact: bool = False
+    # static: fewer than settle_fraction of the vertices move more than settle_cm in a frame
+    settle_cm: float = 0.03
+    settle_fraction: float = 0.015
+    seed: int = 0
+
+
+@dataclass
+class SimRun:
+    """What a simulation produced: positions per checkpoint and how it went."""
+
+    positions: np.ndarray  # (n, 3) metres, final
+    frames: int
+    settled: bool
+    timed_out: bool
+    exploded: bool
+    moving_fraction: float
+    timings: dict[str, float] = field(default_factory=dict)
+    device: str = "cpu"
+
+
+def _import_newton():
+    import newton  # noqa: F401 - imported here: the sim package must load without it
+    import warp as wp
+
+    wp.config.quiet = True
+    return newton, wp
+
+
+def _build(newton, wp, garment: GarmentMesh, body: BodyMesh, opts: SimOptions):
+    builder = newton.ModelBuilder(up_axis=newton.Axis.Y, gravity=(0.0, -9.81, 0.0))
+    shape_cfg = newton.ModelBuilder.ShapeConfig(mu=opts.friction, ke=opts.contact_ke, kd=opts.contact_kd,
+                                                margin=opts.body_gap, has_shape_collision=False)
+    body_mesh = newton.Mesh(body.vertices.astype(np.float32), body.triangles.flatten().astype(np.int32))
+    builder.add_shape_mesh(body=-1, mesh=body_mesh, cfg=shape_cfg)
+    for panel in garment.panels:
+        builder.add_cloth_mesh(
+            pos=wp.vec3(0.0, 0.0, 0.0), rot=wp.quat_identity(), scale=1.0, vel=wp.vec3(0.0, 0.0, 0.0),
+            vertices=(panel.positions * CM).tolist(), indices=panel.triangles.flatten().tolist(),
+            density=opts.density, tri_ke=opts.tri_ke, tri_ka=opts.tri_ka, tri_kd=opts.tri_kd,
+            edge_ke=opts.edge_ke, edge_kd=opts.edge_kd, particle_radius=opts.particle_radius,
+        )
+    for i, j in garment.seam_pairs:
+        builder.add_spring(int(i), int(j), opts.seam_ke, opts.seam_kd, 0.0)
+    if opts.solver == "vbd":
+        builder.color(include_bending=True)
+    model = builder.finalize(device=opts.device)
+    if model.spring_count:
+        model.spring_rest_length.zero_()  # sewn: zero rest length, whatever the start gap
+    model.soft_contact_ke = opts.contact_ke
+    model.soft_contact_kd = opts.contact_kd
+    model.soft_contact_mu = opts.friction
+    return model
+
+
+def _vbd(newton, model, opts: SimOptions):
+    return newton.solvers.SolverVBD(model, iterations=opts.iterations,
+                                    particle_enable_self_contact=opts.self_contact,
+                                    particle_self_contact_radius=0.002, particle_self_contact_margin=0.004)
+
+
+def _xpbd(newton, model, opts: SimOptions):
+    return newton.solvers.SolverXPBD(model, iterations=opts.iterations)
+
+
+SOLVERS: dict[str, Callable] = {"vbd": _vbd, "xpbd": _xpbd}
+
+
+class _Kernels:
+    """Warp kernels of the run, built once per process (Warp caches their compilation)."""
+
+    _made = None
+
+    @classmethod
+    def get(cls, wp):
+        if cls._made is None:
+            cls._made = cls._make(wp)
+        return cls._made
+
+    @staticmethod
+    def _make(wp):
+        @wp.kernel
+        def hold_height(q: wp.array(dtype=wp.vec3), qd: wp.array(dtype=wp.vec3),
+                        ids: wp.array(dtype=wp.int32), target: wp.array(dtype=wp.float32)):
+            k = wp.tid()
+            i = ids[k]
+            p = q[i]
+            q[i] = wp.vec3(p[0], target[k], p[2])
+            v = qd[i]
+            qd[i] = wp.vec3(v[0], 0.0, v[2])
+
+        @wp.kernel
+        def damp(qd: wp.array(dtype=wp.vec3), keep: float):
+            i = wp.tid()
+            qd[i] = qd[i] * keep
+
+        return hold_height, damp
+
+
+def _gravity(model, wp, on: bool):
+    g = np.array([[0.0, -9.81 if on else 0.0, 0.0]], dtype=np.float32)
+    model.gravity.assign(wp.array(g, dtype=wp.vec3, device=model.device))
+
+
+def _moving_fraction(prev: np.ndarray, now: np.ndarray, opts: SimOptions) -> float:
+    step = np.linalg.norm(now - prev, axis=1)
+    return float((step > opts.settle_cm * CM).mean())
+
+
+def simulate(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts: SimOptions,
+             progress: Callable[[int, int], None] | None = None) -> SimRun:
+    """Sew and drape ``garment`` on ``body``; ``held`` are the vertex ids held at their height."""
+    t0 = time.perf_counter()
+    newton, wp = _import_newton()
+    wp.init()
+    wp.rand_init(opts.seed)
+    with wp.ScopedDevice(opts.device):
+        model = _build(newton, wp, garment, body, opts)
+        solver = SOLVERS[opts.solver](newton, model, opts)
+        pipeline = newton.CollisionPipeline(model, soft_contact_gap=opts.body_gap)
+        contacts = pipeline.contacts()
+        s0, s1, control = model.state(), model.state(), model.control()
+        hold_height, damp = _Kernels.get(wp)
+        held_ids = wp.array(held.astype(np.int32), dtype=wp.int32)
+        held_y = wp.array((garment.positions()[held, 1] * CM).astype(np.float32), dtype=wp.float32)
+        t_build = time.perf_counter() - t0
+        dt = 1.0 / opts.fps / opts.substeps
+        keep = float((1.0 - opts.damping) ** (1.0 / opts.substeps))
+        prev = s0.particle_q.numpy().copy()
+        frames, settled, exploded, timed_out, moving = 0, False, False, False, 1.0
+        t_first = None
+        for frame in range(opts.max_frames):
+            _gravity(model, wp, frame >= opts.sew_frames)
+            for _ in range(opts.substeps):
+                s0.clear_forces()
+                pipeline.collide(s0, contacts)
+                solver.step(s0, s1, control, contacts, dt)
+                s0, s1 = s1, s0
+                if frame < opts.hold_frames and len(held):
+                    wp.launch(hold_height, dim=len(held), inputs=[s0.particle_q, s0.particle_qd, held_ids, held_y])
+                wp.launch(damp, dim=model.particle_count, inputs=[s0.particle_qd, keep])
+            now = s0.particle_q.numpy().copy()
+            frames = frame + 1
+            if t_first is None:
+                t_first = time.perf_counter() - t0 - t_build
+            if progress is not None:
+                progress(frames, opts.max_frames)
+            if not np.isfinite(now).all() or np.abs(now).max() > 10.0:
+                exploded = True
+                break
+            moving = _moving_fraction(prev, now, opts)
+            prev = now
+            if frame >= opts.hold_frames and moving < opts.settle_fraction:
+                settled = True
+                break
+            if time.perf_counter() - t0 > opts.timeout_s:
+                timed_out = True
+                break
+    t_end = time.perf_counter() - t0
+    return SimRun(prev if exploded else now, frames, settled, timed_out, exploded, moving,
+                  {"build_s": t_build, "first_frame_s": t_first or 0.0,
+                   "steps_s": t_end - t_build - (t_first or 0.0)}, opts.device)

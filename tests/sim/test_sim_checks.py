@@ -1,0 +1,55 @@
+"""Success checks: each failure reason named, in a fixed priority order."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from d2gc.codes import registry
+from d2gc.sim.checks import CHECK_ORDER, decide
+from d2gc.sim.drape import FAILURE_CODES
+from d2gc.sim.solver import SimRun
+
+GOOD = {"frames": 100, "moving_fraction": 0.0, "inside_fraction": 0.0, "body_crossing_fraction": 0.0,
+        "seam_crossing_fraction": 0.0, "self_crossing_fraction": 0.0, "seam_gap_max_m": 0.004,
+        "seam_open_fraction": 0.0, "top_drop_m": 0.01, "on_floor_fraction": 0.0}
+
+
+def _run(**kw):
+    base = dict(positions=np.zeros((3, 3)), frames=100, settled=True, timed_out=False, exploded=False,
+                moving_fraction=0.0)
+    base.update(kw)
+    return SimRun(**base)
+
+
+def test_a_good_drape_succeeds():
+    result = decide(_run(), GOOD)
+    assert result.success and result.reasons == ()
+
+
+@pytest.mark.parametrize("run_kw,measure,reason", [
+    ({"exploded": True, "settled": False}, {}, "explosion"),
+    ({"timed_out": True, "settled": False}, {}, "timeout"),
+    ({}, {"inside_fraction": 0.2}, "penetration"),
+    ({}, {"seam_crossing_fraction": 0.5}, "penetration"),
+    ({}, {"self_crossing_fraction": 0.05}, "self-intersection"),
+    ({}, {"top_drop_m": 0.3}, "slid-off"),
+    ({}, {"on_floor_fraction": 0.1}, "slid-off"),
+    ({}, {"seam_open_fraction": 0.5}, "seam-open"),
+    ({"settled": False}, {}, "not-settled"),
+])
+def test_each_failure_has_its_reason(run_kw, measure, reason):
+    result = decide(_run(**run_kw), {**GOOD, **measure})
+    assert result.reason == reason and not result.success
+
+
+def test_the_first_reason_in_order_wins_and_all_are_listed():
+    result = decide(_run(settled=False), {**GOOD, "self_crossing_fraction": 0.05, "inside_fraction": 0.2})
+    assert result.reasons == ("penetration", "self-intersection", "not-settled")
+
+
+def test_every_failure_reason_has_a_registered_code():
+    assert set(FAILURE_CODES) == set(CHECK_ORDER)
+    table = registry()
+    for code in FAILURE_CODES.values():
+        assert table[code].explanation

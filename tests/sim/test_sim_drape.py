@@ -1,0 +1,92 @@
+"""The drape end to end on CPU at a coarse resolution: success on good patterns, the right
+failure reason on patterns built to fail, outputs and pictures, determinism.
+
+The default set drapes the corpus skirt once (kernel compilation included, about a minute
+on 2 cores); the shirt and the built-to-fail patterns are ``slow``.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("warp", reason="the drape needs warp-lang (pip install warp-lang==1.19.0)")
+pytest.importorskip("newton", reason="the drape needs newton (pip install newton==1.8.0)")
+
+from d2gc.sim.bodymesh import read_body_mesh  # noqa: E402
+from d2gc.sim.drape import DrapeOptions, drape, write_drape  # noqa: E402
+from d2gc.sim.solver import SimOptions  # noqa: E402
+
+from drape_variants import VARIANTS  # noqa: E402
+
+COARSE_CM = 4.0
+OPTIONS = DrapeOptions(COARSE_CM, SimOptions(max_frames=200))
+
+
+@pytest.fixture(scope="module")
+def body(body_obj_path):
+    return read_body_mesh(body_obj_path)
+
+
+@pytest.fixture(scope="module")
+def skirt_drape(skirt_pattern, body):
+    return drape(skirt_pattern, body, OPTIONS)
+
+
+def test_skirt_drapes_successfully_and_sits_on_the_body(skirt_drape, body):
+    r = skirt_drape
+    assert r.success, r.report()
+    x = r.run.positions
+    assert np.isfinite(x).all()
+    # the waistband sits at the waist: its top within a few cm of where it was placed
+    assert r.checks.measures["top_drop_m"] < 0.05
+    # the garment wraps the body: cloth on every side of the body's axis
+    centre = body.vertices[:, [0, 2]].mean(0)
+    assert (x[:, 2] > centre[1]).any() and (x[:, 2] < centre[1]).any()
+    assert r.checks.measures["seam_gap_max_m"] < 0.02
+    # the waistband is the tightest part: it carries the most pressure
+    panels = {p.name: p for p in r.maps.panels}
+    assert panels["wb_front"].pressure_mean > panels["skirt_front"].pressure_mean
+
+
+def test_outputs_are_written(skirt_drape, body, tmp_path):
+    write_drape(skirt_drape, body, tmp_path)
+    for name in ("drape.obj", "drape.glb", "report.json", "front.png", "back.png", "front_strain.png",
+                 "back_strain.png"):
+        assert (tmp_path / name).stat().st_size > 0, name
+    report = json.loads((tmp_path / "report.json").read_text())
+    assert report["success"] is True and report["failure_reason"] is None
+    assert set(report["panels"]) == {"skirt_front", "skirt_back", "wb_front", "wb_back"}
+    assert report["vertex_count"] == skirt_drape.garment.vertex_count
+
+
+@pytest.mark.slow
+def test_same_input_drapes_the_same_way(skirt_pattern, body, skirt_drape):
+    again = drape(skirt_pattern, body, OPTIONS)
+    assert np.array_equal(again.run.positions, skirt_drape.run.positions)
+
+
+@pytest.mark.slow
+def test_shirt_drapes_successfully(shirt_pattern, body):
+    r = drape(shirt_pattern, body, OPTIONS)
+    assert r.success, r.report()
+
+
+EXPECTED = {
+    "stitch-across-body": "penetration",
+    "panel-inside-body": "penetration",
+    "twisted-stitch": "self-intersection",
+    "seam-3x-length": "seam-open",
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("variant", sorted(VARIANTS))
+def test_patterns_built_to_fail_fail_for_the_right_reason(variant, skirt_pattern, body):
+    r = drape(VARIANTS[variant](skirt_pattern), body, OPTIONS)
+    assert not r.success
+    assert r.reason == EXPECTED[variant], r.report()
+    assert r.diagnostics and r.diagnostics[0].code == "drape-" + EXPECTED[variant]

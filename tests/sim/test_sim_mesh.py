@@ -1,0 +1,93 @@
+"""Panel meshing: target edge length, true curves, triangle quality, stitch vertex matching."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from d2gc.compiler import geometry
+from d2gc.compiler.ir import Curvature, Edge, EdgeRef, Panel, Pattern, Stitch
+from d2gc.sim.mesh import MeshingError, mesh_pattern, triangle_angles_deg
+
+
+def _rect(name, w, h, translation=(0.0, 0.0, 0.0), rotation=(0.0, 0.0, 0.0), top=None):
+    verts = ((0.0, 0.0), (w, 0.0), (w, h), (0.0, h))
+    edges = (Edge(0, 1), Edge(1, 2), Edge(2, 3, top), Edge(3, 0))
+    return Panel(name, verts, edges, translation, rotation)
+
+
+def test_rectangle_mesh_has_target_edge_length_and_good_angles():
+    g = mesh_pattern(Pattern("r", (_rect("a", 30.0, 20.0),), ()), 2.0)
+    p = g.panels[0]
+    tris = p.triangles
+    lengths = np.linalg.norm(p.uv[tris] - p.uv[np.roll(tris, 1, axis=1)], axis=2)
+    assert 1.4 < np.median(lengths) < 2.6
+    assert triangle_angles_deg(p.uv, tris).min() >= 20.0
+    e1, e2 = p.uv[tris[:, 1]] - p.uv[tris[:, 0]], p.uv[tris[:, 2]] - p.uv[tris[:, 0]]
+    area = np.abs(e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]).sum() / 2
+    assert area == pytest.approx(600.0, rel=1e-9)
+
+
+def test_curved_edge_vertices_lie_on_the_true_curve():
+    curve = Curvature.quadratic(0.5, 0.3)
+    panel = Panel("c", ((0.0, 0.0), (20.0, 0.0), (20.0, 15.0), (0.0, 15.0)),
+                  (Edge(0, 1, curve), Edge(1, 2), Edge(2, 3), Edge(3, 0)))
+    g = mesh_pattern(Pattern("c", (panel,), ()), 1.0)
+    ids = g.panels[0].edge_vertices[0]
+    pts = g.panels[0].uv[ids]
+    dense = np.asarray(geometry.sample_edge((0.0, 0.0), (20.0, 0.0), curve, 4000))
+    dist = np.min(np.linalg.norm(pts[:, None] - dense[None], axis=2), axis=1)
+    assert dist.max() < 1e-2
+    steps = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    assert steps.max() - steps.min() < 0.05  # equal arc-length steps along the curve
+
+
+def test_stitched_sides_have_equal_counts_and_keep_their_own_rest_lengths():
+    long_side = _rect("long", 30.0, 10.0)
+    short_side = _rect("short", 10.0, 10.0, translation=(0.0, 20.0, 0.0))
+    stitch = Stitch(EdgeRef("long", 2), EdgeRef("short", 0))  # a 3:1 gathered seam
+    g = mesh_pattern(Pattern("g", (long_side, short_side), (stitch,)), 1.0)
+    a = g.global_edge_vertices(0, 2)
+    b = g.global_edge_vertices(1, 0)
+    assert len(a) == len(b) == 31
+    uv = g.uvs()
+    assert np.linalg.norm(np.diff(uv[a], axis=0), axis=1).sum() == pytest.approx(30.0)
+    assert np.linalg.norm(np.diff(uv[b], axis=0), axis=1).sum() == pytest.approx(10.0)
+    # default orientation: the start of one edge meets the end of the other
+    assert (g.seam_pairs[0] == [a[0], b[-1]]).all()
+    assert len(g.seam_pairs) == 31
+
+
+def test_right_wrong_stitch_pairs_start_with_start():
+    s = Stitch(EdgeRef("a", 0), EdgeRef("b", 0), right_wrong=True)
+    g = mesh_pattern(Pattern("rw", (_rect("a", 10.0, 5.0), _rect("b", 10.0, 5.0)), (s,)), 1.0)
+    assert (g.seam_pairs[0] == [g.global_edge_vertices(0, 0)[0], g.global_edge_vertices(1, 0)[0]]).all()
+
+
+def test_placement_applies_rotation_then_translation():
+    panel = _rect("p", 10.0, 10.0, translation=(5.0, 100.0, -3.0), rotation=(0.0, 90.0, 0.0))
+    g = mesh_pattern(Pattern("p", (panel,), ()), 2.0)
+    rot = np.asarray(geometry.euler_xyz_to_matrix(0.0, 90.0, 0.0)).reshape(3, 3)
+    uv = g.panels[0].uv
+    expect = np.c_[uv, np.zeros(len(uv))] @ rot.T + [5.0, 100.0, -3.0]
+    assert np.allclose(g.panels[0].positions, expect)
+
+
+def test_self_crossing_outline_is_a_meshing_error():
+    bow = Panel("bow", ((0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)),
+                (Edge(0, 1), Edge(1, 2), Edge(2, 3), Edge(3, 0)))
+    with pytest.raises(MeshingError) as err:
+        mesh_pattern(Pattern("bow", (bow,), ()), 1.0)
+    assert err.value.panel == "bow"
+
+
+def test_corpus_skirt_and_shirt_mesh_with_matching_seams(skirt_pattern, shirt_pattern):
+    for pattern in (skirt_pattern, shirt_pattern):
+        g = mesh_pattern(pattern, 2.0)
+        for s in pattern.stitches:
+            ia = [p.name for p in pattern.panels].index(s.a.panel)
+            ib = [p.name for p in pattern.panels].index(s.b.panel)
+            assert len(g.panels[ia].edge_vertices[s.a.edge]) == len(g.panels[ib].edge_vertices[s.b.edge])
+        angles = triangle_angles_deg(g.uvs(), g.triangles()).min(axis=1)
+        assert (angles < 20.0).mean() < 0.01
+        assert g.vertex_count == len(np.unique(g.triangles()))
