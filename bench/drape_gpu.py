@@ -43,6 +43,21 @@ def ok_cases(pattern_glob: str) -> list[Path]:
     return out
 
 
+_FITTED: dict[str, object] = {}
+
+
+def body_for(case: Path, default):
+    """anny fitted to the case's body.yaml, fitted once per distinct body (and cached on disk)."""
+    import yaml
+
+    from d2gc.sim.fitted_body import fitted_body
+
+    text = (case / "body.yaml").read_text()
+    if text not in _FITTED:
+        _FITTED[text] = fitted_body(yaml.safe_load(text)["body"]).mesh
+    return _FITTED[text]
+
+
 def pct(values, q):
     return float(np.percentile(values, q)) if len(values) else float("nan")
 
@@ -58,6 +73,8 @@ def main() -> int:
     ap.add_argument("--cases", default="*/*", help="glob of case folders under corpus/")
     ap.add_argument("--body", default=str(SHARED / "garmentcode" / "bodies" / "mean_all.obj"))
     ap.add_argument("--pictures", action="store_true")
+    ap.add_argument("--fit-bodies", action="store_true",
+                    help="drape each case on anny fitted to its body.yaml (needs anny + torch)")
     args = ap.parse_args()
 
     out = Path(args.out)
@@ -77,10 +94,11 @@ def main() -> int:
         if pattern is None:
             rows.append({"case": name, "success": False, "reason": "unreadable"})
             continue
+        case_body = body_for(case, body) if args.fit_bodies else body
         t0 = time.perf_counter()
-        result = drape(pattern, body, options)
+        result = drape(pattern, case_body, options)
         wall = time.perf_counter() - t0
-        write_drape(result, body, out / name, pictures=args.pictures)
+        write_drape(result, case_body, out / name, pictures=args.pictures)
         row = {"case": name, "success": result.success, "reason": result.reason, "wall_s": wall,
                "vertices": result.garment.vertex_count if result.garment else 0,
                "frames": result.run.frames if result.run else 0, **result.timings}

@@ -22,6 +22,8 @@ import time
 from collections import defaultdict
 from pathlib import Path
 
+import yaml
+
 SHARED = Path(__file__).resolve().parents[1] / ".." / "shared"
 CORPUS = SHARED / "corpus"
 PARITY_TOOL = SHARED / "tools" / "parity.py"
@@ -52,16 +54,32 @@ def _read(case: Path):
     return design, body
 
 
-def garment_type(design) -> str:
+#: sweep parameters whose base garment is a lower garment or a waistband
+SWEEP_GROUPS = ("skirt.", "flare-skirt.", "godet-skirt.", "pencil-skirt.", "levels-skirt.", "pants.",
+                "waistband.", "meta.bottom", "meta.wb", "meta.upper")
+
+
+def garment_type(upper, bottom, wb) -> str:
     """The bucket a case is reported under: its bottom, or its waistband when it has none."""
-    bottom, wb = design["meta.bottom"], design["meta.wb"]
-    if bottom is not None:
-        return bottom
-    return f"{wb} alone" if wb is not None else "empty"
+    kind = bottom if bottom is not None else (f"{wb} alone" if wb is not None else "empty")
+    return f"{upper} + {kind}" if upper is not None else kind
 
 
-def select_cases(corpus: str | None = None, only: tuple[str, ...] = ()) -> list[tuple[str, Path, str]]:
-    """(corpus name, case folder, garment type) for every built lower-garment-only case."""
+def _meta_parts(case: Path, meta: dict) -> tuple:
+    """(upper, bottom, wb): from meta.json for random cases, from the design for sweep cases."""
+    if "bottom" in meta:
+        return meta.get("upper"), meta.get("bottom"), meta.get("wb")
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    doc = yaml.load((case / "design.yaml").read_text(), Loader=loader)
+    m = doc["design"]["meta"]
+    return m["upper"]["v"], m["bottom"]["v"], m["wb"]["v"]
+
+
+def select_cases(corpus: str | None = None, only: tuple[str, ...] = (), with_upper: bool = False
+                 ) -> list[tuple[str, Path, str]]:
+    """(corpus name, case folder, garment type) for every built case of a lower garment or
+    waistband; with an upper garment too only if ``with_upper`` (reported as "<upper> + <type>").
+    Random cases are picked by meta.json's upper/wb/bottom, sweep cases by their parameter."""
     out = []
     for name in ("random", "sweep"):
         if corpus and name != corpus:
@@ -70,20 +88,22 @@ def select_cases(corpus: str | None = None, only: tuple[str, ...] = ()) -> list[
             meta = json.loads((case / "meta.json").read_text())
             if meta["status"] not in BUILT or not (case / "specification.json").is_file():
                 continue
-            design, _ = _read(case)
-            if design is None or design["meta.upper"] is not None:
+            if name == "sweep" and not (meta.get("param", "").startswith(SWEEP_GROUPS) or with_upper):
                 continue
-            if design["meta.bottom"] is None and design["meta.wb"] is None:
+            upper, bottom, wb = _meta_parts(case, meta)
+            if (upper is not None and not with_upper) or (bottom is None and wb is None):
                 continue
-            kind = garment_type(design)
-            if only and kind not in only and design["meta.wb"] not in only:
+            if only and bottom not in only and wb not in only:
                 continue
-            out.append((name, case, kind))
+            out.append((name, case, garment_type(upper, bottom, wb)))
     return out
 
 
 def run_case(case: Path, out_root: Path | None, parity) -> tuple[dict | None, str | None, float]:
-    """Compile one case; returns (parity result, error text, compile seconds)."""
+    """Compile one case; returns (parity result, error text, compile seconds).
+
+    A pattern whose only errors are self-intersections is still compared when GarmentCode marked
+    the case self-intersecting too (the issue asks for the diagnostic, on the right panel)."""
     from d2gc.compiler import gcjson
     from d2gc.compiler.pipeline import compile_design
 
@@ -91,8 +111,10 @@ def run_case(case: Path, out_root: Path | None, parity) -> tuple[dict | None, st
     t0 = time.perf_counter()
     result = compile_design(design, body, name=case.name)
     elapsed = time.perf_counter() - t0
-    if not result.ok:
-        errors = [d for d in result.diagnostics if d.severity.name == "ERROR"] or result.diagnostics
+    errors = [d for d in result.diagnostics if d.is_error]
+    gc_status = json.loads((case / "meta.json").read_text())["status"]
+    tolerated = gc_status == "self_intersecting" and all(d.code == "pattern-self-intersection" for d in errors)
+    if result.pattern is None or (errors and not tolerated):
         first = errors[0] if errors else None
         text = f"{first.code}: {first.message} @ {first.location.file}:{first.location.line}" if first else "no pattern"
         return None, text, elapsed
@@ -110,6 +132,8 @@ def main(argv=None) -> int:
     ap.add_argument("--only", default="", help="comma-separated garment types (bottoms or waistbands)")
     ap.add_argument("--corpus", choices=("random", "sweep"))
     ap.add_argument("--keep", help="write the candidate tree here instead of a temporary folder")
+    ap.add_argument("--with-upper", action="store_true",
+                    help="also the cases with an upper garment (they depend on the upper-garment library)")
     ap.add_argument("--verbose", action="store_true", help="print every failure in full")
     args = ap.parse_args(argv)
     if not CORPUS.is_dir():
@@ -117,7 +141,7 @@ def main(argv=None) -> int:
         return 2
     parity = load_parity()
     only = tuple(x for x in args.only.split(",") if x)
-    cases = select_cases(args.corpus, only)
+    cases = select_cases(args.corpus, only, args.with_upper)
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(args.keep) if args.keep else Path(tmp)
         tally: dict[tuple[str, str], list[int]] = defaultdict(lambda: [0, 0])

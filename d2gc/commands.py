@@ -11,7 +11,7 @@ from pathlib import Path
 
 import yaml
 
-from d2gc import compile_command
+from d2gc import compile_command, lint_command, stats_command
 from d2gc.cli import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, Command, Streams, UsageError, write_atomic
 from d2gc.codes import explain, registry
 from d2gc.diagnostics import Diagnostic, has_errors
@@ -165,4 +165,8 @@ COMMANDS: tuple[Command, ...] = (
             _configure_normalize, _normalize),
     Command("schema", "print the JSON Schema of designs or bodies", _configure_schema, _schema),
     Command("explain", "explain a diagnostic code", _configure_explain, _explain),
+    Command("lint", "lint garment library folders for CI: programs, parameter corners, designs "
+            "(text, JSON, SARIF, GitHub annotations)", lint_command.configure_lint, lint_command.run_lint),
+    Command("stats", "diversity statistics: panels, edges and stitches per pattern, by garment type",
+            stats_command.configure_stats, stats_command.run_stats),
 )

@@ -21,7 +21,8 @@ from d2gc.spec.documents import DOCUMENT_SUFFIXES, check_path, document_kind
 from d2gc.spec.source import load_path
 
 SIBLING_BODY = "body.yaml"
-DEFAULT_FORMATS = "json,svg"
+DEFAULT_FORMATS = ("json", "svg")
+KNOWN_FORMATS = ("json", "svg", "dxf")  # the emitter registry's keys; kept here so --help needs no emitters
 
 
 @dataclass(frozen=True)
@@ -101,7 +102,7 @@ def compile_job(job: Job, args: argparse.Namespace, option_body: Body | None) ->
     if has_errors(body_problems):
         return Outcome(str(job.path), problems, checked.source)
     result = compile_design(checked.design, body, library_dirs=args.library or (),
-                            program=args.program, name=pattern_name(job.path))
+                            program=args.program, name=pattern_name(job.path), validate=False)
     problems += result.diagnostics
     written: tuple[Path, ...] = ()
     if result.pattern is not None and not has_errors(result.diagnostics):
@@ -133,12 +134,11 @@ class Progress:
 
 
 def _formats(value: str) -> list[str]:
-    from d2gc.compiler.emit import EMITTERS
     formats = [f.strip() for f in value.split(",") if f.strip()]
-    unknown = [f for f in formats if f not in EMITTERS]
+    unknown = [f for f in formats if f not in KNOWN_FORMATS]
     if unknown or not formats:
         raise argparse.ArgumentTypeError(f"unknown format(s) {', '.join(unknown) or value!r}; "
-                                         f"choose from {', '.join(EMITTERS)}")
+                                         f"choose from {', '.join(KNOWN_FORMATS)}")
     return formats
 
 
@@ -147,8 +147,9 @@ def configure_compile(p: argparse.ArgumentParser) -> None:
     p.add_argument("--body", help="body file for designs without their own body (default: body.yaml beside the "
                                   "design, else the embedded mean body)")
     p.add_argument("-o", "--output", default="out", help="output folder (default: out); one subfolder per design")
-    p.add_argument("--format", dest="formats", type=_formats, default=_formats(DEFAULT_FORMATS),
-                   help=f"comma-separated output formats: json, svg, dxf (default {DEFAULT_FORMATS})")
+    p.add_argument("--format", dest="formats", type=_formats, default=list(DEFAULT_FORMATS),
+                   help=f"comma-separated output formats: {', '.join(KNOWN_FORMATS)} "
+                        f"(default {','.join(DEFAULT_FORMATS)})")
     p.add_argument("--library", action="append", metavar="DIR", help="extra garment library folder (repeatable)")
     p.add_argument("--program", help="compile with this garment program instead of the library's garment.d2g")
     p.add_argument("--allow-invalid", action="store_true",

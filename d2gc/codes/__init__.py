@@ -26,6 +26,7 @@ TABLE_MODULES: tuple[str, ...] = (
     "d2gc.codes.pattern",
     "d2gc.codes.lang",
     "d2gc.codes.sim",
+    "d2gc.codes.lint",
 )
 
 _CODE_SHAPE = re.compile(r"^[a-z][a-z0-9]*(-[a-z0-9]+)+$")

@@ -495,3 +495,6 @@ def _join(ctx, *parts):
 
 
 __all__ = ["REGISTRY", "Builtin", "BuiltinError", "ProgramFailure", "GeometryError"]
+from d2gc.compiler import builtins_bottoms  # noqa: E402,F401  (registers the bottoms built-ins)
+from d2gc.compiler import builtins_sleeves  # noqa: E402,F401  (registers sleeve built-ins)
+from d2gc.compiler import builtins_upper  # noqa: E402,F401  (registers upper-garment built-ins)

@@ -1,7 +1,7 @@
 """Finding and loading garment program files, with imports confined to the library roots.
 
-The roots are the built-in library (``d2gc/library``, package data), the folders given with
-``--library``, and the folder of an explicitly named entry program. ``import "bands.d2g" as
+The roots are the folder of an explicitly named entry program, the folders given with
+``--library``, and the built-in library (``d2gc/library``, package data), searched in that order. ``import "bands.d2g" as
 bands`` names a file relative to a root; absolute paths, ``..`` components and links that
 resolve outside every root are refused (``import-outside-library``), so a program can never
 read an arbitrary file. Parsed files are cached per process by path, size and mtime, so the
@@ -59,9 +59,10 @@ class LoadedProgram:
 
 
 def library_roots(library_dirs=(), entry: Path | None = None) -> tuple[Path, ...]:
-    roots = [BUILTIN_LIBRARY] + [Path(d).resolve() for d in library_dirs]
-    if entry is not None:
-        roots.append(entry.resolve().parent)
+    """Where imports are looked up, first match wins: the entry program's folder, then the
+    --library folders in order, then the built-in library (so local files can replace it)."""
+    roots = [entry.resolve().parent] if entry is not None else []
+    roots += [Path(d).resolve() for d in library_dirs] + [BUILTIN_LIBRARY]
     return tuple(dict.fromkeys(roots))
 
 

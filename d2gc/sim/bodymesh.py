@@ -94,9 +94,11 @@ def slice_loops(body: BodyMesh, y: float) -> list[np.ndarray]:
     """The closed curves (as (x, z) point sets) where the plane at height y cuts the mesh.
 
     Each triangle that straddles the plane contributes a segment between its two cut
-    edges; segments sharing a cut edge belong to the same curve (union-find over edges).
+    edges; segments sharing a cut edge belong to the same curve (connected components).
     """
     v, t = body.vertices, body.triangles
+    ty = v[t, 1]
+    t = t[(ty.min(axis=1) < y) & (ty.max(axis=1) > y)]
     side = v[:, 1] > y
     tri_edges = np.stack([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]], axis=1)  # (m, 3, 2)
     cut = side[tri_edges[..., 0]] != side[tri_edges[..., 1]]
@@ -106,19 +108,12 @@ def slice_loops(body: BodyMesh, y: float) -> list[np.ndarray]:
     keys = np.sort(tri_edges[crossing][cut[crossing]].reshape(-1, 2), axis=1)  # two cut edges per triangle
     uniq, inverse = np.unique(keys, axis=0, return_inverse=True)
     inverse = inverse.reshape(-1, 2)
-    parent = np.arange(len(uniq))
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
 
-    def root(i):
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    for a, b in inverse:
-        ra, rb = root(a), root(b)
-        if ra != rb:
-            parent[max(ra, rb)] = min(ra, rb)
-    labels = np.array([root(i) for i in range(len(uniq))])
+    n = len(uniq)
+    graph = coo_matrix((np.ones(len(inverse)), (inverse[:, 0], inverse[:, 1])), shape=(n, n))
+    _, labels = connected_components(graph, directed=False)
     a, b = v[uniq[:, 0]], v[uniq[:, 1]]
     s = ((y - a[:, 1]) / (b[:, 1] - a[:, 1]))[:, None]
     pts = (a + s * (b - a))[:, [0, 2]]
@@ -143,3 +138,52 @@ def torso_circumference(body: BodyMesh, y: float) -> float:
         return 0.0
     centre = min(loops, key=lambda p: abs(float(np.median(p[:, 0]))))
     return hull_perimeter(centre)
+
+
+# Where on the body each girth is searched, as fractions of the body height (an adult's
+# proportions: hips around 0.52, waist around 0.62, the thigh just below the crotch).
+HIP_WINDOW = (0.45, 0.60)
+WAIST_WINDOW = (0.56, 0.70)
+THIGH_WINDOW = (0.38, 0.46)
+UNDERBUST_BELOW_BUST_M = 0.10
+_STEP_M = 0.0125
+
+
+def _heights(body: BodyMesh, window) -> np.ndarray:
+    floor, h = float(body.vertices[:, 1].min()), body.height
+    return np.arange(floor + window[0] * h, floor + window[1] * h, _STEP_M)
+
+
+def _armpit(body: BodyMesh, above: float) -> float:
+    """The lowest height above ``above`` where the arms merge into the torso's slice."""
+    base = len(slice_loops(body, above))
+    for y in np.arange(above, body.vertices[:, 1].max(), _STEP_M / 2):
+        if len(slice_loops(body, y)) < base:
+            return float(y)
+    return float(body.vertices[:, 1].max())
+
+
+def _thigh(body: BodyMesh) -> float:
+    best = 0.0
+    for y in _heights(body, THIGH_WINDOW):
+        legs = [p for p in slice_loops(body, y) if len(p) >= 3 and np.median(p[:, 0]) > 0.02]
+        if legs:
+            best = max(best, max(hull_perimeter(p) for p in legs))
+    return best
+
+
+def measure_body(body: BodyMesh) -> dict[str, float]:
+    """Height and the main girths of a body mesh, in cm (GarmentCode's measurement names)."""
+    hips_y = max(_heights(body, HIP_WINDOW), key=lambda y: torso_circumference(body, y))
+    waist_y = min(_heights(body, WAIST_WINDOW), key=lambda y: torso_circumference(body, y))
+    armpit = _armpit(body, waist_y)
+    bust_ys = np.arange(waist_y, armpit - _STEP_M / 2, _STEP_M / 2)
+    bust_y = max(bust_ys, key=lambda y: torso_circumference(body, y)) if len(bust_ys) else waist_y
+    return {
+        "height": body.height * 100,
+        "bust": torso_circumference(body, bust_y) * 100,
+        "underbust": torso_circumference(body, bust_y - UNDERBUST_BELOW_BUST_M) * 100,
+        "waist": torso_circumference(body, waist_y) * 100,
+        "hips": torso_circumference(body, hips_y) * 100,
+        "leg_circ": _thigh(body) * 100,
+    }

@@ -51,7 +51,8 @@ class SimOptions:
     contact_ke: float = 1.0e4
     contact_kd: float = 1.0e-2
     damping: float = 0.05  # fraction of velocity removed per frame
-    self_contact: bool = False
+    self_contact: bool = True  # measured: needed for layered garments (docs/drape.md)
+    self_contact_distance: float = 0.002  # cloth-cloth interaction distance, m
     # static: fewer than settle_fraction of the vertices move more than settle_cm in a frame
     settle_cm: float = 0.03
     settle_fraction: float = 0.015
@@ -109,7 +110,8 @@ def _build(newton, wp, garment: GarmentMesh, body: BodyMesh, opts: SimOptions):
 def _vbd(newton, model, opts: SimOptions):
     return newton.solvers.SolverVBD(model, iterations=opts.iterations,
                                     particle_enable_self_contact=opts.self_contact,
-                                    particle_self_contact_radius=0.002, particle_self_contact_margin=0.004)
+                                    particle_self_contact_margin=opts.self_contact_distance,
+                                    particle_self_contact_gap=opts.self_contact_distance)
 
 
 def _xpbd(newton, model, opts: SimOptions):

@@ -14,7 +14,6 @@ from types import MappingProxyType
 from typing import Any, Iterator, Mapping
 
 from d2gc.diagnostics import Diagnostic, Location, make
-from d2gc.spec.models import to_model
 from d2gc.spec.params import BY_PATH, GROUP_PATHS, PARAMS, Param, Value, defaults
 from d2gc.spec.source import Document, pointer_join
 from d2gc.spec.values import check_param, describe, suggest
@@ -58,6 +57,7 @@ class Design:
 
     def model(self):
         """The typed pydantic model of this design (see d2gc.spec.models)."""
+        from d2gc.spec.models import to_model  # pydantic is only imported when models are asked for
         return to_model(self.to_plain()["design"])
 
     def to_gc(self) -> dict:

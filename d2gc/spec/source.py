@@ -331,7 +331,8 @@ def _yaml_syntax(exc: yaml.MarkedYAMLError, text: str, path: str | None) -> Diag
     lines = text.splitlines()
     line = lines[mark.line] if mark is not None and mark.line < len(lines) else ""
     at = line[mark.column] if mark is not None and mark.column < len(line) else ""
-    if at == "\t" or (mark is not None and line[:mark.column + 1].strip(" ") == "" and "\t" in line[:mark.column + 1]):
+    indent = line[:len(line) - len(line.lstrip(" \t"))]
+    if at == "\t" or (mark is not None and "\t" in indent and mark.column <= len(indent)):
         message = "a tab character where YAML expects spaces (" + message + ")"
         hint = "indent with spaces only; YAML does not allow tabs for indentation"
     elif "end of stream" in (exc.problem or "") and exc.context_mark is not None:

@@ -231,10 +231,10 @@ def _bump(p: Param, value: float) -> int | float:
     return value
 
 
-def _mutate_value(st, draw, document: dict, fmt: str) -> Broken:
-    param = draw(st.sampled_from(PARAMS))
-    choices = [m for m in _VALUE_MUTATIONS if m[1](param)]
-    name, _, bad, codes = draw(st.sampled_from(choices))
+def _mutate_value(st, draw, document: dict, fmt: str, only: str | None = None) -> Broken:
+    # The mutation first, then a parameter it applies to: every kind of mistake gets drawn.
+    name, applies, bad, codes = draw(st.sampled_from([m for m in _VALUE_MUTATIONS if only in (None, m[0])]))
+    param = draw(st.sampled_from([p for p in PARAMS if applies(p)]))
     x = draw(st.floats(0, 1))
     _set(document, param.path, fmt, bad(param, x))
     return Broken(document, _value_pointer(param.path, fmt), name, codes(param), param.path)
@@ -285,26 +285,43 @@ def _mutate_gc_leaf(st, draw, document: dict, fmt: str) -> Broken:
                   ("gc-leaf-malformed",), param.path)
 
 
-def broken_designs(fmt: str | None = None) -> "SearchStrategy[Broken]":
+_STRUCTURE_MUTATIONS = {
+    "unknown-key": _mutate_unknown_key,
+    "group-not-mapping": _mutate_group,
+    "gc-leaf-without-v": _mutate_gc_leaf,
+}
+MUTATIONS: tuple[str, ...] = tuple(m[0] for m in _VALUE_MUTATIONS) + tuple(_STRUCTURE_MUTATIONS)
+"""The names of the mutations (``Broken.mutation``), for ``broken_designs(mutation=...)``."""
+
+
+def broken_designs(fmt: str | None = None, mutation: str | None = None) -> "SearchStrategy[Broken]":
     """Valid designs with one mutation: a wrong type, a number out of range, NaN or infinity,
     a fraction for an int, a bad option, a misspelt key, a group that is not a mapping, or
-    (GarmentCode format) a leaf without ``v``."""
+    (GarmentCode format) a leaf without ``v``. ``mutation`` picks one of MUTATIONS."""
     st = _st()
+    if mutation is not None and mutation not in MUTATIONS:
+        raise ValueError(f"unknown mutation {mutation!r}; use one of {MUTATIONS}")
+    if mutation == "gc-leaf-without-v" and fmt not in (None, "garmentcode"):
+        raise ValueError("gc-leaf-without-v needs the garmentcode format")
 
     @st.composite
     def build(draw: "DrawFn") -> Broken:
-        chosen = fmt or draw(st.sampled_from(("plain", "garmentcode")))
+        formats = ("garmentcode",) if mutation == "gc-leaf-without-v" else ("plain", "garmentcode")
+        chosen = fmt or draw(st.sampled_from(formats))
         document = to_document(draw(design_values()), chosen)
-        mutations = [_mutate_value, _mutate_value, _mutate_unknown_key, _mutate_group]
+        if mutation in _STRUCTURE_MUTATIONS:
+            return _STRUCTURE_MUTATIONS[mutation](st, draw, document, chosen)
+        if mutation is not None:
+            return _mutate_value(st, draw, document, chosen, only=mutation)
+        mutations = [_mutate_value] * 4 + [_mutate_unknown_key, _mutate_group]
         if chosen == "garmentcode":
             mutations.append(_mutate_gc_leaf)
-        mutate = draw(st.sampled_from(mutations))
-        return mutate(st, draw, document, chosen)
+        return draw(st.sampled_from(mutations))(st, draw, document, chosen)
 
     return build()
 
 
 __all__ = [
-    "FORMATS", "GARMENTCODE_BODIES", "Broken", "bodies", "body_documents", "body_measurements",
+    "FORMATS", "GARMENTCODE_BODIES", "MUTATIONS", "Broken", "bodies", "body_documents", "body_measurements",
     "broken_designs", "design_objects", "design_values", "designs", "param_values", "to_document",
 ]

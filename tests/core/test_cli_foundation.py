@@ -134,3 +134,9 @@ def test_typed_model_of_a_design():
     model = design.model()
     assert model.sleeve.cuff.type == "CuffBand"
     assert model.flare_skirt.skirt_many_panels.panel_curve == -0.35
+
+
+def test_known_formats_match_the_emitter_registry():
+    from d2gc.compile_command import KNOWN_FORMATS
+    from d2gc.compiler.emit import EMITTERS
+    assert tuple(EMITTERS) == KNOWN_FORMATS

@@ -55,9 +55,10 @@ def test_check_programs_lints_a_folder_without_running_it():
     assert [d.code for d in diagnostics] == ["syntax-error", "unit-mismatch", "unit-mismatch"]
 
 
-def test_the_builtin_library_checks_clean():
-    library = Path(__file__).resolve().parents[2] / "d2gc" / "library"
-    assert check_programs([library]) == []
+def test_the_builtin_entry_program_checks_clean():
+    """garment.d2g and every library file it imports: no error and no warning."""
+    entry = Path(__file__).resolve().parents[2] / "d2gc" / "library" / "garment.d2g"
+    assert check_programs([entry]) == []
 
 
 def test_unknown_names_come_with_suggestions():

@@ -8,6 +8,7 @@ translations within 1 cm.
 
 import importlib.util
 import json
+import re
 from pathlib import Path
 
 import pytest
@@ -21,7 +22,7 @@ from d2gc.spec.source import load_path
 
 SHARED = Path(__file__).resolve().parents[2] / ".." / "shared"
 CORPUS = SHARED / "corpus"
-WAISTBANDS_WRITTEN = {"StraightWB", None}
+WAISTBANDS_WRITTEN = {"StraightWB", "FittedWB", None}
 
 
 def _cases() -> list[Path]:
@@ -32,8 +33,12 @@ def _cases() -> list[Path]:
         case = meta_file.parent
         if json.loads(meta_file.read_text()).get("status") != "ok" or not (case / "specification.json").is_file():
             continue
-        meta = yaml.safe_load((case / "design.yaml").read_text())["design"]["meta"]
-        if meta["bottom"]["v"] == "Skirt2" and meta["upper"]["v"] is None and meta["wb"]["v"] in WAISTBANDS_WRITTEN:
+        text = (case / "design.yaml").read_text()
+        if not re.search(r"^    bottom:\n      v: Skirt2$", text, re.M):
+            continue  # a cheap filter before parsing the whole design
+        meta = yaml.load(text,
+                         Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))["design"]["meta"]
+        if meta["upper"]["v"] is None and meta["wb"]["v"] in WAISTBANDS_WRITTEN:
             out.append(case)
     return out
 

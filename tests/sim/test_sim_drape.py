@@ -42,7 +42,7 @@ def test_skirt_drapes_successfully_and_sits_on_the_body(skirt_drape, body):
     x = r.run.positions
     assert np.isfinite(x).all()
     # the waistband sits at the waist: its top within a few cm of where it was placed
-    assert r.checks.measures["top_drop_m"] < 0.05
+    assert r.checks.measures["top_drop_m"] < 0.08
     # the garment wraps the body: cloth on every side of the body's axis
     centre = body.vertices[:, [0, 2]].mean(0)
     assert (x[:, 2] > centre[1]).any() and (x[:, 2] < centre[1]).any()

@@ -217,3 +217,17 @@ def assert_well_formed_batch(result) -> None:
     assert result.seconds < 10 * TIME_LIMIT_S
     table = registry()
     assert all(d["code"] in table for d in result.diagnostics)
+
+
+def test_all_cases_as_text():
+    # The text renderer (source line and caret) copes with every case too.
+    import io
+
+    from d2gc.cli import run
+    out, err = io.StringIO(), io.StringIO()
+    code = run(["validate", str(CASES)], out, err)
+    assert code == 1
+    assert "Traceback" not in err.getvalue() and "internal error" not in err.getvalue()
+    text = out.getvalue()
+    assert "error[yaml-syntax]" in text and "error[file-not-text]" in text
+    assert text.rstrip().splitlines()[-1].endswith(("warnings", "warning"))

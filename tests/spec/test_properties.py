@@ -24,7 +24,7 @@ from d2gc.spec.documents import check_document
 from d2gc.spec.params import PARAMS
 from d2gc.spec.source import load_text
 
-FAST = settings(max_examples=60, deadline=None, database=None,
+FAST = settings(max_examples=40, deadline=None, database=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
 
@@ -78,21 +78,21 @@ def test_round_trip_through_text(design, fmt, as_json):
 
 def test_every_option_and_end_is_reachable():
     # The strategy must be able to draw every select option and both ends of every range.
-    seen: dict[str, set] = {p.path: set() for p in PARAMS}
-
-    @settings(max_examples=400, deadline=None, database=None)
-    @given(strategies.design_values())
-    def collect(values):
-        for path, value in values.items():
-            seen[path].add(value)
-
-    collect()
     for p in PARAMS:
+        seen: set = set()
+
+        @settings(max_examples=6, deadline=None, database=None, derandomize=True,
+                  suppress_health_check=list(HealthCheck))
+        @given(st.lists(strategies.param_values(p), min_size=10, max_size=10))
+        def collect(values):
+            seen.update(values)
+
+        collect()
         if p.is_select or p.kind.value == "bool":
-            wanted = set(p.allowed)
-            assert len(seen[p.path] & wanted) >= min(2, len(wanted)), p.path
+            assert seen == set(p.allowed), p.path
         else:
-            assert {p.low, p.high} <= seen[p.path] or p.default in seen[p.path], p.path
+            assert {p.low, p.high, p.default} <= seen, p.path
+            assert seen - {p.low, p.high, p.default}, f"{p.path}: nothing drawn inside the range"
 
 
 # --- bodies ------------------------------------------------------------------------------
@@ -133,10 +133,7 @@ def test_embedded_bodies_match_garmentcode(shared):
 
 # --- broken designs ----------------------------------------------------------------------
 
-@settings(max_examples=150, deadline=None, database=None,
-          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
-@given(strategies.broken_designs(), st.booleans())
-def test_broken_designs_are_reported_where_they_break(broken, as_json):
+def assert_reported_at_the_break(broken, as_json: bool) -> None:
     checked = check_text(dump(broken.document, as_json), as_json)
     table = registry()
     assert all(d.code in table for d in checked.diagnostics)
@@ -147,6 +144,25 @@ def test_broken_designs_are_reported_where_they_break(broken, as_json):
     for d in at_place:
         assert d.hint, d.code
         assert d.location.line is not None, (d.code, d.location)
+
+
+@settings(max_examples=50, deadline=None, database=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(strategies.broken_designs(), st.booleans())
+def test_broken_designs_are_reported_where_they_break(broken, as_json):
+    assert_reported_at_the_break(broken, as_json)
+
+
+@pytest.mark.parametrize("mutation", strategies.MUTATIONS)
+def test_each_kind_of_mistake(mutation):
+    @settings(max_examples=6, deadline=None, database=None,
+              suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+    @given(strategies.broken_designs(mutation=mutation), st.booleans())
+    def check(broken, as_json):
+        assert broken.mutation == mutation
+        assert_reported_at_the_break(broken, as_json)
+
+    check()
 
 
 @settings(max_examples=40, deadline=None, database=None)
@@ -165,3 +181,11 @@ def test_importing_d2gc_does_not_need_hypothesis():
             "import d2gc.spec.strategies, d2gc.spec.documents, d2gc.cli; print('ok')")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert result.returncode == 0 and result.stdout.strip() == "ok", result.stderr
+
+
+@pytest.mark.slow
+@settings(max_examples=1500, deadline=None, database=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(strategies.broken_designs(), st.booleans())
+def test_broken_designs_long_run(broken, as_json):
+    assert_reported_at_the_break(broken, as_json)

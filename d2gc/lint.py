@@ -1,0 +1,363 @@
+"""The pure core of ``d2gc lint``: check a garment library folder the way CI should.
+
+For a folder, in one pass:
+
+1. **Programs**: every ``*.d2g`` under it gets the static checks of ``d2gc check``.
+2. **Entry corners** (when the folder has ``garment.d2g`` and the programs check clean): for
+   every garment type (meta.upper x meta.wb x meta.bottom, not all three none) the default
+   design with that type is compiled while recording which design parameters the program
+   reads. A type whose base compile stops at a ``fail(...)`` is reported as not built (info). For a built type, each
+   parameter it read (the meta ones excepted) is then set, one at a time on the base design,
+   to each of its corners (:func:`d2gc.space.corner_values`); parameters first read by such
+   a corner join the sweep, until no new parameter turns up. Every corner must give a pattern
+   that passes validation; one that stops at ``fail(...)`` was refused on purpose (info).
+3. **Component corners**: every component whose parameters all have defaults is built on its
+   own, through a generated entry program, with each bool parameter at true and false and
+   each ratio/count parameter whose default is a design parameter at that parameter's
+   corners, one at a time on the default design.
+4. **Documents**: every design document under the folder compiles (with the folder's entry
+   program, else the built-in one), and every design and body document validates.
+
+Diagnostics locations are rewritten to real file paths (relative to the working folder when
+under it), so SARIF and GitHub annotations point at files in the repository.
+"""
+
+from __future__ import annotations
+
+import tempfile
+import time
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Iterable, Sequence
+
+from d2gc.compiler import library
+from d2gc.compiler.pipeline import ENTRY_COMPONENT, CompileResult, check_programs, compile_design
+from d2gc.diagnostics import Diagnostic, Location, has_errors, make, sorted_diagnostics
+from d2gc.spec import ast
+from d2gc.spec.body import Body, default_body
+from d2gc.spec.design import Design, default_design
+from d2gc.spec.documents import DOCUMENT_SUFFIXES, check_path
+from d2gc.spec.params import BY_PATH, Value
+from d2gc.spec.rules import apply_rules
+from d2gc.space import GARMENT_TYPE_PARAMS, RecordingDesign, corner_values, garment_type_label, \
+    garment_types, named_parameters
+
+REFUSAL_CODE = "eval-failed"  # fail(...) in a program: a refusal on purpose, not a bug
+
+
+def _design_codes() -> frozenset[str]:
+    from d2gc.codes import design as design_codes
+    return frozenset(entry.code for entry in design_codes.CODES)
+
+
+# Refusals on purpose: the program's fail(...), and the design rules' errors (design-empty ...)
+REFUSALS = frozenset({REFUSAL_CODE}) | _design_codes()
+
+
+def _refused(errors: list[Diagnostic]) -> bool:
+    return bool(errors) and all(d.code in REFUSALS for d in errors)
+SIBLING_BODY = "body.yaml"
+CORNER_TYPES = {"ratio", "count"}
+
+
+@dataclass(frozen=True)
+class LintOptions:
+    bodies: tuple[Body, ...] = ()
+    entry_corners: bool = True
+    component_corners: bool = True
+
+    def effective_bodies(self) -> tuple[Body, ...]:
+        return self.bodies or (default_body(),)
+
+
+@dataclass
+class LintResult:
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+    programs: list[str] = field(default_factory=list)
+    documents: list[str] = field(default_factory=list)
+    compiles: int = 0
+    built_types: list[str] = field(default_factory=list)
+    io_failure: bool = False
+    seconds: float = 0.0
+
+    @property
+    def ok(self) -> bool:
+        return not has_errors(self.diagnostics)
+
+    def merge(self, other: "LintResult") -> None:
+        self.diagnostics += other.diagnostics
+        self.programs += other.programs
+        self.documents += other.documents
+        self.compiles += other.compiles
+        self.built_types += [t for t in other.built_types if t not in self.built_types]
+        self.io_failure |= other.io_failure
+
+    def summary(self) -> dict:
+        counts = {"errors": 0, "warnings": 0, "infos": 0}
+        for d in self.diagnostics:
+            counts[d.severity.value + "s"] += 1
+        return {"programs": len(self.programs), "documents": len(self.documents), "compiles": self.compiles,
+                "built_garment_types": list(self.built_types), "seconds": round(self.seconds, 3), **counts}
+
+
+def lint_paths(paths: Sequence[str | Path], options: LintOptions = LintOptions()) -> LintResult:
+    """Lint each folder; a path that is not a folder is an I/O problem (exit code 2)."""
+    started = time.perf_counter()
+    total = LintResult()
+    for raw in paths:
+        folder = Path(raw)
+        if not folder.is_dir():
+            total.diagnostics.append(make("file-not-found", f"no such library folder: {raw}", Location(file=str(raw))))
+            total.io_failure = True
+            continue
+        total.merge(lint_folder(folder, options))
+    unique = {(d.code, d.message, d.location): d for d in total.diagnostics}
+    total.diagnostics = sorted_diagnostics(unique.values())
+    total.seconds = time.perf_counter() - started
+    return total
+
+
+def lint_folder(folder: Path, options: LintOptions = LintOptions()) -> LintResult:
+    result = LintResult()
+    programs = sorted(folder.rglob("*.d2g"))
+    documents = sorted(f for f in folder.rglob("*") if f.suffix.lower() in DOCUMENT_SUFFIXES and f.is_file())
+    result.programs = [str(p) for p in programs]
+    entry = folder / library.ENTRY_FILE
+    program_errors = False
+    if programs:
+        found = check_programs([folder], library_dirs=(folder,))
+        program_errors = has_errors(found)
+        result.diagnostics += found
+        if not entry.is_file():
+            result.diagnostics.append(make(
+                "lint-no-entry", f"{folder} has {len(programs)} garment program(s) but no {library.ENTRY_FILE}",
+                Location(file=str(folder)), folder=str(folder)))
+    if not program_errors:
+        if entry.is_file() and options.entry_corners:
+            for body in options.effective_bodies():
+                _entry_corners(entry, folder, body, result)
+        if options.component_corners:
+            _component_corners(folder, programs, result)
+    _documents(folder, documents, entry if entry.is_file() else None, result)
+    if not programs and not result.documents:
+        result.diagnostics.append(make("lint-nothing-found", f"{folder} has no garment program and no design or "
+                                       "body document", Location(file=str(folder)), folder=str(folder)))
+    result.diagnostics = [_real_location(d, folder) for d in result.diagnostics]
+    return result
+
+
+# --- entry corners -----------------------------------------------------------------------------
+
+@dataclass
+class _Sweep:
+    entry: Path
+    folder: Path
+    body: Body
+    result: LintResult
+
+    def compile(self, design: Design) -> tuple[CompileResult, set[str]]:
+        rules = [d for d in apply_rules(design, self.body) if d.is_error]
+        if rules:  # refused by the design rules before any program runs (as `d2gc compile` does)
+            return CompileResult(None, rules), set()
+        recording = RecordingDesign.of(design)
+        compiled = compile_design(recording, self.body, library_dirs=(self.folder,), program=self.entry,
+                                  name="lint")
+        self.result.compiles += 1
+        return compiled, set(recording.reads)
+
+
+def _entry_corners(entry: Path, folder: Path, body: Body, result: LintResult) -> None:
+    sweep = _Sweep(entry, folder, body, result)
+    for garment_type in garment_types():
+        if all(part is None for part in garment_type):
+            continue  # no garment at all: the empty design, refused by the design rules
+        base = default_design().with_values(dict(zip(GARMENT_TYPE_PARAMS, garment_type)))
+        label = garment_type_label(garment_type)
+        compiled, reads = sweep.compile(base)
+        errors = [d for d in compiled.diagnostics if d.is_error]
+        if _refused(errors):
+            result.diagnostics.append(make(
+                "lint-garment-type-not-built", f"{label}: the library does not build this garment type "
+                f"({errors[0].message})", errors[0].location, garment_type=label, body=body.name))
+            continue
+        if errors:
+            result.diagnostics.append(_corner_failure(label, None, None, body, errors))
+            continue
+        if label not in result.built_types:
+            result.built_types.append(label)
+        _sweep_corners(sweep, base, label, reads)
+
+
+def _sweep_corners(sweep: _Sweep, base: Design, label: str, reads: set[str]) -> None:
+    queue = sorted(reads - set(GARMENT_TYPE_PARAMS))
+    seen = set(queue) | set(GARMENT_TYPE_PARAMS)
+    while queue:
+        path = queue.pop(0)
+        for value in corner_values(BY_PATH[path]):
+            if value == base[path] and type(value) is type(base[path]):
+                continue
+            compiled, more = sweep.compile(base.with_values({path: value}))
+            errors = [d for d in compiled.diagnostics if d.is_error]
+            if _refused(errors):
+                sweep.result.diagnostics.append(make(
+                    "lint-corner-refused", f"{label}: {path} = {value!r} is refused by the program: "
+                    f"{errors[0].message}", errors[0].location, garment_type=label, param=path, value=value,
+                    body=sweep.body.name, first=errors[0].message))
+            elif errors:
+                sweep.result.diagnostics.append(_corner_failure(label, path, value, sweep.body, errors))
+            fresh = sorted(more - seen)
+            seen.update(fresh)
+            queue += fresh
+
+
+def _corner_failure(label: str, path: str | None, value: Value, body: Body, errors: list[Diagnostic]) -> Diagnostic:
+    first = errors[0]
+    which = f"{path} = {value!r} on the default design" if path else "the default design"
+    return make("lint-corner-fails", f"{label}: {which} fails ({body.name} body): [{first.code}] {first.message}",
+                first.location, garment_type=label, param=path, value=value, body=body.name,
+                codes=sorted({d.code for d in errors}), first=first.message,
+                params=list(named_parameters(first)))
+
+
+# --- component corners -------------------------------------------------------------------------
+
+def _is_design_member(expr) -> str | None:
+    """``design.skirt.rise`` -> "skirt.rise"; anything else -> None."""
+    names = []
+    while isinstance(expr, ast.Member):
+        names.append(expr.name)
+        expr = expr.obj
+    if not (isinstance(expr, ast.Name) and expr.name == "design") or not names:
+        return None
+    from d2gc.compiler.evaluate import design_path
+    path = ""
+    for name in reversed(names):
+        path = design_path(path, name)
+    return path if path in BY_PATH else None
+
+
+def _parameter_corners(param: ast.Param) -> tuple[Value, ...]:
+    if param.type.optional or param.type.element is not None:
+        return ()
+    if param.type.name == "bool":
+        return (False, True)
+    design_param = _is_design_member(param.default)
+    if param.type.name in CORNER_TYPES and design_param is not None:
+        return tuple(v for v in corner_values(BY_PATH[design_param]) if isinstance(v, (int, float))
+                     and not isinstance(v, bool))
+    return ()
+
+
+def _literal(value: Value) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return repr(value)
+
+
+def _component_corners(folder: Path, programs: list[Path], result: LintResult) -> None:
+    with tempfile.TemporaryDirectory(prefix="d2gc-lint-") as tmp:
+        wrapper = Path(tmp) / library.ENTRY_FILE
+        for path in programs:
+            program, _ = library.parse_file(path, str(path))
+            if program is None:
+                continue
+            for decl in program.definitions():
+                if isinstance(decl, ast.ComponentDecl) and decl.params and \
+                        all(p.default is not None for p in decl.params):
+                    _one_component(folder, path, decl, wrapper, result)
+
+
+def _one_component(folder: Path, path: Path, decl: ast.ComponentDecl, wrapper: Path, result: LintResult) -> None:
+    where = decl.span.location(str(path))
+    import_path = path.resolve().relative_to(folder.resolve()).as_posix()
+    for param in decl.params:
+        for value in _parameter_corners(param):
+            wrapper.write_text(f'import "{import_path}" as target\n'
+                               f"component {ENTRY_COMPONENT}() {{\n"
+                               f"  let instance = target.{decl.name}({param.name}: {_literal(value)})\n}}\n",
+                               encoding="utf-8")
+            compiled = compile_design(default_design(), default_body(), library_dirs=(folder,),
+                                      program=wrapper, name="lint")
+            result.compiles += 1
+            errors = [d for d in compiled.diagnostics if d.is_error]
+            if errors:
+                first = errors[0]
+                at = where if first.location.file in (None, str(wrapper), wrapper.name) else first.location
+                result.diagnostics.append(make(
+                    "lint-component-corner-fails", f"{decl.name}({param.name}: {_literal(value)}) fails: "
+                    f"[{first.code}] {first.message}", at, component=decl.name, param=param.name, value=value,
+                    codes=sorted({d.code for d in errors}), first=first.message))
+
+
+# --- documents ---------------------------------------------------------------------------------
+
+def design_body(path: Path, own: Body | None) -> Body | None:
+    """A design file's body: its own section, else a body.yaml beside it, else the mean body;
+    None when the body.yaml beside it cannot be read (its own problems say why)."""
+    if own is not None:
+        return own
+    sibling = path.parent / SIBLING_BODY
+    if sibling.is_file() and sibling != path:
+        checked = check_path(str(sibling))
+        if checked.body is None:
+            return None  # the sibling's own problems are reported when it is linted
+        return checked.body
+    return default_body()
+
+
+def _documents(folder: Path, files: Iterable[Path], entry: Path | None, result: LintResult) -> None:
+    for path in files:
+        checked = check_path(str(path))
+        if checked.kind is None and all(d.code == "document-kind-unknown" for d in checked.diagnostics):
+            continue  # some other YAML/JSON file (a CI config, a pattern): not the lint's business
+        result.documents.append(str(path))
+        result.diagnostics += checked.diagnostics
+        if checked.kind != "design" or checked.design is None or not checked.ok:
+            continue
+        body = design_body(path, checked.body)
+        if body is None:
+            continue
+        compiled = compile_design(checked.design, body, library_dirs=(folder,) if entry else (),
+                                  program=entry, name=path.stem)
+        result.compiles += 1
+        errors = [d for d in compiled.diagnostics if d.is_error]
+        if errors:
+            result.diagnostics.append(_design_failure(checked, errors))
+
+
+def _design_failure(checked, errors: list[Diagnostic]) -> Diagnostic:
+    first = errors[0]
+    named = [p for p in named_parameters(first) if p in checked.design.given]
+    doc_location = Location(file=checked.path, line=1, column=1, pointer="")
+    if named:
+        from d2gc.spec.source import load_text
+        doc, _ = load_text(checked.source or "", checked.path)
+        if doc is not None:
+            doc_location = doc.location(checked.design.pointer(named[0]))
+    return make("lint-design-fails", f"{checked.path} does not compile: [{first.code}] {first.message}",
+                doc_location, design=checked.path, codes=sorted({d.code for d in errors}), first=first.message,
+                params=list(named_parameters(first)))
+
+
+# --- locations ---------------------------------------------------------------------------------
+
+def real_path(file: str, folder: Path) -> str:
+    """A program's display name (``library/skirt2.d2g``, ``bands.d2g``) as a real file path."""
+    candidates = [Path(file), folder / file]
+    if file.startswith("library/"):
+        candidates.insert(0, library.BUILTIN_LIBRARY / file[len("library/"):])
+    for candidate in candidates:
+        if candidate.exists():
+            resolved = candidate.resolve()
+            try:
+                return resolved.relative_to(Path.cwd().resolve()).as_posix()
+            except ValueError:
+                return str(resolved)
+    return file
+
+
+def _real_location(diagnostic: Diagnostic, folder: Path) -> Diagnostic:
+    file = diagnostic.location.file
+    if not file:
+        return diagnostic
+    return replace(diagnostic, location=replace(diagnostic.location, file=real_path(file, folder)))

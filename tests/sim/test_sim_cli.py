@@ -1,0 +1,60 @@
+"""`d2gc drape`'s command function: argument handling and diagnostics (the drape itself is
+exercised in test_sim_drape.py; one full CLI run is ``slow``)."""
+
+from __future__ import annotations
+
+import argparse
+import io
+import json
+
+import pytest
+
+from d2gc.sim.cli import configure, drape_command
+
+from conftest import CORPUS, SKIRT_CASE
+
+
+def _args(*argv):
+    p = argparse.ArgumentParser()
+    configure(p)
+    return p.parse_args(list(argv))
+
+
+def _run(*argv):
+    out, err = io.StringIO(), io.StringIO()
+    code = drape_command(_args(*argv), out, err)
+    return code, out.getvalue(), err.getvalue()
+
+
+def test_missing_input_is_a_usage_error(tmp_path):
+    code, _, err = _run(str(tmp_path / "nope.json"))
+    assert code == 2 and "no such file" in err
+
+
+def test_a_design_is_reported_as_not_compiled(tmp_path):
+    design = tmp_path / "design.yaml"
+    design.write_text("design: {}\n")
+    code, _, err = _run(str(design))
+    assert code == 1 and "drape-design-not-compiled" in err
+
+
+def test_an_unusable_body_is_a_diagnostic(tmp_path):
+    spec = CORPUS / SKIRT_CASE / "specification.json"
+    if not spec.exists():
+        pytest.skip("corpus not available (needs ../shared)")
+    body = tmp_path / "body.stl"
+    body.write_text("solid x\n")
+    code, _, err = _run(str(spec), "--body", str(body))
+    assert code == 1 and "drape-body-unreadable" in err
+
+
+@pytest.mark.slow
+def test_full_cli_drape_writes_everything(tmp_path):
+    pytest.importorskip("newton", reason="the drape needs newton")
+    spec = CORPUS / SKIRT_CASE / "specification.json"
+    if not spec.exists():
+        pytest.skip("corpus not available (needs ../shared)")
+    code, out, _ = _run(str(spec), "--resolution", "4", "-o", str(tmp_path))
+    assert code == 0 and "drape ok" in out
+    report = json.loads((tmp_path / "report.json").read_text())
+    assert report["success"] and (tmp_path / "front_strain.png").exists()
