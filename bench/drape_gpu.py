@@ -20,6 +20,7 @@ import argparse
 import json
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -73,6 +74,7 @@ def main() -> int:
     ap.add_argument("--cases", default="*/*", help="glob of case folders under corpus/")
     ap.add_argument("--body", default=str(SHARED / "garmentcode" / "bodies" / "mean_all.obj"))
     ap.add_argument("--pictures", action="store_true")
+    ap.add_argument("--no-graph", action="store_true", help="run frames eagerly (no CUDA graph capture)")
     ap.add_argument("--fit-bodies", action="store_true",
                     help="drape each case on anny fitted to its body.yaml (needs anny + torch)")
     args = ap.parse_args()
@@ -80,9 +82,9 @@ def main() -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     body = read_body_mesh(args.body)
-    sim = SimOptions(device=args.device, solver=args.solver)
+    sim = SimOptions(device=args.device, solver=args.solver, cuda_graph=not args.no_graph)
     if args.frames:
-        sim = SimOptions(device=args.device, solver=args.solver, max_frames=args.frames)
+        sim = replace(sim, max_frames=args.frames)
     options = DrapeOptions(args.resolution, sim)
     cases = ok_cases(args.cases)
     if args.limit:

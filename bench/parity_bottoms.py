@@ -99,7 +99,8 @@ def select_cases(corpus: str | None = None, only: tuple[str, ...] = (), with_upp
     return out
 
 
-def run_case(case: Path, out_root: Path | None, parity) -> tuple[dict | None, str | None, float]:
+def run_case(case: Path, out_root: Path | None, parity, program: str | Path | None = None
+             ) -> tuple[dict | None, str | None, float]:
     """Compile one case; returns (parity result, error text, compile seconds).
 
     A pattern whose only errors are self-intersections is still compared when GarmentCode marked
@@ -109,7 +110,7 @@ def run_case(case: Path, out_root: Path | None, parity) -> tuple[dict | None, st
 
     design, body = _read(case)
     t0 = time.perf_counter()
-    result = compile_design(design, body, name=case.name)
+    result = compile_design(design, body, name=case.name, program=program)
     elapsed = time.perf_counter() - t0
     errors = [d for d in result.diagnostics if d.is_error]
     gc_status = json.loads((case / "meta.json").read_text())["status"]
@@ -134,6 +135,7 @@ def main(argv=None) -> int:
     ap.add_argument("--keep", help="write the candidate tree here instead of a temporary folder")
     ap.add_argument("--with-upper", action="store_true",
                     help="also the cases with an upper garment (they depend on the upper-garment library)")
+    ap.add_argument("--program", help="entry program to compile instead of the library's garment.d2g")
     ap.add_argument("--verbose", action="store_true", help="print every failure in full")
     args = ap.parse_args(argv)
     if not CORPUS.is_dir():
@@ -149,7 +151,7 @@ def main(argv=None) -> int:
         times = []
         for corpus, case, kind in cases:
             try:
-                res, error, elapsed = run_case(case, root, parity)
+                res, error, elapsed = run_case(case, root, parity, args.program)
             except Exception as crash:  # a compiler bug must not hide the other cases
                 res, error, elapsed = None, f"crash: {type(crash).__name__}: {crash}", 0.0
             times.append(elapsed)

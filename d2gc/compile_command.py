@@ -9,12 +9,12 @@ from __future__ import annotations
 
 import argparse
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Iterator, TextIO
 
 from d2gc.cli import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, Streams
-from d2gc.diagnostics import Diagnostic, Location, has_errors, make, sorted_diagnostics
+from d2gc.diagnostics import Diagnostic, Location, Severity, has_errors, make, sorted_diagnostics
 from d2gc.render import format_summary, format_text, json_report, summary_counts
 from d2gc.spec.body import Body, default_body
 from d2gc.spec.documents import DOCUMENT_SUFFIXES, check_path, document_kind
@@ -97,6 +97,9 @@ def compile_job(job: Job, args: argparse.Namespace, option_body: Body | None) ->
             problems.append(make("document-kind-unknown", f"{job.path} is a {checked.kind} file, not a design",
                                  Location(file=str(job.path), line=1, column=1, pointer="")))
         return Outcome(str(job.path), problems, checked.source, io_failure=checked.io_failure)
+    if any(d.code == "design-empty" for d in problems):  # a warning for validate, fatal for compile
+        problems = [replace(d, severity=Severity.ERROR) if d.code == "design-empty" else d for d in problems]
+        return Outcome(str(job.path), problems, checked.source)
     body, body_problems = _body_for(job.path, checked.body, option_body)
     problems += body_problems
     if has_errors(body_problems):

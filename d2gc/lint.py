@@ -6,11 +6,12 @@ For a folder, in one pass:
 2. **Entry corners** (when the folder has ``garment.d2g`` and the programs check clean): for
    every garment type (meta.upper x meta.wb x meta.bottom, not all three none) the default
    design with that type is compiled while recording which design parameters the program
-   reads. A type whose base compile stops at a ``fail(...)`` is reported as not built (info). For a built type, each
+   reads. A type whose base compile is refused on purpose (a ``fail(...)`` of the program, or
+   an error of the design rules) is reported as not built (info). For a built type, each
    parameter it read (the meta ones excepted) is then set, one at a time on the base design,
    to each of its corners (:func:`d2gc.space.corner_values`); parameters first read by such
    a corner join the sweep, until no new parameter turns up. Every corner must give a pattern
-   that passes validation; one that stops at ``fail(...)`` was refused on purpose (info).
+   that passes validation; one refused on purpose is reported as an info.
 3. **Component corners**: every component whose parameters all have defaults is built on its
    own, through a generated entry program, with each bool parameter at true and false and
    each ratio/count parameter whose default is a design parameter at that parameter's
@@ -40,7 +41,7 @@ from d2gc.spec.documents import DOCUMENT_SUFFIXES, check_path
 from d2gc.spec.params import BY_PATH, Value
 from d2gc.spec.rules import apply_rules
 from d2gc.space import GARMENT_TYPE_PARAMS, RecordingDesign, corner_values, garment_type_label, \
-    garment_types, named_parameters
+    garment_types, named_parameters, parameter_path
 
 REFUSAL_CODE = "eval-failed"  # fail(...) in a program: a refusal on purpose, not a bug
 
@@ -229,11 +230,7 @@ def _is_design_member(expr) -> str | None:
         expr = expr.obj
     if not (isinstance(expr, ast.Name) and expr.name == "design") or not names:
         return None
-    from d2gc.compiler.evaluate import design_path
-    path = ""
-    for name in reversed(names):
-        path = design_path(path, name)
-    return path if path in BY_PATH else None
+    return parameter_path(".".join(reversed(names)))
 
 
 def _parameter_corners(param: ast.Param) -> tuple[Value, ...]:

@@ -78,6 +78,11 @@ _MENTION = re.compile(r"(?<![\w.-])(?:design\.)?(" + "|".join(
     re.escape(form) for form in sorted(_FORMS, key=len, reverse=True)) + r")(?![\w-])")
 
 
+def parameter_path(written: str) -> str | None:
+    """A parameter's path as a program may write it (``flare_skirt.skirt_many_panels.n_panels``)."""
+    return _FORMS.get(written)
+
+
 def _mentions(text: str) -> list[str]:
     return [_FORMS[m.group(1)] for m in _MENTION.finditer(text)]
 

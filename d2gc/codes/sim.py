@@ -37,7 +37,8 @@ CODES = (
          """After draping, more than 1 % of the cloth vertices lie over 5 mm inside the body
          (ctx.inside_fraction), or more than 1 % of cloth edges pass through it
          (ctx.body_crossing_fraction), or more than 5 % of seams run through it
-         (ctx.seam_crossing_fraction). Typical causes: a panel placed inside the body, or a stitch
+         (ctx.seam_crossing_fraction), or a panel was placed inside the body (more than 15 % of
+         one panel's vertices start over 5 cm deep in it, ctx.placed_inside_fraction). Typical causes: a panel placed inside the body, or a stitch
          joining edges on opposite sides of the body (the seam cannot close around it).""",
          "Check the stitches and the panel translation of the parts that are inside the body."),
     code("drape-self-intersection", "error", "The garment intersects itself",

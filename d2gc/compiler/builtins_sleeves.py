@@ -8,14 +8,16 @@ shoulder point T = (incl, depth); the cap is the cubic
     Q0 = T,  Q1 = T + λ0·τ0,  Q2 = Q3 − λ1·τ1,  Q3 = T + D·u,
 
 with u = (−sin a, −cos a) the armhole's vertical turned by the rest angle a, τ0 = (0, −1) and
-τ1 = the unit blend of u with straight down (mix > 0) or straight left (mix ≤ 0). The tangents are
-therefore met exactly. Of all such cubics with λ0, λ1, D > 0 whose arc length *equals* the
-armhole's, the cap is the one of least ∫ κ⁸ ds (an L8 norm of the curvature: a smooth, strictly
-convex-near-the-optimum stand-in for GarmentCode's "smallest maximum curvature", whose own optimum
-lies in a flat valley and is ill-posed). The length constraint fixes D for given (λ0, λ1)
-(Newton on an exact Gauss–Legendre length); (λ0, λ1) come from a damped Newton iteration on
-log ∫ κ⁸ ds with central-difference derivatives evaluated as one numpy batch. It converges in
-5–10 steps, deterministically, to ~1e-7 cm.
+τ1 = the unit blend of u with straight down (mix > 0) or straight left (mix ≤ 0): GarmentCode's
+target tangents, met exactly by construction. D is fixed by the cap's arc length *equalling* the
+armhole's (Newton on a 64-node Gauss–Legendre length). (λ0, λ1) minimise
+
+    K(λ0, λ1)² + 0.001·(D − |T|)²,   K = (∫ κ⁸ ds / ℓ)^(1/8),
+
+GarmentCode's objective with its soft length and tangent terms made exact and its (non-smooth,
+flat-valleyed) maximum curvature replaced by the L8 mean curvature, which is smooth and has one
+minimum. Solved by damped Newton with central-difference derivatives evaluated as one numpy batch
+per step: 5–13 steps, 2–10 ms, deterministic, converged to < 1e-6 of the chord.
 """
 
 from __future__ import annotations
@@ -238,7 +240,8 @@ def even_openings(front: Seg, back: Seg) -> tuple[tuple[Seg, ...], tuple[Seg, ..
         moved = upper.reflected((0.0, 0.0), (1.0, 0.0)).reversed()
         moved = moved.translated((tb[0] - moved.start[0], tb[1] - moved.start[1]))
         fronts, backs = (lower,), (back, moved)
-    phi = math.atan(-slope[0] / slope[1])
+    # GarmentCode's arctan(−v_x / v_y); a horizontal slope (never seen) turns by a quarter
+    phi = math.atan(-slope[0] / slope[1]) if slope[1] != 0 else math.copysign(math.pi / 2, -slope[0])
     return _rotate_about_first(fronts, -phi), _rotate_about_first(backs, phi)
 
 

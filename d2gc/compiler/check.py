@@ -816,7 +816,7 @@ def _design_member_path(node) -> str | None:
     if not isinstance(node, ast.Name) or node.name != "design":
         return None
     path = ".".join(reversed(parts))
-    return DESIGN_ALIASES.get(path, path)
+    return DESIGN_ALIASES.get(path.replace("-", "_"), path)
 
 
 def _always_returns(block: ast.Block) -> bool:

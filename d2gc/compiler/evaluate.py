@@ -72,8 +72,9 @@ for _path in list(BY_PATH) + sorted(GROUP_PATHS):
 
 
 def design_path(prefix: str, name: str) -> str:
+    # The prefix may already be a real hyphenated group (flare-skirt): normalise the whole path.
     path = f"{prefix}.{name}" if prefix else name
-    return DESIGN_ALIASES.get(path, path)
+    return DESIGN_ALIASES.get(path.replace("-", "_"), path)
 
 
 @dataclass(frozen=True)

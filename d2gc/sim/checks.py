@@ -29,6 +29,8 @@ class Thresholds:
     self_crossing_fraction: float = 0.005  # cloth edges crossing a cloth triangle
     seam_gap_m: float = 0.02  # a seam pair farther apart than this is open
     seam_open_fraction: float = 0.05  # ... and this share of pairs may be
+    placed_inside_depth_m: float = 0.05  # at the start, a vertex this deep inside the body ...
+    placed_inside_fraction: float = 0.15  # ... on this share of one panel's vertices: placed inside
     slide_drop_m: float = 0.10  # the garment's top fell farther than this
     floor_m: float = 0.02  # a vertex this close to the body's lowest point lies on the floor
 
@@ -53,8 +55,19 @@ def _top(y: np.ndarray) -> float:
     return float(np.quantile(y, 0.95))
 
 
+def placed_inside_fraction(garment: GarmentMesh, initial_signed: np.ndarray, t: Thresholds = Thresholds()) -> float:
+    """The largest share of one panel's vertices that start deep inside the body.
+
+    Penalty contacts push such a panel out to the nearest surface, so the final mesh can
+    look fine; the placement itself is wrong (GarmentCode's corpus stays below 5 %).
+    """
+    inside = initial_signed < -t.placed_inside_depth_m
+    shares = [inside[o:o + len(p.uv)].mean() for p, o in zip(garment.panels, garment.offsets)]
+    return float(max(shares)) if shares else 0.0
+
+
 def measure(run: SimRun, garment: GarmentMesh, body_min_y: float, signed_dist: np.ndarray,
-            queries: BodyQueries, device: str) -> dict:
+            queries: BodyQueries, device: str, initial_signed: np.ndarray | None = None) -> dict:
     """The numbers the checks decide on (all also written to the report)."""
     x = run.positions
     tris = garment.triangles()
@@ -67,6 +80,8 @@ def measure(run: SimRun, garment: GarmentMesh, body_min_y: float, signed_dist: n
         "frames": run.frames,
         "moving_fraction": run.moving_fraction,
         "inside_fraction": float((signed_dist < -Thresholds.inside_depth_m).mean()),
+        "placed_inside_fraction": placed_inside_fraction(garment, initial_signed) if initial_signed is not None
+        else 0.0,
         "body_crossing_fraction": float(queries.segments_through(x[edges[:, 0]], x[edges[:, 1]]).mean()),
         "seam_crossing_fraction": float(queries.segments_through(x[seams[:, 0]], x[seams[:, 1]]).mean())
         if len(seams) else 0.0,
@@ -84,6 +99,7 @@ def decide(run: SimRun, m: dict, t: Thresholds = Thresholds()) -> CheckResult:
         "explosion": run.exploded,
         "timeout": run.timed_out,
         "penetration": m["inside_fraction"] > t.inside_fraction
+        or m.get("placed_inside_fraction", 0.0) > t.placed_inside_fraction
         or m["body_crossing_fraction"] > t.body_crossing_fraction
         or m["seam_crossing_fraction"] > t.seam_crossing_fraction,
         "self-intersection": m["self_crossing_fraction"] > t.self_crossing_fraction,

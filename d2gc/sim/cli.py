@@ -24,7 +24,8 @@ DEFAULT_BODY = Path(__file__).resolve().parents[2] / ".." / "shared" / "garmentc
 
 def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("input", metavar="DESIGN_OR_PATTERN", help="GarmentCode specification JSON (or a design)")
-    p.add_argument("--body", help="body mesh (OBJ/PLY, metres, Y up); default: GarmentCode's mean_all.obj")
+    p.add_argument("--body", help="body mesh (OBJ/PLY, metres, Y up) or body measurements (YAML/JSON: "
+                                  "anny is fitted to them); default: GarmentCode's mean_all.obj")
     p.add_argument("--device", choices=("cpu", "cuda"), default="cpu")
     p.add_argument("--resolution", type=float, default=1.0, metavar="CM", help="target edge length (cm)")
     p.add_argument("-o", "--out", default="drape_out", metavar="DIR", help="output folder")
@@ -56,13 +57,38 @@ def _read_pattern(path: Path):
 
 
 def _read_body(path: Path | None):
+    """(body mesh, fit report or None, diagnostics) for --body."""
+    if path is not None and path.suffix.lower() in (".yaml", ".yml", ".json"):
+        return _fit_body(path)
     from d2gc.sim.bodymesh import BodyMeshError, read_body_mesh
 
     path = path or DEFAULT_BODY
     try:
-        return read_body_mesh(path), []
+        return read_body_mesh(path), None, []
     except BodyMeshError as exc:
-        return None, [make("drape-body-unreadable", f"body mesh {path}: {exc.reason}", Location(str(path)))]
+        return None, None, [make("drape-body-unreadable", f"body mesh {path}: {exc.reason}", Location(str(path)))]
+
+
+def _fit_body(path: Path):
+    from d2gc.spec.body import read_body
+    from d2gc.spec.source import load_path
+
+    doc, diags = load_path(str(path))
+    body = None
+    if doc is not None:
+        body, more = read_body(doc)
+        diags = list(diags) + list(more)
+    if body is None or has_errors(diags):
+        return None, None, list(diags)
+    try:
+        from d2gc.sim.fitted_body import fitted_body
+
+        fit = fitted_body(body)
+    except ImportError as exc:
+        return None, None, list(diags) + [make("drape-simulator-missing",
+                                               f"fitting a body needs anny and torch ({exc})", Location(str(path)),
+                                               missing=str(exc))]
+    return fit.mesh, fit.to_json(), list(diags)
 
 
 class _Progress:
@@ -94,7 +120,7 @@ def drape_command(args: argparse.Namespace, stdout: TextIO = sys.stdout, stderr:
         stderr.write(f"d2gc drape: {src}: no such file\n")
         return EXIT_USAGE
     pattern, diags = _read_pattern(src)
-    body, body_diags = _read_body(Path(args.body) if args.body else None)
+    body, body_fit, body_diags = _read_body(Path(args.body) if args.body else None)
     diags += body_diags
     if pattern is None or body is None or has_errors(diags):
         _print(stderr, diags)
@@ -105,6 +131,7 @@ def drape_command(args: argparse.Namespace, stdout: TextIO = sys.stdout, stderr:
     progress = _Progress(stderr)
     result = drape(pattern, body, DrapeOptions(args.resolution, sim), progress)
     progress.done()
+    result.body_fit = body_fit
     try:
         diags += result.diagnostics + write_drape(result, body, Path(args.out), not args.no_pictures)
     except OSError as exc:

@@ -53,6 +53,7 @@ class DrapeResult:
     checks: CheckResult | None = None
     maps: Maps | None = None
     timings: dict[str, float] = field(default_factory=dict)
+    body_fit: dict | None = None  # set by callers that fitted the body: residuals per measurement
 
     def report(self) -> dict:
         """The JSON report (numbers rounded so that the file is stable to read)."""
@@ -71,6 +72,8 @@ class DrapeResult:
             out.update(frames=self.run.frames, settled=self.run.settled, device=self.run.device)
         if self.checks is not None:
             out["measures"] = {k: (round(v, 6) if isinstance(v, float) else v) for k, v in self.checks.measures.items()}
+        if self.body_fit is not None:
+            out["body_fit"] = self.body_fit
         if self.maps is not None:
             out["panels"] = {p.name: p.to_json() for p in self.maps.panels}
         return out
@@ -110,6 +113,10 @@ def drape(pattern: Pattern, body: BodyMesh, options: DrapeOptions = DrapeOptions
         return DrapeResult(False, "meshing", [_mesh_failure(pattern, exc)], timings=timings)
     timings["meshing_s"] = time.perf_counter() - t0
     try:
+        from d2gc.sim.queries import BodyQueries
+
+        queries = BodyQueries(body.vertices, body.triangles, options.sim.device)
+        initial = queries.signed_distance(garment.positions() * 0.01)
         run = simulate(garment, body, held_vertices(pattern, garment), options.sim, progress)
     except ImportError as exc:
         diag = make("drape-simulator-missing", f"the cloth simulator cannot be loaded ({exc})", Location(),
@@ -117,11 +124,9 @@ def drape(pattern: Pattern, body: BodyMesh, options: DrapeOptions = DrapeOptions
         return DrapeResult(False, "simulator-missing", [diag], garment, timings=timings)
     timings.update(run.timings)
     t1 = time.perf_counter()
-    from d2gc.sim.queries import BodyQueries
-
-    queries = BodyQueries(body.vertices, body.triangles, options.sim.device)
     signed = queries.signed_distance(run.positions) if np.isfinite(run.positions).all() else np.full(len(run.positions), -1.0)
-    checks = decide(run, measure(run, garment, float(body.vertices[:, 1].min()), signed, queries, options.sim.device))
+    checks = decide(run, measure(run, garment, float(body.vertices[:, 1].min()), signed, queries,
+                                 options.sim.device, initial))
     band = options.sim.body_gap + options.sim.particle_radius
     maps = compute_maps(garment, run.positions, signed, band, options.sim.contact_ke)
     timings["checks_s"] = time.perf_counter() - t1

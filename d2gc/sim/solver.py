@@ -57,6 +57,7 @@ class SimOptions:
     settle_cm: float = 0.03
     settle_fraction: float = 0.015
     seed: int = 0
+    cuda_graph: bool = True  # replay each frame as a CUDA graph where Warp can capture it
 
 
 @dataclass
@@ -162,6 +163,56 @@ def _moving_fraction(prev: np.ndarray, now: np.ndarray, opts: SimOptions) -> flo
     return float((step > opts.settle_cm * CM).mean())
 
 
+class _Stepper:
+    """Runs one frame of substeps; on CUDA, replays a captured graph of it when Warp can
+    capture one (two graphs: with and without the height holds), else runs it eagerly."""
+
+    def __init__(self, wp, model, solver, pipeline, contacts, held, held_y, opts: SimOptions):
+        self.wp, self.model, self.solver, self.pipeline, self.contacts = wp, model, solver, pipeline, contacts
+        self.s0, self.s1, self.control = model.state(), model.state(), model.control()
+        self.held, self.held_y, self.opts = held, held_y, opts
+        self.dt = 1.0 / opts.fps / opts.substeps
+        self.keep = float((1.0 - opts.damping) ** (1.0 / opts.substeps))
+        # graphs replay fixed buffers: an even substep count brings s0 back to where it started
+        self.use_graphs = opts.cuda_graph and wp.get_device(opts.device).is_cuda and opts.substeps % 2 == 0
+        self.graphs: dict[bool, object] = {}
+
+    def _substeps(self, holding: bool) -> None:
+        wp = self.wp
+        hold_height, damp = _Kernels.get(wp)
+        for _ in range(self.opts.substeps):
+            self.s0.clear_forces()
+            self.pipeline.collide(self.s0, self.contacts)
+            self.solver.step(self.s0, self.s1, self.control, self.contacts, self.dt)
+            self.s0, self.s1 = self.s1, self.s0
+            if holding and self.held.shape[0]:
+                wp.launch(hold_height, dim=self.held.shape[0],
+                          inputs=[self.s0.particle_q, self.s0.particle_qd, self.held, self.held_y])
+            wp.launch(damp, dim=self.model.particle_count, inputs=[self.s0.particle_qd, self.keep])
+
+    def _graph(self, holding: bool):
+        if holding not in self.graphs:
+            states = (self.s0, self.s1)
+            try:
+                with self.wp.ScopedCapture() as capture:
+                    self._substeps(holding)
+                self.graphs[holding] = capture.graph
+            except Exception:  # a host call inside the solver cannot be captured: run eagerly
+                self.graphs[holding] = None
+            self.s0, self.s1 = states
+        return self.graphs[holding]
+
+    def frame(self, holding: bool) -> None:
+        graph = self._graph(holding) if self.use_graphs else None
+        if graph is None:
+            self._substeps(holding)
+        else:
+            self.wp.capture_launch(graph)
+
+    def positions(self) -> np.ndarray:
+        return self.s0.particle_q.numpy().copy()
+
+
 def simulate(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts: SimOptions,
              progress: Callable[[int, int], None] | None = None) -> SimRun:
     """Sew and drape ``garment`` on ``body``; ``held`` are the vertex ids held at their height."""
@@ -173,28 +224,17 @@ def simulate(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts: SimOp
         model = _build(newton, wp, garment, body, opts)
         solver = SOLVERS[opts.solver](newton, model, opts)
         pipeline = newton.CollisionPipeline(model, soft_contact_gap=opts.body_gap)
-        contacts = pipeline.contacts()
-        s0, s1, control = model.state(), model.state(), model.control()
-        hold_height, damp = _Kernels.get(wp)
         held_ids = wp.array(held.astype(np.int32), dtype=wp.int32)
         held_y = wp.array((garment.positions()[held, 1] * CM).astype(np.float32), dtype=wp.float32)
+        stepper = _Stepper(wp, model, solver, pipeline, pipeline.contacts(), held_ids, held_y, opts)
         t_build = time.perf_counter() - t0
-        dt = 1.0 / opts.fps / opts.substeps
-        keep = float((1.0 - opts.damping) ** (1.0 / opts.substeps))
-        prev = s0.particle_q.numpy().copy()
+        prev = now = stepper.positions()
         frames, settled, exploded, timed_out, moving = 0, False, False, False, 1.0
         t_first = None
         for frame in range(opts.max_frames):
             _gravity(model, wp, frame >= opts.sew_frames)
-            for _ in range(opts.substeps):
-                s0.clear_forces()
-                pipeline.collide(s0, contacts)
-                solver.step(s0, s1, control, contacts, dt)
-                s0, s1 = s1, s0
-                if frame < opts.hold_frames and len(held):
-                    wp.launch(hold_height, dim=len(held), inputs=[s0.particle_q, s0.particle_qd, held_ids, held_y])
-                wp.launch(damp, dim=model.particle_count, inputs=[s0.particle_qd, keep])
-            now = s0.particle_q.numpy().copy()
+            stepper.frame(frame < opts.hold_frames)
+            now = stepper.positions()
             frames = frame + 1
             if t_first is None:
                 t_first = time.perf_counter() - t0 - t_build

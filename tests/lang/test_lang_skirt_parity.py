@@ -109,8 +109,10 @@ def test_every_panel_edge_and_stitch_points_into_the_program():
     assert len(pattern.panel("skirt_front").edges) == 6  # the slit splits both sides
 
 
-def test_unwritten_garments_are_a_diagnostic():
-    design = default_design().with_values({"meta.bottom": "Pants", "meta.upper": None})
+def test_unsupported_option_is_a_diagnostic():
+    # The SIGGRAPH logo's outline is not part of the construction notes: a clear failure, not a crash.
+    design = default_design().with_values({"meta.bottom": "PencilSkirt", "meta.upper": None,
+                                           "pencil-skirt.style_side_cut": "SIGGRAPH_logo"})
     result = compile_design(design, default_body())
     assert result.pattern is None
     assert [d.code for d in result.diagnostics] == ["eval-failed"]

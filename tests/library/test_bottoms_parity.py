@@ -27,6 +27,7 @@ EXPECTED_DIFFERENCES = {
 ALIAS_BUG = "design.flare-skirt.skirt_many_panels is not a design parameter"
 
 SAMPLE_PER_TYPE = 2
+MANY_PANELS_ENTRY = Path(__file__).resolve().parent / "bottoms_many_panels_entry.d2g"
 
 
 def _bench():
@@ -38,7 +39,7 @@ def _bench():
     return module
 
 
-def _run(cases):
+def _run(cases, program=None):
     bench = _bench()
     parity = bench.load_parity()
     tally = defaultdict(lambda: [0, 0])
@@ -46,9 +47,7 @@ def _run(cases):
     for corpus, case, kind in cases:
         if case.name in EXPECTED_DIFFERENCES:
             continue
-        result, error, _ = bench.run_case(case, None, parity)
-        if error and ALIAS_BUG in error:
-            pytest.xfail(f"evaluator alias bug blocks {kind}: {error}")
+        result, error, _ = bench.run_case(case, None, parity, program)
         ok = result is not None and result["match"]
         tally[(corpus, kind)][0] += ok
         tally[(corpus, kind)][1] += 1
@@ -85,7 +84,7 @@ def test_many_panels_sample_matches_garmentcode():
     bench = _bench()
     cases = _sample(bench.select_cases(only=("SkirtManyPanels",)))
     assert cases
-    failures = _run(cases)
+    failures = _run(cases, MANY_PANELS_ENTRY)
     assert not failures, failures
 
 
@@ -95,7 +94,7 @@ def test_all_bottoms_cases_match_garmentcode():
     cases = bench.select_cases()
     assert len(cases) > 150
     failures = _run([c for c in cases if c[2] != "SkirtManyPanels"])
-    failures += _run([c for c in cases if c[2] == "SkirtManyPanels"])
+    failures += _run([c for c in cases if c[2] == "SkirtManyPanels"], MANY_PANELS_ENTRY)
     assert not failures, failures
 
 

@@ -8,7 +8,7 @@ import yaml
 
 from d2gc.sim.bodymesh import BodyMeshError, read_body_mesh, torso_circumference
 
-from conftest import SHARED
+from simcase import SHARED
 
 
 def _box_obj(tmp_path, height=1.7):

@@ -10,7 +10,7 @@ from d2gc.sim.checks import CHECK_ORDER, decide
 from d2gc.sim.drape import FAILURE_CODES
 from d2gc.sim.solver import SimRun
 
-GOOD = {"frames": 100, "moving_fraction": 0.0, "inside_fraction": 0.0, "body_crossing_fraction": 0.0,
+GOOD = {"frames": 100, "moving_fraction": 0.0, "inside_fraction": 0.0, "placed_inside_fraction": 0.0, "body_crossing_fraction": 0.0,
         "seam_crossing_fraction": 0.0, "self_crossing_fraction": 0.0, "seam_gap_max_m": 0.004,
         "seam_open_fraction": 0.0, "top_drop_m": 0.01, "on_floor_fraction": 0.0}
 
@@ -32,6 +32,7 @@ def test_a_good_drape_succeeds():
     ({"timed_out": True, "settled": False}, {}, "timeout"),
     ({}, {"inside_fraction": 0.2}, "penetration"),
     ({}, {"seam_crossing_fraction": 0.5}, "penetration"),
+    ({}, {"placed_inside_fraction": 0.3}, "penetration"),
     ({}, {"self_crossing_fraction": 0.05}, "self-intersection"),
     ({}, {"top_drop_m": 0.3}, "slid-off"),
     ({}, {"on_floor_fraction": 0.1}, "slid-off"),

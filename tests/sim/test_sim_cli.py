@@ -11,7 +11,7 @@ import pytest
 
 from d2gc.sim.cli import configure, drape_command
 
-from conftest import CORPUS, SKIRT_CASE
+from simcase import CORPUS, SKIRT_CASE
 
 
 def _args(*argv):
@@ -58,3 +58,13 @@ def test_full_cli_drape_writes_everything(tmp_path):
     assert code == 0 and "drape ok" in out
     report = json.loads((tmp_path / "report.json").read_text())
     assert report["success"] and (tmp_path / "front_strain.png").exists()
+
+
+def test_body_measurements_with_errors_are_reported_before_fitting(tmp_path):
+    spec = CORPUS / SKIRT_CASE / "specification.json"
+    if not spec.exists():
+        pytest.skip("corpus not available (needs ../shared)")
+    body = tmp_path / "body.yaml"
+    body.write_text("body:\n  height: 170\n")
+    code, _, err = _run(str(spec), "--body", str(body))
+    assert code == 1 and "body-missing-measurement" in err

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 import yaml
 
-from conftest import SHARED
+from simcase import SHARED
 
 
 @pytest.mark.slow

@@ -1,0 +1,28 @@
+"""Helpers of the drape tests: where the shared data lies, corpus patterns read as IR
+with the compiler's reader."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from d2gc.compiler.gcjson import read_pattern
+from d2gc.compiler.ir import Pattern
+
+SHARED = Path(__file__).resolve().parents[2] / ".." / "shared"
+CORPUS = SHARED / "corpus"
+BODY_OBJ = SHARED / "garmentcode" / "bodies" / "mean_all.obj"
+
+# A straight skirt with a waistband, and a shirt with short sleeves: both GarmentCode "ok".
+SKIRT_CASE = "sweep/sweep_skirt.length__0.375"
+SHIRT_CASE = "sweep/sweep_shirt.length__2.0"
+
+
+def load_case(case: str) -> Pattern:
+    path = CORPUS / case / "specification.json"
+    if not path.exists():
+        pytest.skip(f"GarmentCode corpus case {case} not found under {CORPUS} (needs ../shared)")
+    pattern, diags = read_pattern(path.read_text(), str(path))
+    assert pattern is not None, diags
+    return pattern
