@@ -35,8 +35,8 @@
   description: Lint garment library folders - programs, every garment type at its parameter corners, and every design in the folder compiles.
   entry: d2gc lint
   language: python
-  # The folders to lint come from `args:` (default: the repository root); the hook runs
-  # whenever a program, design or body file changes.
+  # The folders to lint are required in `args:` (e.g. args: [garments/, examples/]); without
+  # them the hook stops with a usage error (exit 2). It runs whenever a program, design or
+  # body file changes.
   pass_filenames: false
   files: \.(d2g|ya?ml|json)$
-  args: ["."]

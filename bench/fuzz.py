@@ -255,6 +255,7 @@ def summarize(records: list[dict], n: int, elapsed: float, workers: int, seed: i
         "outcomes": {o: outcomes.get(o, 0) for o in OUTCOMES},
         "shares": {o: round(outcomes.get(o, 0) / n, 4) if n else 0 for o in OUTCOMES},
         NONDETERMINISTIC: sum(1 for r in records if r.get("nondeterministic")),
+        "nondeterministic_designs": sorted(r["i"] for r in records if r.get("nondeterministic"))[:20],
         "top_codes": codes.most_common(15),
         "top_params": params.most_common(15),
         "examples": examples,
@@ -268,7 +269,8 @@ def format_table(report: dict) -> str:
     lines = [f"{'outcome':30} {'designs':>9} {'share':>8}"]
     for outcome, count in report["outcomes"].items():
         lines.append(f"{outcome:30} {count:9d} {100 * count / n:7.2f}%")
-    lines.append(f"{NONDETERMINISTIC:30} {report[NONDETERMINISTIC]:9d}   (of the designs compiled twice)")
+    lines.append(f"{NONDETERMINISTIC:30} {report[NONDETERMINISTIC]:9d}   (of the designs compiled twice)"
+                 + (f": designs {report['nondeterministic_designs']}" if report[NONDETERMINISTIC] else ""))
     lines.append(f"{report['designs']} designs in {report['seconds']} s with {report['workers']} workers: "
                  f"{report['designs_per_second']} designs/s (seed {report['seed']}, "
                  f"time bound {report['timeout_s']:g} s per design)")

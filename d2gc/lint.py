@@ -10,7 +10,9 @@ For a folder, in one pass:
    an error of the design rules) is reported as not built (info). For a built type, each
    parameter it read (the meta ones excepted) is then set, one at a time on the base design,
    to each of its corners (:func:`d2gc.space.corner_values`); parameters first read by such
-   a corner join the sweep, until no new parameter turns up. Every corner must give a pattern
+   a corner join the sweep, until no new parameter turns up. With coverage "each" (the
+   default) a (parameter, corner) pair is compiled once, on the first built type that reads
+   it; with "all" on every built type that reads it. Every corner must give a pattern
    that passes validation; one refused on purpose is reported as an info.
 3. **Component corners**: every component whose parameters all have defaults is built on its
    own, through a generated entry program, with each bool parameter at true and false and
@@ -56,7 +58,14 @@ REFUSALS = frozenset({REFUSAL_CODE}) | _design_codes()
 
 
 def _refused(errors: list[Diagnostic]) -> bool:
-    return bool(errors) and all(d.code in REFUSALS for d in errors)
+    """A refusal on purpose: only fail(...) and design-rule errors, or an error that names the
+    design parameters whose values cannot be built (garment-too-long ...): the contract of
+    issue 5 (:data:`d2gc.space.INFEASIBLE`). Anything else at a corner is a library bug."""
+    if not errors:
+        return False
+    return all(d.code in REFUSALS for d in errors) or any(named_parameters(d) for d in errors)
+
+
 SIBLING_BODY = "body.yaml"
 CORNER_TYPES = {"ratio", "count"}
 
@@ -65,6 +74,9 @@ CORNER_TYPES = {"ratio", "count"}
 class LintOptions:
     bodies: tuple[Body, ...] = ()
     entry_corners: bool = True
+    # "each": every corner of every parameter once, on the first built garment type that reads
+    # it (a few hundred compiles); "all": every corner on every garment type that reads it.
+    coverage: str = "each"
     component_corners: bool = True
 
     def effective_bodies(self) -> tuple[Body, ...]:
@@ -136,7 +148,7 @@ def lint_folder(folder: Path, options: LintOptions = LintOptions()) -> LintResul
     if not program_errors:
         if entry.is_file() and options.entry_corners:
             for body in options.effective_bodies():
-                _entry_corners(entry, folder, body, result)
+                _entry_corners(entry, folder, body, result, options.coverage)
         if options.component_corners:
             _component_corners(folder, programs, result)
     _documents(folder, documents, entry if entry.is_file() else None, result)
@@ -155,6 +167,7 @@ class _Sweep:
     folder: Path
     body: Body
     result: LintResult
+    covered: set | None = None  # (parameter, corner) pairs already compiled, for coverage "each"
 
     def compile(self, design: Design) -> tuple[CompileResult, set[str]]:
         rules = [d for d in apply_rules(design, self.body) if d.is_error]
@@ -167,8 +180,8 @@ class _Sweep:
         return compiled, set(recording.reads)
 
 
-def _entry_corners(entry: Path, folder: Path, body: Body, result: LintResult) -> None:
-    sweep = _Sweep(entry, folder, body, result)
+def _entry_corners(entry: Path, folder: Path, body: Body, result: LintResult, coverage: str = "each") -> None:
+    sweep = _Sweep(entry, folder, body, result, set() if coverage == "each" else None)
     for garment_type in garment_types():
         if all(part is None for part in garment_type):
             continue  # no garment at all: the empty design, refused by the design rules
@@ -197,11 +210,16 @@ def _sweep_corners(sweep: _Sweep, base: Design, label: str, reads: set[str]) -> 
         for value in corner_values(BY_PATH[path]):
             if value == base[path] and type(value) is type(base[path]):
                 continue
+            key = (path, type(value).__name__, value)
+            if sweep.covered is not None:
+                if key in sweep.covered:
+                    continue
+                sweep.covered.add(key)
             compiled, more = sweep.compile(base.with_values({path: value}))
             errors = [d for d in compiled.diagnostics if d.is_error]
             if _refused(errors):
                 sweep.result.diagnostics.append(make(
-                    "lint-corner-refused", f"{label}: {path} = {value!r} is refused by the program: "
+                    "lint-corner-refused", f"{label}: {path} = {value!r} is refused: "
                     f"{errors[0].message}", errors[0].location, garment_type=label, param=path, value=value,
                     body=sweep.body.name, first=errors[0].message))
             elif errors:
@@ -253,7 +271,6 @@ def _literal(value: Value) -> str:
 
 def _component_corners(folder: Path, programs: list[Path], result: LintResult) -> None:
     with tempfile.TemporaryDirectory(prefix="d2gc-lint-") as tmp:
-        wrapper = Path(tmp) / library.ENTRY_FILE
         for path in programs:
             program, _ = library.parse_file(path, str(path))
             if program is None:
@@ -261,14 +278,17 @@ def _component_corners(folder: Path, programs: list[Path], result: LintResult) -
             for decl in program.definitions():
                 if isinstance(decl, ast.ComponentDecl) and decl.params and \
                         all(p.default is not None for p in decl.params):
-                    _one_component(folder, path, decl, wrapper, result)
+                    _one_component(folder, path, decl, Path(tmp), result)
 
 
-def _one_component(folder: Path, path: Path, decl: ast.ComponentDecl, wrapper: Path, result: LintResult) -> None:
+def _one_component(folder: Path, path: Path, decl: ast.ComponentDecl, tmp: Path, result: LintResult) -> None:
     where = decl.span.location(str(path))
     import_path = path.resolve().relative_to(folder.resolve()).as_posix()
     for param in decl.params:
         for value in _parameter_corners(param):
+            # a new file each time: parsed programs are cached by path, size and mtime, and two
+            # wrappers of the same size can be written within the mtime's resolution
+            wrapper = tmp / f"corner_{result.compiles}.d2g"
             wrapper.write_text(f'import "{import_path}" as target\n'
                                f"component {ENTRY_COMPONENT}() {{\n"
                                f"  let instance = target.{decl.name}({param.name}: {_literal(value)})\n}}\n",
@@ -277,7 +297,12 @@ def _one_component(folder: Path, path: Path, decl: ast.ComponentDecl, wrapper: P
                                       program=wrapper, name="lint")
             result.compiles += 1
             errors = [d for d in compiled.diagnostics if d.is_error]
-            if errors:
+            if _refused(errors):
+                result.diagnostics.append(make(
+                    "lint-corner-refused", f"{decl.name}({param.name}: {_literal(value)}) is refused: "
+                    f"{errors[0].message}", where, garment_type=decl.name, param=param.name, value=value,
+                    first=errors[0].message))
+            elif errors:
                 first = errors[0]
                 at = where if first.location.file in (None, str(wrapper), wrapper.name) else first.location
                 result.diagnostics.append(make(

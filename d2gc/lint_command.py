@@ -39,6 +39,9 @@ def configure_lint(p: argparse.ArgumentParser) -> None:
     p.add_argument("--body", action="append", metavar="FILE",
                    help="compile the corners on this body too (repeatable; default: the mean body)")
     p.add_argument("--no-corners", action="store_true", help="skip the parameter-corner sweeps (faster)")
+    p.add_argument("--coverage", choices=("each", "all"), default="each",
+                   help="each: every parameter corner once, on the first garment type that reads it (default); "
+                        "all: on every garment type that reads it (exhaustive, slow)")
     p.add_argument("-o", "--output", help="write the report to this file (default: standard output)")
 
 
@@ -55,7 +58,7 @@ def run_lint(args: argparse.Namespace, streams: Streams) -> int:
             return EXIT_USAGE
         bodies.append(body)
     options = LintOptions(bodies=tuple(bodies), entry_corners=not args.no_corners,
-                          component_corners=not args.no_corners)
+                          component_corners=not args.no_corners, coverage=args.coverage)
     result = lint_paths(args.folders, options)
     least = RANKS[args.min_severity or DEFAULT_MIN_SEVERITY[args.format]]
     shown = [d for d in result.diagnostics if d.severity.rank <= least]
@@ -86,9 +89,10 @@ def format_lint_text(result: LintResult, shown: list[Diagnostic]) -> str:
             sources[d.location.file] = _source(d.location.file)
         lines.append(format_text(d, sources[d.location.file]))
     s = result.summary()
-    types = ", ".join(s["built_garment_types"]) or "none"
+    built = s["built_garment_types"]
+    types = ", ".join(built[:4]) + (f" and {len(built) - 4} more" if len(built) > 4 else "") if built else "none"
     lines.append(f"linted {s['programs']} program(s) and {s['documents']} document(s) with {s['compiles']} "
-                 f"compile(s) in {s['seconds']:.1f} s; garment types built: {types}")
+                 f"compile(s) in {s['seconds']:.1f} s; {len(built)} garment type(s) built: {types}")
     lines.append(f"{s['errors']} error(s), {s['warnings']} warning(s), {s['infos']} info(s)"
                  + (f" ({len(result.diagnostics) - len(shown)} not shown)" if len(shown) < len(result.diagnostics)
                     else ""))

@@ -25,6 +25,7 @@ TABLE_MODULES: tuple[str, ...] = (
     "d2gc.codes.body",
     "d2gc.codes.pattern",
     "d2gc.codes.lang",
+    "d2gc.codes.garment",
     "d2gc.codes.sim",
     "d2gc.codes.lint",
 )

@@ -11,7 +11,8 @@ CODES = (
          design (ctx.garment_type, ctx.param = ctx.value on the default design) gave an
          error: ctx.codes lists the codes, ctx.first is the first message, and the location is
          the place in the program that reported it. A parameter range that GarmentCode allows
-         must compile or be refused with a diagnostic that the program raises on purpose.""",
+         must compile, or be refused on purpose: by fail(...), by a design rule, or by an error
+         that names the design parameters involved (ctx.params is empty here).""",
          "Compile that design (`d2gc compile`) to see every diagnostic; fix the program for that value, "
          "or make it refuse the value with fail(...) naming the parameter."),
     code("lint-component-corner-fails", "error", "A component fails at a corner of its own parameters",
@@ -37,8 +38,9 @@ CODES = (
          "Nothing to do, unless the library should build this garment type."),
     code("lint-corner-refused", "info", "The program refuses a corner of the parameter space on purpose",
          """At this corner (ctx.garment_type, ctx.param = ctx.value on the default design) the
-         program stopped at a fail(...) (eval-failed), or a design rule refused the combination
-         (design-empty ...), with the message in ctx.first: it is known not to be buildable. The lint does not fail for it; the refusal should name
+         program stopped at a fail(...) (eval-failed), a design rule refused the combination
+         (design-empty ...), or an error named the design parameters that cannot be built
+         together (garment-too-long ...), with the message in ctx.first. The lint does not fail for it; the refusal should name
          the parameter and, where one exists, a value that works.""",
          "Nothing to do if the refusal is intended; otherwise make the program build that value."),
     code("lint-no-entry", "warning", "The folder has programs but no entry program",

@@ -498,3 +498,4 @@ __all__ = ["REGISTRY", "Builtin", "BuiltinError", "ProgramFailure", "GeometryErr
 from d2gc.compiler import builtins_bottoms  # noqa: E402,F401  (registers the bottoms built-ins)
 from d2gc.compiler import builtins_sleeves  # noqa: E402,F401  (registers sleeve built-ins)
 from d2gc.compiler import builtins_upper  # noqa: E402,F401  (registers upper-garment built-ins)
+from d2gc.compiler import builtins_garment  # noqa: E402,F401  (registers whole-garment checks: reject, fact, fmt)

@@ -367,14 +367,81 @@ def _gauss(f: Callable[[float], float], a: float, b: float) -> float:
     return half * sum(w * f(mid + half * x) for x, w in _GL_NODES)
 
 
-def _integrate(f: Callable[[float], float], a: float, b: float, tol: float, depth: int = 0) -> float:
-    """Adaptive 10-point Gauss-Legendre: split until the two halves agree with the whole."""
-    whole = _gauss(f, a, b)
+def _integrate(f: Callable[[float], float], a: float, b: float, tol: float, depth: int = 0,
+               whole: float | None = None) -> float:
+    """Adaptive 10-point Gauss-Legendre: split until the two halves agree with the whole.
+    ``whole`` is the rule over [a, b] when the caller has it already (a half of the level
+    above): the same numbers as recomputing it, a third less work."""
+    if whole is None:
+        whole = _gauss(f, a, b)
     mid = (a + b) / 2
     left, right = _gauss(f, a, mid), _gauss(f, mid, b)
     if abs(left + right - whole) <= tol or depth >= 30:
         return left + right
-    return _integrate(f, a, mid, tol / 2, depth + 1) + _integrate(f, mid, b, tol / 2, depth + 1)
+    return _integrate(f, a, mid, tol / 2, depth + 1, left) + _integrate(f, mid, b, tol / 2, depth + 1, right)
+
+
+def _cubic_gauss(d: tuple[float, ...], a: float, b: float) -> float:
+    """:func:`_gauss` of the speed |B'(t)| of a cubic whose control differences are
+    ``d = (d0x, d0y, d1x, d1y, d2x, d2y)``, inlined: the same operations in the same order as
+    ``norm(bezier_derivative(ctrl, t))``, so the same bits, without four calls per node."""
+    d0x, d0y, d1x, d1y, d2x, d2y = d
+    half, mid = (b - a) / 2, (a + b) / 2
+    terms = []
+    for x, w in _GL_NODES:
+        t = mid + half * x
+        s = 1.0 - t
+        p, q, r = 3 * s * s, 6 * s * t, 3 * t * t
+        terms.append(w * _hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y))
+    return half * sum(terms)
+
+
+def _cubic_integrate(d: tuple[float, ...], a: float, b: float, tol: float, depth: int = 0,
+                     whole: float | None = None) -> float:
+    """:func:`_integrate` specialised to :func:`_cubic_gauss` (same splitting, same bits)."""
+    if whole is None:
+        whole = _cubic_gauss(d, a, b)
+    mid = (a + b) / 2
+    left, right = _cubic_gauss(d, a, mid), _cubic_gauss(d, mid, b)
+    if abs(left + right - whole) <= tol or depth >= 30:
+        return left + right
+    return (_cubic_integrate(d, a, mid, tol / 2, depth + 1, left)
+            + _cubic_integrate(d, mid, b, tol / 2, depth + 1, right))
+
+
+def _cubic_differences(ctrl: Sequence[Point2]) -> tuple[float, ...]:
+    c0, c1, c2, c3 = ctrl
+    return (c1[0] - c0[0], c1[1] - c0[1], c2[0] - c1[0], c2[1] - c1[1], c3[0] - c2[0], c3[1] - c2[1])
+
+
+_hypot = math.hypot
+
+#: Memo of cubic arc lengths by (controls, t0, t1), emptied per compile (:func:`clear_caches`).
+#: Keys compare by value: a length does not depend on the sign of a zero coordinate, and an
+#: int control equals its float in every operation above, so equal keys give equal bits.
+_LENGTHS: dict[tuple, float] = {}
+#: Memo of :func:`sample_edge` results, keyed by the ``repr`` of the inputs (points can carry
+#: the sign of a zero, so only identical inputs share an entry).
+_SAMPLES: dict[tuple, tuple[Point2, ...]] = {}
+_CACHE_LIMIT = 200_000
+
+
+def clear_caches() -> None:
+    """Forget memoised lengths and samples (the compiler calls this once per compile)."""
+    _LENGTHS.clear()
+    _SAMPLES.clear()
+    _PARAMS.clear()
+
+
+def _cubic_length(ctrl: Sequence[Point2], t0: float, t1: float) -> float:
+    key = (ctrl[0], ctrl[1], ctrl[2], ctrl[3], t0, t1)
+    value = _LENGTHS.get(key)
+    if value is None:
+        value = _cubic_integrate(_cubic_differences(ctrl), t0, t1, LENGTH_TOL)
+        if len(_LENGTHS) >= _CACHE_LIMIT:
+            _LENGTHS.clear()
+        _LENGTHS[key] = value
+    return value
 
 
 def bezier_length(ctrl: Sequence[Point2], t0: float = 0.0, t1: float = 1.0) -> float:
@@ -383,7 +450,7 @@ def bezier_length(ctrl: Sequence[Point2], t0: float = 0.0, t1: float = 1.0) -> f
         return 0.0
     if len(ctrl) == 3:
         return quadratic_length(ctrl, t0, t1)
-    return _integrate(lambda t: norm(bezier_derivative(ctrl, t)), t0, t1, LENGTH_TOL)
+    return _cubic_length(ctrl, t0, t1)
 
 
 # --------------------------------------------------------------------------------------
@@ -457,7 +524,10 @@ def edge_length_between(start: Point2, end: Point2, curvature: Curvature | None,
 def edge_inverse_length(start: Point2, end: Point2, curvature: Curvature | None, s: float) -> float:
     """GarmentCode's "ilength": the parameter where the arc length from the start equals s.
     Exactly 0 for s = 0 and 1 for s = length; GeometryError outside [0, length]."""
-    total = edge_length(start, end, curvature)
+    return _inverse_length(start, end, curvature, s, edge_length(start, end, curvature))
+
+
+def _inverse_length(start: Point2, end: Point2, curvature: Curvature | None, s: float, total: float) -> float:
     if s == 0:
         return 0.0
     if s == total:
@@ -472,6 +542,7 @@ def edge_inverse_length(start: Point2, end: Point2, curvature: Curvature | None,
 
 def _invert_length(ctrl: Sequence[Point2], s: float, total: float) -> float:
     """Safeguarded Newton on L(t) − s = 0 (monotone L), bracketed by bisection."""
+    speed_at = _cubic_speed(ctrl) if len(ctrl) == 4 else (lambda t: norm(bezier_derivative(ctrl, t)))
     lo, hi = 0.0, 1.0
     t = s / total
     for _ in range(100):
@@ -482,12 +553,24 @@ def _invert_length(ctrl: Sequence[Point2], s: float, total: float) -> float:
             hi = t
         else:
             lo = t
-        speed = norm(bezier_derivative(ctrl, t))
+        speed = speed_at(t)
         step = t - err / speed if speed > 0 else -1.0
         t = step if lo < step < hi else (lo + hi) / 2
         if hi - lo < 1e-16:
             return t
     return t
+
+
+def _cubic_speed(ctrl: Sequence[Point2]) -> Callable[[float], float]:
+    """``norm(bezier_derivative(ctrl, t))`` of a cubic with the differences taken once."""
+    d0x, d0y, d1x, d1y, d2x, d2y = _cubic_differences(ctrl)
+
+    def speed(t: float) -> float:
+        s = 1.0 - t
+        a, b, c = 3 * s * s, 6 * s * t, 3 * t * t
+        return _hypot(a * d0x + b * d1x + c * d2x, a * d0y + b * d1y + c * d2y)
+
+    return speed
 
 
 def sample_edge(
@@ -497,13 +580,83 @@ def sample_edge(
     parameter (angle for arcs) or, with ``by_length``, uniform in arc length."""
     if n < 1:
         raise GeometryError("sample-count-too-small", n=n)
+    if curvature is None:
+        points = [lerp_point(start, end, k / n) for k in range(n + 1)]
+        points[0], points[-1] = (float(start[0]), float(start[1])), (float(end[0]), float(end[1]))
+        return tuple(points)
+    key = (repr((start, end, curvature.kind, curvature.params)), n, by_length)
+    points = _SAMPLES.get(key)
+    if points is None:
+        points = _sample_curve(start, end, curvature, n, by_length)
+        if len(_SAMPLES) >= _CACHE_LIMIT:
+            _SAMPLES.clear()
+        _SAMPLES[key] = points
+    return points
+
+
+def _sample_curve(start: Point2, end: Point2, curvature: Curvature, n: int, by_length: bool
+                  ) -> tuple[Point2, ...]:
+    """:func:`sample_edge` of a curve: the points :func:`edge_point` gives at the same
+    parameters, with the arc (or the control polygon) set up once instead of per point."""
+    _check_curvature(curvature)
     ts = [k / n for k in range(n + 1)]
-    if by_length and curvature is not None and curvature.kind != "circle":
-        total = edge_length(start, end, curvature)
-        ts = [0.0] + [edge_inverse_length(start, end, curvature, total * k / n) for k in range(1, n)] + [1.0]
-    points = [edge_point(start, end, curvature, t) for t in ts]
+    if curvature.kind == "circle":
+        centre, r, theta, delta = _svg_arc(start, end, *curvature.params)
+        points = [(r * math.cos(angle) + centre[0], r * math.sin(angle) + centre[1])
+                  for angle in (math.radians(theta + t * delta) for t in ts)]
+    else:
+        ctrl = bezier_controls(start, end, curvature)
+        if by_length:
+            ts = _length_params(ctrl, n)
+        points = [bezier_point(ctrl, t) for t in ts]
     points[0], points[-1] = (float(start[0]), float(start[1])), (float(end[0]), float(end[1]))
     return tuple(points)
+
+
+#: Memo of arc-length-uniform parameters by curve shape (see :func:`_shape_key`), per compile.
+_PARAMS: dict[tuple, tuple[float, ...]] = {}
+
+
+def _shape_key(ctrl: Sequence[Point2]) -> tuple:
+    """What the arc length L(t) of a Bézier depends on, up to mirroring.
+
+    A cubic's L(t) is computed from the control differences only, and negating every x (or
+    every y) difference negates each sum of products exactly (IEEE rounding is symmetric) and
+    leaves hypot unchanged: a curve and its mirror image get the same parameters, bit for bit.
+    The x and y differences are turned so that the first non-zero one is positive. A quadratic
+    is keyed by its control points as they are."""
+    if len(ctrl) == 3:
+        return (ctrl[0], ctrl[1], ctrl[2])
+    d0x, d0y, d1x, d1y, d2x, d2y = _cubic_differences(ctrl)
+    if (d0x or d1x or d2x) < 0:
+        d0x, d1x, d2x = -d0x, -d1x, -d2x
+    if (d0y or d1y or d2y) < 0:
+        d0y, d1y, d2y = -d0y, -d1y, -d2y
+    return (d0x, d0y, d1x, d1y, d2x, d2y)
+
+
+def _length_params(ctrl: Sequence[Point2], n: int) -> list[float]:
+    """Parameters 0, t_1 .. t_{n-1}, 1 where the arc length is k/n of the total (ilength)."""
+    key = (_shape_key(ctrl), n)
+    cached = _PARAMS.get(key)
+    if cached is None:
+        total = bezier_length(ctrl)
+        cached = (0.0, *(_ctrl_inverse_length(ctrl, total * k / n, total) for k in range(1, n)), 1.0)
+        if len(_PARAMS) >= _CACHE_LIMIT:
+            _PARAMS.clear()
+        _PARAMS[key] = cached
+    return list(cached)
+
+
+def _ctrl_inverse_length(ctrl: Sequence[Point2], s: float, total: float) -> float:
+    """:func:`_inverse_length` of a Bézier given by its controls (same branches)."""
+    if s == 0:
+        return 0.0
+    if s == total:
+        return 1.0
+    if s < 0 or s > total:
+        raise GeometryError("length-outside-edge", length=s, edge_length=total)
+    return _invert_length(ctrl, s, total)
 
 
 # --------------------------------------------------------------------------------------

@@ -5,12 +5,15 @@ The roots are the folder of an explicitly named entry program, the folders given
 bands`` names a file relative to a root; absolute paths, ``..`` components and links that
 resolve outside every root are refused (``import-outside-library``), so a program can never
 read an arbitrary file. Parsed files are cached per process by path, size and mtime, so the
-built-in library is parsed once.
+built-in library is parsed once; a whole clean load (entry + imports) is cached too, and reused
+while one ``os.stat`` per file and per import lookup shows nothing changed (no pathlib work,
+no parsing), so a compile of the built-in library costs a few dozen system calls.
 """
 
 from __future__ import annotations
 
 import difflib
+import os
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 
@@ -74,12 +77,17 @@ def display_name(path: Path, roots: tuple[Path, ...]) -> str:
     return str(path)
 
 
-def resolve_import(spec: str, roots: tuple[Path, ...], location: Location) -> tuple[Path | None, Diagnostic | None]:
+def resolve_import(spec: str, roots: tuple[Path, ...], location: Location, probes: list[str] | None = None
+                   ) -> tuple[Path | None, Diagnostic | None]:
+    """The file an import names (first root that has it), or the diagnostic why there is none.
+    ``probes`` collects every path looked at, for the load cache."""
     pure = PurePosixPath(spec)
     if pure.is_absolute() or ".." in pure.parts or spec.startswith(("~", "\\")) or ":" in spec:
         return None, make("import-outside-library", f"import {spec!r} leaves the library", location,
                           path=spec, roots=[str(r) for r in roots])
     for root in roots:
+        if probes is not None:
+            probes.append(str(root / pure))
         candidate = (root / pure).resolve()
         if not candidate.is_relative_to(root):
             return None, make("import-outside-library", f"import {spec!r} leads outside the library "
@@ -92,17 +100,44 @@ def resolve_import(spec: str, roots: tuple[Path, ...], location: Location) -> tu
                       hint=f"did you mean {' or '.join(close)}?" if close else None)
 
 
+#: clean loads by (entry, roots): (the stat signature of every path looked at, the result)
+_LOADED: dict[tuple, tuple[tuple, "LoadedProgram"]] = {}
+
+
+def _signature(path: str):
+    """What must stay the same for a cached load to hold: existence, inode, size, mtime.
+    ``os.stat`` follows links, so a link moved to another file changes the inode."""
+    try:
+        st = os.stat(path)
+    except OSError:
+        return None
+    return (st.st_ino, st.st_size, st.st_mtime_ns)
+
+
 def load(entry: Path, roots: tuple[Path, ...]) -> LoadedProgram:
-    """Parse the entry file and everything it imports; report every problem found."""
+    """Parse the entry file and everything it imports; report every problem found.
+    A load without problems is reused while no file it read or looked for changed."""
+    key = (str(entry), roots)
+    cached = _LOADED.get(key)
+    if cached is not None and all(_signature(path) == sig for path, sig in cached[0]):
+        return cached[1]
+    probes: list[str] = [str(entry)]
     result = LoadedProgram(entry=None)
-    result.entry = _load(entry.resolve(), roots, result, stack=())
+    result.entry = _load(entry.resolve(), roots, result, stack=(), probes=probes)
+    if result.diagnostics or result.entry is None:
+        _LOADED.pop(key, None)
+    else:
+        if len(_LOADED) > 64:
+            _LOADED.clear()
+        _LOADED[key] = (tuple((path, _signature(path)) for path in dict.fromkeys(probes)), result)
     return result
 
 
-def _load(path: Path, roots, result: LoadedProgram, stack: tuple[str, ...]) -> Module | None:
+def _load(path: Path, roots, result: LoadedProgram, stack: tuple[str, ...], probes: list[str]) -> Module | None:
     name = display_name(path, roots)
     if name in result.modules:
         return result.modules[name]
+    probes.append(str(path))
     program, problems = parse_file(path, name)
     result.diagnostics.extend(problems)
     if program is None:
@@ -111,7 +146,7 @@ def _load(path: Path, roots, result: LoadedProgram, stack: tuple[str, ...]) -> M
     result.modules[name] = module
     for imp in program.imports():
         location = imp.span.location(name)
-        target, problem = resolve_import(imp.path, roots, location)
+        target, problem = resolve_import(imp.path, roots, location, probes)
         if problem is not None:
             result.diagnostics.append(problem)
             continue
@@ -120,7 +155,7 @@ def _load(path: Path, roots, result: LoadedProgram, stack: tuple[str, ...]) -> M
             result.diagnostics.append(make("import-cycle", f"{name} imports {target_name}, which imports it back",
                                            location, cycle=list(stack) + [name, target_name]))
             continue
-        imported = _load(target, roots, result, stack + (name,))
+        imported = _load(target, roots, result, stack + (name,), probes)
         if imported is not None:
             module.imports[imp.alias] = imported
     return module

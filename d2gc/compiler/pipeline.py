@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Iterable
 
 from d2gc.compiler import check as checker
+from d2gc.compiler import geometry
 from d2gc.compiler import library
 from d2gc.compiler.evaluate import Limits, evaluate
 from d2gc.compiler.ir import Pattern
@@ -65,6 +66,7 @@ def compile_design(design: Design, body: Body, *, library_dirs: Iterable[str | P
     (closed simple loops, stitches); its diagnostics point at the program spans through each
     panel's, edge's and stitch's provenance. The pattern is returned even when validation fails,
     so that a caller can write it marked invalid; ``CompileResult.ok`` is then false."""
+    geometry.clear_caches()  # memoised curve lengths and samples live for one compile
     entry = Path(program) if program is not None else library.BUILTIN_LIBRARY / library.ENTRY_FILE
     roots = library.library_roots(library_dirs, entry if program is not None else None)
     loaded, diagnostics = load_checked(entry, roots)

@@ -8,6 +8,7 @@ Expected failures come back as diagnostics, never as exceptions.
 
 from __future__ import annotations
 
+import json
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -144,7 +145,7 @@ def write_drape(result: DrapeResult, body: BodyMesh, out_dir: Path, pictures: bo
     report = result.report()
     if result.garment is None or result.run is None:
         out_dir.mkdir(parents=True, exist_ok=True)
-        (out_dir / "report.json").write_text(__import__("json").dumps(report, indent=2, sort_keys=True) + "\n")
+        (out_dir / "report.json").write_text(json.dumps(report, indent=2, sort_keys=True) + "\n")
         return diags
     if pictures:
         diags += _write_pictures(result, body, out_dir)

@@ -161,7 +161,10 @@ def self_crossing_edges(points: np.ndarray, triangles: np.ndarray, seam_pairs: n
     edges = mesh_edges(triangles)
     rep = seam_representatives(len(points), seam_pairs)
     mesh = _mesh(wp, points, triangles, device)
-    arr = lambda x: wp.array(np.ascontiguousarray(x).astype(np.int32), dtype=wp.int32, device=device)
+
+    def arr(x):
+        return wp.array(np.ascontiguousarray(x).astype(np.int32), dtype=wp.int32, device=device)
+
     out = wp.zeros(len(edges), dtype=wp.int32, device=device)
     wp.launch(edge_tri_crossings, dim=len(edges),
               inputs=[mesh.id, mesh.points, arr(triangles.flatten()), arr(rep), arr(edges[:, 0]), arr(edges[:, 1]), out],

@@ -56,6 +56,9 @@ class SimOptions:
     # static: fewer than settle_fraction of the vertices move more than settle_cm in a frame
     settle_cm: float = 0.03
     settle_fraction: float = 0.015
+    # measured over a window of frames (net motion / window): contact jitter that goes back
+    # and forth does not count, a slow slide does
+    settle_window: int = 10
     seed: int = 0
     cuda_graph: bool = True  # replay each frame as a CUDA graph where Warp can capture it
 
@@ -158,8 +161,9 @@ def _gravity(model, wp, on: bool):
     model.gravity.assign(wp.array(g, dtype=wp.vec3, device=model.device))
 
 
-def _moving_fraction(prev: np.ndarray, now: np.ndarray, opts: SimOptions) -> float:
-    step = np.linalg.norm(now - prev, axis=1)
+def _moving_fraction(before: np.ndarray, now: np.ndarray, frames_between: int, opts: SimOptions) -> float:
+    """Share of vertices moving faster than settle_cm per frame, on average over the frames."""
+    step = np.linalg.norm(now - before, axis=1) / max(frames_between, 1)
     return float((step > opts.settle_cm * CM).mean())
 
 
@@ -229,6 +233,7 @@ def simulate(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts: SimOp
         stepper = _Stepper(wp, model, solver, pipeline, pipeline.contacts(), held_ids, held_y, opts)
         t_build = time.perf_counter() - t0
         prev = now = stepper.positions()
+        history = [prev]  # positions of the last settle_window frames
         frames, settled, exploded, timed_out, moving = 0, False, False, False, 1.0
         t_first = None
         for frame in range(opts.max_frames):
@@ -243,9 +248,10 @@ def simulate(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts: SimOp
             if not np.isfinite(now).all() or np.abs(now).max() > 10.0:
                 exploded = True
                 break
-            moving = _moving_fraction(prev, now, opts)
+            history = (history + [now])[-(opts.settle_window + 1):]
+            moving = _moving_fraction(history[0], now, len(history) - 1, opts)
             prev = now
-            if frame >= opts.hold_frames and moving < opts.settle_fraction:
+            if frame >= opts.hold_frames + opts.settle_window and moving < opts.settle_fraction:
                 settled = True
                 break
             if time.perf_counter() - t0 > opts.timeout_s:

@@ -10,6 +10,8 @@ unclosed braces), a hint that says what to write instead.
 
 from __future__ import annotations
 
+import re
+
 from functools import lru_cache
 from importlib import resources
 
@@ -188,9 +190,14 @@ def _number(token: Token) -> ast.Number:
     return ast.Number(value, "cm" if unit == "mm" else unit, is_integer and unit != "mm", _tok_span(token))
 
 
+_ESCAPES = {"\\": "\\", '"': '"', "n": "\n", "t": "\t"}
+_ESCAPE = re.compile(r"\\(.)", re.DOTALL)
+
+
 def _unescape(token: Token) -> str:
+    """Strings know four escapes (backslash, quote, n, t); any other backslash stays as written."""
     body = str(token)[1:-1]
-    return body.encode("utf-8").decode("unicode_escape") if "\\" in body else body
+    return _ESCAPE.sub(lambda m: _ESCAPES.get(m.group(1), m.group(0)), body) if "\\" in body else body
 
 
 @v_args(meta=True)

@@ -61,7 +61,10 @@ def test_mean_all_girths_agree_with_its_measurements(body_obj_path):
     meas = yaml.safe_load((SHARED / "garmentcode" / "bodies" / "mean_all.yaml").read_text())["body"]
     assert body.height * 100 == pytest.approx(meas["height"], abs=2.0)
     floor = body.vertices[:, 1].min()
-    girth = lambda lo, hi: np.array([torso_circumference(body, floor + y) for y in np.linspace(lo, hi, 25)]) * 100
+
+    def girth(lo, hi):
+        return np.array([torso_circumference(body, floor + y) for y in np.linspace(lo, hi, 25)]) * 100
+
     # hips: the fullest girth below the waist; waist: the narrowest; bust: the fullest above it
     assert girth(0.80, 1.00).max() == pytest.approx(meas["hips"], abs=1.0)
     assert girth(1.00, 1.20).min() == pytest.approx(meas["waist"], abs=1.0)

@@ -90,10 +90,8 @@ def test_parser_targets_take_every_seed_and_hostile_input(fuzz_parsers):
         fuzz_parsers.one_input(data)  # raises for a finding
 
 
-# Found by this target: the garment parser's string unescaping (d2gc/spec/parse.py, _unescape
-# through Python's unicode_escape codec) raises lark's VisitError on a malformed escape
-# instead of reporting a syntax error. Strict: once it is fixed this fails, and the marker goes.
-@pytest.mark.xfail(strict=True, reason="parse_program raises VisitError on a bad \\u / \\x / \\N escape")
+# Found by this target: the garment parser's string unescaping once went through Python's
+# unicode_escape codec and raised on a malformed escape. Unknown escapes now stay as written.
 @pytest.mark.parametrize("program", [b'const A = "\\u"', b'const A = "\\x4"', b'const A = "\\N{nope}"'])
 def test_bad_string_escapes_are_syntax_errors(fuzz_parsers, program):
     fuzz_parsers.one_input(b"\x04" + program)

@@ -259,3 +259,17 @@ def test_pre_commit_hooks_definition():
         re.compile(hook.get("files", ""))
     assert re.search(by_id["d2gc-check"]["files"], "garments/skirt.d2g")
     assert by_id["d2gc-lint"]["pass_filenames"] is False
+
+
+def test_coverage_each_compiles_a_corner_once_and_all_on_every_type(tube_library):
+    entry = tube_library / "garment.d2g"
+    text = entry.read_text(encoding="utf-8")
+    two_types = text.replace('"Skirt2" => parts.Tube()', '"Skirt2" => parts.Tube()\n    "Pants" => parts.Tube()')
+    assert two_types != text
+    entry.write_text(two_types, encoding="utf-8")
+    each = lint_paths([tube_library], LintOptions(component_corners=False, coverage="each"))
+    every = lint_paths([tube_library], LintOptions(component_corners=False, coverage="all"))
+    assert each.built_types == every.built_types == ["-+-+Pants", "-+-+Skirt2"]
+    assert each.ok and every.ok
+    # the second type repeats the first one's corners (skirt.length and skirt.ruffle, 2 each)
+    assert every.compiles - each.compiles == 4
