@@ -47,6 +47,18 @@ def load_body_option(path: str | None) -> tuple[Body | None, list[Diagnostic]]:
     return body, problems + found
 
 
+# --- drape (the simulator is imported only when a drape runs) ----------------------------
+
+def _configure_drape(p: argparse.ArgumentParser) -> None:
+    from d2gc.sim.cli import configure
+    configure(p)
+
+
+def _drape(args: argparse.Namespace, streams: Streams) -> int:
+    from d2gc.sim.cli import drape_command
+    return drape_command(args, streams.stdout, streams.stderr)
+
+
 # --- validate ----------------------------------------------------------------------------
 
 def _configure_validate(p: argparse.ArgumentParser) -> None:
@@ -159,6 +171,8 @@ COMMANDS: tuple[Command, ...] = (
             compile_command.configure_compile, compile_command.run_compile),
     Command("check", "lint garment programs (syntax, names, types and units, bounds)",
             compile_command.configure_check, compile_command.run_check),
+    Command("drape", "drape a design or a GarmentCode pattern on a body (Newton cloth on Warp)",
+            _configure_drape, _drape),
     Command("validate", "check design and body files (exit 0 clean, 1 errors, 2 usage/I/O)",
             _configure_validate, _validate),
     Command("normalize", "write the effective full design (plain or GarmentCode format)",

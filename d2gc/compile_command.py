@@ -106,15 +106,36 @@ def compile_job(job: Job, args: argparse.Namespace, option_body: Body | None) ->
         return Outcome(str(job.path), problems, checked.source)
     result = compile_design(checked.design, body, library_dirs=args.library or (),
                             program=args.program, name=pattern_name(job.path), validate=False)
-    problems += result.diagnostics
+    compiled, writing = list(result.diagnostics), []
     written: tuple[Path, ...] = ()
     if result.pattern is not None and not has_errors(result.diagnostics):
         outcome = write_outputs(result.pattern, Path(args.output) / job.subfolder, args.formats,
                                 allow_invalid=args.allow_invalid, inputs=[job.path])
-        problems += outcome.diagnostics
+        # validation's findings are the compile's; output-* codes are about writing files
+        compiled += [d for d in outcome.diagnostics if not d.code.startswith(OUTPUT_CODES)]
+        writing = [d for d in outcome.diagnostics if d.code.startswith(OUTPUT_CODES)]
         written = outcome.written
+    if args.repair:
+        compiled = _attributed(checked.design, body, result.pattern, compiled, args, pattern_name(job.path))
+    problems += compiled + writing
     return Outcome(str(job.path), sorted_diagnostics(problems), checked.source, written,
                    seconds=time.perf_counter() - started)
+
+
+OUTPUT_CODES = "output-"
+
+
+def _attributed(design, body: Body, pattern, diagnostics: list[Diagnostic], args: argparse.Namespace,
+                name: str) -> list[Diagnostic]:
+    """Errors that name no design parameter, enriched with the parameters involved and a
+    nearby value that builds (d2gc.compiler.repair); unchanged otherwise."""
+    from d2gc.compiler.pipeline import CompileResult
+    from d2gc.compiler.repair import attribute, needs_attribution
+
+    if not needs_attribution(diagnostics):
+        return diagnostics
+    return attribute(design, body, CompileResult(pattern, diagnostics), library_dirs=args.library or (),
+                     program=args.program, name=name)
 
 
 class Progress:
@@ -158,6 +179,9 @@ def configure_compile(p: argparse.ArgumentParser) -> None:
     p.add_argument("--allow-invalid", action="store_true",
                    help="write patterns that fail validation too, marked invalid (for debugging)")
     p.add_argument("--diagnostics", choices=("text", "json"), default="text", help="diagnostics format")
+    p.add_argument("--no-repair", dest="repair", action="store_false",
+                   help="do not search for the design parameters behind errors that name none "
+                        "(the search recompiles the design with single parameters moved towards their defaults)")
 
 
 def run_compile(args: argparse.Namespace, streams: Streams) -> int:

@@ -129,10 +129,12 @@ HANG = "hang"
 OUTCOMES: tuple[str, ...] = (VALID, INFEASIBLE, UNEXPLAINED, INVALID_AS_VALID, CRASH, HANG)
 
 
-def compile_checked(design: Design, body, **options):
+def compile_checked(design: Design, body, *, repair: bool = True, **options):
     """What ``d2gc compile`` does with a design that reads clean: the design rules first (an
     error among them, such as design-empty, stops there), then the compiler; the rules'
-    warnings are kept with the compiler's diagnostics. ``options`` go to compile_design."""
+    warnings are kept with the compiler's diagnostics. ``options`` go to compile_design.
+    With ``repair``, errors that name no parameter are attributed by experiment
+    (:func:`d2gc.compiler.repair.attribute`: the parameters involved and a nearby value that builds)."""
     from d2gc.compiler.pipeline import CompileResult, compile_design
     from d2gc.diagnostics import has_errors, sorted_diagnostics
     from d2gc.spec.rules import apply_rules
@@ -141,7 +143,12 @@ def compile_checked(design: Design, body, **options):
     if has_errors(rules):
         return CompileResult(None, sorted_diagnostics(rules))
     result = compile_design(design, body, **options)
-    return CompileResult(result.pattern, sorted_diagnostics(list(result.diagnostics) + rules))
+    result = CompileResult(result.pattern, sorted_diagnostics(list(result.diagnostics) + rules))
+    if repair and has_errors(result.diagnostics):
+        from d2gc.compiler.repair import attribute
+
+        result = CompileResult(result.pattern, attribute(design, body, result, **options))
+    return result
 
 
 def classify(result) -> tuple[str, tuple[str, ...], tuple[str, ...], str | None]:

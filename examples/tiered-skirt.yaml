@@ -1,4 +1,4 @@
-# A three-tier gathered skirt on a straight waistband.
+# A three-tier gathered skirt on a straight waistband: a short top tier and two gathered tiers.
 design:
   meta:
     bottom: SkirtLevels
@@ -7,7 +7,9 @@ design:
     base: Skirt2
     level: Skirt2
     num_levels: 2
-    level_ruffle: 1.3
-    length: 0.6
+    level_ruffle: 1.4
+    length: 0.7
+    base_length_frac: 0.3
+    rise: 0.8
   skirt:
     ruffle: 1.0

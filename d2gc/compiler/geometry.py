@@ -601,6 +601,8 @@ def _sample_curve(start: Point2, end: Point2, curvature: Curvature, n: int, by_l
     _check_curvature(curvature)
     ts = [k / n for k in range(n + 1)]
     if curvature.kind == "circle":
+        if n == 1:  # only the exact ends: edge_point never sets up the arc for them
+            return ((float(start[0]), float(start[1])), (float(end[0]), float(end[1])))
         centre, r, theta, delta = _svg_arc(start, end, *curvature.params)
         points = [(r * math.cos(angle) + centre[0], r * math.sin(angle) + centre[1])
                   for angle in (math.radians(theta + t * delta) for t in ts)]

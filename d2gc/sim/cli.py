@@ -2,8 +2,7 @@
 
 ``drape_command(args, stdout, stderr) -> int`` is registered by d2gc/cli.py; ``configure``
 adds the arguments to its sub-parser. A GarmentCode specification JSON is draped as is.
-A design (YAML) has to be compiled into a pattern first: that branch is the lead's to
-connect to the compiler (:func:`_pattern_from_design` says so with a diagnostic).
+A design (YAML) is compiled into a pattern first, on the body it is drafted for.
 
 Exit codes follow d2gc's: 0 drape succeeded, 1 the drape failed or the input has
 errors (diagnostics printed, files still written), 2 a file could not be read/written.
@@ -41,27 +40,48 @@ def _print(stream: TextIO, diags: list[Diagnostic]) -> None:
 
 
 def _pattern_from_design(path: Path):
-    """A design must be compiled first; the compiler's entry point is connected by the lead."""
-    return None, [make("drape-design-not-compiled",
-                       f"{path.name} is a design; `d2gc drape` drapes a compiled pattern for now",
-                       Location(str(path)))]
+    """Compile a design first (its body: the design's own, a body.yaml beside it, or the mean body)."""
+    from d2gc.compile_command import _body_for, pattern_name
+    from d2gc.compiler.pipeline import compile_design
+    from d2gc.spec.documents import check_path
+
+    checked = check_path(str(path))
+    diags = list(checked.diagnostics)
+    if checked.design is None or has_errors(diags):
+        return None, diags, None
+    body, body_diags = _body_for(path, checked.body, None)
+    diags += body_diags
+    if has_errors(body_diags):
+        return None, diags, None
+    result = compile_design(checked.design, body, name=pattern_name(path))
+    return (result.pattern if result.ok else None), diags + list(result.diagnostics), body
 
 
 def _read_pattern(path: Path):
+    """(pattern, diagnostics, body measurements the pattern was drafted for, or None if unknown)."""
     if path.suffix.lower() != ".json":
         return _pattern_from_design(path)
     from d2gc.compiler.gcjson import read_pattern_file
 
     pattern, diags = read_pattern_file(str(path))
-    return pattern, list(diags)
+    return pattern, list(diags), None
 
 
-def _read_body(path: Path | None):
-    """(body mesh, fit report or None, diagnostics) for --body."""
+def _read_body(path: Path | None, drafted_for=None):
+    """(body mesh, fit report or None, diagnostics) for --body.
+
+    Without --body: GarmentCode's mean_all.obj when the pattern was drafted for the mean body (or
+    is unknown) and the mesh is at hand; otherwise anny fitted to the drafting measurements.
+    """
     if path is not None and path.suffix.lower() in (".yaml", ".yml", ".json"):
         return _fit_body(path)
     from d2gc.sim.bodymesh import BodyMeshError, read_body_mesh
+    from d2gc.spec.body import MEAN_ALL
 
+    if path is None:
+        measurements = dict(drafted_for.measurements) if drafted_for is not None else dict(MEAN_ALL)
+        if measurements != dict(MEAN_ALL) or not DEFAULT_BODY.is_file():
+            return _fit_measurements(measurements, None)
     path = path or DEFAULT_BODY
     try:
         return read_body_mesh(path), None, []
@@ -80,15 +100,19 @@ def _fit_body(path: Path):
         diags = list(diags) + list(more)
     if body is None or has_errors(diags):
         return None, None, list(diags)
+    mesh, fit, more = _fit_measurements(dict(body.measurements), path)
+    return mesh, fit, list(diags) + more
+
+
+def _fit_measurements(measurements: dict, path: Path | None):
     try:
         from d2gc.sim.fitted_body import fitted_body
 
-        fit = fitted_body(body)
+        fit = fitted_body(measurements)
     except ImportError as exc:
-        return None, None, list(diags) + [make("drape-simulator-missing",
-                                               f"fitting a body needs anny and torch ({exc})", Location(str(path)),
-                                               missing=str(exc))]
-    return fit.mesh, fit.to_json(), list(diags)
+        return None, None, [make("drape-simulator-missing", f"fitting a body needs anny and torch ({exc})",
+                                 Location(str(path) if path else None), missing=str(exc))]
+    return fit.mesh, fit.to_json(), []
 
 
 class _Progress:
@@ -119,8 +143,11 @@ def drape_command(args: argparse.Namespace, stdout: TextIO = sys.stdout, stderr:
     if not src.exists():
         stderr.write(f"d2gc drape: {src}: no such file\n")
         return EXIT_USAGE
-    pattern, diags = _read_pattern(src)
-    body, body_fit, body_diags = _read_body(Path(args.body) if args.body else None)
+    pattern, diags, drafted_for = _read_pattern(src)
+    if pattern is None:
+        _print(stderr, diags)
+        return EXIT_ERRORS
+    body, body_fit, body_diags = _read_body(Path(args.body) if args.body else None, drafted_for)
     diags += body_diags
     if pattern is None or body is None or has_errors(diags):
         _print(stderr, diags)

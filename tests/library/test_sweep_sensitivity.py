@@ -2,15 +2,16 @@
 
 The sweep corpus (../shared/corpus/sweep) changes one parameter at a time (folders
 ``sweep_<param>__<value>``, meta.json ``param`` and ``value``). For each parameter, every pair of
-its values for which GarmentCode wrote a pattern is compared twice: GarmentCode's two outputs, and
-d2gc's outputs for the same two designs, each reduced to its geometry (panels sorted by name with
-their translation, rotation, vertices and edges, and the sorted stitches, numbers rounded to
-10 µm). Where GarmentCode's differ, d2gc's must differ; where GarmentCode's are identical, d2gc's
-must be identical too, except the pairs listed in ``EXPECTED_EXTRA_CHANGES``. Every one of the 122
-parameters must have a built pair, or be listed in ``NO_BUILT_PAIR`` with the reason.
+built sweep designs that differ in that parameter alone (its own cases on their common base, and
+cases of other parameters that are the same design with this one at another value) is compared
+twice: GarmentCode's two outputs, and d2gc's outputs for the same two designs, each reduced to its
+geometry (panels sorted by name with their translation, rotation, vertices and edges, and the
+sorted stitches, numbers rounded to 1e-3 cm). Where GarmentCode's differ, d2gc's must differ; where
+GarmentCode's are identical, d2gc's must be identical too, except the pairs listed in
+``EXPECTED_EXTRA_CHANGES``. Every one of the 122 parameters must have a pair where GarmentCode's
+output changes, or be listed (``INACTIVE_ON_SWEEP_BASE``, ``NO_BUILT_PAIR``) with the reason.
 
-The whole sweep (378 compiles) is the default run: well inside a minute and a half on two cores.
-"""
+The whole sweep (378 compiles) is the default run: about 25 s on two cores."""
 
 import json
 from functools import lru_cache
