@@ -75,6 +75,11 @@ def _body_for(design_path: Path, checked_body: Body | None, option_body: Body | 
     return default_body(), []
 
 
+def promote_empty_design(problems: list[Diagnostic]) -> list[Diagnostic]:
+    """An empty design is a warning for `validate` (GarmentCode's template is one) but fatal to build."""
+    return [replace(d, severity=Severity.ERROR) if d.code == "design-empty" else d for d in problems]
+
+
 @dataclass
 class Outcome:
     path: str
@@ -97,9 +102,8 @@ def compile_job(job: Job, args: argparse.Namespace, option_body: Body | None) ->
             problems.append(make("document-kind-unknown", f"{job.path} is a {checked.kind} file, not a design",
                                  Location(file=str(job.path), line=1, column=1, pointer="")))
         return Outcome(str(job.path), problems, checked.source, io_failure=checked.io_failure)
-    if any(d.code == "design-empty" for d in problems):  # a warning for validate, fatal for compile
-        problems = [replace(d, severity=Severity.ERROR) if d.code == "design-empty" else d for d in problems]
-        return Outcome(str(job.path), problems, checked.source)
+    if any(d.code == "design-empty" for d in problems):
+        return Outcome(str(job.path), promote_empty_design(problems), checked.source)
     body, body_problems = _body_for(job.path, checked.body, option_body)
     problems += body_problems
     if has_errors(body_problems):

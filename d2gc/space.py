@@ -129,6 +129,11 @@ HANG = "hang"
 OUTCOMES: tuple[str, ...] = (VALID, INFEASIBLE, UNEXPLAINED, INVALID_AS_VALID, CRASH, HANG)
 
 
+# the repair search's bounds here: the compile count binds (deterministic, so the fuzz run's and the
+# property tests' determinism checks hold); the time budget is only a safety net under load
+REPAIR_LIMITS = {"budget_s": 6.0, "max_compiles": 40}
+
+
 def compile_checked(design: Design, body, *, repair: bool = True, **options):
     """What ``d2gc compile`` does with a design that reads clean: the design rules first (an
     error among them, such as design-empty, stops there), then the compiler; the rules'
@@ -147,7 +152,7 @@ def compile_checked(design: Design, body, *, repair: bool = True, **options):
     if repair and has_errors(result.diagnostics):
         from d2gc.compiler.repair import attribute
 
-        result = CompileResult(result.pattern, attribute(design, body, result, **options))
+        result = CompileResult(result.pattern, attribute(design, body, result, **REPAIR_LIMITS, **options))
     return result
 
 

@@ -8,10 +8,6 @@ CODES = (
          its boundary segments could not be recovered even after refining the edges around it.
          ctx.panel names the panel, ctx.reason says which.""",
          "Check the panel's outline in the SVG output (`d2gc compile ... --svg`); fix the crossing edges."),
-    code("drape-design-not-compiled", "error", "A design was given where a pattern is needed",
-         """`d2gc drape` drapes a GarmentCode specification JSON. Draping a design needs the
-         compiler to turn it into a pattern first, which this command does not do yet.""",
-         "Compile the design (`d2gc compile DESIGN -o DIR`) and drape the specification JSON it writes."),
     code("drape-body-unreadable", "error", "The body mesh cannot be used",
          """The body file is not an OBJ or ASCII PLY, has no usable triangles, or its height is not
          a human height in metres with Y up (the drape expects GarmentCode's body convention).""",

@@ -130,8 +130,14 @@ def relevance_tiers(reads: list[Read], failing: list[Scope]) -> list[list[str]]:
     """The read parameters in tiers: read inside a failing declaration; read directly by one
     of its callers (the arguments it was given); every other read; garment-type switches."""
     inside = [r for r in reads if any(s in r.scopes for s in failing)]
-    callers = {s for r in inside for s in r.scopes[:min(r.scopes.index(f) for f in failing if f in r.scopes)]}
-    by_caller = [r for r in reads if r.scopes and r.scopes[-1] in callers]
+    # each caller's distance from the failing declaration: the nearest caller's reads first
+    nearness: dict[Scope, int] = {}
+    for r in inside:
+        above = r.scopes[:min(r.scopes.index(f) for f in failing if f in r.scopes)]
+        for depth, scope in enumerate(above):
+            nearness[scope] = max(nearness.get(scope, 0), depth)
+    by_caller = sorted((r for r in reads if r.scopes and r.scopes[-1] in nearness),
+                       key=lambda r: -nearness[r.scopes[-1]])
     tiers = [[r.path for r in inside], [r.path for r in by_caller], [r.path for r in reads]]
     placed: set[str] = set(GARMENT_TYPE_PARAMS)
     ordered = []

@@ -41,12 +41,12 @@ def _print(stream: TextIO, diags: list[Diagnostic]) -> None:
 
 def _pattern_from_design(path: Path):
     """Compile a design first (its body: the design's own, a body.yaml beside it, or the mean body)."""
-    from d2gc.compile_command import _body_for, pattern_name
+    from d2gc.compile_command import _body_for, pattern_name, promote_empty_design
     from d2gc.compiler.pipeline import compile_design
     from d2gc.spec.documents import check_path
 
     checked = check_path(str(path))
-    diags = list(checked.diagnostics)
+    diags = promote_empty_design(list(checked.diagnostics))
     if checked.design is None or has_errors(diags):
         return None, diags, None
     body, body_diags = _body_for(path, checked.body, None)

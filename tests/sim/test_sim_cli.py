@@ -31,11 +31,11 @@ def test_missing_input_is_a_usage_error(tmp_path):
     assert code == 2 and "no such file" in err
 
 
-def test_a_design_is_reported_as_not_compiled(tmp_path):
+def test_an_empty_design_is_refused_before_draping(tmp_path):
     design = tmp_path / "design.yaml"
     design.write_text("design: {}\n")
     code, _, err = _run(str(design))
-    assert code == 1 and "drape-design-not-compiled" in err
+    assert code == 1 and "error[design-empty]" in err
 
 
 def test_an_unusable_body_is_a_diagnostic(tmp_path):

@@ -1,7 +1,6 @@
 # shrunk by Hypothesis in space:
 # AssertionError: error-without-parameters ('geometry-error',) : ["[geometry-error] cut_corner: the armhole does not fit into its panel corner: it would meet the edges at parameters 1.001 (lower edge) and 0.9329 (upper edge), outside 0..1 (GarmentCode crashes on this design too) ctx={'reason': 'corner-cut-does-not-fit', 'lower_param': 1.0014902489301538, 'upper_param': 0.9329168173770849}"]
 # assert 'error-without-parameters' in ('valid', 'infeasible-with-diagnostic')
-# gap: geometry-error (cut_corner) carries the curve parameters, not the design parameters (sleeve / shirt) that made them
 design:
   meta:
     upper: FittedShirt

@@ -1,6 +1,5 @@
 # Written by hand: a Skirt2 on a StraightWB with skirt.length, rise, ruffle, flare and
 # bottom_cut at their extremes (shortest skirt, lowest rise, deepest cut, widest band).
-# gap: pattern-self-intersection names panels and edges, not the skirt parameters; the Skirt2 at these extremes crosses itself
 design:
   meta:
     upper: null
