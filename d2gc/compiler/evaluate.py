@@ -92,6 +92,13 @@ DESIGN_ROOT = DesignGroup("")
 
 # frames -------------------------------------------------------------------------------------
 
+#: The (frozen) Location of each program node evaluated, by id(node): every call builds one
+#: for its built-in's context, and the library's nodes are the same from compile to compile.
+#: The entry keeps the node alive, so its id cannot be reused while the entry exists.
+_LOCATIONS: dict[int, tuple[Any, str, Location]] = {}
+_LOCATION_LIMIT = 200_000
+
+
 class Frame:
     __slots__ = ("vars", "parent", "module", "kind", "owner")
 
@@ -192,7 +199,15 @@ class Evaluator:
         return EvalAbort(make(code, message, location, **ctx))
 
     def loc(self, node, frame: Frame) -> Location:
-        return node.span.location(frame.module.file)
+        file = frame.module.file
+        hit = _LOCATIONS.get(id(node))
+        if hit is not None and hit[0] is node and hit[1] == file:
+            return hit[2]
+        location = node.span.location(file)
+        if len(_LOCATIONS) >= _LOCATION_LIMIT:
+            _LOCATIONS.clear()
+        _LOCATIONS[id(node)] = (node, file, location)
+        return location
 
     def count_stitch(self, location: Location) -> None:
         self.stitch_count += 1

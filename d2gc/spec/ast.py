@@ -11,19 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Union
 
-from d2gc.diagnostics import Location
-
-
-@dataclass(frozen=True, slots=True)
-class Span:
-    line: int
-    column: int
-    end_line: int
-    end_column: int
-
-    def location(self, file: str | None) -> Location:
-        return Location(file=file, line=self.line, column=self.column,
-                        end_line=self.end_line, end_column=self.end_column)
+from d2gc.spec.source import Span  # noqa: F401  (re-exported: ast.Span is the spans' name in the compiler)
 
 
 NO_SPAN = Span(1, 1, 1, 1)

@@ -39,10 +39,15 @@ _JSON_CONSTANTS = {"NaN": math.nan, "Infinity": math.inf, "-Infinity": -math.inf
 
 @dataclass(frozen=True, slots=True)
 class Span:
+    """A 1-based source span (end just past it): of a YAML value, or of garment-program code."""
+
     line: int
     column: int
     end_line: int
     end_column: int
+
+    def location(self, file: str | None, pointer: str | None = None) -> Location:
+        return Location(file, self.line, self.column, self.end_line, self.end_column, pointer)
 
 
 @dataclass(frozen=True)
