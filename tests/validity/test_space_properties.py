@@ -8,7 +8,7 @@ scaled from them within the plausible ranges):
 * it is deterministic: the same JSON bytes and the same diagnostics twice;
 * the result is a pattern that passes validation (checked again independently, and read back
   equal from its JSON), or it has an error with a registered code;
-* stronger, and not yet true of the compiler (see NAMING_GAP): that error names parameters;
+* stronger: that error names parameters (the repair search attributes the errors that name none);
 * design -> normalize (to_plain / to_gc -> YAML -> read) -> the same pattern bytes;
 * IR -> JSON -> IR is the identity.
 
@@ -59,12 +59,9 @@ DEFAULT = settings.get_profile("validity-default")
 SMALL = settings.get_profile("validity-default-small")
 SLOW = settings.get_profile("validity-slow")
 
-# Infeasibilities that name no parameter, found by these properties and by bench/fuzz.py:
-# errors of the geometry and of validation (geometry-error, pattern-self-intersection ...)
-# carry panels and edges in ctx, not the design parameters that made them. Until the compiler
-# attaches those, the naming property is an expected failure (not strict: 8 random designs
-# need not meet such a case). The fuzz table counts them as error-without-parameters.
-NAMING_GAP = "issue 5: geometry and validation errors do not name the design parameters yet"
+# Errors of the geometry and of validation (geometry-error, pattern-self-intersection ...) carry
+# panels and edges; the repair search (d2gc/compiler/repair.py) adds the design parameters
+# involved and, where one exists, the nearest value that builds.
 
 
 class CompileTimeout(Exception):
@@ -165,7 +162,6 @@ def test_compiling_any_design_never_raises_hangs_or_passes_an_invalid_pattern(ch
     _property("space", check_design, values, body)
 
 
-@pytest.mark.xfail(strict=False, reason=NAMING_GAP)
 @SMALL
 @given(design_values(), bodies())
 def test_a_design_that_fails_has_an_error_naming_its_parameters(checked_library, values, body):
