@@ -88,6 +88,8 @@ class BodyRoot:
 
 BODY_ROOT = BodyRoot()
 DESIGN_ROOT = DesignGroup("")
+_SPECIAL_NAMES = {"design": DESIGN_ROOT, "body": BODY_ROOT, "pi": math.pi}
+_MISSING = object()
 
 
 # frames -------------------------------------------------------------------------------------
@@ -175,10 +177,15 @@ class Evaluator:
     def __init__(self, design: Design, body: Body, limits: Limits | None = None):
         self.design, self.body = design, body
         self.limits = limits or Limits()
+        self.max_steps = self.limits.steps
+        self.design_members: dict[tuple[str, str], Any] = {}
         self.steps = 0
         self.depth = 0
         self.panel_count = 0
         self.stitch_count = 0
+        self.deepest = 0  # the deepest call nesting reached (for replaying memoised calls)
+        self.const_steps = 0  # steps spent evaluating constants (each is evaluated once)
+        self.fn_memo: dict[tuple, tuple[Any, int, int]] = {}
         self.const_cache: dict[tuple[int, str], Any] = {}
         self.const_busy: set[tuple[int, str]] = set()
         self._expr = {
@@ -223,10 +230,19 @@ class Evaluator:
 
     # expressions
     def eval(self, node, frame: Frame):
-        self.steps += 1
-        if self.steps > self.limits.steps:
+        steps = self.steps = self.steps + 1
+        if steps > self.max_steps:
             raise self.abort("eval-step-limit", f"evaluation took more than {self.limits.steps} steps",
                              self.loc(node, frame), max=self.limits.steps)
+        if type(node) is ast.Name:  # a third of all nodes: looked up here, without a dispatch
+            name = node.name
+            scope = frame
+            while scope is not None:
+                names = scope.vars
+                if name in names:
+                    return names[name]
+                scope = scope.parent
+            return self._global_of(node, frame)
         return self._expr[type(node)](node, frame)
 
     def _number(self, node: ast.Number, frame):
@@ -234,25 +250,32 @@ class Evaluator:
 
     def _name(self, node: ast.Name, frame: Frame):
         found, value = frame.lookup(node.name)
-        if found:
-            return value
-        return self.global_name(node.name, frame.module, self.loc(node, frame))
+        return value if found else self._global_of(node, frame)
+
+    def _global_of(self, node: ast.Name, frame: Frame):
+        value = self._global(node.name, frame.module)
+        if value is _MISSING:
+            raise self.abort("unknown-name", f"unknown name {node.name!r}", self.loc(node, frame),
+                             name=node.name, suggestions=[])
+        return value
 
     def global_name(self, name: str, module: Module, location: Location):
-        if name in module.defs:
-            decl = module.defs[name]
+        value = self._global(name, module)
+        if value is _MISSING:
+            raise self.abort("unknown-name", f"unknown name {name!r}", location, name=name, suggestions=[])
+        return value
+
+    def _global(self, name: str, module: Module):
+        """A module-level name: definitions, imports, design/body/pi, built-ins (in that order)."""
+        decl = module.defs.get(name, _MISSING)
+        if decl is not _MISSING:
             return self.const_value(decl, module) if isinstance(decl, ast.Const) else (decl, module)
         if name in module.imports:
             return module.imports[name]
-        if name == "design":
-            return DESIGN_ROOT
-        if name == "body":
-            return BODY_ROOT
-        if name == "pi":
-            return math.pi
-        if name in bi.REGISTRY:
-            return bi.REGISTRY[name]
-        raise self.abort("unknown-name", f"unknown name {name!r}", location, name=name, suggestions=[])
+        special = _SPECIAL_NAMES.get(name, _MISSING)
+        if special is not _MISSING:
+            return special
+        return bi.REGISTRY.get(name, _MISSING)
 
     def const_value(self, decl: ast.Const, module: Module):
         key = (id(module), decl.name)
@@ -261,7 +284,9 @@ class Evaluator:
                 raise self.abort("eval-recursion-limit", f"constant {decl.name!r} is defined through itself",
                                  decl.span.location(module.file), max=0)
             self.const_busy.add(key)
+            steps, const_steps = self.steps, self.const_steps
             self.const_cache[key] = self.eval(decl.value, Frame(module, "const"))
+            self.const_steps = const_steps + (self.steps - steps)
             self.const_busy.discard(key)
         return self.const_cache[key]
 
@@ -271,11 +296,17 @@ class Evaluator:
 
     def member(self, obj, name: str, location: Location):
         if isinstance(obj, DesignGroup):
+            key = (obj.prefix, name)
+            known = self.design_members.get(key, _MISSING)
+            if known is not _MISSING:  # the design does not change during a compile
+                return known
             path = design_path(obj.prefix, name)
             if path in BY_PATH:
-                return self.design[path]
+                known = self.design_members[key] = self.design[path]
+                return known
             if path in GROUP_PATHS:
-                return DesignGroup(path)
+                known = self.design_members[key] = DesignGroup(path)
+                return known
             raise self.abort("unknown-design-parameter", f"unknown design parameter design.{path}", location,
                              path=path, suggestions=[])
         if obj is BODY_ROOT:
@@ -351,7 +382,7 @@ class Evaluator:
                          missing=[subject])
 
     def _tuple(self, node: ast.TupleExpr, frame):
-        return tuple(float(self.eval(x, frame)) for x in node.items)
+        return tuple([float(self.eval(x, frame)) for x in node.items])
 
     def _list(self, node: ast.ListExpr, frame):
         if len(node.items) > self.limits.list_size:
@@ -362,19 +393,21 @@ class Evaluator:
     # calls
     def _call(self, node: ast.Call, frame: Frame):
         location = self.loc(node, frame)
+        func = node.func
         args = []
-        if isinstance(node.func, ast.Member):
-            obj = self.eval(node.func.obj, frame)
+        if type(func) is ast.Member:
+            obj = self.eval(func.obj, frame)
             if isinstance(obj, Module):
-                target = self.member(obj, node.func.name, location)
-            elif node.func.name in bi.REGISTRY:  # method syntax: x.f(a) is f(x, a)
-                target, args = bi.REGISTRY[node.func.name], [obj]
+                target = self.member(obj, func.name, location)
+            elif func.name in bi.REGISTRY:  # method syntax: x.f(a) is f(x, a)
+                target, args = bi.REGISTRY[func.name], [obj]
             else:
-                target = self.member(obj, node.func.name, location)
+                target = self.member(obj, func.name, location)
         else:
-            target = self.eval(node.func, frame)
-        args += [self.eval(a, frame) for a in node.args]
-        kwargs = {k.name: self.eval(k.value, frame) for k in node.kwargs}
+            target = self.eval(func, frame)
+        for a in node.args:
+            args.append(self.eval(a, frame))
+        kwargs = {k.name: self.eval(k.value, frame) for k in node.kwargs} if node.kwargs else {}
         if isinstance(target, bi.Builtin):
             return self.call_builtin(target, args, kwargs, frame, location)
         if isinstance(target, tuple) and len(target) == 2 and isinstance(target[1], Module):
@@ -396,6 +429,8 @@ class Evaluator:
 
     def call_decl(self, decl, module: Module, args, kwargs, frame: Frame, location: Location):
         self.depth += 1
+        if self.depth > self.deepest:
+            self.deepest = self.depth
         try:
             if self.depth > self.limits.depth:
                 raise self.abort("eval-recursion-limit", f"calls nest more than {self.limits.depth} deep "
@@ -425,6 +460,34 @@ class Evaluator:
                                  missing=param.name)
 
     def call_fn(self, decl: ast.FnDecl, module: Module, args, kwargs, location):
+        """A function call, memoised: functions are pure, so a call with the same plain
+        arguments (numbers, text, points) gives the same plain result. A replayed call counts
+        the steps and depth the evaluation would have taken (constants it evaluated the first
+        time are cached since, and are not counted again, exactly as a re-evaluation would
+        not), and runs for real where that would break a limit, so every limit diagnostic
+        stays where it was."""
+        key = _memo_key(id(decl), args, kwargs)
+        if key is not None:
+            hit = self.fn_memo.get(key)
+            if hit is not None:
+                value, steps, reach = hit
+                if self.steps + steps <= self.limits.steps and self.depth + reach <= self.limits.depth:
+                    self.steps += steps
+                    if self.depth + reach > self.deepest:
+                        self.deepest = self.depth + reach
+                    return value
+        steps, const_steps, outer_deepest = self.steps, self.const_steps, self.deepest
+        self.deepest = self.depth
+        try:
+            value = self._run_fn(decl, module, args, kwargs, location)
+            if key is not None and _plain(value):
+                self.fn_memo[key] = (value, (self.steps - steps) - (self.const_steps - const_steps),
+                                     self.deepest - self.depth)
+            return value
+        finally:
+            self.deepest = max(outer_deepest, self.deepest)
+
+    def _run_fn(self, decl: ast.FnDecl, module: Module, args, kwargs, location):
         frame = Frame(module, "fn")
         self.bind(decl, module, args, kwargs, frame, location)
         if decl.expr is not None:
@@ -529,6 +592,40 @@ class Evaluator:
 
 
 _TUPLE_FIELDS = {"x": 0, "y": 1, "z": 2, "u": 0, "w": 1}
+
+_PLAIN_TYPES = (int, float, str, bool, type(None))
+
+
+def _plain(value) -> bool:
+    """Immutable data a memoised call may hand out again: numbers, text, none, tuples of them."""
+    if type(value) in _PLAIN_TYPES:
+        return True
+    return type(value) is tuple and all(_plain(x) for x in value)
+
+
+def _memo_key_part(value):
+    """A dict key for one argument that tells apart what ``==`` does not: 1, 1.0 and true,
+    0.0 and -0.0 (results can differ); None where the value is not plain data."""
+    kind = type(value)
+    if kind is float:
+        return value if value != 0.0 else (float, math.copysign(1.0, value))
+    if kind is int or kind is str or kind is bool or value is None:
+        return (kind, value)
+    if kind is tuple:
+        parts = tuple(_memo_key_part(x) for x in value)
+        return None if None in parts else (tuple, parts)
+    return None
+
+
+def _memo_key(decl_id: int, args, kwargs):
+    parts = [_memo_key_part(a) for a in args]
+    if kwargs:
+        parts += [(name, _memo_key_part(value)) for name, value in sorted(kwargs.items())]
+        if any(p[1] is None for p in parts[len(args):]):
+            return None
+    if None in parts[:len(args)]:
+        return None
+    return (decl_id, tuple(parts))
 
 
 def _add(a, b):

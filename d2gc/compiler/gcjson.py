@@ -47,7 +47,88 @@ def dumps(pattern: Pattern, *, marker: dict | None = None) -> str:
     spec = to_spec(pattern)
     if marker is not None:
         spec[MARKER_KEY] = marker
-    return json.dumps(spec, indent=2)
+    return dumps_indented(spec)
+
+
+# json.dumps(..., indent=2) runs json's pure-Python encoder (the C one cannot indent); this
+# writes the same bytes from the same kinds of data (dicts with str keys, lists and tuples,
+# str, int, float, bool, None) with one list of pieces and no generators, several times faster.
+_ENCODE_STRING = json.encoder.encode_basestring_ascii
+
+
+def dumps_indented(value: Any) -> str:
+    """``json.dumps(value, indent=2)``, byte for byte, for plain JSON data."""
+    out: list[str] = []
+    _write(value, out, "\n")
+    return "".join(out)
+
+
+def _write(value: Any, out: list[str], newline: str) -> None:
+    if isinstance(value, str):
+        out.append(_ENCODE_STRING(value))
+    elif value is None:
+        out.append("null")
+    elif value is True:
+        out.append("true")
+    elif value is False:
+        out.append("false")
+    elif isinstance(value, int):
+        out.append(int.__repr__(value))
+    elif isinstance(value, float):
+        out.append(_float_text(value))
+    elif isinstance(value, (list, tuple)):
+        if not value:
+            out.append("[]")
+            return
+        inner = newline + "  "
+        if all(type(item) is float for item in value):  # vertices, translations: one piece
+            out.append("[" + inner + ("," + inner).join(map(_float_text, value)) + newline + "]")
+            return
+        out.append("[" + inner)
+        for k, item in enumerate(value):
+            if k:
+                out.append("," + inner)
+            _write(item, out, inner)
+        out.append(newline + "]")
+    elif isinstance(value, dict):
+        if not value:
+            out.append("{}")
+            return
+        inner = newline + "  "
+        out.append("{" + inner)
+        for k, (key, item) in enumerate(value.items()):
+            if k:
+                out.append("," + inner)
+            out.append(_ENCODE_STRING(key if isinstance(key, str) else _key_text(key)) + ": ")
+            _write(item, out, inner)
+        out.append(newline + "}")
+    else:
+        raise TypeError(f"Object of type {value.__class__.__name__} is not JSON serializable")
+
+
+def _float_text(x: float) -> str:
+    if x != x:
+        return "NaN"
+    if x == math.inf:
+        return "Infinity"
+    if x == -math.inf:
+        return "-Infinity"
+    return float.__repr__(x)
+
+
+def _key_text(key: Any) -> str:
+    """json's conversion of a non-string dict key."""
+    if isinstance(key, float):
+        return _float_text(key)
+    if key is True:
+        return "true"
+    if key is False:
+        return "false"
+    if key is None:
+        return "null"
+    if isinstance(key, int):
+        return int.__repr__(key)
+    raise TypeError(f"keys must be str, int, float, bool or None, not {key.__class__.__name__}")
 
 
 def to_spec(pattern: Pattern) -> dict[str, Any]:

@@ -661,16 +661,25 @@ def _shape_key(ctrl: Sequence[Point2]) -> tuple:
     A cubic's L(t) is computed from the control differences only, and negating every x (or
     every y) difference negates each sum of products exactly (IEEE rounding is symmetric) and
     leaves hypot unchanged: a curve and its mirror image get the same parameters, bit for bit.
-    The x and y differences are turned so that the first non-zero one is positive. A quadratic
-    is keyed by its control points as they are."""
+    The x and y differences are turned so that the first non-zero one is positive. A
+    quadratic's L(t) is computed from a = p0 − 2·p1 + p2 and b = 2·(p1 − p0) (closed form) and
+    from the differences p1 − p0, p2 − p1 (speed, and the quadrature fallback), through dot
+    products and hypot only: the same symmetry holds for the four of them together."""
     if len(ctrl) == 3:
-        return (ctrl[0], ctrl[1], ctrl[2])
+        p0, p1, p2 = ctrl
+        xs = (p0[0] - 2 * p1[0] + p2[0], 2 * (p1[0] - p0[0]), p1[0] - p0[0], p2[0] - p1[0])
+        ys = (p0[1] - 2 * p1[1] + p2[1], 2 * (p1[1] - p0[1]), p1[1] - p0[1], p2[1] - p1[1])
+        if (xs[0] or xs[1] or xs[2] or xs[3]) < 0:
+            xs = tuple(-x for x in xs)
+        if (ys[0] or ys[1] or ys[2] or ys[3]) < 0:
+            ys = tuple(-y for y in ys)
+        return ("quadratic", xs, ys)
     d0x, d0y, d1x, d1y, d2x, d2y = _cubic_differences(ctrl)
     if (d0x or d1x or d2x) < 0:
         d0x, d1x, d2x = -d0x, -d1x, -d2x
     if (d0y or d1y or d2y) < 0:
         d0y, d1y, d2y = -d0y, -d1y, -d2y
-    return (d0x, d0y, d1x, d1y, d2x, d2y)
+    return ("cubic", d0x, d0y, d1x, d1y, d2x, d2y)
 
 
 def _length_params(ctrl: Sequence[Point2], n: int) -> list[float]:
@@ -797,9 +806,13 @@ def matrix_to_euler_xyz(m: Sequence[Sequence[float]]) -> tuple[float, float, flo
 
 def matmul3(a: Sequence[Sequence[float]], b: Sequence[Sequence[float]]) -> Matrix3:
     """3×3 matrix product a·b."""
-    return tuple(tuple(sum(a[i][k] * b[k][j] for k in range(3)) for j in range(3)) for i in range(3))  # type: ignore[return-value]
+    # sum() of a tuple, not a generator: the same additions, without a generator per entry
+    return tuple(tuple(sum((a[i][0] * b[0][j], a[i][1] * b[1][j], a[i][2] * b[2][j])) for j in range(3))
+                 for i in range(3))  # type: ignore[return-value]
 
 
 def apply3(m: Sequence[Sequence[float]], v: Sequence[float]) -> tuple[float, float, float]:
     """m·v for a 3×3 matrix and a 3-vector."""
-    return tuple(m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2] for i in range(3))  # type: ignore[return-value]
+    x, y, z = v
+    m0, m1, m2 = m
+    return (m0[0] * x + m0[1] * y + m0[2] * z, m1[0] * x + m1[1] * y + m1[2] * z, m2[0] * x + m2[1] * y + m2[2] * z)

@@ -42,16 +42,21 @@ class _Counted:
         return float(self.fun(x))
 
 
+_SQRT_MACHINE_EPS = np.finfo(float).eps ** 0.5
+
+
 def _gradient(fun: _Counted, x0: np.ndarray, f0: float, step: float) -> np.ndarray:
-    """Forward differences with absolute step h, divided by the representable (x + h) − x."""
-    h = np.full(x0.shape, step)
-    dx = (x0 + h) - x0
-    sign = (x0 >= 0).astype(float) * 2 - 1
-    h = np.where(dx == 0, np.finfo(float).eps ** 0.5 * sign * np.maximum(1.0, np.abs(x0)), h)
+    """Forward differences with absolute step h, divided by the representable (x + h) − x.
+    (Coordinate by coordinate in Python floats: the same double operations as scipy's
+    array expressions, without a dozen numpy calls on a 2-vector per gradient.)"""
     grad = np.empty(x0.shape)
     for i in range(x0.size):
+        xi = float(x0[i])
+        h = step
+        if (xi + h) - xi == 0:  # |x| so large that h vanishes: scipy's relative step
+            h = _SQRT_MACHINE_EPS * (1.0 if xi >= 0 else -1.0) * max(1.0, abs(xi))
         x = x0.copy()
-        x[i] = x0[i] + h[i]
+        x[i] = xi + h
         grad[i] = (fun(x) - f0) / (x[i] - x0[i])
     return grad
 

@@ -9,6 +9,8 @@ modification times), so compiling many designs parses and checks the library onc
 
 from __future__ import annotations
 
+import gc
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterable
@@ -67,6 +69,26 @@ def compile_design(design: Design, body: Body, *, library_dirs: Iterable[str | P
     panel's, edge's and stitch's provenance. The pattern is returned even when validation fails,
     so that a caller can write it marked invalid; ``CompileResult.ok`` is then false."""
     geometry.clear_caches()  # memoised curve lengths and samples live for one compile
+    with _no_cyclic_gc():
+        return _compile(design, body, library_dirs, program, name, limits, validate)
+
+
+@contextmanager
+def _no_cyclic_gc():
+    """A compile allocates many short-lived objects (tuples, frames, edges), almost all freed
+    by reference counting; the cyclic collector's passes over the cached library cost a tenth
+    of the compile time and find nothing. It is paused for the compile (if it was running)."""
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
+
+
+def _compile(design: Design, body: Body, library_dirs, program, name: str, limits: Limits | None,
+             validate: bool) -> CompileResult:
     entry = Path(program) if program is not None else library.BUILTIN_LIBRARY / library.ENTRY_FILE
     roots = library.library_roots(library_dirs, entry if program is not None else None)
     loaded, diagnostics = load_checked(entry, roots)

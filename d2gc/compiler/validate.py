@@ -27,6 +27,7 @@ import math
 from dataclasses import dataclass
 from typing import Any, Iterable, Iterator
 
+import numpy as np
 from shapely.geometry import LinearRing, LineString, MultiPoint, Point, Polygon
 from shapely.ops import unary_union
 from shapely.validation import explain_validity
@@ -226,7 +227,7 @@ def _sample_outline(panel: Panel) -> _Outline:
         n = 1 if edge.curvature is None else CURVE_SAMPLES
         polylines.append(geometry.sample_edge(start, end, edge.curvature, n))
     ring = [p for line in polylines for p in line[:-1]]
-    area = 0.5 * sum(geometry.cross(a, b) for a, b in zip(ring, ring[1:] + ring[:1]))
+    area = 0.5 * sum([a[0] * b[1] - a[1] * b[0] for a, b in zip(ring, ring[1:] + ring[:1])])  # cross(a, b)
     return _Outline(panel, tuple(polylines), area)
 
 
@@ -248,7 +249,8 @@ def _check_outline(outline: _Outline) -> Iterator[Diagnostic]:
 
 def _crossings(outline: _Outline) -> Iterator[tuple[int, int, tuple[float, float]]]:
     ring = [p for line in outline.polylines for p in line[:-1]]
-    if len(ring) >= 3 and LinearRing(ring).is_simple:
+    # a float array goes to GEOS as it is (a list of tuples is converted point by point)
+    if len(ring) >= 3 and LinearRing(np.array(ring, dtype=float)).is_simple:
         return
     lines = [LineString(p) for p in outline.polylines]
     found = False
@@ -365,6 +367,7 @@ def _check_stitches(pattern: Pattern, outlines: dict[str, _Outline | None]) -> l
     out: list[Diagnostic] = []
     panels = {p.name: p for p in pattern.panels}
     users: dict[tuple[str, int], list[int]] = {}
+    rotations: dict[str, Any] = {}  # each panel's rotation matrix, made once
     for s, stitch in enumerate(pattern.stitches):
         problems = [d for ref in (stitch.a, stitch.b) for d in _check_side(stitch, s, ref, panels)]
         out += problems
@@ -378,7 +381,7 @@ def _check_stitches(pattern: Pattern, outlines: dict[str, _Outline | None]) -> l
             users.setdefault((ref.panel, ref.edge), []).append(s)
         sides = (outlines.get(stitch.a.panel), outlines.get(stitch.b.panel))
         if None not in sides:
-            out += _check_lengths(stitch, s, *sides) + _check_twist(stitch, s, *sides)
+            out += _check_lengths(stitch, s, *sides) + _check_twist(stitch, s, *sides, rotations)
     for (panel, edge), stitches in users.items():
         if len(stitches) > 1:
             out.append(_edge_diag(panels[panel], edge, "pattern-edge-multiply-stitched",
@@ -409,6 +412,8 @@ def _check_side(stitch: Stitch, index: int, ref: EdgeRef, panels: dict[str, Pane
 def _check_lengths(stitch: Stitch, index: int, a: _Outline, b: _Outline) -> list[Diagnostic]:
     la, lb = a.edge_length(stitch.a.edge), b.edge_length(stitch.b.edge)
     ratio = max(la, lb) / min(la, lb)
+    if not ratio > GATHER_WARNING_RATIO:  # the common case: nothing to say (NaN falls through)
+        return []
     ctx = dict(value=round(ratio, 6), lengths=[la, lb], sides=[_side(stitch.a), _side(stitch.b)])
     text = f"edge lengths {la:.4g} cm and {lb:.4g} cm differ by a factor {ratio:.3g}"
     if ratio > GATHER_ERROR_RATIO:
@@ -422,9 +427,11 @@ def _side(ref: EdgeRef) -> dict[str, Any]:
     return {"panel": ref.panel, "edge": ref.edge}
 
 
-def _world_ends(outline: _Outline, edge: int) -> tuple[tuple[float, ...], tuple[float, ...]]:
+def _world_ends(outline: _Outline, edge: int, rotations: dict) -> tuple[tuple[float, ...], tuple[float, ...]]:
     panel = outline.panel
-    rot = geometry.euler_xyz_to_matrix(*panel.rotation)
+    rot = rotations.get(panel.name)
+    if rot is None:
+        rot = rotations[panel.name] = geometry.euler_xyz_to_matrix(*panel.rotation)
     return tuple(_to_world(rot, panel.translation, p) for p in outline.edge_ends(edge))
 
 
@@ -433,8 +440,8 @@ def _to_world(rot, translation, point) -> tuple[float, float, float]:
     return tuple(local[i] + translation[i] for i in range(3))
 
 
-def _check_twist(stitch: Stitch, index: int, a: _Outline, b: _Outline) -> list[Diagnostic]:
-    (a0, a1), (b0, b1) = _world_ends(a, stitch.a.edge), _world_ends(b, stitch.b.edge)
+def _check_twist(stitch: Stitch, index: int, a: _Outline, b: _Outline, rotations: dict) -> list[Diagnostic]:
+    (a0, a1), (b0, b1) = _world_ends(a, stitch.a.edge, rotations), _world_ends(b, stitch.b.edge, rotations)
     start_to_end = math.dist(a0, b1) + math.dist(a1, b0)
     start_to_start = math.dist(a0, b0) + math.dist(a1, b1)
     chosen, other = (start_to_start, start_to_end) if stitch.right_wrong else (start_to_end, start_to_start)

@@ -41,7 +41,7 @@ MATCH_ATOL = 0.05
 class Edge:
     """One edge of a panel under construction: mutable ends (moved by pivots and mirrors)."""
 
-    __slots__ = ("start", "end", "curvature", "label", "span")
+    __slots__ = ("start", "end", "curvature", "label", "span", "_interior")
 
     def __init__(self, start: Point2, end: Point2, curvature: Curvature | None = None,
                  label: str | None = None, span: Span | None = None):
@@ -52,11 +52,13 @@ class Edge:
         self.curvature = curvature
         self.label = label
         self.span = span
+        self._interior = None
 
     def copy(self) -> "Edge":
         twin = Edge.__new__(Edge)
         twin.start, twin.end, twin.curvature, twin.label, twin.span = \
             self.start, self.end, self.curvature, self.label, self.span
+        twin._interior = self._interior
         return twin
 
     def length(self) -> float:
@@ -80,8 +82,16 @@ class Edge:
             n = 0 if self.curvature is None else CURVE_SAMPLES
         if n <= 0:
             return []
+        # the last result, while the ends and the curve are the very same objects (they are
+        # replaced, never changed in place): autonorm asks again after every placement
+        memo = self._interior
+        if memo is not None and memo[0] is self.start and memo[1] is self.end and \
+                memo[2] is self.curvature and memo[3] == n:
+            return list(memo[4])
         by_length = self.curvature is not None and self.curvature.kind != "circle"
-        return list(g.sample_edge(self.start, self.end, self.curvature, n + 1, by_length=by_length)[1:-1])
+        points = g.sample_edge(self.start, self.end, self.curvature, n + 1, by_length=by_length)[1:-1]
+        self._interior = (self.start, self.end, self.curvature, n, points)
+        return list(points)
 
     def move(self, fn) -> None:
         self.start, self.end = fn(self.start), fn(self.end)
@@ -162,7 +172,7 @@ class Panel:
         return points
 
     def bbox2d(self) -> tuple[float, float, float, float]:
-        pts = self.linearised()
+        pts = self._extreme_candidates()  # the same box: the points left out are inside it
         xs, ys = [p[0] for p in pts], [p[1] for p in pts]
         return min(xs), min(ys), max(xs), max(ys)
 
@@ -185,7 +195,7 @@ class Panel:
 
     # orientation
     def _bpoints(self) -> list[Point2]:
-        pts = self.linearised()
+        pts = self._extreme_candidates()
         xs, ys = [p[0] for p in pts], [p[1] for p in pts]
         x0, x1, y0, y1 = min(xs), max(xs), min(ys), max(ys)
         kept = [p for p in pts if p[0] in (x0, x1) or p[1] in (y0, y1)]
@@ -193,6 +203,47 @@ class Panel:
             corner = (x0, y0) if (x0, y0) not in kept else (x0, y1)
             kept = [kept[0], corner, kept[1]]
         return kept
+
+    def _extreme_candidates(self, coords=None) -> list[Point2]:
+        """:meth:`linearised` less the samples that cannot be extremes of its bounding box
+        (of the panel points, or of ``coords(point)``: their images in 3D, say).
+
+        A Bézier lies in the convex hull of its controls, and an affine image of it in the hull
+        of their images. When every control's coordinates are strictly inside the range of the
+        vertices' (by far more than rounding), none of its sample points is a minimum or a
+        maximum, or equal to one: a bounding box, or :meth:`_bpoints`, comes out the same
+        (same points, same order) without them, and the curve need not be sampled (by arc
+        length, the costly part) just to place or orient the panel. With a coordinate that is
+        not finite (``min`` and ``max`` then depend on order) everything is kept."""
+        def image(p):
+            return p if coords is None else coords(p)
+
+        vertices = [image(e.start) for e in self.edges]
+        if not vertices or not math.isfinite(sum(sum(v) for v in vertices)):
+            return self.linearised()
+        axes = range(len(vertices[0]))
+        lows = [min(v[i] for v in vertices) for i in axes]
+        highs = [max(v[i] for v in vertices) for i in axes]
+        margin = 1e-9 * (1.0 + max(max(abs(x) for x in lows), max(abs(x) for x in highs)))
+        lows = [x + margin for x in lows]
+        highs = [x - margin for x in highs]
+        points: list[Point2] = []
+        for edge in self.edges:
+            points.append(edge.start)
+            curvature = edge.curvature
+            if curvature is None:
+                continue
+            if curvature.kind == "circle":
+                if not math.isfinite(curvature.params[0]):
+                    return self.linearised()
+            else:
+                ctrl = [image(p) for p in g.bezier_controls(edge.start, edge.end, curvature)]
+                if not math.isfinite(sum(sum(c) for c in ctrl)):
+                    return self.linearised()
+                if all(lows[i] < c[i] < highs[i] for c in ctrl for i in axes):
+                    continue
+            points.extend(edge.interior())
+        return points
 
     def normal(self) -> Vec3:
         world = [self.to_world(p) for p in self._bpoints()]

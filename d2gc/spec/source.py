@@ -31,6 +31,7 @@ _Loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 _TAG = "tag:yaml.org,2002:"
 _SCALAR_TAGS = {_TAG + t for t in ("str", "int", "float", "bool", "null")}
+_STR, _INT, _BOOL, _NULL, _SEQ, _MAP = (_TAG + t for t in ("str", "int", "bool", "null", "seq", "map"))
 # YAML 1.2 numbers that PyYAML (YAML 1.1) leaves as strings, e.g. 1e-3, 5e+2, 1E6.
 _NUMBER_12 = re.compile(r"^[-+]?(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?$")
 # Python's json module reads these bare words as numbers; YAML sees plain strings.
@@ -117,11 +118,13 @@ class _Builder:
             raise _Budget("input-too-many-nodes", node, MAX_NODES)
         if depth > MAX_DEPTH:
             raise _Budget("input-too-deep", node, MAX_DEPTH)
-        self.value_spans.setdefault(pointer, _span(node))
+        if pointer not in self.value_spans:
+            self.value_spans[pointer] = _span(node)
         if isinstance(node, yaml.MappingNode):
             return self._mapping(node, pointer, depth)
         if isinstance(node, yaml.SequenceNode):
-            self._check_tag(node, _TAG + "seq", pointer)
+            if node.tag != _SEQ:
+                self._check_tag(node, _SEQ, pointer)
             return [self.build(n, pointer_join(pointer, i), depth + 1) for i, n in enumerate(node.value)]
         return self._scalar(node, pointer)
 
@@ -132,7 +135,8 @@ class _Builder:
                 self._loc(node, pointer), tag=node.tag))
 
     def _mapping(self, node: yaml.MappingNode, pointer: str, depth: int) -> dict:
-        self._check_tag(node, _TAG + "map", pointer)
+        if node.tag != _MAP:
+            self._check_tag(node, _MAP, pointer)
         out: dict[str, Any] = {}
         for key_node, value_node in node.value:
             if not isinstance(key_node, yaml.ScalarNode):
@@ -160,20 +164,20 @@ class _Builder:
     def _scalar(self, node: yaml.ScalarNode, pointer: str) -> Any:
         tag, text = node.tag, node.value
         if tag not in _SCALAR_TAGS:
-            self._check_tag(node, _TAG + "str", pointer)
+            self._check_tag(node, _STR, pointer)
             return text
-        if tag == _TAG + "str":
+        if tag == _STR:
             plain = node.style in (None, "")  # libyaml writes '' for plain, PyYAML None
             if plain and _NUMBER_12.match(text):
                 return _number(text)
             if plain and self.is_json and text in _JSON_CONSTANTS:
                 return _JSON_CONSTANTS[text]
             return text
-        if tag == _TAG + "null":
+        if tag == _NULL:
             return None
-        if tag == _TAG + "bool":
+        if tag == _BOOL:
             return text.lower() in ("true", "yes", "on", "y")
-        if tag == _TAG + "int":
+        if tag == _INT:
             return _yaml_int(text)
         return _yaml_float(text)
 
@@ -318,7 +322,8 @@ def _load_yaml(text: str, path: str | None, is_json: bool) -> tuple[Document | N
         return None, [make("file-empty", "the document is empty", Location(file=path))]
     builder = _Builder(path, is_json)
     try:
-        _check_expansion(node)
+        if not _tree_within_budget(text):
+            _check_expansion(node)
         data = builder.build(node)
     except _Budget as stop:
         return None, [make(stop.code, _BUDGET_MESSAGES[stop.code].format(limit=stop.limit),
@@ -358,6 +363,15 @@ def _children(node: yaml.Node) -> list[yaml.Node]:
     if isinstance(node, yaml.SequenceNode):
         return list(node.value)
     return []
+
+
+def _tree_within_budget(text: str) -> bool:
+    """True when the node graph can be neither an alias bomb nor too big, from the text alone:
+    without a ``*`` there is no alias (the graph is a tree), and a tree has at most about one
+    node per character (an empty value still takes its ``:``, ``-``, ``?`` or ``,``), so a text
+    of under MAX_NODES / 2 characters cannot reach MAX_NODES. Then the walk of
+    :func:`_check_expansion` (a third of the loading time) cannot find anything."""
+    return "*" not in text and 2 * len(text) + 1 <= MAX_NODES
 
 
 def _check_expansion(root: yaml.Node) -> None:
