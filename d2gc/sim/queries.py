@@ -8,84 +8,78 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 _FAR = 1.0  # metres: farther than any query distance that matters here
 
 
-class _Kernels:
-    _made = None
+@functools.lru_cache(maxsize=None)
+def _kernels(wp):
+    """The Warp kernels, built once per process (Warp caches their compilation)."""
+    @wp.kernel
+    def signed_distance(mesh: wp.uint64, pts: wp.array(dtype=wp.vec3), out: wp.array(dtype=wp.float32)):
+        i = wp.tid()
+        q = wp.mesh_query_point_sign_normal(mesh, pts[i], 1.0)
+        if q.result:
+            closest = wp.mesh_eval_position(mesh, q.face, q.u, q.v)
+            out[i] = q.sign * wp.length(pts[i] - closest)
+        else:
+            out[i] = 1.0
 
-    @classmethod
-    def get(cls, wp):
-        if cls._made is None:
-            cls._made = cls._make(wp)
-        return cls._made
+    @wp.kernel
+    def segment_hits(mesh: wp.uint64, a: wp.array(dtype=wp.vec3), b: wp.array(dtype=wp.vec3),
+                     out: wp.array(dtype=wp.int32)):
+        i = wp.tid()
+        d = b[i] - a[i]
+        length = wp.length(d)
+        if length > 1.0e-7:
+            if wp.mesh_query_ray_anyhit(mesh, a[i], d / length, length):
+                out[i] = 1
 
-    @staticmethod
-    def _make(wp):
-        @wp.kernel
-        def signed_distance(mesh: wp.uint64, pts: wp.array(dtype=wp.vec3), out: wp.array(dtype=wp.float32)):
-            i = wp.tid()
-            q = wp.mesh_query_point_sign_normal(mesh, pts[i], 1.0)
-            if q.result:
-                closest = wp.mesh_eval_position(mesh, q.face, q.u, q.v)
-                out[i] = q.sign * wp.length(pts[i] - closest)
-            else:
-                out[i] = 1.0
+    @wp.kernel
+    def edge_tri_crossings(mesh: wp.uint64, pts: wp.array(dtype=wp.vec3), tris: wp.array(dtype=wp.int32),
+                           rep: wp.array(dtype=wp.int32), e0: wp.array(dtype=wp.int32),
+                           e1: wp.array(dtype=wp.int32), out: wp.array(dtype=wp.int32)):
+        i = wp.tid()
+        ia = e0[i]
+        ib = e1[i]
+        p = pts[ia]
+        r = pts[ib]
+        lo = wp.min(p, r)
+        hi = wp.max(p, r)
+        ra = rep[ia]
+        rb = rep[ib]
+        query = wp.mesh_query_aabb(mesh, lo, hi)
+        face = int(0)
+        while wp.mesh_query_next(query, face):
+            t0 = tris[face * 3]
+            t1 = tris[face * 3 + 1]
+            t2 = tris[face * 3 + 2]
+            r0 = rep[t0]
+            r1 = rep[t1]
+            r2 = rep[t2]
+            touches = r0 == ra or r1 == ra or r2 == ra or r0 == rb or r1 == rb or r2 == rb
+            if not touches:
+                v0 = pts[t0]
+                v1 = pts[t1]
+                v2 = pts[t2]
+                d = r - p
+                e1v = v1 - v0
+                e2v = v2 - v0
+                h = wp.cross(d, e2v)
+                det = wp.dot(e1v, h)
+                if wp.abs(det) > 1.0e-14:
+                    s = p - v0
+                    u = wp.dot(s, h) / det
+                    qv = wp.cross(s, e1v)
+                    v = wp.dot(d, qv) / det
+                    t = wp.dot(e2v, qv) / det
+                    if u >= 0.0 and v >= 0.0 and u + v <= 1.0 and t >= 0.0 and t <= 1.0:
+                        out[i] = 1
 
-        @wp.kernel
-        def segment_hits(mesh: wp.uint64, a: wp.array(dtype=wp.vec3), b: wp.array(dtype=wp.vec3),
-                         out: wp.array(dtype=wp.int32)):
-            i = wp.tid()
-            d = b[i] - a[i]
-            length = wp.length(d)
-            if length > 1.0e-7:
-                if wp.mesh_query_ray_anyhit(mesh, a[i], d / length, length):
-                    out[i] = 1
-
-        @wp.kernel
-        def edge_tri_crossings(mesh: wp.uint64, pts: wp.array(dtype=wp.vec3), tris: wp.array(dtype=wp.int32),
-                               rep: wp.array(dtype=wp.int32), e0: wp.array(dtype=wp.int32),
-                               e1: wp.array(dtype=wp.int32), out: wp.array(dtype=wp.int32)):
-            i = wp.tid()
-            ia = e0[i]
-            ib = e1[i]
-            p = pts[ia]
-            r = pts[ib]
-            lo = wp.min(p, r)
-            hi = wp.max(p, r)
-            ra = rep[ia]
-            rb = rep[ib]
-            query = wp.mesh_query_aabb(mesh, lo, hi)
-            face = int(0)
-            while wp.mesh_query_next(query, face):
-                t0 = tris[face * 3]
-                t1 = tris[face * 3 + 1]
-                t2 = tris[face * 3 + 2]
-                r0 = rep[t0]
-                r1 = rep[t1]
-                r2 = rep[t2]
-                touches = r0 == ra or r1 == ra or r2 == ra or r0 == rb or r1 == rb or r2 == rb
-                if not touches:
-                    v0 = pts[t0]
-                    v1 = pts[t1]
-                    v2 = pts[t2]
-                    d = r - p
-                    e1v = v1 - v0
-                    e2v = v2 - v0
-                    h = wp.cross(d, e2v)
-                    det = wp.dot(e1v, h)
-                    if wp.abs(det) > 1.0e-14:
-                        s = p - v0
-                        u = wp.dot(s, h) / det
-                        qv = wp.cross(s, e1v)
-                        v = wp.dot(d, qv) / det
-                        t = wp.dot(e2v, qv) / det
-                        if u >= 0.0 and v >= 0.0 and u + v <= 1.0 and t >= 0.0 and t <= 1.0:
-                            out[i] = 1
-
-        return signed_distance, segment_hits, edge_tri_crossings
+    return signed_distance, segment_hits, edge_tri_crossings
 
 
 def _wp():
@@ -112,7 +106,7 @@ class BodyQueries:
     def signed_distance(self, points: np.ndarray) -> np.ndarray:
         """Metres; negative inside the body."""
         wp = self.wp
-        signed_distance, _, _ = _Kernels.get(wp)
+        signed_distance, _, _ = _kernels(wp)
         pts = wp.array(points.astype(np.float32), dtype=wp.vec3, device=self.device)
         out = wp.zeros(len(points), dtype=wp.float32, device=self.device)
         wp.launch(signed_distance, dim=len(points), inputs=[self.mesh.id, pts, out], device=self.device)
@@ -121,7 +115,7 @@ class BodyQueries:
     def segments_through(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """True for every segment a[i]-b[i] that meets the body's surface."""
         wp = self.wp
-        _, segment_hits, _ = _Kernels.get(wp)
+        _, segment_hits, _ = _kernels(wp)
         if len(a) == 0:
             return np.zeros(0, bool)
         out = wp.zeros(len(a), dtype=wp.int32, device=self.device)
@@ -157,7 +151,7 @@ def self_crossing_edges(points: np.ndarray, triangles: np.ndarray, seam_pairs: n
                         device: str = "cpu") -> np.ndarray:
     """Boolean per edge of :func:`mesh_edges`: the edge crosses a cloth triangle it does not touch."""
     wp = _wp()
-    _, _, edge_tri_crossings = _Kernels.get(wp)
+    _, _, edge_tri_crossings = _kernels(wp)
     edges = mesh_edges(triangles)
     rep = seam_representatives(len(points), seam_pairs)
     mesh = _mesh(wp, points, triangles, device)

@@ -13,6 +13,8 @@ the default.
 
 from __future__ import annotations
 
+import functools
+
 import time
 from dataclasses import dataclass, field
 from typing import Callable
@@ -125,35 +127,25 @@ def _xpbd(newton, model, opts: SimOptions):
 SOLVERS: dict[str, Callable] = {"vbd": _vbd, "xpbd": _xpbd}
 
 
-class _Kernels:
+@functools.lru_cache(maxsize=None)
+def _kernels(wp):
     """Warp kernels of the run, built once per process (Warp caches their compilation)."""
+    @wp.kernel
+    def hold_height(q: wp.array(dtype=wp.vec3), qd: wp.array(dtype=wp.vec3),
+                    ids: wp.array(dtype=wp.int32), target: wp.array(dtype=wp.float32)):
+        k = wp.tid()
+        i = ids[k]
+        p = q[i]
+        q[i] = wp.vec3(p[0], target[k], p[2])
+        v = qd[i]
+        qd[i] = wp.vec3(v[0], 0.0, v[2])
 
-    _made = None
+    @wp.kernel
+    def damp(qd: wp.array(dtype=wp.vec3), keep: float):
+        i = wp.tid()
+        qd[i] = qd[i] * keep
 
-    @classmethod
-    def get(cls, wp):
-        if cls._made is None:
-            cls._made = cls._make(wp)
-        return cls._made
-
-    @staticmethod
-    def _make(wp):
-        @wp.kernel
-        def hold_height(q: wp.array(dtype=wp.vec3), qd: wp.array(dtype=wp.vec3),
-                        ids: wp.array(dtype=wp.int32), target: wp.array(dtype=wp.float32)):
-            k = wp.tid()
-            i = ids[k]
-            p = q[i]
-            q[i] = wp.vec3(p[0], target[k], p[2])
-            v = qd[i]
-            qd[i] = wp.vec3(v[0], 0.0, v[2])
-
-        @wp.kernel
-        def damp(qd: wp.array(dtype=wp.vec3), keep: float):
-            i = wp.tid()
-            qd[i] = qd[i] * keep
-
-        return hold_height, damp
+    return hold_height, damp
 
 
 def _gravity(model, wp, on: bool):
@@ -183,7 +175,7 @@ class _Stepper:
 
     def _substeps(self, holding: bool) -> None:
         wp = self.wp
-        hold_height, damp = _Kernels.get(wp)
+        hold_height, damp = _kernels(wp)
         for _ in range(self.opts.substeps):
             self.s0.clear_forces()
             self.pipeline.collide(self.s0, self.contacts)
