@@ -1,27 +1,11 @@
-import io
 import shutil
 from pathlib import Path
 
 import pytest
 
-from d2gc.cli import run
 
 HERE = Path(__file__).resolve().parent
 TUBE_LIBRARY = HERE / "fixtures" / "tube_library"
-
-
-class CliResult:
-    def __init__(self, code: int, out: str, err: str):
-        self.code, self.out, self.err = code, out, err
-
-
-@pytest.fixture
-def cli():
-    def invoke(*argv: str) -> CliResult:
-        out, err = io.StringIO(), io.StringIO()
-        code = run(list(argv), out, err)
-        return CliResult(code, out.getvalue(), err.getvalue())
-    return invoke
 
 
 @pytest.fixture
