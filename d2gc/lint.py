@@ -21,6 +21,12 @@ For a folder, in one pass:
 4. **Documents**: every design document under the folder compiles (with the folder's entry
    program, else the built-in one), and every design and body document validates.
 
+A library may declare, in ``lint.yaml`` at the top of its folder, the entry corners that cannot
+give a valid pattern (``known_infeasible``: parameter, corner value, the error codes and panels
+of the failure, and why; see :func:`load_config`): such a corner, failing exactly as declared,
+is reported as an info; any other failure there is still an error, and an entry whose corner
+now builds is a warning, so the list cannot hide new failures or go stale.
+
 Diagnostics locations are rewritten to real file paths (relative to the working folder when
 under it), so SARIF and GitHub annotations point at files in the repository.
 """
@@ -41,6 +47,7 @@ from d2gc.spec.body import Body, default_body
 from d2gc.spec.design import Design, default_design
 from d2gc.spec.documents import DOCUMENT_SUFFIXES, check_path
 from d2gc.spec.params import BY_PATH, Value
+from d2gc.spec.source import Document, load_path
 from d2gc.spec.rules import apply_rules
 from d2gc.space import GARMENT_TYPE_PARAMS, RecordingDesign, corner_values, garment_type_label, \
     garment_types, named_parameters, parameter_path
@@ -133,8 +140,12 @@ def lint_paths(paths: Sequence[str | Path], options: LintOptions = LintOptions()
 def lint_folder(folder: Path, options: LintOptions = LintOptions()) -> LintResult:
     result = LintResult()
     programs = sorted(folder.rglob("*.d2g"))
-    documents = sorted(f for f in folder.rglob("*") if f.suffix.lower() in DOCUMENT_SUFFIXES and f.is_file())
+    config_file = folder / CONFIG_FILE
+    documents = sorted(f for f in folder.rglob("*") if f.suffix.lower() in DOCUMENT_SUFFIXES and f.is_file()
+                       and f != config_file)
     result.programs = [str(p) for p in programs]
+    known, problems = load_config(config_file)
+    result.diagnostics += problems
     entry = folder / library.ENTRY_FILE
     program_errors = False
     if programs:
@@ -148,7 +159,8 @@ def lint_folder(folder: Path, options: LintOptions = LintOptions()) -> LintResul
     if not program_errors:
         if entry.is_file() and options.entry_corners:
             for body in options.effective_bodies():
-                _entry_corners(entry, folder, body, result, options.coverage)
+                _entry_corners(entry, folder, body, result, options.coverage, known)
+            result.diagnostics += [_stale(k) for k in known if k.compiled and not k.matched]
         if options.component_corners:
             _component_corners(folder, programs, result)
     _documents(folder, documents, entry if entry.is_file() else None, result)
@@ -168,6 +180,7 @@ class _Sweep:
     body: Body
     result: LintResult
     covered: set | None = None  # (parameter, corner) pairs already compiled, for coverage "each"
+    known: Sequence["KnownInfeasible"] = ()
 
     def compile(self, design: Design) -> tuple[CompileResult, set[str]]:
         rules = [d for d in apply_rules(design, self.body) if d.is_error]
@@ -180,8 +193,9 @@ class _Sweep:
         return compiled, set(recording.reads)
 
 
-def _entry_corners(entry: Path, folder: Path, body: Body, result: LintResult, coverage: str = "each") -> None:
-    sweep = _Sweep(entry, folder, body, result, set() if coverage == "each" else None)
+def _entry_corners(entry: Path, folder: Path, body: Body, result: LintResult, coverage: str = "each",
+                   known: Sequence["KnownInfeasible"] = ()) -> None:
+    sweep = _Sweep(entry, folder, body, result, set() if coverage == "each" else None, known)
     for garment_type in garment_types():
         if all(part is None for part in garment_type):
             continue  # no garment at all: the empty design, refused by the design rules
@@ -216,17 +230,33 @@ def _sweep_corners(sweep: _Sweep, base: Design, label: str, reads: set[str]) -> 
                     continue
                 sweep.covered.add(key)
             compiled, more = sweep.compile(base.with_values({path: value}))
-            errors = [d for d in compiled.diagnostics if d.is_error]
-            if _refused(errors):
-                sweep.result.diagnostics.append(make(
-                    "lint-corner-refused", f"{label}: {path} = {value!r} is refused: "
-                    f"{errors[0].message}", errors[0].location, garment_type=label, param=path, value=value,
-                    body=sweep.body.name, first=errors[0].message))
-            elif errors:
-                sweep.result.diagnostics.append(_corner_failure(label, path, value, sweep.body, errors))
+            _report_corner(sweep, label, path, value, [d for d in compiled.diagnostics if d.is_error])
             fresh = sorted(more - seen)
             seen.update(fresh)
             queue += fresh
+
+
+def _report_corner(sweep: _Sweep, label: str, path: str, value: Value, errors: list[Diagnostic]) -> None:
+    """A corner's errors: none, a refusal on purpose (info), a failure lint.yaml declares (info),
+    or a library bug (error)."""
+    declared = [k for k in sweep.known if k.is_corner(path, value)]
+    for k in declared:
+        k.compiled += 1
+    if not errors:
+        return
+    if _refused(errors):
+        sweep.result.diagnostics.append(make(
+            "lint-corner-refused", f"{label}: {path} = {value!r} is refused: {errors[0].message}",
+            errors[0].location, garment_type=label, param=path, value=value, body=sweep.body.name,
+            first=errors[0].message))
+        return
+    failure = _corner_failure(label, path, value, sweep.body, errors)
+    match = next((k for k in declared if k.explains(errors)), None)
+    if match is None:
+        sweep.result.diagnostics.append(failure)
+        return
+    match.matched += 1
+    sweep.result.diagnostics.append(_known(match, failure, sweep.folder))
 
 
 def _corner_failure(label: str, path: str | None, value: Value, body: Body, errors: list[Diagnostic]) -> Diagnostic:
@@ -234,8 +264,142 @@ def _corner_failure(label: str, path: str | None, value: Value, body: Body, erro
     which = f"{path} = {value!r} on the default design" if path else "the default design"
     return make("lint-corner-fails", f"{label}: {which} fails ({body.name} body): [{first.code}] {first.message}",
                 first.location, garment_type=label, param=path, value=value, body=body.name,
-                codes=sorted({d.code for d in errors}), first=first.message,
-                params=list(named_parameters(first)))
+                codes=sorted({d.code for d in errors}), panels=sorted(failing_panels(errors)),
+                first=first.message, params=list(named_parameters(first)))
+
+
+def failing_panels(errors: Iterable[Diagnostic]) -> set[str]:
+    """The panels the errors are about (validation errors name theirs in ctx.panel)."""
+    return {str(d.ctx["panel"]) for d in errors if d.ctx.get("panel") is not None}
+
+
+# --- known infeasible corners (lint.yaml) --------------------------------------------------------
+
+CONFIG_FILE = "lint.yaml"
+_ENTRY_KEYS = {"param", "value", "codes", "reason", "panels", "garmentcode"}
+
+
+@dataclass(eq=False)
+class KnownInfeasible:
+    """One declared infeasible corner; ``compiled`` and ``matched`` count what the lint saw."""
+
+    param: str
+    value: Value
+    codes: frozenset[str]
+    reason: str
+    location: Location
+    panels: frozenset[str] | None = None
+    garmentcode: str | None = None
+    compiled: int = 0
+    matched: int = 0
+
+    def is_corner(self, param: str, value: Value) -> bool:
+        return param == self.param and same_value(value, self.value)
+
+    def explains(self, errors: list[Diagnostic]) -> bool:
+        """Every error is of a declared code and (when panels are declared) about a declared panel."""
+        if not errors or any(d.code not in self.codes for d in errors):
+            return False
+        panels = failing_panels(errors)
+        return self.panels is None or bool(panels) and panels <= self.panels
+
+
+def same_value(a: Value, b: Value) -> bool:
+    """Corner values as YAML gives them: 2 and 2.0 are the same number; true is not 1."""
+    numbers = all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in (a, b))
+    return float(a) == float(b) if numbers else (type(a) is type(b) and a == b)
+
+
+def load_config(path: Path) -> tuple[list[KnownInfeasible], list[Diagnostic]]:
+    """The ``known_infeasible`` entries of a library's lint.yaml (none when there is no file).
+
+    Each entry: ``param`` (a design parameter), ``value`` (one of its corners), ``codes`` (the
+    registered error codes the failure consists of), ``reason`` (why no valid pattern exists
+    there), optionally ``panels`` (the panels the failure is about) and ``garmentcode`` (what
+    GarmentCode does there). A malformed entry is a lint-config-invalid error and is ignored."""
+    if not path.is_file():
+        return [], []
+    doc, problems = load_path(str(path))
+    if doc is None:
+        return [], problems
+    data = doc.data
+    if not isinstance(data, dict) or set(data) - {"known_infeasible"}:
+        extra = sorted(set(data) - {"known_infeasible"}) if isinstance(data, dict) else []
+        return [], problems + [_config_problem(doc, f"/{extra[0]}" if extra else "",
+                                               "a lint.yaml is a mapping whose only key is known_infeasible")]
+    entries = data.get("known_infeasible")
+    entries = [] if entries is None else entries  # the key alone: an empty list
+    if not isinstance(entries, list):
+        return [], problems + [_config_problem(doc, "/known_infeasible", "known_infeasible must be a list")]
+    known = []
+    for i, raw in enumerate(entries):
+        entry, problem = _config_entry(doc, f"/known_infeasible/{i}", raw)
+        if problem is not None:
+            problems.append(problem)
+        else:
+            known.append(entry)
+    return known, problems
+
+
+def _config_entry(doc: Document, pointer: str, raw) -> tuple[KnownInfeasible | None, Diagnostic | None]:
+    from d2gc.codes import registry
+
+    if not isinstance(raw, dict):
+        return None, _config_problem(doc, pointer, "an entry must be a mapping")
+    unknown = sorted(set(raw) - _ENTRY_KEYS)
+    if unknown:
+        return None, _config_problem(doc, f"{pointer}/{unknown[0]}", f"unknown key {unknown[0]!r} (allowed: "
+                                     f"{', '.join(sorted(_ENTRY_KEYS))})")
+    param = BY_PATH.get(str(raw.get("param")))
+    if param is None:
+        return None, _config_problem(doc, f"{pointer}/param", f"{raw.get('param')!r} is not a design parameter")
+    corners = corner_values(param)
+    value = raw.get("value")
+    if not any(same_value(value, c) for c in corners):
+        return None, _config_problem(doc, f"{pointer}/value", f"{value!r} is not a corner of {param.path} "
+                                     f"(its corners: {', '.join(repr(c) for c in corners)})")
+    codes = raw.get("codes")
+    table = registry()
+    if not isinstance(codes, list) or not codes or not all(isinstance(c, str) and c in table for c in codes):
+        return None, _config_problem(doc, f"{pointer}/codes", "codes must be a non-empty list of registered "
+                                     "diagnostic codes")
+    reason = raw.get("reason")
+    if not isinstance(reason, str) or not reason.strip():
+        return None, _config_problem(doc, f"{pointer}/reason", "every entry needs a reason (a non-empty text)")
+    panels = raw.get("panels")
+    if panels is not None and (not isinstance(panels, list) or not panels
+                               or not all(isinstance(x, str) for x in panels)):
+        return None, _config_problem(doc, f"{pointer}/panels", "panels must be a non-empty list of panel names")
+    garmentcode = raw.get("garmentcode")
+    if garmentcode is not None and not isinstance(garmentcode, str):
+        return None, _config_problem(doc, f"{pointer}/garmentcode", "garmentcode must be a text")
+    return KnownInfeasible(param.path, next(c for c in corners if same_value(value, c)), frozenset(codes),
+                           " ".join(reason.split()), doc.location(pointer),
+                           frozenset(panels) if panels is not None else None, garmentcode), None
+
+
+def _config_problem(doc: Document, pointer: str, message: str) -> Diagnostic:
+    return make("lint-config-invalid", f"{doc.path}: {message}", doc.location(pointer), pointer=pointer)
+
+
+def _known(entry: KnownInfeasible, failure: Diagnostic, folder: Path) -> Diagnostic:
+    ctx = failure.ctx
+    at = failure.location
+    file = real_path(at.file, folder) if at.file else None
+    return make("lint-corner-known-infeasible",
+                f"{ctx['garment_type']}: {entry.param} = {entry.value!r} fails as {CONFIG_FILE} declares "
+                f"({', '.join(ctx['codes'])} in {', '.join(ctx['panels']) or 'the pattern'}): {entry.reason}",
+                entry.location, garment_type=ctx["garment_type"], param=entry.param, value=entry.value,
+                body=ctx["body"], codes=ctx["codes"], panels=ctx["panels"], first=ctx["first"],
+                reason=entry.reason, garmentcode=entry.garmentcode,
+                at=f"{file}:{at.line}:{at.column}" if at.line else file)
+
+
+def _stale(entry: KnownInfeasible) -> Diagnostic:
+    return make("lint-known-infeasible-stale",
+                f"{entry.param} = {entry.value!r} is declared infeasible in {CONFIG_FILE}, but none of its "
+                f"{entry.compiled} compile(s) failed as declared", entry.location, param=entry.param,
+                value=entry.value, compiles=entry.compiled)
 
 
 # --- component corners -------------------------------------------------------------------------

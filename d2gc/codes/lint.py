@@ -43,6 +43,37 @@ CODES = (
          together (garment-too-long ...), with the message in ctx.first. The lint does not fail for it; the refusal should name
          the parameter and, where one exists, a value that works.""",
          "Nothing to do if the refusal is intended; otherwise make the program build that value."),
+    code("lint-corner-known-infeasible", "info", "A corner the library declares infeasible, as in GarmentCode",
+         """The library's lint configuration (`lint.yaml` at the top of the linted folder, key
+         `known_infeasible`) declares that this corner (ctx.param = ctx.value on the default
+         design) cannot give a valid pattern, with the reason (ctx.reason) and, where known,
+         GarmentCode's own outcome there (ctx.garmentcode): GarmentCode builds the same
+         self-intersecting pattern, and no faithful clamp exists. The corner still compiles
+         and still fails validation (`d2gc compile` reports the error); the lint reports it
+         as this info instead of lint-corner-fails, but only while the failure is the declared
+         one: every error code must be in the entry's `codes` and every failing panel in its
+         `panels` (when the entry lists panels), so any other failure at the same corner is
+         still an error. ctx.garment_type, ctx.codes and ctx.panels tell what failed, ctx.at
+         where in the program.""",
+         "Nothing to do; to build this corner, make the program avoid or clamp the geometry and remove "
+         "the entry."),
+    code("lint-known-infeasible-stale", "warning", "A declared infeasible corner now builds",
+         """An entry of the library's `lint.yaml` (`known_infeasible`) declares a corner
+         (ctx.param = ctx.value) infeasible, but every compile of that corner in this lint gave a
+         valid pattern, or failed in a way the entry does not declare (reported separately as
+         lint-corner-fails). The entry hides nothing now and would hide a future failure of
+         that corner: remove it or correct it.""",
+         "Remove the entry from lint.yaml (or correct its codes and panels)."),
+    code("lint-config-invalid", "error", "The library's lint configuration is malformed",
+         """`lint.yaml` at the top of a linted folder configures the lint of that library. Its one
+         key, `known_infeasible`, is a list of entries, each a mapping with `param` (a design
+         parameter), `value` (one of that parameter's corners: its minimum or maximum, an
+         option, true or false), `codes` (a non-empty list of registered diagnostic codes),
+         `reason` (a non-empty text saying why no pattern can be built there), and optionally
+         `panels` (the panel names the failure may involve) and `garmentcode` (what GarmentCode
+         itself does at that corner). This entry or key (the location and ctx.pointer) is not
+         like that, so it is ignored; a corner it meant to declare is reported as an error.""",
+         "Fix the entry as the message says."),
     code("lint-no-entry", "warning", "The folder has programs but no entry program",
          """The corners of the parameter space are compiled through the library's entry program,
          `garment.d2g` with its component `Garment`, at the top of the linted folder. The folder

@@ -2,7 +2,9 @@
 
 A garment program may find that a design it can build is one GarmentCode rejects (the total
 length check). ``reject`` stops the evaluation with a registered diagnostic code of the
-program's choice, a message, a hint and structured context (``fact`` entries); ``fmt`` writes
+program's choice, a message, a hint and structured context (``fact`` entries); ``warn`` reports
+a registered warning the same way and lets the evaluation go on (a value the program clamps
+to keep the pattern buildable); ``fmt`` writes
 numbers into messages; ``shorter_value`` proposes a smaller value of a design parameter from
 the rate at which a length grows with it. Registered with the same ``builtin(...)`` mechanism
 as :mod:`d2gc.compiler.builtins`.
@@ -72,14 +74,33 @@ def _reject(ctx, code, message, hint="", facts=()):
     if entry.severity is not Severity.ERROR:
         raise BuiltinError(f"reject() stops the evaluation, so its code must be an error; {code!r} is a "
                            f"{entry.severity.value}")
+    raise ctx.evaluator.abort(code, message, ctx.location, hint=hint or None, **_context(facts))
+
+
+@builtin("warn", ["code: text", "message: text", "hint: text = \"\"", "facts: [any] = []"], "any",
+         doc="go on, but report a registered warning (or info) code with a message, a hint and context "
+             "facts: for a value the program changes to build the design (a clamp)")
+def _warn(ctx, code, message, hint="", facts=()):
+    entry = registry().get(code)
+    if entry is None:
+        raise BuiltinError(f"warn() needs a registered diagnostic code; {code!r} is not one")
+    if entry.severity is Severity.ERROR:
+        raise BuiltinError(f"warn() lets the evaluation go on, so its code must be a warning or an info; "
+                           f"{code!r} is an error (use reject)")
+    ctx.evaluator.report(code, message, ctx.location, hint=hint or None, **_context(facts))
+    return None
+
+
+def _context(facts) -> dict:
+    """reject()/warn() facts as a diagnostic's context (none entries are left out)."""
     context = {}
     for item in facts:
         if item is None:  # a fact a program leaves out (e.g. of a part the garment does not have)
             continue
         if not isinstance(item, Fact):
-            raise BuiltinError("reject()'s facts must be made with fact(name, value)")
+            raise BuiltinError("the facts must be made with fact(name, value)")
         context[item.name] = _plain(item.value)
-    raise ctx.evaluator.abort(code, message, ctx.location, hint=hint or None, **context)
+    return context
 
 
 @builtin("fmt", ["x: num", "digits: count = 1"], "text", doc="a number written with `digits` decimals")

@@ -188,6 +188,9 @@ class Evaluator:
         self.fn_memo: dict[tuple, tuple[Any, int, int]] = {}
         self.const_cache: dict[tuple[int, str], Any] = {}
         self.const_busy: set[tuple[int, str]] = set()
+        # warnings a program reports and goes on (warn(...)), each once: a memoised call that
+        # replays a function does not report again, and needs not, for it was reported the first time
+        self.reported: dict[tuple, Diagnostic] = {}
         self._expr = {
             ast.Number: self._number, ast.String: lambda n, f: n.value, ast.Bool: lambda n, f: n.value,
             ast.NoneLit: lambda n, f: None, ast.Name: self._name, ast.Member: self._member,
@@ -204,6 +207,10 @@ class Evaluator:
     # errors
     def abort(self, code: str, message: str, location: Location, **ctx) -> EvalAbort:
         return EvalAbort(make(code, message, location, **ctx))
+
+    def report(self, code: str, message: str, location: Location, **ctx) -> None:
+        diagnostic = make(code, message, location, **ctx)
+        self.reported.setdefault((code, message, location), diagnostic)
 
     def loc(self, node, frame: Frame) -> Location:
         file = frame.module.file
@@ -708,13 +715,14 @@ def evaluate(module: Module, design: Design, body: Body, *, entry: str = "Garmen
     old_limit = sys.getrecursionlimit()
     sys.setrecursionlimit(max(old_limit, 20_000))
     try:
-        return evaluator.run(module, entry), []
+        return evaluator.run(module, entry), list(evaluator.reported.values())
     except EvalAbort as abort:
-        return None, [abort.diagnostic]
+        return None, [*evaluator.reported.values(), abort.diagnostic]
     except RecursionError:
         decl = module.defs.get(entry)
         where = decl.span.location(module.file) if decl is not None else Location(file=module.file)
-        return None, [make("eval-recursion-limit", "the program nests too deeply to evaluate", where,
+        return None, [*evaluator.reported.values(),
+                      make("eval-recursion-limit", "the program nests too deeply to evaluate", where,
                            max=evaluator.limits.depth)]
     finally:
         sys.setrecursionlimit(old_limit)
