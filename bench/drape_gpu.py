@@ -59,6 +59,21 @@ def body_for(case: Path, default):
     return _FITTED[text]
 
 
+def parse_overrides(items: list[str]) -> dict:
+    """``field=value`` pairs for SimOptions, each value parsed as the field's type."""
+    from dataclasses import fields
+
+    types = {f.name: type(f.default) for f in fields(SimOptions)}
+    out = {}
+    for item in items:
+        key, _, text = item.partition("=")
+        if key not in types:
+            raise SystemExit(f"--set: SimOptions has no field {key!r} (fields: {', '.join(types)})")
+        kind = types[key]
+        out[key] = text.lower() in ("1", "true", "yes") if kind is bool else kind(text)
+    return out
+
+
 def pct(values, q):
     return float(np.percentile(values, q)) if len(values) else float("nan")
 
@@ -75,6 +90,12 @@ def main() -> int:
     ap.add_argument("--body", default=str(SHARED / "garmentcode" / "bodies" / "mean_all.obj"))
     ap.add_argument("--pictures", action="store_true")
     ap.add_argument("--no-graph", action="store_true", help="run frames eagerly (no CUDA graph capture)")
+    ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                    help="override a SimOptions field (repeatable), e.g. --set self_contact=false")
+    ap.add_argument("--every", type=int, default=1, help="every K-th case only (a spread-out sample)")
+    ap.add_argument("--shard", default="0/1", help="I/N: the I-th of N interleaved shards (parallel runs)")
+    ap.add_argument("--case-dir", default=None,
+                    help="where per-case reports go (default OUT/cases; the summary stays in OUT)")
     ap.add_argument("--fit-bodies", action="store_true",
                     help="drape each case on anny fitted to its body.yaml (needs anny + torch)")
     args = ap.parse_args()
@@ -85,10 +106,15 @@ def main() -> int:
     sim = SimOptions(device=args.device, solver=args.solver, cuda_graph=not args.no_graph)
     if args.frames:
         sim = replace(sim, max_frames=args.frames)
+    sim = replace(sim, **parse_overrides(args.set))
     options = DrapeOptions(args.resolution, sim)
-    cases = ok_cases(args.cases)
+    cases = ok_cases(args.cases)[:: args.every]
+    shard, shards = (int(x) for x in args.shard.split("/"))
+    cases = cases[shard::shards]
     if args.limit:
         cases = cases[: args.limit]
+    case_dir = Path(args.case_dir) if args.case_dir else out / "cases"
+    (out / "rows.jsonl").write_text("")  # one row per case, appended as each finishes
     rows = []
     for k, case in enumerate(cases):
         name = f"{case.parent.name}/{case.name}"
@@ -100,11 +126,15 @@ def main() -> int:
         t0 = time.perf_counter()
         result = drape(pattern, case_body, options)
         wall = time.perf_counter() - t0
-        write_drape(result, case_body, out / name, pictures=args.pictures)
+        write_drape(result, case_body, case_dir / name, pictures=args.pictures)
         row = {"case": name, "success": result.success, "reason": result.reason, "wall_s": wall,
                "vertices": result.garment.vertex_count if result.garment else 0,
-               "frames": result.run.frames if result.run else 0, **result.timings}
+               "frames": result.run.frames if result.run else 0, **result.timings,
+               "reasons": list(result.checks.reasons) if result.checks else [result.reason],
+               "measures": result.checks.measures if result.checks else {}}
         rows.append(row)
+        with open(out / "rows.jsonl", "a") as log:
+            log.write(json.dumps(row, sort_keys=True, default=float) + "\n")
         print(f"[{k + 1}/{len(cases)}] {name}: {'ok' if result.success else 'FAIL ' + str(result.reason)} "
               f"{wall:.2f} s, {row['vertices']} vertices, {row['frames']} frames", flush=True)
     summarize(rows, args, out)
@@ -117,6 +147,7 @@ def summarize(rows, args, out: Path) -> None:
     ok = [r for r in rows if r["success"]]
     summary = {
         "device": args.device, "resolution_cm": args.resolution, "solver": args.solver,
+        "overrides": args.set, "shard": args.shard, "every": args.every,
         "cases": len(rows), "succeeded": len(ok), "ssr": len(ok) / max(len(rows), 1),
         "failures": {r["case"]: r["reason"] for r in rows if not r["success"]},
         "first_case_build_s": done[0].get("build_s") if done else None,

@@ -43,8 +43,8 @@ CODES = (
          stitch (the edge orientation of a seam is reversed) or a panel folded through another.""",
          "Check the orientation of the stitches (which edge end meets which) of the crossed panels."),
     code("drape-slid-off", "error", "The garment slid off the body",
-         """The top of the garment dropped more than 10 cm during the drape (ctx.top_drop_m) or
-         cloth reached the floor: the garment is too wide to hold on the body (a waist far larger
+         """The garment as a whole (its median vertex) dropped more than 10 cm during the drape
+         (ctx.median_drop_m; ctx.top_drop_m is the drop of its top) or cloth reached the floor: the garment is too wide to hold on the body (a waist far larger
          than the body's) or it is not attached at a waist or neckline.""",
          "Check the waist/neck circumference of the pattern against the body measurements."),
     code("drape-seam-open", "error", "Seams did not close",

@@ -31,7 +31,7 @@ class Thresholds:
     seam_open_fraction: float = 0.05  # ... and this share of pairs may be
     placed_inside_depth_m: float = 0.05  # at the start, a vertex this deep inside the body ...
     placed_inside_fraction: float = 0.15  # ... on this share of one panel's vertices: placed inside
-    slide_drop_m: float = 0.10  # the garment's top fell farther than this
+    slide_drop_m: float = 0.10  # the garment as a whole (its median vertex) fell farther than this
     floor_m: float = 0.02  # a vertex this close to the body's lowest point lies on the floor
 
 
@@ -89,6 +89,9 @@ def measure(run: SimRun, garment: GarmentMesh, body_min_y: float, signed_dist: n
         "seam_gap_max_m": float(gaps.max()) if len(gaps) else 0.0,
         "seam_open_fraction": float((gaps > Thresholds.seam_gap_m).mean()) if len(gaps) else 0.0,
         "top_drop_m": _top(start[:, 1]) - _top(x[:, 1]),
+        # the whole garment, not its top: a hood placed above the head drops onto it by
+        # 10 cm and more while the garment stays where it belongs (docs/drape.md)
+        "median_drop_m": float(np.median(start[:, 1] - x[:, 1])) if finite else 0.0,
         "on_floor_fraction": float((x[:, 1] < body_min_y + Thresholds.floor_m).mean()),
     }
     return out
@@ -103,7 +106,7 @@ def decide(run: SimRun, m: dict, t: Thresholds = Thresholds()) -> CheckResult:
         or m["body_crossing_fraction"] > t.body_crossing_fraction
         or m["seam_crossing_fraction"] > t.seam_crossing_fraction,
         "self-intersection": m["self_crossing_fraction"] > t.self_crossing_fraction,
-        "slid-off": m["top_drop_m"] > t.slide_drop_m or m["on_floor_fraction"] > 0.0,
+        "slid-off": m["median_drop_m"] > t.slide_drop_m or m["on_floor_fraction"] > 0.0,
         "seam-open": m["seam_open_fraction"] > t.seam_open_fraction,
         "not-settled": not run.settled and not run.exploded and not run.timed_out,
     }

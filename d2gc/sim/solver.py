@@ -2,10 +2,13 @@
 
 Units are SI (metres, kilograms, seconds); the pattern's centimetres are converted on the
 way in. The garment is one newton model: every panel is a cloth mesh (its rest shape is
-its flat pattern), every stitch vertex pair a zero-rest-length spring, the body a static
-triangle-mesh collider. The run has two phases, as GarmentCodeData's simulation does:
-sewing (no gravity, seams pulled shut, labelled edges held at their height) and drape
-(gravity on, holds released), until the garment is static or a frame cap is reached.
+its flat pattern), every stitch vertex pair a spring, the body a static triangle-mesh
+collider. The run has two phases, as GarmentCodeData's simulation does: sewing (no
+gravity, labelled edges held at their height, and each seam spring's rest length shrinking
+from its start gap to zero, so seams close at a bounded speed and the body's contacts can
+steer them around the arms and shoulders) and drape (gravity on, holds released), until
+the garment is static or a frame cap is reached. Cloth self-contact ignores the pairs of
+primitives a seam joins (they coincide once sewn).
 
 Solvers are a registry; ``docs/drape.md`` records the measured comparison that picked
 the default.
@@ -36,6 +39,11 @@ class SimOptions:
     iterations: int = 6
     sew_frames: int = 40  # no gravity, seams pulled shut
     hold_frames: int = 60  # labelled edges held at their height
+    # seams close gradually: each seam spring's rest length shrinks from its start gap to 0
+    # over this many frames (0: zero rest length from the first frame). Measured: with zero
+    # rest length at once, seams 50 cm apart close in ~10 frames, faster than the body's
+    # contacts can stop them, and shirts are sewn through the arms and shoulders
+    seam_ramp_frames: int = 40
     max_frames: int = 400
     timeout_s: float = 600.0
     # fabric (a light cotton): areal density kg/m^2, membrane and bending stiffness
@@ -55,6 +63,13 @@ class SimOptions:
     damping: float = 0.05  # fraction of velocity removed per frame
     self_contact: bool = True  # measured: needed for layered garments (docs/drape.md)
     self_contact_distance: float = 0.002  # cloth-cloth interaction distance, m
+    # self-contact ignores the triangles and edges around a vertex's seam partner: sewn
+    # vertices coincide, so without the filter every seam is a contact pushing itself open
+    seam_contact_filter: bool = True
+    # rings of mesh neighbours whose self-contacts VBD ignores; newton builds the 2-ring filter in
+    # Python, measured at ~9 s of the ~15 s set-up of a 16,700-vertex garment (CPU); below 2 only
+    # the seam filter map applies
+    contact_filter_rings: int = 2
     # static: fewer than settle_fraction of the vertices move more than settle_cm in a frame
     settle_cm: float = 0.03
     settle_fraction: float = 0.015
@@ -106,21 +121,63 @@ def _build(newton, wp, garment: GarmentMesh, body: BodyMesh, opts: SimOptions):
         builder.color(include_bending=True)
     model = builder.finalize(device=opts.device)
     if model.spring_count:
-        model.spring_rest_length.zero_()  # sewn: zero rest length, whatever the start gap
+        model.spring_rest_length.zero_()  # sewn: zero rest length (simulate ramps it down from the start gap)
     model.soft_contact_ke = opts.contact_ke
     model.soft_contact_kd = opts.contact_kd
     model.soft_contact_mu = opts.friction
     return model
 
 
-def _vbd(newton, model, opts: SimOptions):
+def _incident(elements: np.ndarray, wanted: np.ndarray) -> dict[int, set[int]]:
+    """For every wanted vertex: the ids of the elements (rows of vertex ids) that use it."""
+    rows, cols = np.nonzero(wanted[elements])
+    out: dict[int, set[int]] = {}
+    for v, e in zip(elements[rows, cols].tolist(), rows.tolist()):
+        out.setdefault(v, set()).add(e)
+    return out
+
+
+def _seam_contact_filters(model, seam_pairs: np.ndarray) -> tuple[dict, dict]:
+    """Self-contact pairs to ignore across seams, as newton's VBD filter maps.
+
+    Within one panel VBD skips contacts between primitives a ring or two apart; a seam
+    joins two panels by springs, which are no topology to it, so the sewn vertices (which
+    coincide) would be a contact pushing every seam open. Each seam vertex therefore
+    ignores the triangles around its partners, and each edge at a seam vertex the edges
+    at the partners.
+    """
+    if len(seam_pairs) == 0:
+        return {}, {}
+    partners: dict[int, set[int]] = {}
+    for a, b in seam_pairs.tolist():
+        partners.setdefault(a, set()).add(b)
+        partners.setdefault(b, set()).add(a)
+    sewn = np.zeros(model.particle_count, dtype=bool)
+    sewn[list(partners)] = True
+    tris_at = _incident(model.tri_indices.numpy(), sewn)
+    edges_at = _incident(model.edge_indices.numpy()[:, 2:4], sewn)
+    vertex_map = {v: set().union(*(tris_at.get(p, set()) for p in ps)) for v, ps in partners.items()}
+    edge_map: dict[int, set[int]] = {}
+    for v, ps in partners.items():
+        across = set().union(*(edges_at.get(p, set()) for p in ps))
+        for e in edges_at.get(v, ()):
+            edge_map.setdefault(e, set()).update(across)
+    return vertex_map, edge_map
+
+
+def _vbd(newton, model, opts: SimOptions, seam_pairs: np.ndarray):
+    vertex_map, edge_map = (_seam_contact_filters(model, seam_pairs)
+                            if opts.self_contact and opts.seam_contact_filter else (None, None))
     return newton.solvers.SolverVBD(model, iterations=opts.iterations,
                                     particle_enable_self_contact=opts.self_contact,
                                     particle_self_contact_margin=opts.self_contact_distance,
-                                    particle_self_contact_gap=opts.self_contact_distance)
+                                    particle_self_contact_gap=opts.self_contact_distance,
+                                    particle_topological_contact_filter_threshold=opts.contact_filter_rings,
+                                    particle_external_vertex_contact_filtering_map=vertex_map or None,
+                                    particle_external_edge_contact_filtering_map=edge_map or None)
 
 
-def _xpbd(newton, model, opts: SimOptions):
+def _xpbd(newton, model, opts: SimOptions, seam_pairs: np.ndarray):
     return newton.solvers.SolverXPBD(model, iterations=opts.iterations)
 
 
@@ -151,6 +208,16 @@ def _kernels(wp):
 def _gravity(model, wp, on: bool):
     g = np.array([[0.0, -9.81 if on else 0.0, 0.0]], dtype=np.float32)
     model.gravity.assign(wp.array(g, dtype=wp.vec3, device=model.device))
+
+
+def _seam_gaps(x: np.ndarray, pairs: np.ndarray) -> np.ndarray:
+    return np.linalg.norm(x[pairs[:, 0]] - x[pairs[:, 1]], axis=1) if len(pairs) else np.zeros(0)
+
+
+def _set_seam_rest(model, start_gaps: np.ndarray, frame: int, opts: SimOptions) -> None:
+    """Rest lengths of the seam springs for ``frame``: the start gaps shrinking linearly to 0."""
+    left = max(0.0, 1.0 - (frame + 1) / opts.seam_ramp_frames) if opts.seam_ramp_frames else 0.0
+    model.spring_rest_length.assign((start_gaps * left).astype(np.float32))
 
 
 def _moving_fraction(before: np.ndarray, now: np.ndarray, frames_between: int, opts: SimOptions) -> float:
@@ -218,18 +285,21 @@ def simulate(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts: SimOp
     wp.rand_init(opts.seed)
     with wp.ScopedDevice(opts.device):
         model = _build(newton, wp, garment, body, opts)
-        solver = SOLVERS[opts.solver](newton, model, opts)
+        solver = SOLVERS[opts.solver](newton, model, opts, garment.seam_pairs)
         pipeline = newton.CollisionPipeline(model, soft_contact_gap=opts.body_gap)
         held_ids = wp.array(held.astype(np.int32), dtype=wp.int32)
         held_y = wp.array((garment.positions()[held, 1] * CM).astype(np.float32), dtype=wp.float32)
         stepper = _Stepper(wp, model, solver, pipeline, pipeline.contacts(), held_ids, held_y, opts)
         t_build = time.perf_counter() - t0
         prev = now = stepper.positions()
+        start_gaps = _seam_gaps(now, garment.seam_pairs)
         history = [prev]  # positions of the last settle_window frames
         frames, settled, exploded, timed_out, moving = 0, False, False, False, 1.0
         t_first = None
         for frame in range(opts.max_frames):
             _gravity(model, wp, frame >= opts.sew_frames)
+            if frame <= opts.seam_ramp_frames and model.spring_count:
+                _set_seam_rest(model, start_gaps, frame, opts)
             stepper.frame(frame < opts.hold_frames)
             now = stepper.positions()
             frames = frame + 1

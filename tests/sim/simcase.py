@@ -17,6 +17,7 @@ BODY_OBJ = SHARED / "garmentcode" / "bodies" / "mean_all.obj"
 # A straight skirt with a waistband, and a shirt with short sleeves: both GarmentCode "ok".
 SKIRT_CASE = "sweep/sweep_skirt.length__0.375"
 SHIRT_CASE = "sweep/sweep_shirt.length__2.0"
+PANTS_CASE = "sweep/sweep_meta.bottom__Pants"
 
 
 def load_case(case: str) -> Pattern:

@@ -12,7 +12,8 @@ from d2gc.sim.solver import SimRun
 
 GOOD = {"frames": 100, "moving_fraction": 0.0, "inside_fraction": 0.0, "placed_inside_fraction": 0.0, "body_crossing_fraction": 0.0,
         "seam_crossing_fraction": 0.0, "self_crossing_fraction": 0.0, "seam_gap_max_m": 0.004,
-        "seam_open_fraction": 0.0, "top_drop_m": 0.01, "on_floor_fraction": 0.0}
+        "seam_open_fraction": 0.0, "top_drop_m": 0.01, "median_drop_m": 0.01,
+        "on_floor_fraction": 0.0}
 
 
 def _run(**kw):
@@ -34,7 +35,7 @@ def test_a_good_drape_succeeds():
     ({}, {"seam_crossing_fraction": 0.5}, "penetration"),
     ({}, {"placed_inside_fraction": 0.3}, "penetration"),
     ({}, {"self_crossing_fraction": 0.05}, "self-intersection"),
-    ({}, {"top_drop_m": 0.3}, "slid-off"),
+    ({}, {"median_drop_m": 0.3}, "slid-off"),
     ({}, {"on_floor_fraction": 0.1}, "slid-off"),
     ({}, {"seam_open_fraction": 0.5}, "seam-open"),
     ({"settled": False}, {}, "not-settled"),
@@ -54,3 +55,9 @@ def test_every_failure_reason_has_a_registered_code():
     table = registry()
     for code in FAILURE_CODES.values():
         assert table[code].explanation
+
+
+def test_a_hood_dropping_onto_the_head_is_not_a_slide():
+    # the garment's top fell 11 cm (a hood placed above the head) but the garment did not
+    result = decide(_run(), {**GOOD, "top_drop_m": 0.11, "median_drop_m": -0.01})
+    assert result.success

@@ -1,8 +1,9 @@
 """The drape end to end on CPU at a coarse resolution: success on good patterns, the right
 failure reason on patterns built to fail, outputs and pictures, determinism.
 
-The default set drapes the corpus skirt once (kernel compilation included, about a minute
-on 2 cores); the shirt and the built-to-fail patterns are ``slow``.
+The default set drapes the corpus skirt and shirt once each (kernel compilation included,
+about 1.5 minutes on 2 cores); the pants, determinism and the built-to-fail patterns are
+``slow``.
 """
 
 from __future__ import annotations
@@ -68,12 +69,31 @@ def test_same_input_drapes_the_same_way(skirt_pattern, body, skirt_drape):
     assert np.array_equal(again.run.positions, skirt_drape.run.positions)
 
 
-@pytest.mark.slow
-@pytest.mark.xfail(reason="at 4 cm the shoulder seams close through the body and the shirt does not settle "
-                          "(docs/drape.md, gaps); at 1 cm it is to be measured on the GPU", strict=False)
-def test_shirt_drapes_successfully(shirt_pattern, body):
+def test_shirt_drapes_successfully_with_its_seams_shut(shirt_pattern, body):
+    # a shirt's side, sleeve and shoulder seams start up to 55 cm apart, across the arms and
+    # shoulders: they must close around the body, not through it (docs/drape.md, sewing)
     r = drape(shirt_pattern, body, OPTIONS)
     assert r.success, r.report()
+    m = r.checks.measures
+    assert m["seam_crossing_fraction"] == 0.0 and m["inside_fraction"] == 0.0
+    assert m["seam_open_fraction"] == 0.0
+    # it hangs from the shoulders: its top stays where it was placed (within 5 cm)
+    assert abs(m["top_drop_m"]) < 0.05
+    # the sleeves are on the arms: their cloth lies outside the torso's width
+    sleeves = [i for i, p in enumerate(r.garment.panels) if "sleeve" in p.name]
+    x = r.run.positions
+    for i in sleeves:
+        o, n = r.garment.offsets[i], len(r.garment.panels[i].uv)
+        assert np.abs(x[o:o + n, 0]).mean() > 0.2
+
+
+@pytest.mark.slow
+def test_pants_drape_and_settle(body):
+    from simcase import PANTS_CASE, load_case
+
+    r = drape(load_case(PANTS_CASE), body, OPTIONS)
+    assert r.success, r.report()
+    assert r.run.settled and r.run.frames < OPTIONS.sim.max_frames
 
 
 EXPECTED = {

@@ -1,0 +1,55 @@
+"""Merge the rows.jsonl files of parallel drape_gpu.py shards into one summary.
+
+    python bench/drape_merge.py OUT_DIR ROWS.jsonl [ROWS.jsonl ...]
+
+Writes OUT_DIR/rows.jsonl (all rows, sorted by case) and OUT_DIR/summary.json, and prints
+the SSR, the failures by reason, and median/p95 of each timing. Each shard's first case paid
+Warp's kernel compilation, so those rows are left out of the timing figures.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from collections import Counter
+from pathlib import Path
+
+import numpy as np
+
+TIMINGS = ("wall_s", "meshing_s", "build_s", "first_frame_s", "steps_s", "checks_s", "vertices", "frames")
+
+
+def main(argv: list[str]) -> int:
+    out = Path(argv[0])
+    out.mkdir(parents=True, exist_ok=True)
+    rows, steady = [], []
+    for name in argv[1:]:
+        shard = [json.loads(line) for line in Path(name).read_text().splitlines() if line.strip()]
+        rows += shard
+        steady += [r for r in shard[1:] if "wall_s" in r]
+    rows.sort(key=lambda r: r["case"])
+    ok = [r for r in rows if r["success"]]
+    summary = {
+        "cases": len(rows), "succeeded": len(ok), "ssr": len(ok) / max(len(rows), 1),
+        "reasons": dict(Counter(r["reason"] for r in rows if not r["success"]).most_common()),
+        "failures": {r["case"]: r.get("reasons") or [r["reason"]] for r in rows if not r["success"]},
+    }
+    for key in TIMINGS:
+        vals = [float(r.get(key, 0.0)) for r in steady]
+        summary[key] = {"median": float(np.median(vals)) if vals else None,
+                        "p95": float(np.percentile(vals, 95)) if vals else None,
+                        "max": max(vals) if vals else None}
+    (out / "rows.jsonl").write_text("".join(json.dumps(r, sort_keys=True) + "\n" for r in rows))
+    (out / "summary.json").write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
+    print(f"SSR {summary['ssr'] * 100:.1f}% ({len(ok)}/{len(rows)}); failures by reason: {summary['reasons']}")
+    for key in TIMINGS:
+        s = summary[key]
+        if s["median"] is not None:
+            print(f"  {key:14s} median {s['median']:9.3f}  p95 {s['p95']:9.3f}  max {s['max']:.3f}")
+    for case, reasons in list(summary["failures"].items())[:60]:
+        print(f"  FAILED {case}: {', '.join(map(str, reasons))}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main(sys.argv[1:]))
