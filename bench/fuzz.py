@@ -10,9 +10,12 @@ appear. Bodies: GarmentCode's three mean bodies and smaller and larger bodies sc
 them (one factor in [0.75, 1.3] with a 3% jitter per measurement, clamped to the plausible
 ranges, kept only when the body reads back with no error).
 
-Each design is compiled in a worker process with a time bound: a worker whose design runs
-past ``--timeout`` is killed and the design is recorded as a hang, so a hang is a row of the
-table, not the end of the run; a worker that dies is recorded as a crash. Designs go through
+Each design is compiled in a worker process with a time bound: a worker whose design uses
+more than ``--timeout`` seconds of CPU time (read from /proc; wall-clock time where there is
+no /proc), or more than ``--wall-timeout`` seconds of wall-clock time (a design that sleeps or
+waits), is killed and the design is recorded as a hang, so a hang is a row of the table, not
+the end of the run. CPU time is what a design costs: a run niced on a busy machine does not
+turn slow turns into hangs; a worker that dies is recorded as a crash. Designs go through
 :func:`d2gc.space.compile_checked` (the design rules, then the compiler, as ``d2gc compile``
 does) and their outcomes are those of :func:`d2gc.space.classify`. Every ``--determinism-every``-th design is compiled
 twice and its JSON bytes compared.
@@ -23,11 +26,14 @@ from __future__ import annotations
 import argparse
 import json
 import multiprocessing as mp
+import os
 import random
 import sys
+import tempfile
 import time
 import traceback
 from collections import Counter
+from collections.abc import Mapping
 from multiprocessing.connection import wait
 from pathlib import Path
 
@@ -37,6 +43,10 @@ from d2gc.space import CRASH, HANG, INFEASIBLE, OUTCOMES, VALID  # noqa: E402
 
 GARMENTCODE_VALID_SHARE = 0.42  # GarmentCode's own sampler (issue 5's measurement)
 NONDETERMINISTIC = "nondeterministic"
+# the long run attributes errors (which parameters the failing part read) without the repair
+# search, which compiles a failing design up to 40 more times; `--repair full` measures the search
+DEFAULT_REPAIR = "attribute"
+WALL_FACTOR = 30  # the wall-clock bound per design, in CPU time bounds (a niced run on a busy machine crawls)
 
 
 # --- generation ----------------------------------------------------------------------------
@@ -101,9 +111,10 @@ def body_pool(seed: int, size: int = 24) -> list:
 # --- one design ----------------------------------------------------------------------------
 
 class _Context:
-    def __init__(self, seed: int, library: list[str], program: str | None, determinism_every: int):
+    def __init__(self, seed: int, library: list[str], program: str | None, determinism_every: int,
+                 repair: str = DEFAULT_REPAIR):
         self.seed, self.library, self.program = seed, library, program
-        self.determinism_every = determinism_every
+        self.determinism_every, self.repair = determinism_every, repair
         self.bodies = body_pool(seed)
 
 
@@ -115,13 +126,20 @@ def run_one(ctx: _Context, index: int) -> dict:
     values = design_values(ctx.seed, index)
     design = Design(values, frozenset(values))
     body = ctx.bodies[random.Random(f"body:{ctx.seed}:{index}").randrange(len(ctx.bodies))]
-    started = time.perf_counter()
+    started, cpu_started = time.perf_counter(), time.process_time()
     try:
-        result = compile_checked(design, body, library_dirs=ctx.library, program=ctx.program, name="fuzz")
-        outcome, codes, params, reason = classify(result)
+        result = compile_checked(design, body, repair=ctx.repair, library_dirs=ctx.library,
+                                 program=ctx.program, name="fuzz")
+        sampled = bool(ctx.determinism_every) and index % ctx.determinism_every == 0
+        # the compile validated the pattern; the sampled designs are validated again independently
+        outcome, codes, params, reason = classify(result, revalidate=sampled)
         record = {"i": index, "outcome": outcome, "codes": list(codes), "params": list(params), "reason": reason}
-        if ctx.determinism_every and index % ctx.determinism_every == 0:
-            again = compile_checked(design, body, library_dirs=ctx.library, program=ctx.program, name="fuzz")
+        record.update(repair_facts(result))
+        if record.get("suggestions"):
+            record["verified"] = suggestion_builds(ctx, design, body, record["suggestions"][0])
+        if sampled:
+            again = compile_checked(design, body, repair=ctx.repair, library_dirs=ctx.library,
+                                    program=ctx.program, name="fuzz")
             first = gcjson.dumps(result.pattern) if result.pattern else ""
             second = gcjson.dumps(again.pattern) if again.pattern else ""
             if first != second or [d.to_json() for d in result.diagnostics] != \
@@ -132,11 +150,45 @@ def run_one(ctx: _Context, index: int) -> dict:
                   "reason": f"{type(exc).__name__}: {exc}"[:300],
                   "where": traceback.format_exc().strip().splitlines()[-3:]}
     record["seconds"] = time.perf_counter() - started
+    record["cpu_seconds"] = time.process_time() - cpu_started
     return record
 
 
-def _worker(conn, seed, library, program, determinism_every) -> None:
-    ctx = _Context(seed, library, program, determinism_every)
+def repair_facts(result) -> dict:
+    """What the repair did for a failing design: whether its errors were searched, and the
+    suggestions (``{param, value, from}``, a pair search's carry ``with``) of its first error."""
+    searched, suggestions, search = False, [], {}
+    for error in (d for d in result.diagnostics if d.is_error):
+        report = error.ctx.get("repair_search")  # ctx is frozen: mappings are read-only views
+        if isinstance(report, Mapping):
+            searched = searched or report.get("stopped") != "not-searched"
+            found = [_plain(s) for s in error.ctx.get("suggestions") or () if isinstance(s, Mapping) and "param" in s]
+            suggestions = suggestions or found
+            search = search or _plain(report)
+    return {"searched": searched, "suggestions": suggestions[:4], "search": search} if searched else {}
+
+
+def _plain(value):
+    """A frozen ctx value as plain dicts and lists (for the record, which goes through a pipe)."""
+    if isinstance(value, Mapping):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    return value
+
+
+def suggestion_builds(ctx: "_Context", design, body, suggestion: dict) -> bool:
+    """Re-check a suggestion independently: the design with its value(s) compiles with no error."""
+    from d2gc.space import compile_checked
+
+    changes = {suggestion["param"]: suggestion["value"], **{s["param"]: s["value"] for s in suggestion.get("with", ())}}
+    again = compile_checked(design.with_values(changes), body, repair="off", library_dirs=ctx.library,
+                            program=ctx.program, name="fuzz")
+    return again.pattern is not None and not any(d.is_error for d in again.diagnostics)
+
+
+def _worker(conn, seed, library, program, determinism_every, repair) -> None:
+    ctx = _Context(seed, library, program, determinism_every, repair)
     conn.send(("ready", None))
     while True:
         chunk = conn.recv()
@@ -150,6 +202,15 @@ def _worker(conn, seed, library, program, determinism_every) -> None:
 
 # --- the pool with per-design time bounds --------------------------------------------------
 
+def cpu_seconds(pid: int) -> float | None:
+    """CPU time (user + system) the process has used, from /proc/PID/stat; None without /proc."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    except (OSError, ValueError, IndexError, AttributeError):
+        return None
+
+
 class _Slot:
     def __init__(self, spawn):
         self.spawn = spawn
@@ -157,7 +218,24 @@ class _Slot:
         self.chunk: list[int] = []
         self.current: int | None = None
         self.since = 0.0
+        self.cpu_since: float | None = None
         self.ready = False
+
+    def started(self, index: int) -> None:
+        self.current, self.since = index, time.perf_counter()
+        self.cpu_since = cpu_seconds(self.process.pid)
+
+    def overrun(self, now: float, timeout: float, wall_timeout: float) -> str | None:
+        """Why the current design counts as a hang, or None."""
+        if self.current is None:
+            return None
+        wall = now - self.since
+        cpu = cpu_seconds(self.process.pid) if self.cpu_since is not None else None
+        if cpu is None:
+            return f"no result within {timeout:g} s" if wall > timeout else None
+        if cpu - self.cpu_since > timeout:
+            return f"no result within {timeout:g} s of CPU time"
+        return f"no result within {wall_timeout:g} s of wall-clock time" if wall > wall_timeout else None
 
     def restart(self) -> None:
         self.process.kill()
@@ -168,12 +246,14 @@ class _Slot:
 
 
 def fuzz(n: int, seed: int = 0, workers: int = 2, timeout: float = 10.0, chunk_size: int = 50,
-         library=(), program=None, determinism_every: int = 10, progress=None) -> dict:
+         library=(), program=None, determinism_every: int = 10, progress=None,
+         repair: str = DEFAULT_REPAIR, wall_timeout: float | None = None) -> dict:
+    wall_timeout = wall_timeout if wall_timeout is not None else WALL_FACTOR * timeout
     mp_ctx = mp.get_context("fork" if sys.platform != "win32" else "spawn")
 
     def spawn():
         parent, child = mp_ctx.Pipe()
-        process = mp_ctx.Process(target=_worker, args=(child, seed, list(library), program, determinism_every),
+        process = mp_ctx.Process(target=_worker, args=(child, seed, list(library), program, determinism_every, repair),
                                  daemon=True)
         process.start()
         child.close()
@@ -200,13 +280,16 @@ def fuzz(n: int, seed: int = 0, workers: int = 2, timeout: float = 10.0, chunk_s
             _handle(slot, kind, payload, records, progress)
         now = time.perf_counter()
         for slot in slots:
-            if slot.current is not None and now - slot.since > timeout:
-                _lost(slot, records, HANG, f"no result within {timeout:g} s")
+            reason = slot.overrun(now, timeout, wall_timeout)
+            if reason:
+                _lost(slot, records, HANG, reason)
     for slot in slots:
         slot.conn.send(None)
         slot.process.join(timeout=5)
     elapsed = time.perf_counter() - started
-    return summarize(records, n, elapsed, workers, seed, timeout)
+    report = summarize(records, n, elapsed, workers, seed, timeout, repair)
+    report["wall_timeout_s"] = wall_timeout
+    return report
 
 
 def _handle(slot: _Slot, kind: str, payload, records: list[dict], progress) -> None:
@@ -214,7 +297,7 @@ def _handle(slot: _Slot, kind: str, payload, records: list[dict], progress) -> N
         slot.ready = True
         slot.chunk = []
     elif kind == "start":
-        slot.current, slot.since = payload, time.perf_counter()
+        slot.started(payload)
     elif kind == "done":
         records.append(payload)
         slot.chunk.remove(payload["i"])
@@ -239,18 +322,41 @@ def _lost(slot: _Slot, records: list[dict], outcome: str, reason: str) -> None:
         slot.conn.send(rest)
 
 
-def summarize(records: list[dict], n: int, elapsed: float, workers: int, seed: int, timeout: float) -> dict:
+def repair_quality(records: list[dict]) -> dict:
+    """Of the infeasible designs: how many the search ran for, how many got a suggestion, how
+    many of those the fuzz run re-compiled and found building (``verified``), single or pair."""
+    infeasible = [r for r in records if r["outcome"] == INFEASIBLE]
+    searched = [r for r in infeasible if r.get("searched")]
+    suggested = [r for r in searched if r.get("suggestions")]
+    verified = [r for r in suggested if r.get("verified")]
+    pairs = [r for r in verified if r["suggestions"][0].get("with")]
+    count = len(infeasible) or 1
+    unrepaired = [r["search"] for r in searched if not r.get("suggestions")]
+    return {"infeasible": len(infeasible), "searched": len(searched), "suggested": len(suggested),
+            "verified": len(verified), "verified_pairs": len(pairs),
+            "unrepaired_stopped": dict(Counter(s.get("stopped") for s in unrepaired).most_common()),
+            "unrepaired_pairs": dict(Counter(s.get("pairs", "not-run") for s in unrepaired).most_common()),
+            "compiles_mean": round(sum(r["search"].get("compiles", 0) for r in searched) / (len(searched) or 1), 1),
+            "verified_share_of_infeasible": round(len(verified) / count, 4),
+            "verified_share_of_searched": round(len(verified) / (len(searched) or 1), 4)}
+
+
+def summarize(records: list[dict], n: int, elapsed: float, workers: int, seed: int, timeout: float,
+              repair: str = DEFAULT_REPAIR) -> dict:
     outcomes = Counter(r["outcome"] for r in records)
     infeasible = [r for r in records if r["outcome"] not in (VALID,)]
     codes = Counter(c for r in infeasible for c in r["codes"])
     params = Counter(p for r in records if r["outcome"] == INFEASIBLE for p in r["params"])
+    # the most relevant parameter of each infeasible design (attribution lists many per design)
+    first_params = Counter(r["params"][0] for r in records if r["outcome"] == INFEASIBLE and r["params"])
     examples = {}
     for r in sorted(records, key=lambda r: r["i"]):
         if r["outcome"] != VALID and r["outcome"] not in examples:
             examples[r["outcome"]] = {k: r[k] for k in ("i", "codes", "params", "reason") if k in r}
-    slowest = max(records, key=lambda r: r["seconds"]) if records else None
+    slowest = max(records, key=lambda r: r.get("cpu_seconds", r["seconds"])) if records else None
     return {
-        "designs": n, "seed": seed, "workers": workers, "timeout_s": timeout, "seconds": round(elapsed, 2),
+        "designs": n, "seed": seed, "workers": workers, "timeout_s": timeout, "repair": repair,
+        "seconds": round(elapsed, 2),
         "designs_per_second": round(n / elapsed, 1) if elapsed else None,
         "outcomes": {o: outcomes.get(o, 0) for o in OUTCOMES},
         "shares": {o: round(outcomes.get(o, 0) / n, 4) if n else 0 for o in OUTCOMES},
@@ -258,9 +364,12 @@ def summarize(records: list[dict], n: int, elapsed: float, workers: int, seed: i
         "nondeterministic_designs": sorted(r["i"] for r in records if r.get("nondeterministic"))[:20],
         "top_codes": codes.most_common(15),
         "top_params": params.most_common(15),
+        "top_first_params": first_params.most_common(15),
         "examples": examples,
-        "slowest": {"i": slowest["i"], "seconds": round(slowest["seconds"], 3)} if slowest else None,
+        "slowest": {"i": slowest["i"], "seconds": round(slowest["seconds"], 3),
+                    "cpu_seconds": round(slowest.get("cpu_seconds", slowest["seconds"]), 3)} if slowest else None,
         "garmentcode_valid_share": GARMENTCODE_VALID_SHARE,
+        **({"repair_quality": repair_quality(records)} if repair == "full" else {}),
     }
 
 
@@ -273,14 +382,26 @@ def format_table(report: dict) -> str:
                  + (f": designs {report['nondeterministic_designs']}" if report[NONDETERMINISTIC] else ""))
     lines.append(f"{report['designs']} designs in {report['seconds']} s with {report['workers']} workers: "
                  f"{report['designs_per_second']} designs/s (seed {report['seed']}, "
-                 f"time bound {report['timeout_s']:g} s per design)")
+                 f"time bound per design {report['timeout_s']:g} s CPU / {report.get('wall_timeout_s', 0):g} s wall, "
+                 f"repair {report.get('repair')})")
     lines.append(f"GarmentCode's own sampler: {100 * report['garmentcode_valid_share']:.0f}% valid")
     lines.append("codes most often in failing designs: "
                  + ", ".join(f"{c} ({k})" for c, k in report["top_codes"]) or "none")
     lines.append("parameters most often named by infeasibility: "
                  + (", ".join(f"{p} ({k})" for p, k in report["top_params"]) or "none"))
+    quality = report.get("repair_quality")
+    if quality:
+        lines.append(f"repair search: {quality['searched']} of {quality['infeasible']} infeasible designs searched, "
+                     f"{quality['verified']} with a verified suggestion ({quality['verified_pairs']} pairs): "
+                     f"{100 * quality['verified_share_of_infeasible']:.1f}% of infeasible, "
+                     f"{100 * quality['verified_share_of_searched']:.1f}% of searched")
+    lines.append("most relevant parameter of each infeasible design: "
+                 + (", ".join(f"{p} ({k})" for p, k in report.get("top_first_params", ())) or "none"))
     for outcome, example in report["examples"].items():
         lines.append(f"first {outcome}: design {example['i']} {example.get('codes')} {example.get('reason') or ''}")
+    if report.get("machine"):
+        lines.append(f"machine: {report['machine']}")
+        lines.append(f"command: {report['command']}")
     return "\n".join(lines) + "\n"
 
 
@@ -298,18 +419,77 @@ def library_banner(library, program) -> str | None:
             f"[{first.code}] {first.message}; the table measures that state of the library")
 
 
+def snapshot_library(folder: Path) -> tuple[str, str]:
+    """Copy the built-in library's programs into ``folder``: (its entry program, a digest of
+    the files). The run then measures one state of the library, whatever is edited meanwhile."""
+    import hashlib
+    import shutil
+
+    from d2gc.compiler import library as lib
+
+    digest = hashlib.sha256()
+    for source in sorted(lib.BUILTIN_LIBRARY.rglob("*.d2g")):
+        target = folder / source.relative_to(lib.BUILTIN_LIBRARY)
+        target.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(source, target)
+        digest.update(str(source.relative_to(lib.BUILTIN_LIBRARY)).encode() + b"\0" + target.read_bytes())
+    return str(folder / lib.ENTRY_FILE), digest.hexdigest()
+
+
+def machine() -> str:
+    import os
+    import platform
+
+    return f"{platform.node()}: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, " \
+           f"Python {platform.python_version()}, {platform.system()} {platform.release()}"
+
+
+def profile(args, top: int = 35) -> int:
+    """Designs 0..n-1 in this process under cProfile: the outcome counts and the costliest functions."""
+    import cProfile
+    import pstats
+
+    ctx = _Context(args.seed, args.library, args.program, args.determinism_every, args.repair)
+    profiler = cProfile.Profile()
+    started = time.perf_counter()
+    profiler.enable()
+    records = [run_one(ctx, index) for index in range(args.n)]
+    profiler.disable()
+    elapsed = time.perf_counter() - started
+    print(f"{args.n} designs in {elapsed:.1f} s under the profiler ({args.n / elapsed:.1f} designs/s, one process, "
+          f"repair {args.repair}): {dict(Counter(r['outcome'] for r in records))}")
+    stats = pstats.Stats(profiler, stream=sys.stdout).strip_dirs()
+    stats.sort_stats("cumulative").print_stats(top)
+    stats.sort_stats("tottime").print_stats(top)
+    return 0
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--n", type=int, default=100_000, help="number of designs (default 100000)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
-    parser.add_argument("--timeout", type=float, default=10.0, help="seconds per design before it counts as a hang")
+    parser.add_argument("--timeout", type=float, default=10.0,
+                        help="CPU seconds per design before it counts as a hang (default 10)")
+    parser.add_argument("--wall-timeout", type=float, default=None,
+                        help=f"wall-clock seconds per design before it counts as a hang (default {WALL_FACTOR} x timeout)")
     parser.add_argument("--chunk", type=int, default=50, help="designs handed to a worker at a time")
     parser.add_argument("--determinism-every", type=int, default=10,
                         help="compile every k-th design twice and compare the bytes (0: never)")
     parser.add_argument("--library", action="append", default=[], metavar="DIR")
     parser.add_argument("--program", help="entry program instead of the built-in garment.d2g")
+    parser.add_argument("--no-snapshot", dest="snapshot", action="store_false",
+                        help="compile with the built-in library as it is on disk during the run, instead of a "
+                             "copy taken at the start (a library edited mid-run then changes the results)")
+    parser.add_argument("--repair", choices=("full", "attribute", "off"), default=DEFAULT_REPAIR,
+                        help="what happens to errors that name no parameter: full (the repair search), "
+                             f"attribute (the parameters involved, no search) or off (default {DEFAULT_REPAIR})")
+    parser.add_argument("--profile", action="store_true",
+                        help="run the designs in this process under cProfile and print where the time goes")
     parser.add_argument("--json", action="store_true", help="print the report as JSON")
+    parser.add_argument("--table", metavar="FILE", help="also write the text table to FILE")
+    parser.add_argument("--progress-every", type=int, default=0, metavar="K",
+                        help="print a progress line to stderr every K designs (default: a counter on a terminal)")
     parser.add_argument("--show", type=int, metavar="I", help="print design I of the seed as YAML and exit")
     args = parser.parse_args(argv)
     if args.show is not None:
@@ -318,19 +498,37 @@ def main(argv=None) -> int:
         values = design_values(args.seed, args.show)
         print(yaml.safe_dump(Design(values, frozenset(values)).to_plain(sparse=True), sort_keys=False), end="")
         return 0
+    if args.profile:
+        return profile(args)
+    snapshot = None
+    if args.snapshot and args.program is None:
+        snapshot = tempfile.TemporaryDirectory(prefix="d2gc-fuzz-library-")
+        args.program, library_digest = snapshot_library(Path(snapshot.name))
     banner = library_banner(args.library, args.program)
     if banner:
         print(banner, file=sys.stderr)
 
+    started = time.perf_counter()
+
     def progress(done: int) -> None:
-        if sys.stderr.isatty() and done % 500 == 0:
+        if args.progress_every and done % args.progress_every == 0:
+            elapsed = time.perf_counter() - started
+            print(f"{done}/{args.n} designs in {elapsed:.0f} s ({done / elapsed:.1f}/s)", file=sys.stderr, flush=True)
+        elif sys.stderr.isatty() and done % 500 == 0:
             print(f"\r{done}/{args.n}", end="", file=sys.stderr, flush=True)
 
     report = fuzz(args.n, args.seed, args.workers, args.timeout, args.chunk, args.library, args.program,
-                  args.determinism_every, progress)
+                  args.determinism_every, progress, args.repair, args.wall_timeout)
     if banner:
         report["library_warning"] = banner
+    if snapshot is not None:
+        report["library_snapshot_sha256"] = library_digest
+        snapshot.cleanup()
+    report["machine"] = machine()
+    report["command"] = " ".join(["python", "bench/fuzz.py", *(argv if argv is not None else sys.argv[1:])])
     print(json.dumps(report, indent=2) if args.json else format_table(report), end="\n" if args.json else "")
+    if args.table:
+        Path(args.table).write_text(format_table(report), encoding="utf-8")
     bad = sum(report["outcomes"][o] for o in OUTCOMES if o not in (VALID, INFEASIBLE)) + report[NONDETERMINISTIC]
     return 1 if bad else 0
 

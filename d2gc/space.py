@@ -13,6 +13,7 @@ tests and ``bench/fuzz.py`` (which parameters an infeasibility names).
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import re
 from typing import Any, Iterable, Mapping
@@ -134,33 +135,58 @@ OUTCOMES: tuple[str, ...] = (VALID, INFEASIBLE, UNEXPLAINED, INVALID_AS_VALID, C
 REPAIR_LIMITS = {"budget_s": 6.0, "max_compiles": 40}
 
 
-def compile_checked(design: Design, body, *, repair: bool = True, **options):
+def repair_mode(repair: str | bool) -> str:
+    """``full``, ``attribute`` or ``off``; ``True`` / ``False`` are ``full`` / ``off``."""
+    from d2gc.compiler.repair import FULL, MODES, OFF
+
+    mode = {True: FULL, False: OFF}.get(repair, repair) if isinstance(repair, bool) else repair
+    if mode not in MODES:
+        raise ValueError(f"repair mode {repair!r}: choose from {', '.join(MODES)}")
+    return mode
+
+
+def compile_checked(design: Design, body, *, repair: str | bool = "full", **options):
     """What ``d2gc compile`` does with a design that reads clean: the design rules first (an
     error among them, such as design-empty, stops there), then the compiler; the rules'
     warnings are kept with the compiler's diagnostics. ``options`` go to compile_design.
-    With ``repair``, errors that name no parameter are attributed by experiment
-    (:func:`d2gc.compiler.repair.attribute`: the parameters involved and a nearby value that builds)."""
+
+    ``repair`` says what happens to errors that name no parameter
+    (:func:`d2gc.compiler.repair.attribute`): ``full`` (or True) attributes them by experiment
+    (the parameters involved and a nearby value that builds), ``attribute`` only records which
+    parameters the failing declarations read (one extra compile, ``ctx.params``, no
+    suggestion), ``off`` (or False) leaves them as they are."""
     from d2gc.compiler.pipeline import CompileResult, compile_design
+    from d2gc.compiler.repair import ATTRIBUTE, FULL, ReadRecorder
     from d2gc.diagnostics import has_errors, sorted_diagnostics
     from d2gc.spec.rules import apply_rules
 
+    mode = repair_mode(repair)
     rules = apply_rules(Design(design.values, design.given), body)
     if has_errors(rules):
         return CompileResult(None, sorted_diagnostics(rules))
-    result = compile_design(design, body, **options)
-    result = CompileResult(result.pattern, sorted_diagnostics(list(result.diagnostics) + rules))
-    if repair and has_errors(result.diagnostics):
+    # attribution without a search needs only the reads: they are recorded in this compile
+    # (same values, same output), so attribute mode costs no extra compile
+    recorder = ReadRecorder.of(design) if mode == ATTRIBUTE else None
+    result = compile_design(recorder or design, body, **options)
+    pattern = result.pattern if recorder is None or result.pattern is None else \
+        dataclasses.replace(result.pattern, design=design)
+    result = CompileResult(pattern, sorted_diagnostics(list(result.diagnostics) + rules))
+    if mode in (FULL, ATTRIBUTE) and has_errors(result.diagnostics):
         from d2gc.compiler.repair import attribute
 
-        result = CompileResult(result.pattern, attribute(design, body, result, **REPAIR_LIMITS, **options))
+        reads = recorder.reads if recorder is not None else None
+        result = CompileResult(pattern, attribute(design, body, result, search=mode == FULL, reads=reads,
+                                                  **REPAIR_LIMITS, **options))
     return result
 
 
-def classify(result) -> tuple[str, tuple[str, ...], tuple[str, ...], str | None]:
+def classify(result, *, revalidate: bool = True) -> tuple[str, tuple[str, ...], tuple[str, ...], str | None]:
     """(outcome, error codes, parameters named, reason) of a :class:`CompileResult`.
 
     * valid: a pattern, no error, and re-checking it independently (validation again, and a
-      JSON round trip that reads back equal) finds nothing;
+      JSON round trip that reads back equal) finds nothing. Without ``revalidate`` the
+      validation is not run again (the result is from a compile that validated, so it would
+      repeat the same check; the fuzz run re-validates a sample); the round trip always runs;
     * infeasible-with-diagnostic: errors with registered codes, at least one naming parameters;
     * error-without-parameters: errors, but none names a design parameter (or a code is not
       registered): an agent would not know what to change;
@@ -180,7 +206,7 @@ def classify(result) -> tuple[str, tuple[str, ...], tuple[str, ...], str | None]
     pattern = result.pattern
     if pattern is None:
         return UNEXPLAINED, codes, (), "no pattern and no error"
-    recheck = [d for d in validate_pattern(pattern) if d.is_error]
+    recheck = [d for d in validate_pattern(pattern) if d.is_error] if revalidate else []
     if recheck:
         return INVALID_AS_VALID, tuple(sorted({d.code for d in recheck})), (), "validation fails on re-check"
     back, problems = gcjson.read_pattern(gcjson.dumps(pattern), name=pattern.name)

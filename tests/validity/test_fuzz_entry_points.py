@@ -66,15 +66,19 @@ def test_a_hang_and_a_dying_worker_are_rows_of_the_table(fuzz, monkeypatch):
     def flaky(ctx, index):
         if index == 5:
             time.sleep(60)  # a hang: the parent must kill this worker and go on
+        if index == 8:
+            while True:  # a hang that burns CPU: caught by the CPU-time bound
+                pass
         if index == 11:
             os._exit(3)  # a worker that dies (a segfault in a C extension looks like this)
         return real(ctx, index)
 
     monkeypatch.setattr(fuzz, "run_one", flaky)  # the workers are forked: they inherit it
     started = time.perf_counter()
-    report = fuzz.fuzz(20, seed=1, workers=2, timeout=1.5, chunk_size=4, program=TUBE_PROGRAM)
+    # the sleeping design uses no CPU time: the wall-clock bound catches it
+    report = fuzz.fuzz(20, seed=1, workers=2, timeout=1.5, wall_timeout=6, chunk_size=4, program=TUBE_PROGRAM)
     assert time.perf_counter() - started < 40
-    assert report["outcomes"][HANG] == 1 and report["outcomes"][CRASH] == 1
+    assert report["outcomes"][HANG] == 2 and report["outcomes"][CRASH] == 1
     assert sum(report["outcomes"].values()) == 20
     assert report["examples"][HANG]["i"] == 5 and report["examples"][CRASH]["i"] == 11
 
