@@ -68,12 +68,7 @@ def _fact(ctx, name, value):
          doc="stop: the design is rejected with a registered error code, a message, a hint and "
              "context facts (none entries are left out)")
 def _reject(ctx, code, message, hint="", facts=()):
-    entry = registry().get(code)
-    if entry is None:
-        raise BuiltinError(f"reject() needs a registered diagnostic code; {code!r} is not one")
-    if entry.severity is not Severity.ERROR:
-        raise BuiltinError(f"reject() stops the evaluation, so its code must be an error; {code!r} is a "
-                           f"{entry.severity.value}")
+    _check_code("reject", code, stops=True)
     raise ctx.evaluator.abort(code, message, ctx.location, hint=hint or None, **_context(facts))
 
 
@@ -81,14 +76,22 @@ def _reject(ctx, code, message, hint="", facts=()):
          doc="go on, but report a registered warning (or info) code with a message, a hint and context "
              "facts: for a value the program changes to build the design (a clamp)")
 def _warn(ctx, code, message, hint="", facts=()):
-    entry = registry().get(code)
-    if entry is None:
-        raise BuiltinError(f"warn() needs a registered diagnostic code; {code!r} is not one")
-    if entry.severity is Severity.ERROR:
-        raise BuiltinError(f"warn() lets the evaluation go on, so its code must be a warning or an info; "
-                           f"{code!r} is an error (use reject)")
+    _check_code("warn", code, stops=False)
     ctx.evaluator.report(code, message, ctx.location, hint=hint or None, **_context(facts))
     return None
+
+
+def _check_code(builtin_name: str, code: str, *, stops: bool) -> None:
+    """A program's code must be registered, and an error exactly when the builtin stops the evaluation."""
+    entry = registry().get(code)
+    if entry is None:
+        raise BuiltinError(f"{builtin_name}() needs a registered diagnostic code; {code!r} is not one")
+    if stops and entry.severity is not Severity.ERROR:
+        raise BuiltinError(f"reject() stops the evaluation, so its code must be an error; {code!r} is a "
+                           f"{entry.severity.value}")
+    if not stops and entry.severity is Severity.ERROR:
+        raise BuiltinError(f"warn() lets the evaluation go on, so its code must be a warning or an info; "
+                           f"{code!r} is an error (use reject)")
 
 
 def _context(facts) -> dict:
