@@ -66,6 +66,16 @@ def placed_inside_fraction(garment: GarmentMesh, initial_signed: np.ndarray, t: 
     return float(max(shares)) if shares else 0.0
 
 
+def fallen_to_floor_fraction(start_y: np.ndarray, end_y: np.ndarray, floor_y: float,
+                             t: "Thresholds | None" = None) -> float:
+    """Share of the vertices that fell onto the floor: at the floor now, and more than the slide
+    distance lower than they started. A floor-length hem drafted to reach the floor is not sliding
+    (measured: sweep pencil_skirt.length 0.95 at 3 cm, 3 % of its hem at the floor, else draped well)."""
+    t = t or Thresholds()
+    fallen = (end_y < floor_y + t.floor_m) & (start_y - end_y > t.slide_drop_m)
+    return float(fallen.mean()) if len(fallen) else 0.0
+
+
 def measure(run: SimRun, garment: GarmentMesh, body_min_y: float, signed_dist: np.ndarray,
             queries: BodyQueries, device: str, initial_signed: np.ndarray | None = None) -> dict:
     """The numbers the checks decide on (all also written to the report)."""
@@ -92,7 +102,7 @@ def measure(run: SimRun, garment: GarmentMesh, body_min_y: float, signed_dist: n
         # the whole garment, not its top: a hood placed above the head drops onto it by
         # 10 cm and more while the garment stays where it belongs (docs/drape.md)
         "median_drop_m": float(np.median(start[:, 1] - x[:, 1])) if finite else 0.0,
-        "on_floor_fraction": float((x[:, 1] < body_min_y + Thresholds.floor_m).mean()),
+        "on_floor_fraction": fallen_to_floor_fraction(start[:, 1], x[:, 1], body_min_y),
     }
     return out
 

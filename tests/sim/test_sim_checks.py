@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from d2gc.codes import registry
-from d2gc.sim.checks import CHECK_ORDER, decide
+from d2gc.sim.checks import CHECK_ORDER, decide, fallen_to_floor_fraction
 from d2gc.sim.drape import FAILURE_CODES
 from d2gc.sim.solver import SimRun
 
@@ -61,3 +61,12 @@ def test_a_hood_dropping_onto_the_head_is_not_a_slide():
     # the garment's top fell 11 cm (a hood placed above the head) but the garment did not
     result = decide(_run(), {**GOOD, "top_drop_m": 0.11, "median_drop_m": -0.01})
     assert result.success
+
+
+def test_a_hem_drafted_to_the_floor_has_not_fallen_but_cloth_dropping_onto_it_has():
+    floor = 0.0
+    start = np.array([0.03, 0.5, 1.0, 0.6])  # a hem 3 cm above the floor, cloth higher up
+    settled = np.array([0.005, 0.45, 0.98, 0.55])  # the hem touches the floor, the rest hangs
+    assert fallen_to_floor_fraction(start, settled, floor) == 0.0
+    slid = np.array([0.005, 0.01, 0.98, 0.01])  # two vertices fell 50-60 cm onto the floor
+    assert fallen_to_floor_fraction(start, slid, floor) == 0.5
