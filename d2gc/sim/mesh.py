@@ -146,6 +146,7 @@ def _interior_points(outline: shapely.Polygon, h: float) -> np.ndarray:
 
 
 def _triangulate(points: np.ndarray, outline: shapely.Polygon) -> np.ndarray:
+    """Delaunay triangles whose centroid is inside the outline, counter-clockwise, degenerate ones dropped."""
     tris = Delaunay(points, qhull_options="QJ Pp" if len(points) < 4 else "Qbb Qc Qz Q12").simplices
     centroids = points[tris].mean(axis=1)
     keep = shapely.contains_xy(outline, centroids[:, 0], centroids[:, 1])
@@ -160,12 +161,11 @@ def _relax(points: np.ndarray, tris: np.ndarray, n_boundary: int, outline) -> np
     """One Laplacian step of the interior points towards their neighbours' mean."""
     n = len(points)
     edges = np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]])
-    acc = np.zeros((n, 2))
-    deg = np.zeros(n)
-    np.add.at(acc, edges[:, 0], points[edges[:, 1]])
-    np.add.at(deg, edges[:, 0], 1)
-    np.add.at(acc, edges[:, 1], points[edges[:, 0]])
-    np.add.at(deg, edges[:, 1], 1)
+    # each vertex sums its neighbours over both ends of every triangle side (bincount adds in order)
+    ends = np.concatenate([edges[:, 0], edges[:, 1]])
+    others = points[np.concatenate([edges[:, 1], edges[:, 0]])]
+    acc = np.stack([np.bincount(ends, weights=others[:, k], minlength=n) for k in range(2)], axis=1)
+    deg = np.bincount(ends, minlength=n).astype(float)
     moved = points.copy()
     inner = np.arange(n_boundary, n)
     has = deg[inner] > 0
@@ -177,14 +177,13 @@ def _relax(points: np.ndarray, tris: np.ndarray, n_boundary: int, outline) -> np
 
 def _missing_boundary_edges(tris: np.ndarray, n_boundary: int) -> np.ndarray:
     """Boundary loop positions i whose segment (i, i+1) is not an edge of any triangle."""
-    present = set()
-    for a, b in np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]]):
-        present.add((min(a, b), max(a, b)))
-    missing = [
-        i for i in range(n_boundary)
-        if (min(i, (i + 1) % n_boundary), max(i, (i + 1) % n_boundary)) not in present
-    ]
-    return np.array(missing, dtype=int)
+    stride = int(max(tris.max(initial=0), n_boundary)) + 1
+    sides = np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]])
+    present = np.unique(sides.min(axis=1).astype(np.int64) * stride + sides.max(axis=1))
+    i = np.arange(n_boundary)
+    j = (i + 1) % n_boundary
+    wanted = np.minimum(i, j).astype(np.int64) * stride + np.maximum(i, j)
+    return i[~np.isin(wanted, present)]
 
 
 def _boundary(panel: Panel, polylines, counts):

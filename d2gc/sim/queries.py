@@ -126,8 +126,14 @@ class BodyQueries:
 
 
 def mesh_edges(triangles: np.ndarray) -> np.ndarray:
+    """The unique edges (low id, high id), sorted (a 1-D integer sort: np.unique over rows is slow)."""
     e = np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]])
-    return np.unique(np.sort(e, axis=1), axis=0)
+    if len(e) == 0:
+        return np.zeros((0, 2), dtype=np.asarray(triangles).dtype)
+    lo, hi = e.min(axis=1).astype(np.int64), e.max(axis=1).astype(np.int64)
+    stride = int(hi.max()) + 1
+    key = np.unique(lo * stride + hi)
+    return np.stack([key // stride, key % stride], axis=1).astype(e.dtype)
 
 
 def seam_representatives(n: int, seam_pairs: np.ndarray) -> np.ndarray:

@@ -16,13 +16,15 @@ the default.
 
 from __future__ import annotations
 
+import contextlib
 import functools
-
+import gc
 import time
 from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
+import scipy.sparse as sp
 
 from d2gc.sim.bodymesh import BodyMesh
 from d2gc.sim.mesh import GarmentMesh
@@ -66,9 +68,9 @@ class SimOptions:
     # self-contact ignores the triangles and edges around a vertex's seam partner: sewn
     # vertices coincide, so without the filter every seam is a contact pushing itself open
     seam_contact_filter: bool = True
-    # rings of mesh neighbours whose self-contacts VBD ignores; newton builds the 2-ring filter in
-    # Python, measured at ~9 s of the ~15 s set-up of a 16,700-vertex garment (CPU); below 2 only
-    # the seam filter map applies
+    # rings of mesh neighbours whose self-contacts VBD ignores (newton's topological filter); below
+    # 2 only the seam filter applies. Built here by sparse products (contact_filters), 0.06 s for a
+    # 16,700-vertex garment, where newton's own Python loop took 4-6 s (CPU)
     contact_filter_rings: int = 2
     # static: fewer than settle_fraction of the vertices move more than settle_cm in a frame
     settle_cm: float = 0.03
@@ -108,18 +110,15 @@ def _build(newton, wp, garment: GarmentMesh, body: BodyMesh, opts: SimOptions):
                                                 margin=opts.body_gap, has_shape_collision=False)
     body_mesh = newton.Mesh(body.vertices.astype(np.float32), body.triangles.flatten().astype(np.int32))
     builder.add_shape_mesh(body=-1, mesh=body_mesh, cfg=shape_cfg)
-    for panel in garment.panels:
-        builder.add_cloth_mesh(
-            pos=wp.vec3(0.0, 0.0, 0.0), rot=wp.quat_identity(), scale=1.0, vel=wp.vec3(0.0, 0.0, 0.0),
-            vertices=(panel.positions * CM).tolist(), indices=panel.triangles.flatten().tolist(),
-            density=opts.density, tri_ke=opts.tri_ke, tri_ka=opts.tri_ka, tri_kd=opts.tri_kd,
-            edge_ke=opts.edge_ke, edge_kd=opts.edge_kd, particle_radius=opts.particle_radius,
-        )
-    for i, j in garment.seam_pairs:
-        builder.add_spring(int(i), int(j), opts.seam_ke, opts.seam_kd, 0.0)
-    if opts.solver == "vbd":
-        builder.color(include_bending=True)
-    model = builder.finalize(device=opts.device)
+    # newton's builder keeps everything as Python lists (a few hundred thousand of them for a
+    # garment at 1 cm); the cyclic garbage collector scanning them took half the build time
+    with _gc_paused():
+        tris, edges = _add_cloth(wp, builder, garment, opts)
+        for i, j in garment.seam_pairs.tolist():
+            builder.add_spring(i, j, opts.seam_ke, opts.seam_kd, 0.0)
+        if opts.solver == "vbd":
+            _color(wp, builder, tris, edges, opts)
+        model = builder.finalize(device=opts.device)
     if model.spring_count:
         model.spring_rest_length.zero_()  # sewn: zero rest length (simulate ramps it down from the start gap)
     model.soft_contact_ke = opts.contact_ke
@@ -128,53 +127,205 @@ def _build(newton, wp, garment: GarmentMesh, body: BodyMesh, opts: SimOptions):
     return model
 
 
-def _incident(elements: np.ndarray, wanted: np.ndarray) -> dict[int, set[int]]:
-    """For every wanted vertex: the ids of the elements (rows of vertex ids) that use it."""
-    rows, cols = np.nonzero(wanted[elements])
-    out: dict[int, set[int]] = {}
-    for v, e in zip(elements[rows, cols].tolist(), rows.tolist()):
-        out.setdefault(v, set()).add(e)
-    return out
+@contextlib.contextmanager
+def _gc_paused():
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
-def _seam_contact_filters(model, seam_pairs: np.ndarray) -> tuple[dict, dict]:
-    """Self-contact pairs to ignore across seams, as newton's VBD filter maps.
+def _add_cloth(wp, builder, garment: GarmentMesh, opts: SimOptions) -> tuple[np.ndarray, np.ndarray]:
+    """Every panel as a cloth mesh: what newton's ``add_cloth_mesh`` adds panel by panel (the same
+    particles, masses, triangles and bending edges, in the same order), in one call per kind.
 
-    Within one panel VBD skips contacts between primitives a ring or two apart; a seam
-    joins two panels by springs, which are no topology to it, so the sewn vertices (which
-    coincide) would be a contact pushing every seam open. Each seam vertex therefore
-    ignores the triangles around its partners, and each edge at a seam vertex the edges
-    at the partners.
+    ``add_cloth_mesh`` converts the builder's whole particle list to an array twice per panel,
+    spreads the masses in a Python loop and numbers the edges in another: about 1 s for a
+    garment at 1 cm. tests/sim/test_sim_build.py checks that both give the same model.
+    Returns the triangles and bending edges added (vertex ids of the builder).
     """
-    if len(seam_pairs) == 0:
-        return {}, {}
-    partners: dict[int, set[int]] = {}
-    for a, b in seam_pairs.tolist():
-        partners.setdefault(a, set()).add(b)
-        partners.setdefault(b, set()).add(a)
-    sewn = np.zeros(model.particle_count, dtype=bool)
-    sewn[list(partners)] = True
-    tris_at = _incident(model.tri_indices.numpy(), sewn)
-    edges_at = _incident(model.edge_indices.numpy()[:, 2:4], sewn)
-    vertex_map = {v: set().union(*(tris_at.get(p, set()) for p in ps)) for v, ps in partners.items()}
-    edge_map: dict[int, set[int]] = {}
-    for v, ps in partners.items():
-        across = set().union(*(edges_at.get(p, set()) for p in ps))
-        for e in edges_at.get(v, ()):
-            edge_map.setdefault(e, set()).update(across)
-    return vertex_map, edge_map
+    start, tri_start, edge_start = builder.particle_count, len(builder.tri_indices), len(builder.edge_indices)
+    x = garment.positions() * CM + 0.0  # + 0.0: no negative zeros, as add_cloth_mesh's transform
+    n = len(x)
+    builder.add_particles(x.tolist(), [wp.vec3(0.0, 0.0, 0.0)] * n, mass=[0.0] * n,
+                          radius=[opts.particle_radius] * n)
+    tris = garment.triangles() + start
+    m = len(tris)
+    areas = np.asarray(builder.add_triangles(tris[:, 0], tris[:, 1], tris[:, 2], tri_ke=[opts.tri_ke] * m,
+                                             tri_ka=[opts.tri_ka] * m, tri_kd=[opts.tri_kd] * m,
+                                             tri_drag=[builder.default_tri_drag] * m,
+                                             tri_lift=[builder.default_tri_lift] * m), dtype=float)
+    # each triangle gives a third of its mass to each corner, added in triangle order
+    mass = np.bincount(tris.ravel() - start, weights=np.repeat(opts.density * areas / 3.0, 3), minlength=n)
+    builder.particle_mass[start:start + n] = mass.tolist()
+    # add_triangles skips degenerate triangles: each panel's range among those it kept
+    kept = np.cumsum(np.r_[0, [np.count_nonzero(areas[a:b] > 0.0) for a, b in _tri_ranges(garment)]])
+    kept_tris = np.asarray(builder.tri_indices[tri_start:], dtype=np.int64).reshape(-1, 3)
+    edges = [_bending_edges(kept_tris[kept[k]:kept[k + 1]]) for k in range(len(garment.panels))]
+    rows = np.concatenate(edges) if edges else np.zeros((0, 4), dtype=np.int64)
+    if len(rows):
+        ke, kd = float(np.float32(opts.edge_ke)), float(np.float32(opts.edge_kd))  # add_cloth_mesh's rounding
+        builder.add_edges(rows[:, 0], rows[:, 1], rows[:, 2], rows[:, 3], edge_ke=[ke] * len(rows),
+                          edge_kd=[kd] * len(rows))
+    particle_ends = start + np.cumsum([0] + [len(p.uv) for p in garment.panels])
+    edge_ends = edge_start + np.cumsum([0] + [len(e) for e in edges])
+    for k in range(len(garment.panels)):
+        # the per-cloth records add_cloth_mesh keeps (the model's surface ranges)
+        builder._record_surface_deformable_object(
+            None, (int(particle_ends[k]), int(particle_ends[k + 1])),
+            (tri_start + int(kept[k]), tri_start + int(kept[k + 1])), (int(edge_ends[k]), int(edge_ends[k + 1])))
+    return kept_tris, rows
+
+
+def _tri_ranges(garment: GarmentMesh) -> list[tuple[int, int]]:
+    ends = np.cumsum([len(p.triangles) for p in garment.panels])
+    return list(zip(np.r_[0, ends[:-1]].tolist(), ends.tolist()))
+
+
+def _bending_edges(tris: np.ndarray) -> np.ndarray:
+    """Rows (opposite 0, opposite 1 or -1, end 0, end 1) of a triangle mesh's edges, numbered in
+    the order newton's MeshAdjacency numbers them: by first appearance, walking the triangles'
+    sides (v0 v1), (v1 v2), (v2 v0); the ends as the first side that has the edge lists them."""
+    if len(tris) == 0:
+        return np.zeros((0, 4), dtype=np.int64)
+    ends0 = tris.ravel()
+    ends1 = tris[:, [1, 2, 0]].ravel()
+    opposite = tris[:, [2, 0, 1]].ravel()
+    stride = int(tris.max()) + 1
+    key = np.minimum(ends0, ends1) * stride + np.maximum(ends0, ends1)
+    _, first, inverse, count = np.unique(key, return_index=True, return_inverse=True, return_counts=True)
+    # rank of each side among the sides of its edge (0: first); a third side is left out, as newton does
+    by_edge = np.argsort(inverse, kind="stable")
+    rank = np.empty(len(key), dtype=np.int64)
+    rank[by_edge] = np.arange(len(key)) - np.repeat(np.cumsum(count) - count, count)
+    order = np.argsort(first, kind="stable")  # unique ids -> edge rows by first appearance
+    row_of = np.empty(len(order), dtype=np.int64)
+    row_of[order] = np.arange(len(order))
+    rows = np.full((len(order), 4), -1, dtype=np.int64)
+    rows[:, 0] = opposite[first[order]]
+    rows[:, 2] = ends0[first[order]]
+    rows[:, 3] = ends1[first[order]]
+    second = rank == 1  # the other side of an inner edge
+    rows[row_of[inverse[second]], 1] = opposite[second]
+    return rows
+
+
+def _color(wp, builder, tris: np.ndarray, bend: np.ndarray, opts: SimOptions) -> None:
+    """VBD's vertex colouring, as ``builder.color(include_bending=True)`` makes it for a builder
+    holding only the cloth's ``tris`` and bending edges ``bend``, with the graph's edges made
+    unique by one integer sort instead of newton's row-wise np.unique."""
+    from newton.utils import color_graph
+
+    n = builder.particle_count
+    pairs = []
+    if opts.tri_ke != 0.0 or opts.tri_ka != 0.0:  # newton colours around active triangles only
+        pairs += [tris[:, [0, 1]], tris[:, [0, 2]], tris[:, [1, 2]]]
+    if opts.edge_ke != 0.0 or opts.edge_kd != 0.0:
+        pairs += [bend[:, [a, b]] for a, b in ((0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3))]
+    both = np.concatenate(pairs) if pairs else np.zeros((0, 2), dtype=np.int64)
+    both = both[(both >= 0).all(axis=1)]
+    lo, hi = both.min(axis=1), both.max(axis=1)
+    key = np.unique(lo * n + hi)
+    graph = np.stack([key // n, key % n], axis=1).astype(np.int32)
+    if len(graph):
+        # builder.color's defaults: balanced colours, max/min size ratio 1.1, the MCS algorithm
+        groups = color_graph(n, wp.array(graph, dtype=int, device="cpu"), True, 1.1)
+    else:
+        groups = [np.arange(n, dtype=int)]
+    builder.set_coloring(groups)
+
+
+def _incidence(elements: np.ndarray, rows: int) -> sp.csr_matrix:
+    """(rows x len(elements)) 0/1 matrix: entry (v, e) is 1 where element e (a row of vertex ids) uses v."""
+    count, width = elements.shape
+    ids = elements.ravel()
+    cols = np.repeat(np.arange(count), width)
+    used = ids >= 0
+    return _binary(sp.csr_matrix((np.ones(int(used.sum()), np.int32), (ids[used], cols[used])), shape=(rows, count)))
+
+
+def _binary(m) -> sp.csr_matrix:
+    m = sp.csr_matrix(m)
+    m.eliminate_zeros()
+    m.data = np.ones_like(m.data, dtype=np.int32)
+    return m
+
+
+def _without(m: sp.csr_matrix, drop: sp.csr_matrix) -> sp.csr_matrix:
+    """The entries of m that drop does not have (both 0/1)."""
+    return _binary(m - m.multiply(drop))
+
+
+def contact_filters(particle_count: int, tri_indices: np.ndarray, edge_indices: np.ndarray,
+                    seam_pairs: np.ndarray, rings: int, seams: bool = True):
+    """The self-contact pairs VBD ignores, as 0/1 sparse matrices with sorted rows:
+    (vertex x triangle) and (edge x edge); ``None`` for a side that ignores nothing.
+
+    Topology (``rings`` >= 2), as newton's n-ring filter defines it: a vertex ignores the
+    triangles of the vertices within ``rings - 1`` edge rings of it, but not its own; an edge
+    ignores the edges at the vertices within ``rings - 1`` rings of either end, but not those
+    sharing an end with it. newton builds the same sets vertex by vertex in Python (seconds
+    for a garment at 1 cm); these are a few sparse products.
+
+    Seams (``seams``): within one panel the rings cover neighbours, but a seam joins two
+    panels by springs, which are no topology to VBD, and the sewn vertices coincide: without
+    a filter every seam is a contact pushing itself open. Each seam vertex ignores the
+    triangles at its partners, and each edge at a seam vertex the edges at the partners.
+    """
+    n = particle_count
+    tri_at = _incidence(np.asarray(tri_indices).reshape(-1, 3), n)  # vertex x triangle
+    ends = np.asarray(edge_indices).reshape(-1, 4)[:, 2:4]
+    edge_at = _incidence(ends, n)  # vertex x edge (as an end)
+    edge_ends = edge_at.T.tocsr()  # edge x vertex
+    vertex_tris = sp.csr_matrix((n, tri_at.shape[1]), dtype=np.int32)
+    edge_edges = sp.csr_matrix((edge_at.shape[1], edge_at.shape[1]), dtype=np.int32)
+    if rings >= 2 and len(ends):
+        adjacent = _binary(edge_at @ edge_ends)  # vertices sharing an edge, and each vertex itself
+        reach = adjacent
+        for _ in range(rings - 2):
+            reach = _binary(reach @ adjacent)
+        vertex_tris = _without(_binary(reach @ tri_at), tri_at)
+        edge_edges = _without(_binary(_binary(edge_ends @ reach) @ edge_at), _binary(edge_ends @ edge_at))
+    if seams and len(seam_pairs):
+        a, b = np.asarray(seam_pairs, dtype=np.int64).T
+        partner = _binary(sp.csr_matrix((np.ones(2 * len(a), np.int32), (np.r_[a, b], np.r_[b, a])), shape=(n, n)))
+        vertex_tris = _binary(vertex_tris + partner @ tri_at)
+        edge_edges = _binary(edge_edges + edge_ends @ (partner @ edge_at))
+    out = []
+    for m in (vertex_tris, edge_edges):
+        m.sort_indices()
+        out.append(m if m.nnz else None)
+    return tuple(out)
+
+
+def _filter_lists(wp, m: sp.csr_matrix | None, device):
+    """A filter matrix as newton's detector keeps it: sorted ids per row, and row offsets."""
+    if m is None:
+        return None, None
+    return (wp.array(m.indices.astype(np.int32), dtype=wp.int32, device=device),
+            wp.array(m.indptr.astype(np.int32), dtype=wp.int32, device=device))
 
 
 def _vbd(newton, model, opts: SimOptions, seam_pairs: np.ndarray):
-    vertex_map, edge_map = (_seam_contact_filters(model, seam_pairs)
-                            if opts.self_contact and opts.seam_contact_filter else (None, None))
-    return newton.solvers.SolverVBD(model, iterations=opts.iterations,
-                                    particle_enable_self_contact=opts.self_contact,
-                                    particle_self_contact_margin=opts.self_contact_distance,
-                                    particle_self_contact_gap=opts.self_contact_distance,
-                                    particle_topological_contact_filter_threshold=opts.contact_filter_rings,
-                                    particle_external_vertex_contact_filtering_map=vertex_map or None,
-                                    particle_external_edge_contact_filtering_map=edge_map or None)
+    import warp as wp
+
+    filters = (None, None)
+    if opts.self_contact:
+        filters = contact_filters(model.particle_count, model.tri_indices.numpy(), model.edge_indices.numpy(),
+                                  seam_pairs, opts.contact_filter_rings, opts.seam_contact_filter)
+    # the filters are handed to the detector below, so newton is asked to build none (threshold 1)
+    solver = newton.solvers.SolverVBD(model, iterations=opts.iterations,
+                                      particle_enable_self_contact=opts.self_contact,
+                                      particle_self_contact_margin=opts.self_contact_distance,
+                                      particle_self_contact_gap=opts.self_contact_distance,
+                                      particle_topological_contact_filter_threshold=1)
+    if opts.self_contact:
+        solver.trimesh_collision_detector.set_collision_filter_list(
+            *_filter_lists(wp, filters[0], model.device), *_filter_lists(wp, filters[1], model.device))
+    return solver
 
 
 def _xpbd(newton, model, opts: SimOptions, seam_pairs: np.ndarray):

@@ -91,3 +91,37 @@ def test_corpus_skirt_and_shirt_mesh_with_matching_seams(skirt_pattern, shirt_pa
         angles = triangle_angles_deg(g.uvs(), g.triangles()).min(axis=1)
         assert (angles < 20.0).mean() < 0.01
         assert g.vertex_count == len(np.unique(g.triangles()))
+
+
+def _interior_edge_violations(uv: np.ndarray, tris: np.ndarray) -> int:
+    """Interior edges whose far vertex lies clearly inside the other triangle's circumcircle."""
+    sides = np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]])
+    far = np.concatenate([tris[:, 2], tris[:, 0], tris[:, 1]])
+    owner = np.tile(np.arange(len(tris)), 3)
+    key = np.sort(sides, axis=1) @ np.array([len(uv), 1])
+    order = np.argsort(key, kind="stable")
+    k = key[order]
+    pair = np.nonzero(k[1:] == k[:-1])[0]
+    a, b = order[pair], order[pair + 1]
+    bad = 0
+    for t, d in ((owner[a], far[b]), (owner[b], far[a])):
+        rel = uv[tris[t]] - uv[d][:, None, :]
+        m = np.concatenate([rel, (rel ** 2).sum(axis=2, keepdims=True)], axis=2)
+        bad += int((np.linalg.det(m) > 1e-6).sum())  # counter-clockwise triangles: > 0 is inside
+    return bad
+
+
+def test_relaxed_meshes_are_delaunay_inside_every_panel(shirt_pattern):
+    g = mesh_pattern(shirt_pattern, 2.0)
+    for p in g.panels:
+        assert _interior_edge_violations(p.uv, p.triangles) == 0, p.name
+
+
+
+def test_missing_boundary_segments_are_found():
+    from d2gc.sim.mesh import _missing_boundary_edges
+
+    # a square loop 0-1-2-3 with a centre point 4: the fan lacks side 2-3
+    tris = np.array([[0, 1, 4], [1, 2, 4], [3, 0, 4]])
+    assert _missing_boundary_edges(tris, 4).tolist() == [2]
+    assert _missing_boundary_edges(np.array([[0, 1, 2], [0, 2, 3]]), 4).tolist() == []

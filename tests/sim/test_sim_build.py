@@ -1,0 +1,134 @@
+"""The fast model build and contact filters give what newton's own (slow) paths give.
+
+``solver._build`` adds all panels in a few array calls instead of one ``add_cloth_mesh`` per
+panel and colours the graph from arrays; ``solver.contact_filters`` replaces newton's
+vertex-by-vertex n-ring filter. These tests build both ways on the corpus skirt at a
+coarse resolution and require the same model, bit for bit, and the same filter lists.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+pytest.importorskip("warp", reason="the model build needs warp-lang (pip install warp-lang==1.19.0)")
+pytest.importorskip("newton", reason="the model build needs newton (pip install newton==1.8.0)")
+
+from d2gc.sim import solver as S  # noqa: E402
+from d2gc.sim.bodymesh import read_body_mesh  # noqa: E402
+from d2gc.sim.mesh import mesh_pattern  # noqa: E402
+
+CM = 3.0
+
+
+@pytest.fixture(scope="module")
+def newton_wp():
+    newton, wp = S._import_newton()
+    wp.init()
+    return newton, wp
+
+
+@pytest.fixture(scope="module")
+def garment(skirt_pattern):
+    return mesh_pattern(skirt_pattern, CM)
+
+
+@pytest.fixture(scope="module")
+def body(body_obj_path):
+    return read_body_mesh(body_obj_path)
+
+
+def _reference_model(newton, wp, garment, body, opts):
+    """The model as newton's cloth API builds it: add_cloth_mesh per panel, builder.color."""
+    builder = newton.ModelBuilder(up_axis=newton.Axis.Y, gravity=(0.0, -9.81, 0.0))
+    cfg = newton.ModelBuilder.ShapeConfig(mu=opts.friction, ke=opts.contact_ke, kd=opts.contact_kd,
+                                          margin=opts.body_gap, has_shape_collision=False)
+    builder.add_shape_mesh(body=-1, mesh=newton.Mesh(body.vertices.astype(np.float32),
+                                                     body.triangles.flatten().astype(np.int32)), cfg=cfg)
+    for panel in garment.panels:
+        builder.add_cloth_mesh(
+            pos=wp.vec3(0.0, 0.0, 0.0), rot=wp.quat_identity(), scale=1.0, vel=wp.vec3(0.0, 0.0, 0.0),
+            vertices=(panel.positions * S.CM).tolist(), indices=panel.triangles.flatten().tolist(),
+            density=opts.density, tri_ke=opts.tri_ke, tri_ka=opts.tri_ka, tri_kd=opts.tri_kd,
+            edge_ke=opts.edge_ke, edge_kd=opts.edge_kd, particle_radius=opts.particle_radius)
+    for i, j in garment.seam_pairs:
+        builder.add_spring(int(i), int(j), opts.seam_ke, opts.seam_kd, 0.0)
+    builder.color(include_bending=True)
+    model = builder.finalize(device="cpu")
+    model.spring_rest_length.zero_()
+    return model
+
+
+def test_fast_build_gives_newtons_cloth_model_bit_for_bit(newton_wp, garment, body):
+    newton, wp = newton_wp
+    opts = S.SimOptions()
+    ours = S._build(newton, wp, garment, body, opts)
+    ref = _reference_model(newton, wp, garment, body, opts)
+    compared = 0
+    for name, value in vars(ref).items():
+        if isinstance(value, wp.array) and not name.startswith("shape_source"):
+            assert getattr(ours, name).numpy().tobytes() == value.numpy().tobytes(), name
+            compared += 1
+    assert compared > 30
+    assert ours.particle_count == garment.vertex_count and ours.tri_count == len(garment.triangles())
+    groups = [g.numpy() for g in ours.particle_color_groups]
+    assert len(groups) == len(ref.particle_color_groups)
+    assert all(np.array_equal(a, b.numpy()) for a, b in zip(groups, ref.particle_color_groups))
+    for name in ("edge_indices", "edge_tri_indices", "tri_edge_indices"):
+        assert np.array_equal(getattr(ours.soft_mesh_adjacency, name), getattr(ref.soft_mesh_adjacency, name))
+
+
+def test_bending_edges_are_numbered_as_newtons_mesh_adjacency(garment):
+    from newton._src.utils.mesh import MeshAdjacency
+
+    for panel in garment.panels:
+        assert np.array_equal(S._bending_edges(panel.triangles), MeshAdjacency(panel.triangles).edge_indices)
+
+
+def _newton_filters(newton_wp, model, seam_pairs, rings):
+    """newton's n-ring filter sets with the seam filter added, as CSR (values, offsets)."""
+    from newton._src.geometry import tri_mesh_collision as T
+    from newton._src.utils.mesh import MeshAdjacency
+
+    edges = model.edge_indices.numpy()
+    adj = MeshAdjacency.compute_vertex_adjacency(model.particle_count, edge_indices=model.edge_indices,
+                                                 tri_indices=model.tri_indices)
+    csr = [np.asarray(a if isinstance(a, np.ndarray) else a.numpy())
+           for a in (adj.v_adj_edges, adj.v_adj_edges_offsets, adj.v_adj_tris, adj.v_adj_tris_offsets)]
+    vertex_sets = T.build_vertex_n_ring_tris_collision_filter(rings, model.particle_count, edges, *csr)
+    edge_sets = T.build_edge_n_ring_edge_collision_filter(rings, edges, csr[0], csr[1])
+    # the seam filter as the explicit definition: a seam vertex ignores its partners' triangles,
+    # an edge at a seam vertex the edges at the partners
+    tris = model.tri_indices.numpy()
+    ends = edges[:, 2:4]
+    for a, b in seam_pairs.tolist():
+        for v, p in ((a, b), (b, a)):
+            vertex_sets[v].update(np.nonzero((tris == p).any(axis=1))[0].tolist())
+            across = np.nonzero((ends == p).any(axis=1))[0].tolist()
+            for e in np.nonzero((ends == v).any(axis=1))[0].tolist():
+                edge_sets[e].update(across)
+    return T.set_to_csr(vertex_sets), T.set_to_csr(edge_sets)
+
+
+@pytest.mark.parametrize("rings", [2, 3])
+def test_contact_filters_equal_newtons_n_ring_filter_with_the_seams(newton_wp, garment, body, rings):
+    newton, wp = newton_wp
+    model = S._build(newton, wp, garment, body, S.SimOptions())
+    ours = S.contact_filters(model.particle_count, model.tri_indices.numpy(), model.edge_indices.numpy(),
+                             garment.seam_pairs, rings)
+    for m, (values, offsets) in zip(ours, _newton_filters(newton_wp, model, garment.seam_pairs, rings)):
+        assert np.array_equal(m.indices, values) and np.array_equal(m.indptr, offsets)
+
+
+def test_vbd_detector_gets_the_filter_lists(newton_wp, garment, body):
+    newton, wp = newton_wp
+    opts = S.SimOptions()
+    model = S._build(newton, wp, garment, body, opts)
+    solver = S._vbd(newton, model, opts, garment.seam_pairs)
+    vertex_tris, edge_edges = S.contact_filters(model.particle_count, model.tri_indices.numpy(),
+                                                model.edge_indices.numpy(), garment.seam_pairs, 2)
+    detector = solver.trimesh_collision_detector
+    assert np.array_equal(detector.vertex_triangle_filtering_list.numpy(), vertex_tris.indices)
+    assert np.array_equal(detector.vertex_triangle_filtering_list_offsets.numpy(), vertex_tris.indptr)
+    assert np.array_equal(detector.edge_filtering_list.numpy(), edge_edges.indices)
+    assert np.array_equal(detector.edge_filtering_list_offsets.numpy(), edge_edges.indptr)
