@@ -86,6 +86,8 @@ def _wp():
     import warp as wp
 
     wp.config.quiet = True
+    # warp 1.19 gates its banner and per-module load lines by log level, not quiet
+    wp.config.log_level = getattr(wp, "LOG_ERROR", 40)
     wp.init()
     return wp
 

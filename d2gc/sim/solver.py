@@ -101,6 +101,8 @@ def _import_newton():
     import warp as wp
 
     wp.config.quiet = True
+    # warp 1.19 gates its banner and per-module load lines by log level, not quiet
+    wp.config.log_level = getattr(wp, "LOG_ERROR", 40)
     return newton, wp
 
 
