@@ -23,11 +23,11 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+import drape_merge  # noqa: E402 - bench/ is on sys.path when this script runs
 from d2gc.compiler.gcjson import read_pattern_file  # noqa: E402
 from d2gc.sim.bodymesh import read_body_mesh  # noqa: E402
 from d2gc.sim.drape import DrapeOptions, drape, write_drape  # noqa: E402
@@ -72,10 +72,6 @@ def parse_overrides(items: list[str]) -> dict:
         kind = types[key]
         out[key] = text.lower() in ("1", "true", "yes") if kind is bool else kind(text)
     return out
-
-
-def pct(values, q):
-    return float(np.percentile(values, q)) if len(values) else float("nan")
 
 
 def main() -> int:
@@ -137,32 +133,11 @@ def main() -> int:
             log.write(json.dumps(row, sort_keys=True, default=float) + "\n")
         print(f"[{k + 1}/{len(cases)}] {name}: {'ok' if result.success else 'FAIL ' + str(result.reason)} "
               f"{wall:.2f} s, {row['vertices']} vertices, {row['frames']} frames", flush=True)
-    summarize(rows, args, out)
+    # the one summary (SSR, failures, timings without the kernel-compiling first case) is drape_merge's
+    meta = {"device": args.device, "resolution_cm": args.resolution, "solver": args.solver,
+            "overrides": args.set, "shard": args.shard, "every": args.every}
+    drape_merge.merge(out, [out / "rows.jsonl"], meta)
     return 0
-
-
-def summarize(rows, args, out: Path) -> None:
-    done = [r for r in rows if "wall_s" in r]
-    steady = done[1:] if len(done) > 1 else done  # the first case compiles the kernels
-    ok = [r for r in rows if r["success"]]
-    summary = {
-        "device": args.device, "resolution_cm": args.resolution, "solver": args.solver,
-        "overrides": args.set, "shard": args.shard, "every": args.every,
-        "cases": len(rows), "succeeded": len(ok), "ssr": len(ok) / max(len(rows), 1),
-        "failures": {r["case"]: r["reason"] for r in rows if not r["success"]},
-        "first_case_build_s": done[0].get("build_s") if done else None,
-    }
-    for key in ("wall_s", "meshing_s", "build_s", "first_frame_s", "steps_s", "checks_s", "vertices", "frames"):
-        vals = [r.get(key, 0.0) for r in steady]
-        summary[key] = {"median": pct(vals, 50), "p95": pct(vals, 95), "max": float(max(vals)) if vals else None}
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
-    print(f"\nSSR {summary['ssr'] * 100:.1f}% ({len(ok)}/{len(rows)}) on {args.device} at {args.resolution} cm")
-    print(f"first case build + kernel compile: {summary['first_case_build_s']}")
-    for key in ("wall_s", "meshing_s", "build_s", "first_frame_s", "steps_s", "checks_s", "vertices", "frames"):
-        s = summary[key]
-        print(f"  {key:14s} median {s['median']:10.3f}  p95 {s['p95']:10.3f}  max {s['max']}")
-    for case, reason in summary["failures"].items():
-        print(f"  FAILED {case}: {reason}")
 
 
 if __name__ == "__main__":

@@ -20,16 +20,22 @@ TIMINGS = ("wall_s", "meshing_s", "build_s", "first_frame_s", "steps_s", "checks
 
 
 def main(argv: list[str]) -> int:
-    out = Path(argv[0])
+    merge(Path(argv[0]), [Path(name) for name in argv[1:]])
+    return 0
+
+
+def merge(out: Path, row_files: list[Path], meta: dict | None = None) -> dict:
+    """Merge the row files into OUT/rows.jsonl and OUT/summary.json (with ``meta``), print, return it."""
     out.mkdir(parents=True, exist_ok=True)
     rows, steady = [], []
-    for name in argv[1:]:
+    for name in row_files:
         shard = [json.loads(line) for line in Path(name).read_text().splitlines() if line.strip()]
         rows += shard
         steady += [r for r in shard[1:] if "wall_s" in r]
     rows.sort(key=lambda r: r["case"])
     ok = [r for r in rows if r["success"]]
     summary = {
+        **(meta or {}),
         "cases": len(rows), "succeeded": len(ok), "ssr": len(ok) / max(len(rows), 1),
         "reasons": dict(Counter(r["reason"] for r in rows if not r["success"]).most_common()),
         "failures": {r["case"]: r.get("reasons") or [r["reason"]] for r in rows if not r["success"]},
@@ -48,7 +54,7 @@ def main(argv: list[str]) -> int:
             print(f"  {key:14s} median {s['median']:9.3f}  p95 {s['p95']:9.3f}  max {s['max']:.3f}")
     for case, reasons in list(summary["failures"].items())[:60]:
         print(f"  FAILED {case}: {', '.join(map(str, reasons))}")
-    return 0
+    return summary
 
 
 if __name__ == "__main__":
