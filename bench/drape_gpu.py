@@ -31,7 +31,7 @@ import drape_merge  # noqa: E402 - bench/ is on sys.path when this script runs
 from d2gc.compiler.gcjson import read_pattern_file  # noqa: E402
 from d2gc.sim.bodymesh import read_body_mesh  # noqa: E402
 from d2gc.sim.drape import DrapeOptions, drape, write_drape  # noqa: E402
-from d2gc.sim.solver import SimOptions  # noqa: E402
+from d2gc.sim.solver import SimOptions, parse_sim_overrides  # noqa: E402
 
 SHARED = ROOT / ".." / "shared"
 
@@ -57,21 +57,6 @@ def body_for(case: Path, default):
     if text not in _FITTED:
         _FITTED[text] = fitted_body(yaml.safe_load(text)["body"]).mesh
     return _FITTED[text]
-
-
-def parse_overrides(items: list[str]) -> dict:
-    """``field=value`` pairs for SimOptions, each value parsed as the field's type."""
-    from dataclasses import fields
-
-    types = {f.name: type(f.default) for f in fields(SimOptions)}
-    out = {}
-    for item in items:
-        key, _, text = item.partition("=")
-        if key not in types:
-            raise SystemExit(f"--set: SimOptions has no field {key!r} (fields: {', '.join(types)})")
-        kind = types[key]
-        out[key] = text.lower() in ("1", "true", "yes") if kind is bool else kind(text)
-    return out
 
 
 def main() -> int:
@@ -102,7 +87,10 @@ def main() -> int:
     sim = SimOptions(device=args.device, solver=args.solver, cuda_graph=not args.no_graph)
     if args.frames:
         sim = replace(sim, max_frames=args.frames)
-    sim = replace(sim, **parse_overrides(args.set))
+    try:
+        sim = replace(sim, **parse_sim_overrides(args.set))
+    except ValueError as exc:
+        raise SystemExit(f"--set: {exc}") from None
     options = DrapeOptions(args.resolution, sim)
     cases = ok_cases(args.cases)[:: args.every]
     shard, shards = (int(x) for x in args.shard.split("/"))

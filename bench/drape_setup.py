@@ -114,7 +114,10 @@ def main() -> int:
     newton, wp = S._import_newton()
     wp.init()
     body = read_body_mesh(args.body)
-    opts = replace(S.SimOptions(device=args.device, solver=args.solver), **_overrides(args.set))
+    try:
+        opts = replace(S.SimOptions(device=args.device, solver=args.solver), **S.parse_sim_overrides(args.set))
+    except ValueError as exc:
+        raise SystemExit(f"--set: {exc}") from None
     patterns = {}
     for case in args.cases:
         pattern, diags = read_pattern_file(str(SHARED / "corpus" / case / "specification.json"))
@@ -136,19 +139,6 @@ def main() -> int:
                "repeat": args.repeat, "overrides": args.set, "cases": results}
         Path(args.save).write_text(json.dumps(doc, indent=2, sort_keys=True) + "\n")
     return 0
-
-
-def _overrides(items: list[str]) -> dict:
-    from dataclasses import fields
-
-    types = {f.name: type(f.default) for f in fields(S.SimOptions)}
-    out = {}
-    for item in items:
-        key, _, text = item.partition("=")
-        if key not in types:
-            raise SystemExit(f"--set: SimOptions has no field {key!r}")
-        out[key] = text.lower() in ("1", "true", "yes") if types[key] is bool else types[key](text)
-    return out
 
 
 if __name__ == "__main__":

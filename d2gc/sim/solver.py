@@ -82,6 +82,23 @@ class SimOptions:
     cuda_graph: bool = True  # replay each frame as a CUDA graph where Warp can capture it
 
 
+def parse_sim_overrides(items: list[str]) -> dict:
+    """``FIELD=VALUE`` texts (the benchmarks' ``--set``) as SimOptions keyword arguments, each value
+    read as its field's type (bools: 1/true/yes; an optional number: a float). ValueError names a
+    field SimOptions does not have."""
+    from dataclasses import fields
+
+    kinds = {f.name: (float if f.default is None else type(f.default)) for f in fields(SimOptions)}
+    out = {}
+    for item in items:
+        key, _, text = item.partition("=")
+        if key not in kinds:
+            raise ValueError(f"SimOptions has no field {key!r} (fields: {', '.join(kinds)})")
+        kind = kinds[key]
+        out[key] = text.lower() in ("1", "true", "yes") if kind is bool else kind(text)
+    return out
+
+
 @dataclass
 class SimRun:
     """What a simulation produced: positions per checkpoint and how it went."""

@@ -1,0 +1,18 @@
+"""The benchmarks' --set FIELD=VALUE overrides of SimOptions."""
+
+from dataclasses import replace
+
+import pytest
+
+from d2gc.sim.solver import SimOptions, parse_sim_overrides
+
+
+def test_each_value_is_read_as_its_fields_type():
+    got = parse_sim_overrides(["self_contact=false", "damping=0.1", "iterations=8", "solver=xpbd"])
+    assert got == {"self_contact": False, "damping": 0.1, "iterations": 8, "solver": "xpbd"}
+    assert replace(SimOptions(), **got).iterations == 8
+
+
+def test_an_unknown_field_is_named():
+    with pytest.raises(ValueError, match="no field 'nope'"):
+        parse_sim_overrides(["nope=1"])
