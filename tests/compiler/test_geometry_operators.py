@@ -334,3 +334,15 @@ def test_curve_match_tangents_tshirt_front():
     ref = Seg.cubic(t, (1.595246, -3.100210), (10.131968, 7.233427), (4.259776, 4.332387), relative=False)
     dist = max(min(math.dist(fit.point(i / 50), ref.point(j / 200)) for j in range(201)) for i in range(51))
     assert dist < 0.6  # cm: GarmentCode's own answer moves this much under 1-ulp changes
+
+
+@pytest.mark.xfail(strict=True, reason="known: adaptive arc length of a cubic with a cusp-like control polygon "
+                   "differs by 7e-6 relative between the whole curve and its two halves (found by Hypothesis; "
+                   "the same before and after the quadrature loop change); to be fixed in the length kernel")
+def test_split_halves_of_a_cusp_like_cubic_keep_its_length():
+    from d2gc.compiler.ir import Curvature
+
+    seg = Seg(start=(0.0, 0.0), end=(5.0, -3.0),
+              curvature=Curvature(kind="cubic", params=((1.0, 0.0), (1.34375, 0.0))), label=None)
+    pieces = seg.split([0.5, 0.5], by="length")
+    assert sum(p.length() for p in pieces) == pytest.approx(seg.length(), rel=1e-7)
