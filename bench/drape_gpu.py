@@ -18,8 +18,10 @@ from __future__ import annotations
 
 import argparse
 import json
+import multiprocessing
 import sys
 import time
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 from pathlib import Path
 
@@ -30,7 +32,7 @@ sys.path.insert(0, str(ROOT))
 import drape_merge  # noqa: E402 - bench/ is on sys.path when this script runs
 from d2gc.compiler.gcjson import read_pattern_file  # noqa: E402
 from d2gc.sim.bodymesh import read_body_mesh  # noqa: E402
-from d2gc.sim.drape import DrapeOptions, drape_batch, write_drape  # noqa: E402
+from d2gc.sim.drape import DrapeOptions, drape_batch, mesh_for_drape, write_drape  # noqa: E402
 from d2gc.sim.solver import SimOptions, parse_sim_overrides  # noqa: E402
 
 SHARED = ROOT / ".." / "shared"
@@ -86,6 +88,9 @@ def main() -> int:
     ap.add_argument("--batch", type=int, default=1,
                     help="drape this many garments together in one model (each on its own copy of the body); "
                          "a garment's wall_s is its share of the batch's wall time")
+    ap.add_argument("--mesh-workers", type=int, default=0,
+                    help="mesh the garments in this many other processes, ahead of the batch that "
+                         "simulates (0: each batch meshes its own garments first, in this process)")
     ap.add_argument("--fit-bodies", action="store_true",
                     help="drape each case on anny fitted to its body.yaml (needs anny + torch)")
     args = ap.parse_args()
@@ -114,9 +119,15 @@ def main() -> int:
         with open(out / "rows.jsonl", "a") as log:
             log.write(json.dumps(row, sort_keys=True, default=float) + "\n")
 
-    for batch_index, group in enumerate(batches(cases, 1 if args.fit_bodies else args.batch)):
-        named = [(f"{case.parent.name}/{case.name}", case, read_pattern_file(str(case / "specification.json"))[0])
-                 for case in group]
+    groups = [[(f"{case.parent.name}/{case.name}", case, read_pattern_file(str(case / "specification.json"))[0])
+               for case in group] for group in batches(cases, 1 if args.fit_bodies else args.batch)]
+    # spawn, not fork: the workers must not inherit this process' CUDA context
+    pool = (ProcessPoolExecutor(args.mesh_workers, mp_context=multiprocessing.get_context("spawn"))
+            if args.mesh_workers else None)
+    pending = [[pool.submit(mesh_for_drape, pattern, args.resolution) for _, _, pattern in group if pattern is not None]
+               for group in groups] if pool else [None] * len(groups)
+    t_run = time.perf_counter()
+    for batch_index, (named, futures) in enumerate(zip(groups, pending)):
         for name, _, pattern in named:
             if pattern is None:
                 emit({"case": name, "success": False, "reason": "unreadable", "reasons": ["unreadable"]})
@@ -125,7 +136,8 @@ def main() -> int:
             continue
         case_body = body_for(named[0][1], body) if args.fit_bodies else body
         t0 = time.perf_counter()
-        results = drape_batch([pattern for _, _, pattern in named], case_body, options)
+        meshed = [future.result() for future in futures] if futures is not None else None
+        results = drape_batch([pattern for _, _, pattern in named], case_body, options, meshed=meshed)
         wall = (time.perf_counter() - t0) / len(named)  # each garment's share of the batch
         for (name, _, _), result in zip(named, results):
             write_drape(result, case_body, case_dir / name, pictures=args.pictures)
@@ -133,16 +145,20 @@ def main() -> int:
                    "vertices": result.garment.vertex_count if result.garment else 0,
                    "frames": result.run.frames if result.run else 0, **result.timings,
                    "reasons": list(result.checks.reasons) if result.checks else [result.reason],
-                   "measures": result.checks.measures if result.checks else {}}
+                   "measures": result.checks.measures if result.checks else {},
+                   "elapsed_s": time.perf_counter() - t_run}
             if batch_index == 0 and len(named) > 1:
                 row["first_batch"] = True  # paid the kernel compilation, as the first case does
             emit(row)
             done += 1
             print(f"[{done}/{len(cases)}] {name}: {'ok' if result.success else 'FAIL ' + str(result.reason)} "
                   f"{wall:.2f} s, {row['vertices']} vertices, {row['frames']} frames", flush=True)
+    if pool:
+        pool.shutdown()
     # the one summary (SSR, failures, timings without the kernel-compiling first case) is drape_merge's
     meta = {"device": args.device, "resolution_cm": args.resolution, "solver": args.solver,
-            "overrides": args.set, "shard": args.shard, "every": args.every, "batch": args.batch}
+            "overrides": args.set, "shard": args.shard, "every": args.every, "batch": args.batch,
+            "mesh_workers": args.mesh_workers}
     drape_merge.merge(out, [out / "rows.jsonl"], meta)
     return 0
 

@@ -28,11 +28,12 @@ def main(argv: list[str]) -> int:
 def merge(out: Path, row_files: list[Path], meta: dict | None = None) -> dict:
     """Merge the row files into OUT/rows.jsonl and OUT/summary.json (with ``meta``), print, return it."""
     out.mkdir(parents=True, exist_ok=True)
-    rows, steady = [], []
+    rows, steady, spans = [], [], []
     for name in row_files:
         shard = [json.loads(line) for line in Path(name).read_text().splitlines() if line.strip()]
         rows += shard
         steady += [r for r in shard[1:] if "wall_s" in r and not r.get("first_batch")]
+        spans.append(_steady_span(shard))
     rows.sort(key=lambda r: r["case"])
     ok = [r for r in rows if r["success"]]
     summary = {
@@ -41,6 +42,10 @@ def merge(out: Path, row_files: list[Path], meta: dict | None = None) -> dict:
         "reasons": dict(Counter(r["reason"] for r in rows if not r["success"]).most_common()),
         "failures": {r["case"]: r.get("reasons") or [r["reason"]] for r in rows if not r["success"]},
     }
+    seconds, garments = (sum(x) for x in zip(*spans)) if spans else (0.0, 0)
+    # what the whole run took per garment after the first batch (everything overlapped or not:
+    # meshing ahead in other processes, simulating, checks, writing the outputs)
+    summary["throughput_s_per_garment"] = seconds / garments if garments else None
     for key in TIMINGS:
         vals = [float(r.get(key, 0.0)) for r in steady]
         summary[key] = {"median": float(np.median(vals)) if vals else None,
@@ -49,6 +54,8 @@ def merge(out: Path, row_files: list[Path], meta: dict | None = None) -> dict:
     (out / "rows.jsonl").write_text("".join(json.dumps(r, sort_keys=True) + "\n" for r in rows))
     (out / "summary.json").write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
     print(f"SSR {summary['ssr'] * 100:.1f}% ({len(ok)}/{len(rows)}); failures by reason: {summary['reasons']}")
+    if summary["throughput_s_per_garment"] is not None:
+        print(f"  throughput     {summary['throughput_s_per_garment']:.3f} s per garment after the first batch")
     for key in TIMINGS:
         s = summary[key]
         if s["median"] is not None:
@@ -56,6 +63,20 @@ def merge(out: Path, row_files: list[Path], meta: dict | None = None) -> dict:
     for case, reasons in list(summary["failures"].items())[:60]:
         print(f"  FAILED {case}: {', '.join(map(str, reasons))}")
     return summary
+
+
+def _steady_span(shard: list[dict]) -> tuple[float, int]:
+    """(seconds, garments) of a shard's run after its first batch (or first case), from the rows'
+    ``elapsed_s`` (the run's clock when the row was written); (0, 0) for rows without it."""
+    timed = [r for r in shard if "elapsed_s" in r]
+    if any(r.get("first_batch") for r in timed):
+        first = [r for r in timed if r.get("first_batch")]
+        later = [r for r in timed if not r.get("first_batch")]
+    else:
+        first, later = timed[:1], timed[1:]
+    if not first or not later:
+        return 0.0, 0
+    return max(r["elapsed_s"] for r in later) - max(r["elapsed_s"] for r in first), len(later)
 
 
 if __name__ == "__main__":

@@ -96,6 +96,11 @@ class Diagnostic:
     def __post_init__(self) -> None:
         object.__setattr__(self, "ctx", _freeze(dict(self.ctx)))
 
+    def __reduce__(self):
+        # the frozen ctx (mapping proxies) cannot be pickled; rebuild from its plain copy, so
+        # that diagnostics can come back from worker processes
+        return (type(self), (self.code, self.severity, self.message, self.location, self.hint, _thaw(self.ctx)))
+
     @property
     def is_error(self) -> bool:
         return self.severity is Severity.ERROR

@@ -104,27 +104,47 @@ def _failure_diagnostic(checks: CheckResult) -> Diagnostic:
                 **{k: v for k, v in m.items() if isinstance(v, (int, float))})
 
 
+@dataclass(frozen=True)
+class Meshed:
+    """One pattern's meshing outcome (the garment, or why it cannot be meshed) and its seconds.
+    Plain data, so that meshing can run in other processes while a batch simulates."""
+
+    garment: GarmentMesh | None
+    failure: Diagnostic | None
+    seconds: float
+
+
+def mesh_for_drape(pattern: Pattern, resolution_cm: float) -> Meshed:
+    t0 = time.perf_counter()
+    try:
+        garment = mesh_pattern(pattern, resolution_cm)
+    except MeshingError as exc:
+        return Meshed(None, _mesh_failure(pattern, exc), time.perf_counter() - t0)
+    return Meshed(garment, None, time.perf_counter() - t0)
+
+
 def drape(pattern: Pattern, body: BodyMesh, options: DrapeOptions = DrapeOptions(),
           progress: Callable[[int, int], None] | None = None) -> DrapeResult:
     return drape_batch([pattern], body, options, progress)[0]
 
 
 def drape_batch(patterns: Sequence[Pattern], body: BodyMesh, options: DrapeOptions = DrapeOptions(),
-                progress: Callable[[int, int], None] | None = None) -> list[DrapeResult]:
+                progress: Callable[[int, int], None] | None = None,
+                meshed: Sequence[Meshed] | None = None) -> list[DrapeResult]:
     """:func:`drape` for several patterns simulated together in one model (``simulate_batch``):
     the same checks and maps per garment. A garment's ``timings`` are its own meshing and
     checks plus an equal share of the batch's build and steps; ``batch_size`` and
-    ``batch_wall_s`` say what was shared."""
+    ``batch_wall_s`` say what was shared. ``meshed``: the patterns' :func:`mesh_for_drape`
+    outcomes when the caller meshed them already (e.g. ahead, in other processes)."""
+    if meshed is None:
+        meshed = [mesh_for_drape(pattern, options.resolution_cm) for pattern in patterns]
     results: list[DrapeResult | None] = [None] * len(patterns)
     prepared = []  # (index, garment, meshing seconds)
-    for k, pattern in enumerate(patterns):
-        t0 = time.perf_counter()
-        try:
-            garment = mesh_pattern(pattern, options.resolution_cm)
-        except MeshingError as exc:
-            results[k] = DrapeResult(False, "meshing", [_mesh_failure(pattern, exc)])
-            continue
-        prepared.append((k, garment, time.perf_counter() - t0))
+    for k, outcome in enumerate(meshed):
+        if outcome.garment is None:
+            results[k] = DrapeResult(False, "meshing", [outcome.failure], timings={"meshing_s": outcome.seconds})
+        else:
+            prepared.append((k, outcome.garment, outcome.seconds))
     if not prepared:
         return results
     t0 = time.perf_counter()

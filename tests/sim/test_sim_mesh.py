@@ -143,3 +143,22 @@ def test_curve_overshooting_a_corner_is_cut_at_the_crossing(controls):
     outline = shapely.Polygon(np.concatenate([dense_polyline(panel, e)[:-1] for e in panel.edges]))
     assert area == pytest.approx(shapely.make_valid(outline).area, rel=0.01)  # less the cut-off loop
     assert g.vertex_count == len(np.unique(g.triangles()))
+
+
+def test_meshing_outcomes_survive_pickling_for_meshing_in_other_processes():
+    """The GPU benchmark meshes the next batch in worker processes: both outcomes must cross."""
+    import pickle
+
+    from d2gc.sim.drape import mesh_for_drape
+
+    bow = Panel("bow", ((0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)),
+                (Edge(0, 1), Edge(1, 2), Edge(2, 3), Edge(3, 0)))
+    failed = pickle.loads(pickle.dumps(mesh_for_drape(Pattern("bow", (bow,), ()), 1.0)))
+    assert failed.garment is None and failed.failure.code == "drape-meshing-failed"
+    assert failed.failure.ctx["panel"] == "bow"
+    rect = Pattern("rect", (_rect("a", 20.0, 10.0),), ())
+    meshed = pickle.loads(pickle.dumps(mesh_for_drape(rect, 2.0)))
+    direct = mesh_pattern(rect, 2.0)
+    assert meshed.failure is None and meshed.seconds >= 0.0
+    np.testing.assert_array_equal(meshed.garment.triangles(), direct.triangles())
+    np.testing.assert_array_equal(meshed.garment.positions(), direct.positions())
