@@ -61,6 +61,13 @@ def body_for(case: Path, default):
     return _FITTED[text]
 
 
+def spread_order(items: list) -> list:
+    """The items reordered by the fractional part of i times the golden ratio: every prefix is
+    spread evenly over the original order (a low-discrepancy sequence), and the order is fixed."""
+    golden = (5 ** 0.5 - 1) / 2
+    return [items[i] for i in sorted(range(len(items)), key=lambda i: (i * golden) % 1.0)]
+
+
 def batches(cases: list, size: int) -> list[list]:
     """Consecutive groups of ``size`` cases (the last one shorter)."""
     size = max(1, size)
@@ -82,6 +89,11 @@ def main() -> int:
     ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
                     help="override a SimOptions field (repeatable), e.g. --set self_contact=false")
     ap.add_argument("--every", type=int, default=1, help="every K-th case only (a spread-out sample)")
+    ap.add_argument("--spread", action="store_true",
+                    help="drape the cases in an order whose every prefix is spread over the whole list "
+                         "(a run cut short is still a fair sample)")
+    ap.add_argument("--skip", type=int, default=0, help="leave out the first N cases (after --spread): "
+                                                       "go on from where a run cut short stopped")
     ap.add_argument("--shard", default="0/1", help="I/N: the I-th of N interleaved shards (parallel runs)")
     ap.add_argument("--case-dir", default=None,
                     help="where per-case reports go (default OUT/cases; the summary stays in OUT)")
@@ -109,6 +121,9 @@ def main() -> int:
     cases = ok_cases(args.cases)[:: args.every]
     shard, shards = (int(x) for x in args.shard.split("/"))
     cases = cases[shard::shards]
+    if args.spread:
+        cases = spread_order(cases)
+    cases = cases[args.skip:]
     if args.limit:
         cases = cases[: args.limit]
     case_dir = Path(args.case_dir) if args.case_dir else out / "cases"
@@ -158,6 +173,7 @@ def main() -> int:
     # the one summary (SSR, failures, timings without the kernel-compiling first case) is drape_merge's
     meta = {"device": args.device, "resolution_cm": args.resolution, "solver": args.solver,
             "overrides": args.set, "shard": args.shard, "every": args.every, "batch": args.batch,
+            "spread": args.spread, "skip": args.skip,
             "mesh_workers": args.mesh_workers}
     drape_merge.merge(out, [out / "rows.jsonl"], meta)
     return 0
