@@ -116,10 +116,13 @@ def test_patterns_built_to_fail_fail_for_the_right_reason(variant, skirt_pattern
 
 def test_garments_draped_in_one_batch_each_drape_in_their_own_frame(skirt_pattern, shirt_pattern, body,
                                                                     skirt_drape):
-    # one model, two garments on two copies of the body 4 m apart (the GPU benchmark's --batch)
-    from d2gc.sim.drape import drape_batch
+    # one model, two garments on two copies of the body 4 m apart (the GPU benchmark's --batch),
+    # meshed beforehand as the benchmark's worker processes do
+    from d2gc.sim.drape import drape_batch, mesh_for_drape
 
-    skirt, shirt = drape_batch([skirt_pattern, shirt_pattern], body, OPTIONS)
+    meshed = [mesh_for_drape(pattern, COARSE_CM) for pattern in (skirt_pattern, shirt_pattern)]
+    skirt, shirt = drape_batch([skirt_pattern, shirt_pattern], body, OPTIONS, meshed=meshed)
+    assert skirt.timings["meshing_s"] == meshed[0].seconds
     assert skirt.success, skirt.report()
     assert shirt.success, shirt.report()
     for r in (skirt, shirt):
@@ -129,6 +132,18 @@ def test_garments_draped_in_one_batch_each_drape_in_their_own_frame(skirt_patter
         assert r.timings["batch_size"] == 2.0
     assert skirt.checks.measures["top_drop_m"] == pytest.approx(skirt_drape.checks.measures["top_drop_m"], abs=0.02)
     assert skirt.garment.vertex_count == skirt_drape.garment.vertex_count
+
+
+def test_a_pattern_that_cannot_be_meshed_comes_back_as_a_diagnostic_without_simulating(body):
+    from d2gc.compiler.ir import Edge, Panel, Pattern
+    from d2gc.sim.drape import drape_batch
+
+    bow = Panel("bow", ((0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)),
+                (Edge(0, 1), Edge(1, 2), Edge(2, 3), Edge(3, 0)))
+    (result,) = drape_batch([Pattern("bow", (bow,), ())], body, OPTIONS)
+    assert not result.success and result.reason == "meshing" and result.run is None
+    assert [d.code for d in result.diagnostics] == ["drape-meshing-failed"]
+    assert result.report()["failure_reason"] == "meshing"
 
 
 def test_a_garment_that_explodes_in_a_batch_is_switched_off_and_the_others_go_on(skirt_pattern, body):
