@@ -32,8 +32,9 @@ def merge(out: Path, row_files: list[Path], meta: dict | None = None) -> dict:
     for name in row_files:
         shard = [json.loads(line) for line in Path(name).read_text().splitlines() if line.strip()]
         rows += shard
-        steady += [r for r in shard[1:] if "wall_s" in r and not r.get("first_batch")]
-        spans.append(_steady_span(shard))
+        first, later = _warm_up_split(shard)
+        steady += later
+        spans.append(_steady_span(first, later))
     rows.sort(key=lambda r: r["case"])
     ok = [r for r in rows if r["success"]]
     summary = {
@@ -65,15 +66,20 @@ def merge(out: Path, row_files: list[Path], meta: dict | None = None) -> dict:
     return summary
 
 
-def _steady_span(shard: list[dict]) -> tuple[float, int]:
-    """(seconds, garments) of a shard's run after its first batch (or first case), from the rows'
-    ``elapsed_s`` (the run's clock when the row was written); (0, 0) for rows without it."""
-    timed = [r for r in shard if "elapsed_s" in r]
-    if any(r.get("first_batch") for r in timed):
-        first = [r for r in timed if r.get("first_batch")]
-        later = [r for r in timed if not r.get("first_batch")]
-    else:
-        first, later = timed[:1], timed[1:]
+def _warm_up_split(shard: list[dict]) -> tuple[list[dict], list[dict]]:
+    """A shard's draped rows split into those that paid the kernel compilation (its first batch,
+    or its first case when it drapes one at a time) and the rest."""
+    draped = [r for r in shard if "wall_s" in r]
+    if any(r.get("first_batch") for r in draped):
+        return [r for r in draped if r.get("first_batch")], [r for r in draped if not r.get("first_batch")]
+    return draped[:1], draped[1:]
+
+
+def _steady_span(first: list[dict], later: list[dict]) -> tuple[float, int]:
+    """(seconds, garments) of a shard's run after its warm-up, from the rows' ``elapsed_s`` (the
+    run's clock when the row was written); (0, 0) for rows without it."""
+    first = [r for r in first if "elapsed_s" in r]
+    later = [r for r in later if "elapsed_s" in r]
     if not first or not later:
         return 0.0, 0
     return max(r["elapsed_s"] for r in later) - max(r["elapsed_s"] for r in first), len(later)
