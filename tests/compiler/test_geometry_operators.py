@@ -5,10 +5,11 @@ from __future__ import annotations
 import math
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from d2gc.compiler.geometry import GeometryError
+from d2gc.compiler.geometry import ARC_HALF_CIRCLE_TOL, GeometryError, circle_geometry
+from d2gc.compiler.ir import Curvature
 from d2gc.compiler.operators import (
     Seg,
     add_dart,
@@ -92,8 +93,26 @@ def test_reflect_twice_is_identity_and_mirrors_points(seg, a, b):
     assert close_pt(once.point(0.4), reflect_point(seg.point(0.4), a, b), 1e-6)
 
 
+def _snapped_to_half_circle(seg: Seg, piece: Seg) -> bool:
+    """GarmentCode rebuilds every arc piece from its chord and the arc's radius (§2.5, §2.7), and
+    a chord within |r² − ℓ²/4| < 1e-3 of a diameter is taken as an exact half circle."""
+    if seg.kind != "circle":
+        return False
+    _, r, _, _ = circle_geometry(seg.start, seg.end, *seg.curvature.params)
+    chord = math.dist(piece.start, piece.end)
+    return abs(r * r - chord * chord / 4) < ARC_HALF_CIRCLE_TOL
+
+
+# |r² − ℓ²/4| = r²·cos²(θ/2) < 1e-3 puts a snapped piece's sweep θ within 2·√1e-3 / r of π, so its
+# length moves by at most about 2·√1e-3 ≈ 0.063 cm whatever the radius.
+HALF_CIRCLE_SNAP_CM = 2 * math.sqrt(ARC_HALF_CIRCLE_TOL) + 1e-6
+
+
 @settings(max_examples=50, deadline=None)
 @given(segs(), st.lists(st.floats(0.05, 1.0), min_size=1, max_size=4), st.sampled_from(["length", "param"]))
+# a piece of this near-full arc sweeps 179.8°: GarmentCode (and d2gc) make it an exact half circle
+@example(Seg((0.0, 0.0), (5.0, -3.0), Curvature("circle", (12.390772776546262, True, False))),
+         [1.0, 0.2578125, 0.2578125, 0.3359375], "length")
 def test_split_preserves_length_and_chain(seg, weights, by):
     fractions = [w / sum(weights) for w in weights]
     pieces = seg.split(fractions, by=by)
@@ -101,10 +120,13 @@ def test_split_preserves_length_and_chain(seg, weights, by):
     assert pieces[0].start == seg.start and pieces[-1].end == seg.end
     assert all(p.end == q.start for p, q in zip(pieces, pieces[1:]))
     assert all(p.label is None for p in pieces)
-    assert sum(p.length() for p in pieces) == pytest.approx(seg.length(), rel=1e-7)
+    snapped = [_snapped_to_half_circle(seg, p) for p in pieces]
+    slack = HALF_CIRCLE_SNAP_CM * sum(snapped)
+    assert sum(p.length() for p in pieces) == pytest.approx(seg.length(), rel=1e-7, abs=slack or 1e-12)
     if by == "length" or seg.kind in ("line", "circle"):
-        for piece, f in zip(pieces, fractions):
-            assert piece.length() == pytest.approx(f * seg.length(), rel=1e-6, abs=1e-9)
+        for piece, f, snap in zip(pieces, fractions, snapped):
+            tol = HALF_CIRCLE_SNAP_CM if snap else 1e-9
+            assert piece.length() == pytest.approx(f * seg.length(), rel=1e-6, abs=tol)
 
 
 @settings(max_examples=40, deadline=None)
