@@ -9,9 +9,11 @@ build + kernel compile, the first frame, the remaining steps, checks; vertex cou
 stdout and in DIR/summary.json. The first case pays Warp's kernel compilation; its
 build time is reported separately and left out of the medians.
 
-Every case is draped on GarmentCode's mean_all.obj (the corpus' mean_female and
-mean_male cases too, since GarmentCode ships no mesh for them), unless --body names
-another mesh.
+Every case is draped on GarmentCode's mean_all.obj unless --body names another mesh.
+The corpus drafts 78 of its 492 `ok` cases for mean_female or mean_male, for which
+GarmentCode ships no mesh: with --bodies DIR each case drapes on DIR/<its meta.json body>.obj
+where that file exists (``python bench/corpus_bodies.py DIR`` writes mean_all.obj and anny
+fitted to the other two), and a batch only holds cases of one body.
 """
 
 from __future__ import annotations
@@ -68,10 +70,44 @@ def spread_order(items: list) -> list:
     return [items[i] for i in sorted(range(len(items)), key=lambda i: (i * golden) % 1.0)]
 
 
-def batches(cases: list, size: int) -> list[list]:
-    """Consecutive groups of ``size`` cases (the last one shorter)."""
+def batches(cases: list, size: int, key=lambda case: None) -> list[list]:
+    """Groups of ``size`` cases with the same ``key`` (a batch drapes on one body), in the order
+    the cases come: a group is closed when it fills, the unfilled ones at the end."""
     size = max(1, size)
-    return [cases[i:i + size] for i in range(0, len(cases), size)]
+    open_groups: dict[object, list] = {}
+    out = []
+    for case in cases:
+        group = open_groups.setdefault(key(case), [])
+        group.append(case)
+        if len(group) == size:
+            out.append(open_groups.pop(key(case)))
+    return out + list(open_groups.values())
+
+
+def body_name(case: Path) -> str:
+    """The body GarmentCode drafted the case for (its meta.json's ``body``)."""
+    return str(json.loads((case / "meta.json").read_text()).get("body", ""))
+
+
+class NamedBodies:
+    """``DIR/<body name>.obj`` per case where the file exists, else the default body; each read once."""
+
+    def __init__(self, folder: str | None, default):
+        self.folder = Path(folder) if folder else None
+        self.default = default
+        self._read: dict[str, object] = {}
+
+    def name_for(self, case: Path) -> str | None:
+        name = body_name(case)
+        return name if self.folder is not None and (self.folder / f"{name}.obj").is_file() else None
+
+    def mesh_for(self, case: Path):
+        name = self.name_for(case)
+        if name is None:
+            return self.default
+        if name not in self._read:
+            self._read[name] = read_body_mesh(self.folder / f"{name}.obj")
+        return self._read[name]
 
 
 def main() -> int:
@@ -105,6 +141,9 @@ def main() -> int:
                          "simulates (0: each batch meshes its own garments first, in this process)")
     ap.add_argument("--fit-bodies", action="store_true",
                     help="drape each case on anny fitted to its body.yaml (needs anny + torch)")
+    ap.add_argument("--bodies", default=None, metavar="DIR",
+                    help="drape each case on DIR/<its meta.json body>.obj where that exists "
+                         "(bench/corpus_bodies.py writes them), else on --body")
     args = ap.parse_args()
 
     out = Path(args.out)
@@ -126,6 +165,7 @@ def main() -> int:
     cases = cases[args.skip:]
     if args.limit:
         cases = cases[: args.limit]
+    bodies = NamedBodies(args.bodies, body)
     case_dir = Path(args.case_dir) if args.case_dir else out / "cases"
     (out / "rows.jsonl").write_text("")  # one row per case, appended as each finishes
     done = 0
@@ -135,7 +175,7 @@ def main() -> int:
             log.write(json.dumps(row, sort_keys=True, default=float) + "\n")
 
     groups = [[(f"{case.parent.name}/{case.name}", case, read_pattern_file(str(case / "specification.json"))[0])
-               for case in group] for group in batches(cases, 1 if args.fit_bodies else args.batch)]
+               for case in group] for group in batches(cases, 1 if args.fit_bodies else args.batch, bodies.name_for)]
     # spawn, not fork: the workers must not inherit this process' CUDA context
     pool = (ProcessPoolExecutor(args.mesh_workers, mp_context=multiprocessing.get_context("spawn"))
             if args.mesh_workers else None)
@@ -149,14 +189,15 @@ def main() -> int:
         named = [item for item in named if item[2] is not None]
         if not named:
             continue
-        case_body = body_for(named[0][1], body) if args.fit_bodies else body
+        case_body = body_for(named[0][1], body) if args.fit_bodies else bodies.mesh_for(named[0][1])
         t0 = time.perf_counter()
         meshed = [future.result() for future in futures] if futures is not None else None
         results = drape_batch([pattern for _, _, pattern in named], case_body, options, meshed=meshed)
         wall = (time.perf_counter() - t0) / len(named)  # each garment's share of the batch
         for (name, _, _), result in zip(named, results):
             write_drape(result, case_body, case_dir / name, pictures=args.pictures)
-            row = {"case": name, "success": result.success, "reason": result.reason, "wall_s": wall,
+            row = {"case": name, "body": bodies.name_for(named[0][1]) or Path(case_body.source).stem,
+                   "success": result.success, "reason": result.reason, "wall_s": wall,
                    "vertices": result.garment.vertex_count if result.garment else 0,
                    "frames": result.run.frames if result.run else 0, **result.timings,
                    "reasons": list(result.checks.reasons) if result.checks else [result.reason],
@@ -173,7 +214,7 @@ def main() -> int:
     # the one summary (SSR, failures, timings without the kernel-compiling first case) is drape_merge's
     meta = {"device": args.device, "resolution_cm": args.resolution, "solver": args.solver,
             "overrides": args.set, "shard": args.shard, "every": args.every, "batch": args.batch,
-            "spread": args.spread, "skip": args.skip,
+            "spread": args.spread, "skip": args.skip, "bodies": args.bodies,
             "mesh_workers": args.mesh_workers}
     drape_merge.merge(out, [out / "rows.jsonl"], meta)
     return 0
