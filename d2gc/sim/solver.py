@@ -64,7 +64,9 @@ class SimOptions:
     tri_kd: float = 1.0e-2
     edge_ke: float = 2.0e-3
     edge_kd: float = 1.0e-4
-    seam_ke: float = 2.0e3
+    # seam spring stiffness, N/m; 0: by the mesh's resolution (seam_ke_for: 1e4 at 1 cm, 2e3 at
+    # 3 cm and coarser)
+    seam_ke: float = 0.0
     seam_kd: float = 1.0e-2
     particle_radius: float = 0.004
     body_gap: float = 0.004  # collision distance kept to the body
@@ -483,6 +485,17 @@ def substeps_for(resolution_cm: float) -> int:
     return n + n % 2
 
 
+def seam_ke_for(resolution_cm: float) -> float:
+    """The default seam spring stiffness (N/m): 2e3 at 3 cm and coarser, 1e4 at 1 cm and finer,
+    linear in 1/h between. Both ends are measured: at 1 cm, 2e3 left the shoulder seams of
+    random/dev_1049 (a shirt its waistband stretches by 25-30 %) 2.3-2.8 cm open where 1e4
+    closes them to 6 mm; at 4 cm, 1e4 lets the corpus skirt's top slide 3.7 cm where 2e3 holds
+    it within 5 mm (stiffer seams on a coarse mesh pull the cloth past the body's contacts)."""
+    coarse, fine = 2.0e3, 1.0e4
+    share = (1.0 / max(resolution_cm, 1e-3) - 1.0 / 3.0) / (1.0 - 1.0 / 3.0)
+    return coarse + (fine - coarse) * min(1.0, max(0.0, share))
+
+
 #: Garments draped together in one model stand this far apart along x, each on its own copy
 #: of the body: farther than a garment reaches from its body, so they never meet.
 BATCH_SPACING_M = 4.0
@@ -537,6 +550,8 @@ def simulate_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Seque
     merged, ranges, shifts = _batched(garments)
     if not opts.substeps:
         opts = replace(opts, substeps=substeps_for(merged.resolution_cm))
+    if not opts.seam_ke:
+        opts = replace(opts, seam_ke=seam_ke_for(merged.resolution_cm))
     held = np.concatenate([h + a for h, (a, _) in zip(helds, ranges)]).astype(int)
     with wp.ScopedDevice(opts.device):
         model = _build(newton, wp, merged, body, opts, shifts)

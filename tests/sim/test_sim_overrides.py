@@ -24,3 +24,12 @@ def test_substeps_follow_the_resolution():
 
     assert [substeps_for(h) for h in (4.0, 3.0, 2.0, 1.5, 1.0, 0.5)] == [6, 6, 10, 12, 18, 36]
     assert SimOptions().substeps == 0
+
+
+def test_seam_stiffness_follows_the_resolution():
+    # SimOptions.seam_ke = 0: 2e3 N/m at 3 cm and coarser (the CI drapes), 1e4 at 1 cm and finer
+    from d2gc.sim.solver import seam_ke_for
+
+    got = [seam_ke_for(h) for h in (4.0, 3.0, 2.0, 1.5, 1.0, 0.5)]
+    assert got == pytest.approx([2.0e3, 2.0e3, 4.0e3, 6.0e3, 1.0e4, 1.0e4])
+    assert SimOptions().seam_ke == 0.0
