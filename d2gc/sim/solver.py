@@ -93,6 +93,9 @@ class SimOptions:
     # and forth does not count, a slow slide does
     settle_window: int = 10
     seed: int = 0
+    # a garment of a batch that has settled stops taking part (its particles are switched off), so
+    # the frames the batch's slowest garment still needs cost only the garments still moving
+    switch_off_settled: bool = True
     cuda_graph: bool = True  # replay each frame as a CUDA graph where Warp can capture it
 
 
@@ -591,6 +594,8 @@ def simulate_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Seque
                 moving[k] = _moving_fraction(history[0][a:b], now[a:b], len(history) - 1, opts)
                 if frame >= opts.hold_frames + opts.settle_window and moving[k] < opts.settle_fraction:
                     ended[k] = (local, frame + 1, True, False, False, moving[k])
+                    if opts.switch_off_settled and len(ended) < len(garments):
+                        stepper.switch_off(a, b, now[a:b])
             prev = now
             if len(ended) == len(garments):
                 break

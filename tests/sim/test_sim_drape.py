@@ -180,3 +180,22 @@ def test_sewing_frames_can_take_their_own_substep_count(skirt_pattern, body):
     assert np.isfinite(fewer.positions).all()
     assert not np.array_equal(base.positions, fewer.positions)  # the sewing frames ran 2 substeps, not 6
     assert np.abs(base.positions - fewer.positions).max() < 0.05
+
+
+@pytest.mark.slow
+def test_switching_off_settled_garments_of_a_batch_changes_no_result(skirt_pattern, shirt_pattern, body):
+    # the shirt settles ~50 frames before the skirt; from then on only the skirt's particles take
+    # part, and every garment's positions, frames and measures stay bit for bit the same
+    from dataclasses import replace
+
+    from d2gc.sim.drape import drape_batch
+
+    pair = [skirt_pattern, shirt_pattern]
+    kept_on = replace(OPTIONS, sim=replace(OPTIONS.sim, switch_off_settled=False))
+    switched = drape_batch(pair, body, OPTIONS)
+    running = drape_batch(pair, body, kept_on)
+    assert switched[0].run.frames != switched[1].run.frames
+    for a, b in zip(switched, running):
+        assert a.run.frames == b.run.frames
+        assert np.array_equal(a.run.positions, b.run.positions)
+        assert a.checks.measures == b.checks.measures
