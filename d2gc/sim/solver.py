@@ -140,7 +140,10 @@ def _import_newton():
     return newton, wp
 
 
-def _build(newton, wp, garment: GarmentMesh, body: BodyMesh, opts: SimOptions, body_shifts=(0.0,)):
+def _build(newton, wp, garment: GarmentMesh, body: BodyMesh, opts: SimOptions, body_shifts=(0.0,),
+           parts: Sequence[tuple[int, int]] | None = None):
+    """The newton model of ``garment`` on the body (one copy per shift). ``parts``: the vertex
+    ranges of the batch's garments, which share no triangle or seam, each coloured on its own."""
     builder = newton.ModelBuilder(up_axis=newton.Axis.Y, gravity=(0.0, -9.81, 0.0))
     shape_cfg = newton.ModelBuilder.ShapeConfig(mu=opts.friction, ke=opts.contact_ke, kd=opts.contact_kd,
                                                 margin=opts.body_gap, has_shape_collision=False)
@@ -155,7 +158,7 @@ def _build(newton, wp, garment: GarmentMesh, body: BodyMesh, opts: SimOptions, b
         for i, j in garment.seam_pairs.tolist():
             builder.add_spring(i, j, opts.seam_ke, opts.seam_kd, 0.0)
         if opts.solver == "vbd":
-            _color(wp, builder, tris, edges, opts)
+            _color(wp, builder, tris, edges, opts, parts)
         model = builder.finalize(device=opts.device)
     if model.spring_count:
         model.spring_rest_length.zero_()  # sewn: zero rest length (simulate ramps it down from the start gap)
@@ -251,13 +254,33 @@ def _bending_edges(tris: np.ndarray) -> np.ndarray:
     return rows
 
 
-def _color(wp, builder, tris: np.ndarray, bend: np.ndarray, opts: SimOptions) -> None:
+def _color(wp, builder, tris: np.ndarray, bend: np.ndarray, opts: SimOptions,
+           parts: Sequence[tuple[int, int]] | None = None) -> None:
     """VBD's vertex colouring, as ``builder.color(include_bending=True)`` makes it for a builder
     holding only the cloth's ``tris`` and bending edges ``bend``, with the graph's edges made
-    unique by one integer sort instead of newton's row-wise np.unique."""
+    unique by one integer sort instead of newton's row-wise np.unique.
+
+    The garments of a batch (``parts``, vertex ranges) are coloured one by one and colour k of
+    the batch is every garment's colour k: a garment is then coloured as when it drapes alone,
+    and the colouring's balancing step, which grows faster than the graph (7.0 s for a batch of
+    16 garments at 1 cm, 0.9 s for the 16 one by one), runs on small graphs."""
+    n = builder.particle_count
+    ranges = list(parts) if parts else [(0, n)]
+    per_part = []
+    for a, b in ranges:
+        in_part_tris = tris[(tris[:, 0] >= a) & (tris[:, 0] < b)] - a
+        in_part_bend = bend[(bend[:, 2] >= a) & (bend[:, 2] < b)]
+        in_part_bend = np.where(in_part_bend >= 0, in_part_bend - a, -1)
+        per_part.append([group + a for group in _color_groups(wp, b - a, in_part_tris, in_part_bend, opts)])
+    colours = max(len(groups) for groups in per_part)
+    builder.set_coloring([np.concatenate([groups[k] for groups in per_part if k < len(groups)])
+                          for k in range(colours)])
+
+
+def _color_groups(wp, n: int, tris: np.ndarray, bend: np.ndarray, opts: SimOptions) -> list[np.ndarray]:
+    """The colour groups of one garment of ``n`` vertices (ids 0..n-1)."""
     from newton.utils import color_graph
 
-    n = builder.particle_count
     pairs = []
     if opts.tri_ke != 0.0 or opts.tri_ka != 0.0:  # newton colours around active triangles only
         pairs += [tris[:, [0, 1]], tris[:, [0, 2]], tris[:, [1, 2]]]
@@ -270,10 +293,8 @@ def _color(wp, builder, tris: np.ndarray, bend: np.ndarray, opts: SimOptions) ->
     graph = np.stack([key // n, key % n], axis=1).astype(np.int32)
     if len(graph):
         # builder.color's defaults: balanced colours, max/min size ratio 1.1, the MCS algorithm
-        groups = color_graph(n, wp.array(graph, dtype=int, device="cpu"), True, 1.1)
-    else:
-        groups = [np.arange(n, dtype=int)]
-    builder.set_coloring(groups)
+        return [np.asarray(group) for group in color_graph(n, wp.array(graph, dtype=int, device="cpu"), True, 1.1)]
+    return [np.arange(n, dtype=int)]
 
 
 def _incidence(elements: np.ndarray, rows: int) -> sp.csr_matrix:
@@ -557,7 +578,7 @@ def simulate_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Seque
         opts = replace(opts, seam_ke=seam_ke_for(merged.resolution_cm))
     held = np.concatenate([h + a for h, (a, _) in zip(helds, ranges)]).astype(int)
     with wp.ScopedDevice(opts.device):
-        model = _build(newton, wp, merged, body, opts, shifts)
+        model = _build(newton, wp, merged, body, opts, shifts, ranges)
         solver = SOLVERS[opts.solver](newton, model, opts, merged.seam_pairs)
         pipeline = newton.CollisionPipeline(model, soft_contact_gap=opts.body_gap)
         held_ids = wp.array(held.astype(np.int32), dtype=wp.int32)

@@ -130,7 +130,10 @@ def test_garments_draped_in_one_batch_each_drape_in_their_own_frame(skirt_patter
         centre_x = body.vertices[:, 0].mean()
         assert abs(np.median(r.run.positions[:, 0]) - centre_x) < 0.1
         assert r.timings["batch_size"] == 2.0
-    assert skirt.checks.measures["top_drop_m"] == pytest.approx(skirt_drape.checks.measures["top_drop_m"], abs=0.02)
+    # each garment of a batch is coloured as when alone, so the first one (not shifted) drapes to
+    # the very positions of its solo drape
+    assert skirt.run.frames == skirt_drape.run.frames
+    assert np.array_equal(skirt.run.positions, skirt_drape.run.positions)
     assert skirt.garment.vertex_count == skirt_drape.garment.vertex_count
 
 
