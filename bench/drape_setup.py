@@ -54,8 +54,7 @@ def time_case(newton, wp, pattern, body, resolution: float, opts: S.SimOptions) 
     t = time.perf_counter()
     garment = mesh_pattern(pattern, resolution)
     out["mesh"] = time.perf_counter() - t
-    if not opts.seam_ke:  # as simulate_batch resolves it
-        opts = replace(opts, seam_ke=S.seam_ke_for(resolution))
+    opts = S.for_resolution(opts, resolution)  # as simulate_batch does
     with wp.ScopedDevice(opts.device):
         t = time.perf_counter()
         model = S._build(newton, wp, garment, body, opts)

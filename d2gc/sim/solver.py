@@ -520,6 +520,12 @@ def seam_ke_for(resolution_cm: float) -> float:
     return coarse + (fine - coarse) * min(1.0, max(0.0, share))
 
 
+def for_resolution(opts: SimOptions, resolution_cm: float) -> SimOptions:
+    """``opts`` with the fields left at 0 ("by the mesh's resolution") filled in for this one."""
+    return replace(opts, substeps=opts.substeps or substeps_for(resolution_cm),
+                   seam_ke=opts.seam_ke or seam_ke_for(resolution_cm))
+
+
 #: Garments draped together in one model stand this far apart along x, each on its own copy
 #: of the body: farther than a garment reaches from its body, so they never meet.
 BATCH_SPACING_M = 4.0
@@ -572,10 +578,7 @@ def simulate_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Seque
     wp.init()
     wp.rand_init(opts.seed)
     merged, ranges, shifts = _batched(garments)
-    if not opts.substeps:
-        opts = replace(opts, substeps=substeps_for(merged.resolution_cm))
-    if not opts.seam_ke:
-        opts = replace(opts, seam_ke=seam_ke_for(merged.resolution_cm))
+    opts = for_resolution(opts, merged.resolution_cm)
     held = np.concatenate([h + a for h, (a, _) in zip(helds, ranges)]).astype(int)
     with wp.ScopedDevice(opts.device):
         model = _build(newton, wp, merged, body, opts, shifts, ranges)

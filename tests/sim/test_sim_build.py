@@ -61,7 +61,7 @@ def _reference_model(newton, wp, garment, body, opts):
 
 def test_fast_build_gives_newtons_cloth_model_bit_for_bit(newton_wp, garment, body):
     newton, wp = newton_wp
-    opts = S.SimOptions(seam_ke=S.seam_ke_for(garment.resolution_cm))  # as simulate resolves it
+    opts = S.for_resolution(S.SimOptions(), garment.resolution_cm)  # as simulate_batch does
     ours = S._build(newton, wp, garment, body, opts)
     ref = _reference_model(newton, wp, garment, body, opts)
     compared = 0

@@ -33,3 +33,12 @@ def test_seam_stiffness_follows_the_resolution():
     got = [seam_ke_for(h) for h in (4.0, 3.0, 2.0, 1.5, 1.0, 0.5)]
     assert got == pytest.approx([2.0e3, 2.0e3, 4.0e3, 6.0e3, 1.0e4, 1.0e4])
     assert SimOptions().seam_ke == 0.0
+
+
+def test_fields_by_resolution_are_filled_and_set_ones_kept():
+    from d2gc.sim.solver import for_resolution
+
+    filled = for_resolution(SimOptions(), 1.0)
+    assert (filled.substeps, filled.seam_ke) == (18, 1.0e4)
+    kept = for_resolution(SimOptions(substeps=4, seam_ke=5.0e3), 1.0)
+    assert (kept.substeps, kept.seam_ke) == (4, 5.0e3)
