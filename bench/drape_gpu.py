@@ -48,21 +48,6 @@ def ok_cases(pattern_glob: str) -> list[Path]:
     return out
 
 
-_FITTED: dict[str, object] = {}
-
-
-def body_for(case: Path, default):
-    """anny fitted to the case's body.yaml, fitted once per distinct body (and cached on disk)."""
-    import yaml
-
-    from d2gc.sim.fitted_body import fitted_body
-
-    text = (case / "body.yaml").read_text()
-    if text not in _FITTED:
-        _FITTED[text] = fitted_body(yaml.safe_load(text)["body"]).mesh
-    return _FITTED[text]
-
-
 def spread_order(items: list) -> list:
     """The items reordered by the fractional part of i times the golden ratio: every prefix is
     spread evenly over the original order (a low-discrepancy sequence), and the order is fixed."""
@@ -139,8 +124,6 @@ def main() -> int:
     ap.add_argument("--mesh-workers", type=int, default=0,
                     help="mesh the garments in this many other processes, ahead of the batch that "
                          "simulates (0: each batch meshes its own garments first, in this process)")
-    ap.add_argument("--fit-bodies", action="store_true",
-                    help="drape each case on anny fitted to its body.yaml (needs anny + torch)")
     ap.add_argument("--bodies", default=None, metavar="DIR",
                     help="drape each case on DIR/<its meta.json body>.obj where that exists "
                          "(bench/corpus_bodies.py writes them), else on --body")
@@ -175,7 +158,7 @@ def main() -> int:
             log.write(json.dumps(row, sort_keys=True, default=float) + "\n")
 
     groups = [[(f"{case.parent.name}/{case.name}", case, read_pattern_file(str(case / "specification.json"))[0])
-               for case in group] for group in batches(cases, 1 if args.fit_bodies else args.batch, bodies.name_for)]
+               for case in group] for group in batches(cases, args.batch, bodies.name_for)]
     # spawn, not fork: the workers must not inherit this process' CUDA context
     pool = (ProcessPoolExecutor(args.mesh_workers, mp_context=multiprocessing.get_context("spawn"))
             if args.mesh_workers else None)
@@ -189,7 +172,7 @@ def main() -> int:
         named = [item for item in named if item[2] is not None]
         if not named:
             continue
-        case_body = body_for(named[0][1], body) if args.fit_bodies else bodies.mesh_for(named[0][1])
+        case_body = bodies.mesh_for(named[0][1])
         t0 = time.perf_counter()
         meshed = [future.result() for future in futures] if futures is not None else None
         results = drape_batch([pattern for _, _, pattern in named], case_body, options, meshed=meshed)
