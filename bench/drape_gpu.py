@@ -23,7 +23,7 @@ import json
 import multiprocessing
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 from dataclasses import replace
 from pathlib import Path
 
@@ -34,7 +34,7 @@ sys.path.insert(0, str(ROOT))
 import drape_merge  # noqa: E402 - bench/ is on sys.path when this script runs
 from d2gc.compiler.gcjson import read_pattern_file  # noqa: E402
 from d2gc.sim.bodymesh import read_body_mesh  # noqa: E402
-from d2gc.sim.drape import DrapeOptions, drape_batch, mesh_for_drape, write_drape  # noqa: E402
+from d2gc.sim.drape import DrapeOptions, finish_drapes, mesh_for_drape, prepare_drapes, write_drape  # noqa: E402
 from d2gc.sim.solver import SimOptions, parse_sim_overrides  # noqa: E402
 
 SHARED = ROOT / ".." / "shared"
@@ -124,6 +124,9 @@ def main() -> int:
     ap.add_argument("--mesh-workers", type=int, default=0,
                     help="mesh the garments in this many other processes, ahead of the batch that "
                          "simulates (0: each batch meshes its own garments first, in this process)")
+    ap.add_argument("--build-ahead", action="store_true",
+                    help="build the next batch's model in a thread while this one steps (after its last "
+                         "CUDA graph capture, so that no other work enters a capture)")
     ap.add_argument("--bodies", default=None, metavar="DIR",
                     help="drape each case on DIR/<its meta.json body>.obj where that exists "
                          "(bench/corpus_bodies.py writes them), else on --body")
@@ -164,18 +167,40 @@ def main() -> int:
             if args.mesh_workers else None)
     pending = [[pool.submit(mesh_for_drape, pattern, args.resolution) for _, _, pattern in group if pattern is not None]
                for group in groups] if pool else [None] * len(groups)
+
+    def readable(index: int) -> list:
+        return [item for item in groups[index] if item[2] is not None]
+
+    def prepare(index: int):
+        """The batch's drapes up to their first frame (the patterns meshed in the workers if any)."""
+        named = readable(index)
+        meshed = [future.result() for future in pending[index]] if pending[index] is not None else None
+        return prepare_drapes([pattern for _, _, pattern in named], bodies.mesh_for(named[0][1]), options,
+                              meshed=meshed)
+
+    ahead = ThreadPoolExecutor(1) if args.build_ahead else None
+    built: dict[int, object] = {}  # batch index -> its prepare() future, submitted ahead
+    # the frame after which a batch captures no more graphs (captures: the first sewing frame,
+    # the first at full substeps, the first without holds)
+    last_capture = max(sim.sew_frames, sim.hold_frames) + 1
     t_run = time.perf_counter()
-    for batch_index, (named, futures) in enumerate(zip(groups, pending)):
+    for batch_index, named in enumerate(groups):
         for name, _, pattern in named:
             if pattern is None:
                 emit({"case": name, "success": False, "reason": "unreadable", "reasons": ["unreadable"]})
-        named = [item for item in named if item[2] is not None]
+        named = readable(batch_index)
         if not named:
             continue
         case_body = bodies.mesh_for(named[0][1])
+        following = next((i for i in range(batch_index + 1, len(groups)) if readable(i)), None)
         t0 = time.perf_counter()
-        meshed = [future.result() for future in futures] if futures is not None else None
-        results = drape_batch([pattern for _, _, pattern in named], case_body, options, meshed=meshed)
+        prepared = built.pop(batch_index).result() if batch_index in built else prepare(batch_index)
+
+        def build_next(frame: int, _frames: int) -> None:
+            if ahead is not None and following is not None and frame == last_capture and following not in built:
+                built[following] = ahead.submit(prepare, following)
+
+        results = finish_drapes(prepared, build_next)
         wall = (time.perf_counter() - t0) / len(named)  # each garment's share of the batch
         for (name, _, _), result in zip(named, results):
             write_drape(result, case_body, case_dir / name, pictures=args.pictures)
@@ -192,13 +217,15 @@ def main() -> int:
             done += 1
             print(f"[{done}/{len(cases)}] {name}: {'ok' if result.success else 'FAIL ' + str(result.reason)} "
                   f"{wall:.2f} s, {row['vertices']} vertices, {row['frames']} frames", flush=True)
+    if ahead:
+        ahead.shutdown()
     if pool:
         pool.shutdown()
     # the one summary (SSR, failures, timings without the kernel-compiling first case) is drape_merge's
     meta = {"device": args.device, "resolution_cm": args.resolution, "solver": args.solver,
             "overrides": args.set, "shard": args.shard, "every": args.every, "batch": args.batch,
             "spread": args.spread, "skip": args.skip, "bodies": args.bodies,
-            "mesh_workers": args.mesh_workers}
+            "mesh_workers": args.mesh_workers, "build_ahead": args.build_ahead}
     drape_merge.merge(out, [out / "rows.jsonl"], meta)
     return 0
 

@@ -22,7 +22,7 @@ from d2gc.sim.bodymesh import BodyMesh
 from d2gc.sim.checks import CheckResult, decide, measure
 from d2gc.sim.maps import Maps, compute_maps
 from d2gc.sim.mesh import GarmentMesh, MeshingError, mesh_pattern
-from d2gc.sim.solver import SimOptions, SimRun, simulate_batch
+from d2gc.sim.solver import PreparedBatch, SimOptions, SimRun, prepare_batch, run_batch
 
 # Edges held at their height during the first frames (GarmentCodeData's attachments).
 ATTACHED_LABELS = ("lower_interface", "right_collar", "left_collar", "strapless_top")
@@ -136,39 +136,74 @@ def drape_batch(patterns: Sequence[Pattern], body: BodyMesh, options: DrapeOptio
     checks plus an equal share of the batch's build and steps; ``batch_size`` and
     ``batch_wall_s`` say what was shared. ``meshed``: the patterns' :func:`mesh_for_drape`
     outcomes when the caller meshed them already (e.g. ahead, in other processes)."""
+    return finish_drapes(prepare_drapes(patterns, body, options, meshed), progress)
+
+
+@dataclass
+class PreparedDrapes:
+    """A batch of drapes up to its first frame (:func:`prepare_drapes`): the meshing failures, the
+    garments to simulate, the body queries and the built simulation."""
+
+    patterns: Sequence[Pattern]
+    body: BodyMesh
+    options: DrapeOptions
+    results: list[DrapeResult | None]  # meshing (or simulator) failures, else None
+    garments: list[tuple[int, GarmentMesh, float]]  # (index, garment, meshing seconds)
+    queries: object = None
+    initials: list[np.ndarray] = field(default_factory=list)
+    batch: PreparedBatch | None = None
+    build_s: float = 0.0
+
+
+def prepare_drapes(patterns: Sequence[Pattern], body: BodyMesh, options: DrapeOptions = DrapeOptions(),
+                   meshed: Sequence[Meshed] | None = None) -> PreparedDrapes:
+    """Everything :func:`drape_batch` does before the first frame; no frame runs, so a caller can
+    prepare the next batch while one simulates (:func:`finish_drapes` runs it)."""
     if meshed is None:
         meshed = [mesh_for_drape(pattern, options.resolution_cm) for pattern in patterns]
     results: list[DrapeResult | None] = [None] * len(patterns)
-    prepared = []  # (index, garment, meshing seconds)
+    garments = []
     for k, outcome in enumerate(meshed):
         if outcome.garment is None:
             results[k] = DrapeResult(False, "meshing", [outcome.failure], timings={"meshing_s": outcome.seconds})
         else:
-            prepared.append((k, outcome.garment, outcome.seconds))
-    if not prepared:
-        return results
+            garments.append((k, outcome.garment, outcome.seconds))
+    prepared = PreparedDrapes(patterns, body, options, results, garments)
+    if not garments:
+        return prepared
     t0 = time.perf_counter()
     try:
         from d2gc.sim.queries import BodyQueries
 
-        queries = BodyQueries(body.vertices, body.triangles, options.sim.device)
-        initials = [queries.signed_distance(g.positions() * 0.01) for _, g, _ in prepared]
-        runs = simulate_batch([g for _, g, _ in prepared], body,
-                              [held_vertices(patterns[k], g) for k, g, _ in prepared], options.sim, progress)
+        prepared.queries = BodyQueries(body.vertices, body.triangles, options.sim.device)
+        prepared.initials = [prepared.queries.signed_distance(g.positions() * 0.01) for _, g, _ in garments]
+        prepared.batch = prepare_batch([g for _, g, _ in garments], body,
+                                       [held_vertices(patterns[k], g) for k, g, _ in garments], options.sim)
     except ImportError as exc:
         diag = make("drape-simulator-missing", f"the cloth simulator cannot be loaded ({exc})", Location(),
                     missing=str(exc))
-        for k, g, t_mesh in prepared:
+        for k, g, t_mesh in garments:
             results[k] = DrapeResult(False, "simulator-missing", [diag], g, timings={"meshing_s": t_mesh})
+        prepared.garments = []
+    prepared.build_s = time.perf_counter() - t0
+    return prepared
+
+
+def finish_drapes(prepared: PreparedDrapes, progress: Callable[[int, int], None] | None = None) -> list[DrapeResult]:
+    """The frames, checks and maps of a prepared batch: :func:`drape_batch`'s results."""
+    results = list(prepared.results)
+    if not prepared.garments:
         return results
+    t0 = time.perf_counter() - prepared.build_s
+    runs = run_batch(prepared.batch, progress)
     batch_wall = time.perf_counter() - t0
-    shared = len(prepared)
-    for (k, garment, t_mesh), initial, run in zip(prepared, initials, runs):
+    shared = len(prepared.garments)
+    for (k, garment, t_mesh), initial, run in zip(prepared.garments, prepared.initials, runs):
         timings = {"meshing_s": t_mesh}
         timings.update({name: value / shared for name, value in run.timings.items() if name != "batch_size"})
         if shared > 1:
             timings.update(batch_size=float(shared), batch_wall_s=batch_wall)
-        results[k] = _judge(garment, run, body, queries, initial, options, timings)
+        results[k] = _judge(garment, run, prepared.body, prepared.queries, initial, prepared.options, timings)
         timings["total_s"] = t_mesh + batch_wall / shared + timings["checks_s"]
     return results
 

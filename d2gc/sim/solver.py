@@ -96,6 +96,12 @@ class SimOptions:
     # a garment of a batch that has settled stops taking part (its particles are switched off), so
     # the frames the batch's slowest garment still needs cost only the garments still moving
     switch_off_settled: bool = True
+    # colour the vertices of bending stencils apart too (newton's include_bending); off: by the
+    # triangles alone, fewer colours (see _color_groups)
+    color_bending: bool = True
+    # cloth self-contact detection per substep: "pre_post" (before and after VBD's initial guess,
+    # newton's default) or "pre" (before only)
+    self_contact_detection: str = "pre_post"
     cuda_graph: bool = True  # replay each frame as a CUDA graph where Warp can capture it
 
 
@@ -148,13 +154,21 @@ def _build(newton, wp, garment: GarmentMesh, body: BodyMesh, opts: SimOptions, b
     shape_cfg = newton.ModelBuilder.ShapeConfig(mu=opts.friction, ke=opts.contact_ke, kd=opts.contact_kd,
                                                 margin=opts.body_gap, has_shape_collision=False)
     body_mesh = newton.Mesh(body.vertices.astype(np.float32), body.triangles.flatten().astype(np.int32))
-    for dx in body_shifts:  # one copy of the body per garment of a batch
-        xform = None if dx == 0.0 else wp.transform(wp.vec3(dx, 0.0, 0.0), wp.quat_identity())
-        builder.add_shape_mesh(body=-1, xform=xform, mesh=body_mesh, cfg=shape_cfg)
+    # garment k and its copy of the body form world k: the body collision pipeline pairs a
+    # particle with the shapes of its own world only; in one world it paired every particle
+    # with every body of the batch (16 x the candidate pairs for 16 garments), though only
+    # its own can touch it
+    added = []
     # newton's builder keeps everything as Python lists (a few hundred thousand of them for a
     # garment at 1 cm); the cyclic garbage collector scanning them took half the build time
     with _gc_paused():
-        tris, edges = _add_cloth(wp, builder, garment, opts)
+        for dx, part in zip(body_shifts, _split(garment, parts), strict=True):
+            builder.begin_world()
+            xform = None if dx == 0.0 else wp.transform(wp.vec3(dx, 0.0, 0.0), wp.quat_identity())
+            builder.add_shape_mesh(body=-1, xform=xform, mesh=body_mesh, cfg=shape_cfg)
+            added.append(_add_cloth(wp, builder, part, opts))
+            builder.end_world()
+        tris, edges = (np.concatenate([a[i] for a in added]) for i in (0, 1))
         for i, j in garment.seam_pairs.tolist():
             builder.add_spring(i, j, opts.seam_ke, opts.seam_kd, 0.0)
         if opts.solver == "vbd":
@@ -221,6 +235,18 @@ def _add_cloth(wp, builder, garment: GarmentMesh, opts: SimOptions) -> tuple[np.
     return kept_tris, rows
 
 
+def _split(garment: GarmentMesh, parts: Sequence[tuple[int, int]] | None) -> list[GarmentMesh]:
+    """The garments of a batch (``parts``: their vertex ranges) as garments of their own, seams left out."""
+    if not parts:
+        return [garment]
+    out = []
+    for a, b in parts:
+        ids = [k for k, o in enumerate(garment.offsets) if a <= o < b]
+        out.append(GarmentMesh(tuple(garment.panels[k] for k in ids), tuple(garment.offsets[k] - a for k in ids),
+                               np.zeros((0, 2), dtype=int), garment.resolution_cm))
+    return out
+
+
 def _tri_ranges(garment: GarmentMesh) -> list[tuple[int, int]]:
     ends = np.cumsum([len(p.triangles) for p in garment.panels])
     return list(zip(np.r_[0, ends[:-1]].tolist(), ends.tolist()))
@@ -284,7 +310,7 @@ def _color_groups(wp, n: int, tris: np.ndarray, bend: np.ndarray, opts: SimOptio
     pairs = []
     if opts.tri_ke != 0.0 or opts.tri_ka != 0.0:  # newton colours around active triangles only
         pairs += [tris[:, [0, 1]], tris[:, [0, 2]], tris[:, [1, 2]]]
-    if opts.edge_ke != 0.0 or opts.edge_kd != 0.0:
+    if opts.color_bending and (opts.edge_ke != 0.0 or opts.edge_kd != 0.0):
         pairs += [bend[:, [a, b]] for a, b in ((0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3))]
     both = np.concatenate(pairs) if pairs else np.zeros((0, 2), dtype=np.int64)
     both = both[(both >= 0).all(axis=1)]
@@ -368,6 +394,10 @@ def _filter_lists(wp, m: sp.csr_matrix | None, device):
             wp.array(m.indptr.astype(np.int32), dtype=wp.int32, device=device))
 
 
+#: SimOptions.self_contact_detection -> newton's schedule (CollisionFrequencyType) of the self-contact slot
+SELF_CONTACT_DETECTION: dict[str, str] = {"pre_post": "PRE_POST_INIT", "pre": "PRE_INIT"}
+
+
 def _vbd(newton, model, opts: SimOptions, seam_pairs: np.ndarray):
     import warp as wp
 
@@ -375,12 +405,19 @@ def _vbd(newton, model, opts: SimOptions, seam_pairs: np.ndarray):
     if opts.self_contact:
         filters = contact_filters(model.particle_count, model.tri_indices.numpy(), model.edge_indices.numpy(),
                                   seam_pairs, opts.contact_filter_rings, opts.seam_contact_filter)
+    if opts.self_contact_detection not in SELF_CONTACT_DETECTION:
+        raise ValueError(f"self_contact_detection must be one of {', '.join(SELF_CONTACT_DETECTION)}, "
+                         f"not {opts.self_contact_detection!r}")
+    base = newton.solvers.SolverBase
+    schedule = {base.CollisionSlot.SOFT_SELF_CONTACT:
+                getattr(base.CollisionFrequencyType, SELF_CONTACT_DETECTION[opts.self_contact_detection])}
     # the filters are handed to the detector below, so newton is asked to build none (threshold 1)
     solver = newton.solvers.SolverVBD(model, iterations=opts.iterations, friction_epsilon=opts.friction_epsilon,
                                       particle_enable_self_contact=opts.self_contact,
                                       particle_self_contact_margin=opts.self_contact_distance,
                                       particle_self_contact_gap=opts.self_contact_distance,
-                                      particle_topological_contact_filter_threshold=1)
+                                      particle_topological_contact_filter_threshold=1,
+                                      collision_frequency_type=schedule if opts.self_contact else None)
     if opts.self_contact:
         solver.trimesh_collision_detector.set_collision_filter_list(
             *_filter_lists(wp, filters[0], model.device), *_filter_lists(wp, filters[1], model.device))
@@ -415,9 +452,8 @@ def _kernels(wp):
     return hold_height, damp
 
 
-def _gravity(model, wp, on: bool):
-    g = np.array([[0.0, -9.81 if on else 0.0, 0.0]], dtype=np.float32)
-    model.gravity.assign(wp.array(g, dtype=wp.vec3, device=model.device))
+def _gravity(model, on: bool):
+    model.set_gravity((0.0, -9.81 if on else 0.0, 0.0))  # every world's
 
 
 def _seam_gaps(x: np.ndarray, pairs: np.ndarray) -> np.ndarray:
@@ -573,10 +609,30 @@ def simulate_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Seque
     ``opts.timeout_s`` bounds the whole batch. An exploded garment's particles are switched
     off so that its NaNs cannot reach the others through the shared contact structures.
     The timings are the batch's (``batch_size`` says how many shared them)."""
+    return run_batch(prepare_batch(garments, body, helds, opts), progress)
+
+
+@dataclass
+class PreparedBatch:
+    """A batch built and ready for its first frame (:func:`prepare_batch`); :func:`run_batch` runs it once."""
+
+    count: int  # garments
+    merged: GarmentMesh
+    ranges: list[tuple[int, int]]
+    shifts: list[float]
+    model: object
+    stepper: _Stepper
+    opts: SimOptions  # with the fields "by resolution" filled in
+    build_s: float
+
+
+def prepare_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Sequence[np.ndarray],
+                  opts: SimOptions) -> PreparedBatch:
+    """The model, solver, collision pipeline and stepper of :func:`simulate_batch`, on the host and
+    the device, before any frame: so that a caller can build the next batch while one steps."""
     t0 = time.perf_counter()
     newton, wp = _import_newton()
     wp.init()
-    wp.rand_init(opts.seed)
     merged, ranges, shifts = _batched(garments)
     opts = for_resolution(opts, merged.resolution_cm)
     held = np.concatenate([h + a for h, (a, _) in zip(helds, ranges)]).astype(int)
@@ -587,16 +643,29 @@ def simulate_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Seque
         held_ids = wp.array(held.astype(np.int32), dtype=wp.int32)
         held_y = wp.array((merged.positions()[held, 1] * CM).astype(np.float32), dtype=wp.float32)
         stepper = _Stepper(wp, model, solver, pipeline, pipeline.contacts(), held_ids, held_y, opts)
-        t_build = time.perf_counter() - t0
+        wp.synchronize_device()
+    return PreparedBatch(len(garments), merged, ranges, shifts, model, stepper, opts, time.perf_counter() - t0)
+
+
+def run_batch(batch: PreparedBatch, progress: Callable[[int, int], None] | None = None) -> list[SimRun]:
+    """The frames of a prepared batch, until every garment has ended (see :func:`simulate_batch`);
+    ``opts.timeout_s`` bounds the build and the frames together."""
+    t0 = time.perf_counter() - batch.build_s  # the timeout and the timings count the build
+    _, wp = _import_newton()
+    model, stepper, opts, ranges, shifts = batch.model, batch.stepper, batch.opts, batch.ranges, batch.shifts
+    count = batch.count
+    t_build = batch.build_s
+    with wp.ScopedDevice(opts.device):
+        wp.rand_init(opts.seed)
         prev = now = stepper.positions()
-        start_gaps = _seam_gaps(now, merged.seam_pairs)
+        start_gaps = _seam_gaps(now, batch.merged.seam_pairs)
         history = [prev]  # positions of the last settle_window frames
         ended: dict[int, tuple] = {}  # garment -> (positions, frames, settled, timed_out, exploded, moving)
-        moving = np.ones(len(garments))
+        moving = np.ones(count)
         t_first = None
         frame = -1
         for frame in range(opts.max_frames):
-            _gravity(model, wp, frame >= opts.sew_frames)
+            _gravity(model, frame >= opts.sew_frames)
             if frame <= opts.seam_ramp_frames and model.spring_count:
                 _set_seam_rest(model, start_gaps, frame, opts)
             sewing = frame < opts.sew_frames and opts.sew_substeps
@@ -618,10 +687,10 @@ def simulate_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Seque
                 moving[k] = _moving_fraction(history[0][a:b], now[a:b], len(history) - 1, opts)
                 if frame >= opts.hold_frames + opts.settle_window and moving[k] < opts.settle_fraction:
                     ended[k] = (local, frame + 1, True, False, False, moving[k])
-                    if opts.switch_off_settled and len(ended) < len(garments):
+                    if opts.switch_off_settled and len(ended) < count:
                         stepper.switch_off(a, b, now[a:b])
             prev = now
-            if len(ended) == len(garments):
+            if len(ended) == count:
                 break
             if time.perf_counter() - t0 > opts.timeout_s:
                 for k, ((a, b), dx) in enumerate(zip(ranges, shifts)):
@@ -631,7 +700,7 @@ def simulate_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Seque
             ended.setdefault(k, (_unshifted(now[a:b], dx), frame + 1, False, False, False, moving[k]))
     t_end = time.perf_counter() - t0
     timings = {"build_s": t_build, "first_frame_s": t_first or 0.0, "steps_s": t_end - t_build - (t_first or 0.0)}
-    if len(garments) > 1:
-        timings["batch_size"] = float(len(garments))
+    if count > 1:
+        timings["batch_size"] = float(count)
     return [SimRun(x, frames, settled, timed_out, exploded, float(mov), dict(timings), opts.device)
-            for x, frames, settled, timed_out, exploded, mov in (ended[k] for k in range(len(garments)))]
+            for x, frames, settled, timed_out, exploded, mov in (ended[k] for k in range(count))]

@@ -39,8 +39,10 @@ def body(body_obj_path):
 
 
 def _reference_model(newton, wp, garment, body, opts):
-    """The model as newton's cloth API builds it: add_cloth_mesh per panel, builder.color."""
+    """The model as newton's cloth API builds it: add_cloth_mesh per panel, builder.color; the
+    garment and its body in world 0, as the garment of a batch of one."""
     builder = newton.ModelBuilder(up_axis=newton.Axis.Y, gravity=(0.0, -9.81, 0.0))
+    builder.begin_world()
     cfg = newton.ModelBuilder.ShapeConfig(mu=opts.friction, ke=opts.contact_ke, kd=opts.contact_kd,
                                           margin=opts.body_gap, has_shape_collision=False)
     builder.add_shape_mesh(body=-1, mesh=newton.Mesh(body.vertices.astype(np.float32),
@@ -53,7 +55,8 @@ def _reference_model(newton, wp, garment, body, opts):
             edge_ke=opts.edge_ke, edge_kd=opts.edge_kd, particle_radius=opts.particle_radius)
     for i, j in garment.seam_pairs:
         builder.add_spring(int(i), int(j), opts.seam_ke, opts.seam_kd, 0.0)
-    builder.color(include_bending=True)
+    builder.end_world()
+    builder.color(include_bending=opts.color_bending)
     model = builder.finalize(device="cpu")
     model.spring_rest_length.zero_()
     return model
@@ -148,3 +151,43 @@ def test_batched_garments_are_shifted_apart_with_their_seams_renumbered(skirt_pa
     assert np.allclose(x[a.vertex_count:] - [BATCH_SPACING_M * 100, 0, 0], b.positions())
     assert shifts == [0.0, BATCH_SPACING_M]
     assert np.array_equal(merged.triangles(), np.concatenate([a.triangles(), b.triangles() + a.vertex_count]))
+
+
+def test_each_garment_of_a_batch_is_a_world_with_its_own_body(newton_wp, skirt_pattern, shirt_pattern, body):
+    """The body collision pipeline pairs a particle with the shapes of its world only: one body
+    per particle, not every body of the batch."""
+    from d2gc.sim.mesh import mesh_pattern
+
+    newton, wp = newton_wp
+    a, b = mesh_pattern(skirt_pattern, 4.0), mesh_pattern(shirt_pattern, 4.0)
+    merged, ranges, shifts = S._batched([a, b])
+    opts = S.for_resolution(S.SimOptions(), 4.0)
+    model = S._build(newton, wp, merged, body, opts, shifts, ranges)
+    worlds = model.particle_world.numpy()
+    assert model.world_count == 2 and model.shape_count == 2
+    assert (worlds[: a.vertex_count] == 0).all() and (worlds[a.vertex_count:] == 1).all()
+    assert model.shape_world.numpy().tolist() == [0, 1]
+    pipeline = newton.CollisionPipeline(model, soft_contact_gap=opts.body_gap)
+    assert pipeline.soft_contact_pair_count == merged.vertex_count
+
+
+@pytest.mark.parametrize("bending", [True, False])
+def test_colouring_separates_what_each_vertex_solve_reads(newton_wp, garment, body, bending):
+    """No two vertices of a triangle share a colour; with ``color_bending`` neither do two of a
+    bending stencil. Without it, far fewer colours (the stencils' weak bending terms then see
+    a same-colour neighbour's previous position, as in a Jacobi step)."""
+    newton, wp = newton_wp
+    opts = S.for_resolution(S.SimOptions(color_bending=bending), garment.resolution_cm)
+    model = S._build(newton, wp, garment, body, opts)
+    colour = model.particle_colors.numpy()
+    tris = model.tri_indices.numpy()
+    for i, j in ((0, 1), (0, 2), (1, 2)):
+        assert (colour[tris[:, i]] != colour[tris[:, j]]).all()
+    stencils = model.edge_indices.numpy()
+    inner = stencils[(stencils >= 0).all(axis=1)]
+    clash = colour[inner[:, 0]] == colour[inner[:, 1]]
+    groups = len(model.particle_color_groups)
+    if bending:
+        assert not clash.any() and groups >= 6
+    else:
+        assert clash.any() and groups <= 5
