@@ -5,7 +5,8 @@
                                   [--bodies DIR] [--skip N] [--out FILE.jsonl]
 
 Meshes the first ``--batch`` cases of the corpus in the benchmark's spread order (one body),
-then for each variant (``base`` = the defaults, then every ``--variant``, whose fields override
+then for each variant (``base`` = the defaults with every frame at the full substep count,
+then every ``--variant``, whose fields override
 SimOptions as ``--set`` does) drapes them together for ``--frames`` frames and prints: vertices,
 colours, seconds per frame after the first (the first builds the CUDA graph), seconds per
 substep, microseconds per vertex and substep, and the ratio of each variant's frame time to
@@ -51,11 +52,13 @@ def first_cases(count: int, skip: int, bodies: NamedBodies) -> list[Path]:
     return [case for case in cases if bodies.name_for(case) == body][:count]
 
 
-def frame_times(garments, body, helds, opts: S.SimOptions) -> tuple[list[float], dict]:
-    """Wall seconds of every frame (each ends when its positions reach the host) and the timings."""
+def frame_times(garments, body, helds, opts: S.SimOptions) -> tuple[list[float], dict, int]:
+    """Wall seconds of every frame (each ends when its positions reach the host), the timings and
+    the number of colours."""
+    batch = S.prepare_batch(garments, body, helds, opts)
     stamps = [time.perf_counter()]
-    run = S.simulate_batch(garments, body, helds, opts, progress=lambda *_: stamps.append(time.perf_counter()))[0]
-    return [b - a for a, b in zip(stamps[1:], stamps[2:])], run.timings
+    run = S.run_batch(batch, progress=lambda *_: stamps.append(time.perf_counter()))[0]
+    return [b - a for a, b in zip(stamps[1:], stamps[2:])], run.timings, len(batch.model.particle_color_groups)
 
 
 def kernel_totals(wp, garments, body, helds, opts: S.SimOptions) -> list[tuple[str, float, int]]:
@@ -97,18 +100,19 @@ def main() -> int:
     vertices = sum(g.vertex_count for g in garments)
     print(f"{len(cases)} garments, {vertices} vertices, body {Path(body.source).stem}", flush=True)
 
-    base = S.SimOptions(device=args.device, max_frames=args.frames, switch_off_settled=False)
+    # every frame at the full substep count (no cheaper sewing frames), so frames compare
+    base = S.SimOptions(device=args.device, max_frames=args.frames, switch_off_settled=False, sew_substeps=0)
     base_frame = None
     for name, fields in [("base", {})] + [parse_variant(v) for v in args.variant]:
         try:
             opts = S.for_resolution(replace(base, **fields), args.resolution)
         except (TypeError, ValueError) as exc:
             raise SystemExit(f"--variant {name}: {exc}") from None
-        times, timings = frame_times(garments, body, helds, opts)
+        times, timings, colours = frame_times(garments, body, helds, opts)
         per_frame = sorted(times[1:])[len(times[1:]) // 2] if len(times) > 1 else float("nan")
         base_frame = base_frame or per_frame
         row = {"variant": name, "fields": fields, "garments": len(cases), "vertices": vertices,
-               "device": args.device, "substeps": opts.substeps, "frames": len(times) + 1,
+               "device": args.device, "colours": colours, "substeps": opts.substeps, "frames": len(times) + 1,
                "median_frame_s": per_frame, "substep_ms": 1e3 * per_frame / opts.substeps,
                "us_per_vertex_substep": 1e6 * per_frame / opts.substeps / vertices,
                "ratio_to_base": per_frame / base_frame, "build_s": timings.get("build_s"),

@@ -44,9 +44,10 @@ class SimOptions:
     # falls to the floor: 6 substeps hold it at 2 cm and fail at 1.5 cm, where 12 hold it
     # (substeps_for says how the count follows the resolution)
     substeps: int = 0
-    # substeps of the sewing frames (no gravity: nothing to slide yet); 0: the same as substeps.
-    # An experiment for speed: at 1 cm the sewing is 40 of ~120 frames
-    sew_substeps: int = 0
+    # substeps of the sewing frames (no gravity: nothing to slide yet), at most ``substeps``; 0: the
+    # same as substeps. Measured at 1 cm (CPU): sewing at 6 instead of 18 drapes the same garments
+    # in 20-40 % less time (docs/drape.md); at 3 cm and coarser it changes nothing (6 substeps)
+    sew_substeps: int = 6
     iterations: int = 6
     sew_frames: int = 40  # no gravity, seams pulled shut
     hold_frames: int = 60  # labelled edges held at their height
@@ -96,9 +97,10 @@ class SimOptions:
     # a garment of a batch that has settled stops taking part (its particles are switched off), so
     # the frames the batch's slowest garment still needs cost only the garments still moving
     switch_off_settled: bool = True
-    # colour the vertices of bending stencils apart too (newton's include_bending); off: by the
-    # triangles alone, fewer colours (see _color_groups)
-    color_bending: bool = True
+    # colour the vertices of bending stencils apart too (newton's include_bending). Off: by the
+    # triangles alone, 4 colours instead of 7 at 1 cm, and VBD runs passes over the whole model
+    # per colour (docs/drape.md); the weak bending terms then see a Jacobi neighbour now and then
+    color_bending: bool = False
     # cloth self-contact detection per substep: "pre_post" (before and after VBD's initial guess,
     # newton's default) or "pre" (before only)
     self_contact_detection: str = "pre_post"
@@ -669,7 +671,7 @@ def run_batch(batch: PreparedBatch, progress: Callable[[int, int], None] | None 
             if frame <= opts.seam_ramp_frames and model.spring_count:
                 _set_seam_rest(model, start_gaps, frame, opts)
             sewing = frame < opts.sew_frames and opts.sew_substeps
-            stepper.frame(frame < opts.hold_frames, opts.sew_substeps if sewing else opts.substeps)
+            stepper.frame(frame < opts.hold_frames, min(opts.sew_substeps, opts.substeps) if sewing else opts.substeps)
             now = stepper.positions()
             if t_first is None:
                 t_first = time.perf_counter() - t0 - t_build
