@@ -20,6 +20,7 @@ import contextlib
 import functools
 import gc
 import math
+import threading
 import time
 from dataclasses import dataclass, field, replace
 from typing import Callable, Sequence
@@ -97,6 +98,11 @@ class SimOptions:
     # a garment of a batch that has settled stops taking part (its particles are switched off), so
     # the frames the batch's slowest garment still needs cost only the garments still moving
     switch_off_settled: bool = True
+    # once every garment of a batch is past its sewing and holds, and the garments still moving have
+    # at most this share of the batch's vertices, they go on in a model of their own (compact_batch);
+    # 0: never. Switched-off garments still cost: VBD's passes over the whole model, the self-contact
+    # detection and the body contacts run over their particles too
+    compact_below: float = 0.5
     # colour the vertices of bending stencils apart too (newton's include_bending). Off: by the
     # triangles alone, 4 colours instead of 7 at 1 cm, and VBD runs passes over the whole model
     # per colour (docs/drape.md); the weak bending terms then see a Jacobi neighbour now and then
@@ -474,6 +480,12 @@ def _moving_fraction(before: np.ndarray, now: np.ndarray, frames_between: int, o
     return float((step > opts.settle_cm * CM).mean())
 
 
+#: Held while a CUDA graph is captured and while a batch is built on the device: a capture records
+#: whatever is launched on its stream meanwhile, so no other thread may build then (a caller may
+#: build the next batch in a thread while one steps)
+DEVICE_WORK = threading.Lock()
+
+
 class _Stepper:
     """Runs one frame of substeps; on CUDA, replays a captured graph of it when Warp can
     capture one (one graph per kind of frame: with or without the height holds, and per
@@ -506,7 +518,7 @@ class _Stepper:
         if key not in self.graphs:
             states = (self.s0, self.s1)
             try:
-                with self.wp.ScopedCapture() as capture:
+                with DEVICE_WORK, self.wp.ScopedCapture() as capture:
                     self._substeps(holding, count)
                 self.graphs[key] = capture.graph
             except Exception:  # a host call inside the solver cannot be captured: run eagerly
@@ -524,6 +536,12 @@ class _Stepper:
 
     def positions(self) -> np.ndarray:
         return self.s0.particle_q.numpy().copy()
+
+    def set_state(self, positions: np.ndarray, velocities: np.ndarray) -> None:
+        """Every particle's position and velocity (both states: a graph may start from either)."""
+        for state in (self.s0, self.s1):
+            state.particle_q.assign(positions.astype(np.float32))
+            state.particle_qd.assign(velocities.astype(np.float32))
 
     def switch_off(self, a: int, b: int, at: np.ndarray) -> None:
         """Particles a..b-1 stop taking part (inactive), parked at the finite positions ``at``."""
@@ -619,6 +637,8 @@ class PreparedBatch:
     """A batch built and ready for its first frame (:func:`prepare_batch`); :func:`run_batch` runs it once."""
 
     count: int  # garments
+    garments: Sequence[GarmentMesh]
+    body: BodyMesh
     merged: GarmentMesh
     ranges: list[tuple[int, int]]
     shifts: list[float]
@@ -638,7 +658,7 @@ def prepare_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Sequen
     merged, ranges, shifts = _batched(garments)
     opts = for_resolution(opts, merged.resolution_cm)
     held = np.concatenate([h + a for h, (a, _) in zip(helds, ranges)]).astype(int)
-    with wp.ScopedDevice(opts.device):
+    with DEVICE_WORK, wp.ScopedDevice(opts.device):
         model = _build(newton, wp, merged, body, opts, shifts, ranges)
         solver = SOLVERS[opts.solver](newton, model, opts, merged.seam_pairs)
         pipeline = newton.CollisionPipeline(model, soft_contact_gap=opts.body_gap)
@@ -646,7 +666,8 @@ def prepare_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Sequen
         held_y = wp.array((merged.positions()[held, 1] * CM).astype(np.float32), dtype=wp.float32)
         stepper = _Stepper(wp, model, solver, pipeline, pipeline.contacts(), held_ids, held_y, opts)
         wp.synchronize_device()
-    return PreparedBatch(len(garments), merged, ranges, shifts, model, stepper, opts, time.perf_counter() - t0)
+    return PreparedBatch(len(garments), list(garments), body, merged, ranges, shifts, model, stepper, opts,
+                         time.perf_counter() - t0)
 
 
 def run_batch(batch: PreparedBatch, progress: Callable[[int, int], None] | None = None) -> list[SimRun]:
@@ -654,12 +675,12 @@ def run_batch(batch: PreparedBatch, progress: Callable[[int, int], None] | None 
     ``opts.timeout_s`` bounds the build and the frames together."""
     t0 = time.perf_counter() - batch.build_s  # the timeout and the timings count the build
     _, wp = _import_newton()
-    model, stepper, opts, ranges, shifts = batch.model, batch.stepper, batch.opts, batch.ranges, batch.shifts
-    count = batch.count
-    t_build = batch.build_s
+    opts, count, t_build = batch.opts, batch.count, batch.build_s
+    live = _Live(batch, list(range(count)))
+    # from this frame on every frame is alike (gravity on, no holds, seams at zero rest length)
+    alike_from = max(opts.sew_frames, opts.hold_frames, opts.seam_ramp_frames + 1)
     with wp.ScopedDevice(opts.device):
-        wp.rand_init(opts.seed)
-        prev = now = stepper.positions()
+        prev = now = live.batch.stepper.positions()
         start_gaps = _seam_gaps(now, batch.merged.seam_pairs)
         history = [prev]  # positions of the last settle_window frames
         ended: dict[int, tuple] = {}  # garment -> (positions, frames, settled, timed_out, exploded, moving)
@@ -667,6 +688,7 @@ def run_batch(batch: PreparedBatch, progress: Callable[[int, int], None] | None 
         t_first = None
         frame = -1
         for frame in range(opts.max_frames):
+            model, stepper = live.batch.model, live.batch.stepper
             _gravity(model, frame >= opts.sew_frames)
             if frame <= opts.seam_ramp_frames and model.spring_count:
                 _set_seam_rest(model, start_gaps, frame, opts)
@@ -678,7 +700,7 @@ def run_batch(batch: PreparedBatch, progress: Callable[[int, int], None] | None 
             if progress is not None:
                 progress(frame + 1, opts.max_frames)
             history = (history + [now])[-(opts.settle_window + 1):]
-            for k, ((a, b), dx) in enumerate(zip(ranges, shifts)):
+            for j, k, (a, b), dx in live.garments():
                 if k in ended:
                     continue
                 local = _unshifted(now[a:b], dx)
@@ -695,10 +717,13 @@ def run_batch(batch: PreparedBatch, progress: Callable[[int, int], None] | None 
             if len(ended) == count:
                 break
             if time.perf_counter() - t0 > opts.timeout_s:
-                for k, ((a, b), dx) in enumerate(zip(ranges, shifts)):
+                for j, k, (a, b), dx in live.garments():
                     ended.setdefault(k, (_unshifted(now[a:b], dx), frame + 1, False, True, False, moving[k]))
                 break
-        for k, ((a, b), dx) in enumerate(zip(ranges, shifts)):  # out of frames
+            if frame + 1 >= alike_from and live.worth_compacting(ended, opts.compact_below):
+                history = live.compact(ended, history)
+                prev = now = history[-1]
+        for j, k, (a, b), dx in live.garments():  # out of frames
             ended.setdefault(k, (_unshifted(now[a:b], dx), frame + 1, False, False, False, moving[k]))
     t_end = time.perf_counter() - t0
     timings = {"build_s": t_build, "first_frame_s": t_first or 0.0, "steps_s": t_end - t_build - (t_first or 0.0)}
@@ -706,3 +731,43 @@ def run_batch(batch: PreparedBatch, progress: Callable[[int, int], None] | None 
         timings["batch_size"] = float(count)
     return [SimRun(x, frames, settled, timed_out, exploded, float(mov), dict(timings), opts.device)
             for x, frames, settled, timed_out, exploded, mov in (ended[k] for k in range(count))]
+
+
+class _Live:
+    """The model a batch's frames run on and which of the batch's garments are in it: at first
+    the prepared batch; after :meth:`compact`, a batch of the garments that were still moving."""
+
+    def __init__(self, batch: PreparedBatch, ids: list[int]):
+        self.batch, self.ids = batch, ids  # ids[j]: the original index of the model's garment j
+
+    def garments(self):
+        """(index in the model, original index, vertex range, shift) of every garment of the model."""
+        return [(j, k, r, dx) for j, (k, r, dx) in enumerate(zip(self.ids, self.batch.ranges, self.batch.shifts))]
+
+    def worth_compacting(self, ended: dict, below: float) -> bool:
+        going = [b - a for _, k, (a, b), _ in self.garments() if k not in ended]
+        total = self.batch.ranges[-1][1]
+        return bool(going) and len(going) < len(self.ids) and sum(going) <= below * total
+
+    def compact(self, ended: dict, history: list[np.ndarray]) -> list[np.ndarray]:
+        """Go on with the garments not ended, in a model of their own, from their positions and
+        velocities; returns ``history`` in the new model's vertex order."""
+        old = self.batch
+        going = [(j, k) for j, k, _, _ in self.garments() if k not in ended]
+        new = prepare_batch([old.garments[j] for j, _ in going], old.body,
+                            [np.zeros(0, dtype=int)] * len(going), old.opts)
+
+        def moved(x: np.ndarray, shift: bool) -> np.ndarray:
+            pieces = []
+            for (j, _), (a, b), dx in zip(going, new.ranges, new.shifts):
+                oa, ob = old.ranges[j]
+                piece = x[oa:ob].copy()
+                if shift:
+                    piece[:, 0] += dx - old.shifts[j]
+                pieces.append(piece)
+            return np.concatenate(pieces)
+
+        velocities = moved(old.stepper.s0.particle_qd.numpy(), shift=False)
+        new.stepper.set_state(moved(old.stepper.s0.particle_q.numpy(), shift=True), velocities)
+        self.batch, self.ids = new, [k for _, k in going]
+        return [moved(x, shift=True) for x in history]

@@ -202,3 +202,43 @@ def test_switching_off_settled_garments_of_a_batch_changes_no_result(skirt_patte
         assert a.run.frames == b.run.frames
         assert np.array_equal(a.run.positions, b.run.positions)
         assert a.checks.measures == b.checks.measures
+
+
+def test_a_compacted_batch_goes_on_with_the_garments_still_moving(skirt_pattern, shirt_pattern, body):
+    # no frame runs: the batch is built, the shirt (garment 1) marked as ended, and the skirt moved
+    # into a model of its own, with its positions, velocities and position history
+    from d2gc.sim import solver as S
+    from d2gc.sim.mesh import mesh_pattern
+
+    garments = [mesh_pattern(p, COARSE_CM) for p in (skirt_pattern, shirt_pattern)]
+    none = np.zeros(0, dtype=int)
+    batch = S.prepare_batch(garments, body, [none, none], SimOptions())
+    live = S._Live(batch, [0, 1])
+    skirt = garments[0].vertex_count
+    x = batch.stepper.positions()
+    v = np.random.default_rng(0).normal(size=x.shape).astype(np.float32)
+    batch.stepper.set_state(x, v)
+    ended = {1: "settled"}
+    assert live.worth_compacting(ended, 0.5)  # the skirt has 41 % of the vertices
+    assert not live.worth_compacting(ended, 0.3)
+    assert not live.worth_compacting({}, 0.5)  # nothing ended: nothing to gain
+    history = live.compact(ended, [x, x + 1.0])
+    assert live.ids == [0] and live.batch.count == 1 and live.batch.model.particle_count == skirt
+    assert np.array_equal(live.batch.stepper.positions(), x[:skirt])
+    assert np.array_equal(live.batch.stepper.s1.particle_qd.numpy(), v[:skirt])
+    assert [h.shape for h in history] == [(skirt, 3)] * 2 and np.array_equal(history[1], x[:skirt] + 1.0)
+    assert not live.worth_compacting(ended, 0.5)  # one garment left: nothing to compact
+
+
+@pytest.mark.slow
+def test_compacting_a_batch_changes_no_result(skirt_pattern, shirt_pattern, body):
+    # the skirt (41 % of the vertices) goes on alone once the shirt has settled
+    from dataclasses import replace
+
+    from d2gc.sim.drape import drape_batch
+
+    pair = [skirt_pattern, shirt_pattern]
+    never = replace(OPTIONS, sim=replace(OPTIONS.sim, compact_below=0.0))
+    for a, b in zip(drape_batch(pair, body, OPTIONS), drape_batch(pair, body, never)):
+        assert a.run.frames == b.run.frames
+        assert np.array_equal(a.run.positions, b.run.positions)
