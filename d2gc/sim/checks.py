@@ -95,7 +95,7 @@ def measure(run: SimRun, garment: GarmentMesh, body_min_y: float, signed_dist: n
         "body_crossing_fraction": float(queries.segments_through(x[edges[:, 0]], x[edges[:, 1]]).mean()),
         "seam_crossing_fraction": float(queries.segments_through(x[seams[:, 0]], x[seams[:, 1]]).mean())
         if len(seams) else 0.0,
-        "self_crossing_fraction": float(self_crossing_edges(x, tris, seams, device).mean()) if finite else 1.0,
+        **_self_crossing(x, tris, seams, device, finite),
         "seam_gap_max_m": float(gaps.max()) if len(gaps) else 0.0,
         "seam_open_fraction": float((gaps > Thresholds.seam_gap_m).mean()) if len(gaps) else 0.0,
         "top_drop_m": _top(start[:, 1]) - _top(x[:, 1]),
@@ -105,6 +105,15 @@ def measure(run: SimRun, garment: GarmentMesh, body_min_y: float, signed_dist: n
         "on_floor_fraction": fallen_to_floor_fraction(start[:, 1], x[:, 1], body_min_y),
     }
     return out
+
+
+def _self_crossing(x: np.ndarray, tris: np.ndarray, seams: np.ndarray, device: str, finite: bool) -> dict:
+    """The share of cloth edges crossing a cloth triangle (d2gc's check), and their number, which
+    is what GarmentCodeData counts (its default fails a drape above 300)."""
+    if not finite:
+        return {"self_crossing_fraction": 1.0, "self_crossing_count": -1}
+    crossing = self_crossing_edges(x, tris, seams, device)
+    return {"self_crossing_fraction": float(crossing.mean()), "self_crossing_count": int(crossing.sum())}
 
 
 def decide(run: SimRun, m: dict, t: Thresholds = Thresholds()) -> CheckResult:
