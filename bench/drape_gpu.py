@@ -125,8 +125,9 @@ def main() -> int:
                     help="mesh the garments in this many other processes, ahead of the batch that "
                          "simulates (0: each batch meshes its own garments first, in this process)")
     ap.add_argument("--build-ahead", action="store_true",
-                    help="build the next batch's model in a thread while this one steps (after its last "
-                         "CUDA graph capture, so that no other work enters a capture)")
+                    help="build the next batch's model in a thread while this one steps, from the frame "
+                         "after its last regular CUDA graph capture (captures and builds on the device "
+                         "exclude each other: a capture records whatever its stream runs meanwhile)")
     ap.add_argument("--bodies", default=None, metavar="DIR",
                     help="drape each case on DIR/<its meta.json body>.obj where that exists "
                          "(bench/corpus_bodies.py writes them), else on --body")

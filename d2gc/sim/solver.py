@@ -759,7 +759,7 @@ class _Live:
 
         def moved(x: np.ndarray, shift: bool) -> np.ndarray:
             pieces = []
-            for (j, _), (a, b), dx in zip(going, new.ranges, new.shifts):
+            for (j, _), dx in zip(going, new.shifts):
                 oa, ob = old.ranges[j]
                 piece = x[oa:ob].copy()
                 if shift:
