@@ -587,11 +587,12 @@ def for_resolution(opts: SimOptions, resolution_cm: float) -> SimOptions:
 BATCH_SPACING_M = 4.0
 
 
-def _batched(garments: Sequence[GarmentMesh]) -> tuple[GarmentMesh, list[tuple[int, int]], list[float]]:
-    """One garment made of ``garments``, garment k shifted by k * BATCH_SPACING_M along x;
-    with each garment's vertex range and its shift (metres)."""
-    shifts = [k * BATCH_SPACING_M for k in range(len(garments))]
-    if len(garments) == 1:
+def _batched(garments: Sequence[GarmentMesh], shifts: Sequence[float] | None = None
+             ) -> tuple[GarmentMesh, list[tuple[int, int]], list[float]]:
+    """One garment made of ``garments``, garment k shifted by ``shifts[k]`` (metres, along x;
+    default k * BATCH_SPACING_M); with each garment's vertex range and its shift."""
+    shifts = list(shifts) if shifts is not None else [k * BATCH_SPACING_M for k in range(len(garments))]
+    if len(garments) == 1 and shifts[0] == 0.0:
         g = garments[0]
         return g, [(0, g.vertex_count)], shifts
     panels, offsets, seams, ranges, start = [], [], [], [], 0
@@ -649,13 +650,14 @@ class PreparedBatch:
 
 
 def prepare_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Sequence[np.ndarray],
-                  opts: SimOptions) -> PreparedBatch:
+                  opts: SimOptions, shifts: Sequence[float] | None = None) -> PreparedBatch:
     """The model, solver, collision pipeline and stepper of :func:`simulate_batch`, on the host and
-    the device, before any frame: so that a caller can build the next batch while one steps."""
+    the device, before any frame: so that a caller can build the next batch while one steps.
+    ``shifts``: where the garments stand (default: :data:`BATCH_SPACING_M` apart from 0)."""
     t0 = time.perf_counter()
     newton, wp = _import_newton()
     wp.init()
-    merged, ranges, shifts = _batched(garments)
+    merged, ranges, shifts = _batched(garments, shifts)
     opts = for_resolution(opts, merged.resolution_cm)
     held = np.concatenate([h + a for h, (a, _) in zip(helds, ranges)]).astype(int)
     with DEVICE_WORK, wp.ScopedDevice(opts.device):
@@ -751,23 +753,18 @@ class _Live:
 
     def compact(self, ended: dict, history: list[np.ndarray]) -> list[np.ndarray]:
         """Go on with the garments not ended, in a model of their own, from their positions and
-        velocities; returns ``history`` in the new model's vertex order."""
+        velocities; returns ``history`` in the new model's vertex order. Each garment keeps its
+        place (its shift), so its coordinates stay the same; its drape does to within float32
+        rounding (the self-contact detection, built over other triangles, sums contacts in
+        another order: 4 micrometres on the 4 cm skirt, test)."""
         old = self.batch
-        going = [(j, k) for j, k, _, _ in self.garments() if k not in ended]
-        new = prepare_batch([old.garments[j] for j, _ in going], old.body,
-                            [np.zeros(0, dtype=int)] * len(going), old.opts)
+        going = [j for j, k, _, _ in self.garments() if k not in ended]
+        new = prepare_batch([old.garments[j] for j in going], old.body, [np.zeros(0, dtype=int)] * len(going),
+                            old.opts, shifts=[old.shifts[j] for j in going])
 
-        def moved(x: np.ndarray, shift: bool) -> np.ndarray:
-            pieces = []
-            for (j, _), dx in zip(going, new.shifts):
-                oa, ob = old.ranges[j]
-                piece = x[oa:ob].copy()
-                if shift:
-                    piece[:, 0] += dx - old.shifts[j]
-                pieces.append(piece)
-            return np.concatenate(pieces)
+        def moved(x: np.ndarray) -> np.ndarray:
+            return np.concatenate([x[slice(*old.ranges[j])] for j in going])
 
-        velocities = moved(old.stepper.s0.particle_qd.numpy(), shift=False)
-        new.stepper.set_state(moved(old.stepper.s0.particle_q.numpy(), shift=True), velocities)
-        self.batch, self.ids = new, [k for _, k in going]
-        return [moved(x, shift=True) for x in history]
+        new.stepper.set_state(moved(old.stepper.s0.particle_q.numpy()), moved(old.stepper.s0.particle_qd.numpy()))
+        self.batch, self.ids = new, [self.ids[j] for j in going]
+        return [moved(x) for x in history]

@@ -228,17 +228,26 @@ def test_a_compacted_batch_goes_on_with_the_garments_still_moving(skirt_pattern,
     assert np.array_equal(live.batch.stepper.s1.particle_qd.numpy(), v[:skirt])
     assert [h.shape for h in history] == [(skirt, 3)] * 2 and np.array_equal(history[1], x[:skirt] + 1.0)
     assert not live.worth_compacting(ended, 0.5)  # one garment left: nothing to compact
+    # the shirt going on alone keeps its place, 4 m along x: the very same coordinates
+    other = S._Live(batch, [0, 1])
+    other.compact({0: "settled"}, [x])
+    assert other.ids == [1] and other.batch.shifts == [S.BATCH_SPACING_M]
+    assert np.array_equal(other.batch.stepper.positions(), x[skirt:])
 
 
 @pytest.mark.slow
 def test_compacting_a_batch_changes_no_result(skirt_pattern, shirt_pattern, body):
-    # the skirt (41 % of the vertices) goes on alone once the shirt has settled
+    # the skirt (41 % of the vertices) goes on alone once the shirt has settled, in a model of its
+    # own where it keeps its place 4 m along x
     from dataclasses import replace
 
     from d2gc.sim.drape import drape_batch
 
-    pair = [skirt_pattern, shirt_pattern]
+    pair = [shirt_pattern, skirt_pattern]
     never = replace(OPTIONS, sim=replace(OPTIONS.sim, compact_below=0.0))
     for a, b in zip(drape_batch(pair, body, OPTIONS), drape_batch(pair, body, never)):
-        assert a.run.frames == b.run.frames
-        assert np.array_equal(a.run.positions, b.run.positions)
+        assert a.run.frames == b.run.frames and a.success == b.success
+        # not always to the bit: the skirt's vertices are numbered from 0 in its own model, and the
+        # self-contact detection's tree, built over other triangles, lists its contacts in another
+        # order (float32 sums); measured: 4 micrometres
+        assert np.abs(a.run.positions - b.run.positions).max() < 1e-4
