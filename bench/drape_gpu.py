@@ -35,7 +35,7 @@ import drape_merge  # noqa: E402 - bench/ is on sys.path when this script runs
 from d2gc.compiler.gcjson import read_pattern_file  # noqa: E402
 from d2gc.sim.bodymesh import read_body_mesh  # noqa: E402
 from d2gc.sim.drape import DrapeOptions, finish_drapes, mesh_for_drape, prepare_drapes, write_drape  # noqa: E402
-from d2gc.sim.solver import SimOptions, parse_sim_overrides  # noqa: E402
+from d2gc.sim.solver import SimOptions, frames_alike_from, parse_sim_overrides  # noqa: E402
 
 SHARED = ROOT / ".." / "shared"
 
@@ -181,9 +181,8 @@ def main() -> int:
 
     ahead = ThreadPoolExecutor(1) if args.build_ahead else None
     built: dict[int, object] = {}  # batch index -> its prepare() future, submitted ahead
-    # the frame after which a batch captures no more graphs (captures: the first sewing frame,
-    # the first at full substeps, the first without holds)
-    last_capture = max(sim.sew_frames, sim.hold_frames) + 1
+    # the frame after which a batch captures no more graphs of its own
+    last_capture = frames_alike_from(sim) + 1
     t_run = time.perf_counter()
     for batch_index, named in enumerate(groups):
         for name, _, pattern in named:

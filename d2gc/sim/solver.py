@@ -637,7 +637,6 @@ def simulate_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Seque
 class PreparedBatch:
     """A batch built and ready for its first frame (:func:`prepare_batch`); :func:`run_batch` runs it once."""
 
-    count: int  # garments
     garments: Sequence[GarmentMesh]
     body: BodyMesh
     merged: GarmentMesh
@@ -647,6 +646,16 @@ class PreparedBatch:
     stepper: _Stepper
     opts: SimOptions  # with the fields "by resolution" filled in
     build_s: float
+
+    @property
+    def count(self) -> int:
+        return len(self.garments)
+
+
+def frames_alike_from(opts: SimOptions) -> int:
+    """The first frame from which every frame is alike: gravity on, no holds, seams at zero rest
+    length. No new CUDA graph is captured from then on (but after a compaction)."""
+    return max(opts.sew_frames, opts.hold_frames, opts.seam_ramp_frames + 1)
 
 
 def prepare_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Sequence[np.ndarray],
@@ -668,7 +677,7 @@ def prepare_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Sequen
         held_y = wp.array((merged.positions()[held, 1] * CM).astype(np.float32), dtype=wp.float32)
         stepper = _Stepper(wp, model, solver, pipeline, pipeline.contacts(), held_ids, held_y, opts)
         wp.synchronize_device()
-    return PreparedBatch(len(garments), list(garments), body, merged, ranges, shifts, model, stepper, opts,
+    return PreparedBatch(list(garments), body, merged, ranges, shifts, model, stepper, opts,
                          time.perf_counter() - t0)
 
 
@@ -679,8 +688,7 @@ def run_batch(batch: PreparedBatch, progress: Callable[[int, int], None] | None 
     _, wp = _import_newton()
     opts, count, t_build = batch.opts, batch.count, batch.build_s
     live = _Live(batch, list(range(count)))
-    # from this frame on every frame is alike (gravity on, no holds, seams at zero rest length)
-    alike_from = max(opts.sew_frames, opts.hold_frames, opts.seam_ramp_frames + 1)
+    alike_from = frames_alike_from(opts)
     with wp.ScopedDevice(opts.device):
         prev = now = live.batch.stepper.positions()
         start_gaps = _seam_gaps(now, batch.merged.seam_pairs)
