@@ -115,6 +115,9 @@ def main() -> int:
                          "(a run cut short is still a fair sample)")
     ap.add_argument("--skip", type=int, default=0, help="leave out the first N cases (after --spread): "
                                                        "go on from where a run cut short stopped")
+    ap.add_argument("--exclude-rows", action="append", default=[], metavar="ROWS",
+                    help="leave out the cases that have a row in ROWS (a rows.jsonl of an earlier run, "
+                         "repeatable): go on after a run cut short, whatever order its batches closed in")
     ap.add_argument("--shard", default="0/1", help="I/N: the I-th of N interleaved shards (parallel runs)")
     ap.add_argument("--case-dir", default=None,
                     help="where per-case reports go (default OUT/cases; the summary stays in OUT)")
@@ -150,6 +153,9 @@ def main() -> int:
     if args.spread:
         cases = spread_order(cases)
     cases = cases[args.skip:]
+    done_before = {json.loads(line)["case"] for rows in args.exclude_rows
+                   for line in Path(rows).read_text().splitlines() if line.strip()}
+    cases = [case for case in cases if f"{case.parent.name}/{case.name}" not in done_before]
     if args.limit:
         cases = cases[: args.limit]
     bodies = NamedBodies(args.bodies, body)
@@ -224,7 +230,7 @@ def main() -> int:
     # the one summary (SSR, failures, timings without the kernel-compiling first case) is drape_merge's
     meta = {"device": args.device, "resolution_cm": args.resolution, "solver": args.solver,
             "overrides": args.set, "shard": args.shard, "every": args.every, "batch": args.batch,
-            "spread": args.spread, "skip": args.skip, "bodies": args.bodies,
+            "spread": args.spread, "skip": args.skip, "excluded": len(done_before), "bodies": args.bodies,
             "mesh_workers": args.mesh_workers, "build_ahead": args.build_ahead}
     drape_merge.merge(out, [out / "rows.jsonl"], meta)
     return 0

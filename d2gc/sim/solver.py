@@ -94,7 +94,6 @@ class SimOptions:
     # measured over a window of frames (net motion / window): contact jitter that goes back
     # and forth does not count, a slow slide does
     settle_window: int = 10
-    seed: int = 0
     # a garment of a batch that has settled stops taking part (its particles are switched off), so
     # the frames the batch's slowest garment still needs cost only the garments still moving
     switch_off_settled: bool = True
