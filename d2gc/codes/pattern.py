@@ -142,8 +142,9 @@ _STITCH = (
          "Subdivide the edge so that each part is in one stitch."),
     code("pattern-stitch-length-mismatch", "error", "Stitched edges differ in length beyond gathering",
          """GarmentCode does not encode gathering: when two stitched edges differ in length the
-         longer one is gathered onto the shorter. The ratio here (ctx.value) is above ctx.max.
-         Ratios above 3 cannot be gathered by the simulator and are nearly always a mistake.""",
+         longer one is gathered onto the shorter. The ratio here (ctx.value) is ctx.max or more.
+         Ratios of 3 and more are beyond the fullest gathers of sewing practice (3:1) and are
+         nearly always a mistake; the drape does not simulate them.""",
          "Check which edges the stitch connects, and the lengths that made them."),
     code("pattern-stitch-gathered", "warning", "A stitch gathers strongly",
          """The longer stitched edge is ctx.value times the shorter one (above ctx.max, the

@@ -46,8 +46,9 @@ GARMENTCODE_SEGMENTS = 10
 JOIN_TOLERANCE_CM = 1e-6
 #: Smallest enclosed area (cm^2) a panel may have.
 MIN_AREA_CM2 = 1e-3
-#: Stitch length ratio (longer / shorter) above which gathering is flagged. The largest ratio
-#: over every valid GarmentCode corpus pattern is 2.71 (a ruffled cuff); 99% are below 1.79.
+#: Stitch length ratio (longer / shorter) above which gathering is flagged, and from which (3:1
+#: and more, the fullest gathering sewing practice uses) the stitch is an error. The largest
+#: ratio over every valid GarmentCode corpus pattern is 2.71 (a ruffled cuff); 99% are below 1.79.
 GATHER_WARNING_RATIO = 2.0
 GATHER_ERROR_RATIO = 3.0
 #: A stitch is "twisted" when its pairing of ends is this much worse than the other pairing
@@ -416,7 +417,7 @@ def _check_lengths(stitch: Stitch, index: int, a: _Outline, b: _Outline) -> list
         return []
     ctx = dict(value=round(ratio, 6), lengths=[la, lb], sides=[_side(stitch.a), _side(stitch.b)])
     text = f"edge lengths {la:.4g} cm and {lb:.4g} cm differ by a factor {ratio:.3g}"
-    if ratio > GATHER_ERROR_RATIO:
+    if ratio >= GATHER_ERROR_RATIO:
         return [_stitch_diag(stitch, index, "pattern-stitch-length-mismatch", text, max=GATHER_ERROR_RATIO, **ctx)]
     if ratio > GATHER_WARNING_RATIO:
         return [_stitch_diag(stitch, index, "pattern-stitch-gathered", text, max=GATHER_WARNING_RATIO, **ctx)]

@@ -4,8 +4,12 @@
 adds the arguments to its sub-parser. A GarmentCode specification JSON is draped as is.
 A design (YAML) is compiled into a pattern first, on the body it is drafted for.
 
-Exit codes follow d2gc's: 0 drape succeeded, 1 the drape failed or the input has
-errors (diagnostics printed, files still written), 2 a file could not be read/written.
+A pattern file first gets the compiler's pattern checks (as a compiled design has): with errors
+it is not draped.
+
+Exit codes follow d2gc's: 0 drape succeeded, 1 the drape failed (diagnostics printed, files
+still written) or the input has errors (diagnostics printed, nothing draped), 2 a file could
+not be read/written.
 """
 
 from __future__ import annotations
@@ -58,12 +62,19 @@ def _pattern_from_design(path: Path):
 
 
 def _read_pattern(path: Path):
-    """(pattern, diagnostics, body measurements the pattern was drafted for, or None if unknown)."""
+    """(pattern, diagnostics, body measurements the pattern was drafted for, or None if unknown).
+
+    A pattern file gets the compiler's pattern checks (``validate_pattern``) that a compiled design
+    has had already: a pattern from another tool with a twisted or mismatched seam, or a panel
+    whose outline crosses itself, is refused with those diagnostics before anything is simulated."""
     if path.suffix.lower() != ".json":
         return _pattern_from_design(path)
     from d2gc.compiler.gcjson import read_pattern_file
+    from d2gc.compiler.validate import validate_pattern
 
     pattern, diags = read_pattern_file(str(path))
+    if pattern is not None:
+        diags = list(diags) + validate_pattern(pattern)
     return pattern, list(diags), None
 
 
@@ -144,7 +155,7 @@ def drape_command(args: argparse.Namespace, stdout: TextIO = sys.stdout, stderr:
         stderr.write(f"d2gc drape: {src}: no such file\n")
         return EXIT_USAGE
     pattern, diags, drafted_for = _read_pattern(src)
-    if pattern is None:
+    if pattern is None or has_errors(diags):
         _print(stderr, diags)
         return EXIT_ERRORS
     body, body_fit, body_diags = _read_body(Path(args.body) if args.body else None, drafted_for)

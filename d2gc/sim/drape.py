@@ -1,6 +1,6 @@
 """The drape pipeline as one pure function: ``drape(pattern, body, options) -> DrapeResult``.
 
-mesh the panels -> simulate on newton -> measure and decide success -> strain and
+check the pattern -> mesh the panels -> simulate on newton -> measure and decide success -> strain and
 pressure maps. Writing files (meshes, pictures, report) is :func:`write_drape`'s job, so
 ``drape`` itself does no I/O and can be called in a loop (the GPU benchmark does).
 Expected failures come back as diagnostics, never as exceptions.
@@ -106,21 +106,31 @@ def _failure_diagnostic(checks: CheckResult) -> Diagnostic:
 
 @dataclass(frozen=True)
 class Meshed:
-    """One pattern's meshing outcome (the garment, or why it cannot be meshed) and its seconds.
-    Plain data, so that meshing can run in other processes while a batch simulates."""
+    """One pattern's outcome before simulation (the garment, or why there is none: the reason and
+    its diagnostics) and its seconds. Plain data, so that meshing can run in other processes
+    while a batch simulates."""
 
     garment: GarmentMesh | None
-    failure: Diagnostic | None
+    failures: tuple[Diagnostic, ...]
     seconds: float
+    reason: str | None = None  # "pattern" (the pattern checks found errors) or "meshing"
 
 
 def mesh_for_drape(pattern: Pattern, resolution_cm: float) -> Meshed:
+    """The pattern checked (``validate_pattern``: a pattern with errors is not simulated, e.g. a
+    seam whose sides differ more than 3:1, as a compiled design with them is not emitted) and
+    meshed at the resolution."""
+    from d2gc.compiler.validate import validate_pattern
+
     t0 = time.perf_counter()
+    errors = tuple(d for d in validate_pattern(pattern) if d.is_error)
+    if errors:
+        return Meshed(None, errors, time.perf_counter() - t0, "pattern")
     try:
         garment = mesh_pattern(pattern, resolution_cm)
     except MeshingError as exc:
-        return Meshed(None, _mesh_failure(pattern, exc), time.perf_counter() - t0)
-    return Meshed(garment, None, time.perf_counter() - t0)
+        return Meshed(None, (_mesh_failure(pattern, exc),), time.perf_counter() - t0, "meshing")
+    return Meshed(garment, (), time.perf_counter() - t0)
 
 
 def drape(pattern: Pattern, body: BodyMesh, options: DrapeOptions = DrapeOptions(),
@@ -147,7 +157,7 @@ class PreparedDrapes:
     patterns: Sequence[Pattern]
     body: BodyMesh
     options: DrapeOptions
-    results: list[DrapeResult | None]  # meshing (or simulator) failures, else None
+    results: list[DrapeResult | None]  # pattern, meshing or simulator failures, else None
     garments: list[tuple[int, GarmentMesh, float]]  # (index, garment, meshing seconds)
     queries: object = None
     initials: list[np.ndarray] = field(default_factory=list)
@@ -165,7 +175,8 @@ def prepare_drapes(patterns: Sequence[Pattern], body: BodyMesh, options: DrapeOp
     garments = []
     for k, outcome in enumerate(meshed):
         if outcome.garment is None:
-            results[k] = DrapeResult(False, "meshing", [outcome.failure], timings={"meshing_s": outcome.seconds})
+            results[k] = DrapeResult(False, outcome.reason, list(outcome.failures),
+                                     timings={"meshing_s": outcome.seconds})
         else:
             garments.append((k, outcome.garment, outcome.seconds))
     prepared = PreparedDrapes(patterns, body, options, results, garments)

@@ -84,10 +84,14 @@ class SimOptions:
     # self-contact ignores the triangles and edges around a vertex's seam partner: sewn
     # vertices coincide, so without the filter every seam is a contact pushing itself open
     seam_contact_filter: bool = True
-    # rings of mesh neighbours whose self-contacts VBD ignores (newton's topological filter); below
-    # 2 only the seam filter applies. Built here by sparse products (contact_filters), 0.06 s for a
-    # 16,700-vertex garment, where newton's own Python loop took 4-6 s (CPU)
-    contact_filter_rings: int = 2
+    # rings of mesh neighbours whose self-contacts VBD ignores (newton's topological filter, its
+    # default 2); below 2 only the seam filter applies (a vertex never meets its own triangles,
+    # nor an edge those sharing an end). 1: the 2 mm contact distance is far below the distance
+    # from a vertex to its neighbours' far triangles (about 0.87 h), so no contact is active at
+    # rest, and a crease that folds at the scale of a triangle is pushed apart instead of
+    # passing through itself unseen (docs/drape.md). Built here by sparse products
+    # (contact_filters), 0.06 s for a 16,700-vertex garment, where newton's own loop took 4-6 s
+    contact_filter_rings: int = 1
     # static: fewer than settle_fraction of the vertices move more than settle_cm in a frame
     settle_cm: float = 0.03
     settle_fraction: float = 0.015

@@ -123,13 +123,14 @@ def test_contact_filters_equal_newtons_n_ring_filter_with_the_seams(newton_wp, g
         assert np.array_equal(m.indices, values) and np.array_equal(m.indptr, offsets)
 
 
-def test_vbd_detector_gets_the_filter_lists(newton_wp, garment, body):
+@pytest.mark.parametrize("rings", [1, 2])  # the default (seam filter only) and newton's two rings
+def test_vbd_detector_gets_the_filter_lists(newton_wp, garment, body, rings):
     newton, wp = newton_wp
-    opts = S.SimOptions()
+    opts = S.SimOptions(contact_filter_rings=rings)
     model = S._build(newton, wp, garment, body, opts)
     solver = S._vbd(newton, model, opts, garment.seam_pairs)
     vertex_tris, edge_edges = S.contact_filters(model.particle_count, model.tri_indices.numpy(),
-                                                model.edge_indices.numpy(), garment.seam_pairs, 2)
+                                                model.edge_indices.numpy(), garment.seam_pairs, rings)
     detector = solver.trimesh_collision_detector
     assert np.array_equal(detector.vertex_triangle_filtering_list.numpy(), vertex_tris.indices)
     assert np.array_equal(detector.vertex_triangle_filtering_list_offsets.numpy(), vertex_tris.indptr)

@@ -84,3 +84,18 @@ def test_drape_findings_point_at_the_input_file(tmp_path):
     code, _, err = _run(str(bad), "--resolution", "4", "--frames", "2", "--no-pictures", "-o", str(tmp_path / "o"))
     assert code == 1
     assert f"{bad}: error[drape-penetration]" in err
+
+
+def test_a_pattern_file_with_pattern_errors_is_refused_before_draping(tmp_path, skirt_pattern):
+    # a pattern from another tool gets the compiler's pattern checks: a 3:1 seam is an error, and
+    # nothing is simulated or written
+    from d2gc.compiler.gcjson import dumps
+
+    from drape_variants import gathered_three_to_one
+
+    bad = tmp_path / "gathered.json"
+    bad.write_text(dumps(gathered_three_to_one(skirt_pattern)))
+    code, out, err = _run(str(bad), "-o", str(tmp_path / "o"))
+    assert code == 1 and out == ""
+    assert f"{bad}:" in err and "error[pattern-stitch-length-mismatch]" in err
+    assert not (tmp_path / "o").exists()

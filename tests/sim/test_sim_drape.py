@@ -96,22 +96,33 @@ def test_pants_drape_and_settle(body):
     assert r.run.settled and r.run.frames < OPTIONS.sim.max_frames
 
 
-EXPECTED = {
-    "stitch-across-body": "penetration",
-    "panel-inside-body": "penetration",
-    "twisted-stitch": "self-intersection",
-    # the long side is gathered 3:1; at this resolution the gathers fold through each other
-    "seam-3x-length": "self-intersection",
+EXPECTED = {  # variant -> (failure reason, code of the first diagnostic)
+    "stitch-across-body": ("penetration", "drape-penetration"),
+    "panel-inside-body": ("penetration", "drape-penetration"),
+    # the side seam sewn start-to-start is a half twist, which can close only by the cloth passing
+    # through itself: self-contact keeps it from doing so, and the seam stays open
+    "twisted-stitch": ("seam-open", "drape-seam-open"),
+    # the skirt front's waist is 3 times the waistband's: the pattern checks refuse it (3:1 and
+    # more) before anything is simulated, as the compiler refuses to emit it
+    "seam-3x-length": ("pattern", "pattern-stitch-length-mismatch"),
 }
 
 
+@pytest.mark.parametrize("variant", ["seam-3x-length"])
+def test_patterns_with_pattern_errors_are_refused_before_simulating(variant, skirt_pattern, body):
+    r = drape(VARIANTS[variant](skirt_pattern), body, OPTIONS)
+    assert (r.success, r.reason, r.run) == (False, *EXPECTED[variant][:1], None)
+    assert [d.code for d in r.diagnostics] == [EXPECTED[variant][1]]
+    assert r.report()["failure_reason"] == "pattern"
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("variant", sorted(VARIANTS))
+@pytest.mark.parametrize("variant", sorted(set(VARIANTS) - {"seam-3x-length"}))
 def test_patterns_built_to_fail_fail_for_the_right_reason(variant, skirt_pattern, body):
     r = drape(VARIANTS[variant](skirt_pattern), body, OPTIONS)
     assert not r.success
-    assert r.reason == EXPECTED[variant], r.report()
-    assert r.diagnostics and r.diagnostics[0].code == "drape-" + EXPECTED[variant]
+    assert r.reason == EXPECTED[variant][0], r.report()
+    assert r.diagnostics and r.diagnostics[0].code == EXPECTED[variant][1]
 
 
 def test_garments_draped_in_one_batch_each_drape_in_their_own_frame(skirt_pattern, shirt_pattern, body,
@@ -137,16 +148,38 @@ def test_garments_draped_in_one_batch_each_drape_in_their_own_frame(skirt_patter
     assert skirt.garment.vertex_count == skirt_drape.garment.vertex_count
 
 
-def test_a_pattern_that_cannot_be_meshed_comes_back_as_a_diagnostic_without_simulating(body):
+def test_a_pattern_with_errors_comes_back_as_their_diagnostics_without_meshing(body):
     from d2gc.compiler.ir import Edge, Panel, Pattern
     from d2gc.sim.drape import drape_batch
 
     bow = Panel("bow", ((0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)),
                 (Edge(0, 1), Edge(1, 2), Edge(2, 3), Edge(3, 0)))
     (result,) = drape_batch([Pattern("bow", (bow,), ())], body, OPTIONS)
+    assert not result.success and result.reason == "pattern" and result.garment is None
+    # the bow tie's outline crosses itself, and its two lobes enclose no net area
+    assert [d.code for d in result.diagnostics] == ["pattern-self-intersection", "pattern-panel-area-zero"]
+    assert all(d.is_error for d in result.diagnostics)
+    assert result.report()["failure_reason"] == "pattern"
+
+
+def test_a_pattern_the_mesher_gives_up_on_comes_back_as_a_diagnostic_without_simulating(
+        skirt_pattern, body, monkeypatch):
+    # a pattern the checks pass but the mesher cannot mesh (its refinement gives up): stood in
+    # for by a mesher that raises, since no such pattern is known
+    import importlib
+
+    from d2gc.sim.mesh import MeshingError
+
+    drape_module = importlib.import_module("d2gc.sim.drape")  # the module; d2gc.sim.drape is also the function
+
+    def gives_up(pattern, resolution_cm):
+        raise MeshingError("skirt_front", "the outline's segments could not be recovered by refinement")
+
+    monkeypatch.setattr(drape_module, "mesh_pattern", gives_up)
+    (result,) = drape_module.drape_batch([skirt_pattern], body, OPTIONS)
     assert not result.success and result.reason == "meshing" and result.run is None
     assert [d.code for d in result.diagnostics] == ["drape-meshing-failed"]
-    assert result.report()["failure_reason"] == "meshing"
+    assert result.diagnostics[0].ctx["panel"] == "skirt_front"
 
 
 def test_a_garment_that_explodes_in_a_batch_is_switched_off_and_the_others_go_on(skirt_pattern, body):

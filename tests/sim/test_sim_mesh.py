@@ -154,11 +154,12 @@ def test_meshing_outcomes_survive_pickling_for_meshing_in_other_processes():
     bow = Panel("bow", ((0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)),
                 (Edge(0, 1), Edge(1, 2), Edge(2, 3), Edge(3, 0)))
     failed = pickle.loads(pickle.dumps(mesh_for_drape(Pattern("bow", (bow,), ()), 1.0)))
-    assert failed.garment is None and failed.failure.code == "drape-meshing-failed"
-    assert failed.failure.ctx["panel"] == "bow"
+    # the bow tie's outline crosses itself: the pattern checks say so before the mesher is tried
+    assert failed.garment is None and failed.reason == "pattern"
+    assert failed.failures and failed.failures[0].code == "pattern-self-intersection"
     rect = Pattern("rect", (_rect("a", 20.0, 10.0),), ())
     meshed = pickle.loads(pickle.dumps(mesh_for_drape(rect, 2.0)))
     direct = mesh_pattern(rect, 2.0)
-    assert meshed.failure is None and meshed.seconds >= 0.0
+    assert meshed.failures == () and meshed.reason is None and meshed.seconds >= 0.0
     np.testing.assert_array_equal(meshed.garment.triangles(), direct.triangles())
     np.testing.assert_array_equal(meshed.garment.positions(), direct.positions())
