@@ -1,7 +1,7 @@
 """The drape pipeline as one pure function: ``drape(pattern, body, options) -> DrapeResult``.
 
-check the pattern -> mesh the panels -> simulate on newton -> measure and decide success -> strain and
-pressure maps. Writing files (meshes, pictures, report) is :func:`write_drape`'s job, so
+check the pattern -> mesh the panels -> simulate on newton -> measure and decide success ->
+strain and pressure maps. Writing files (meshes, pictures, report) is :func:`write_drape`'s job, so
 ``drape`` itself does no I/O and can be called in a loop (the GPU benchmark does).
 Expected failures come back as diagnostics, never as exceptions.
 """
@@ -118,8 +118,8 @@ class Meshed:
 
 def mesh_for_drape(pattern: Pattern, resolution_cm: float) -> Meshed:
     """The pattern checked (``validate_pattern``: a pattern with errors is not simulated, e.g. a
-    seam whose sides differ more than 3:1, as a compiled design with them is not emitted) and
-    meshed at the resolution."""
+    seam whose sides differ 3:1 or more, as a compiled design with them is not emitted) and
+    meshed at the resolution; ``seconds`` counts both."""
     from d2gc.compiler.validate import validate_pattern
 
     t0 = time.perf_counter()
