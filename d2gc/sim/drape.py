@@ -20,6 +20,7 @@ from d2gc.compiler.ir import Pattern
 from d2gc.diagnostics import Diagnostic, Location, make
 from d2gc.sim.bodymesh import BodyMesh
 from d2gc.sim.checks import CheckResult, decide, measure
+from d2gc.sim.layers import separate_layers
 from d2gc.sim.maps import Maps, compute_maps
 from d2gc.sim.mesh import GarmentMesh, MeshingError, mesh_pattern
 from d2gc.sim.solver import PreparedBatch, SimOptions, SimRun, prepare_batch, run_batch
@@ -69,6 +70,8 @@ class DrapeResult:
             out["vertex_count"] = self.garment.vertex_count
             out["triangle_count"] = int(len(self.garment.triangles()))
             out["resolution_cm"] = self.garment.resolution_cm
+            if self.garment.layer_shifts_cm:
+                out["layer_shifts_cm"] = dict(self.garment.layer_shifts_cm)
         if self.run is not None:
             out.update(frames=self.run.frames, settled=self.run.settled, device=self.run.device)
         if self.checks is not None:
@@ -118,8 +121,9 @@ class Meshed:
 
 def mesh_for_drape(pattern: Pattern, resolution_cm: float) -> Meshed:
     """The pattern checked (``validate_pattern``: a pattern with errors is not simulated, e.g. a
-    seam whose sides differ 3:1 or more, as a compiled design with them is not emitted) and
-    meshed at the resolution; ``seconds`` counts both."""
+    seam whose sides differ 3:1 or more, as a compiled design with them is not emitted), meshed
+    at the resolution, and its coplanar overlapping panels moved apart into layers
+    (:func:`d2gc.sim.layers.separate_layers`); ``seconds`` counts all three."""
     from d2gc.compiler.validate import validate_pattern
 
     t0 = time.perf_counter()
@@ -127,7 +131,7 @@ def mesh_for_drape(pattern: Pattern, resolution_cm: float) -> Meshed:
     if errors:
         return Meshed(None, errors, time.perf_counter() - t0, "pattern")
     try:
-        garment = mesh_pattern(pattern, resolution_cm)
+        garment = separate_layers(mesh_pattern(pattern, resolution_cm))
     except MeshingError as exc:
         return Meshed(None, (_mesh_failure(pattern, exc),), time.perf_counter() - t0, "meshing")
     return Meshed(garment, (), time.perf_counter() - t0)

@@ -66,6 +66,8 @@ class GarmentMesh:
     offsets: tuple[int, ...]  # first global vertex id of each panel
     seam_pairs: np.ndarray  # (k, 2) global vertex ids sewn together
     resolution_cm: float
+    # (panel, cm) for panels moved along their normal off a coplanar overlap (d2gc.sim.layers)
+    layer_shifts_cm: tuple[tuple[str, float], ...] = ()
 
     @property
     def vertex_count(self) -> int:

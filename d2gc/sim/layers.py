@@ -1,0 +1,131 @@
+"""Panels that start in one plane, overlapping: moved apart along their normal before the drape.
+
+GarmentCode places panels flat in front of or behind the body, and some designs put two of them
+in the same plane where their outlines overlap: the tiers of a levels skirt (a lower tier's top
+lies over the upper tier's hem until the seam pulls it down), the left and right cuff skirts of
+pants, sleeves over the front of a wide skirt (23 of the corpus' 492 `ok` cases). Cloth that
+starts coplanar has no side: the first wrinkle puts one layer through the other, and self-contact
+then holds the crossing in place (`random/dev_1108`: 176 crossing edges from the fourth frame on,
+none at the start). Here every group of parallel panels whose outlines overlap and whose planes
+lie closer than ``gap_cm`` is spread into layers ``gap_cm`` apart, centred on the group's plane, so
+that self-contact sees which side each layer is on. The rest of the placement is unchanged.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import shapely
+
+from d2gc.sim.mesh import GarmentMesh, PanelMesh
+
+#: Distance between two layers (cm): five times the cloth's 2 mm self-contact distance, so the
+#: first frames' wrinkles do not bring the layers into contact, and small beside the 5-20 cm
+#: between GarmentCode's panels and the body.
+LAYER_GAP_CM = 1.0
+#: Panels are parallel when their normals agree this closely (cos of about 2.6 degrees).
+PARALLEL_COS = 0.999
+#: Outlines that share less than this area (cm^2) are touching, not overlapping.
+MIN_OVERLAP_CM2 = 1.0
+
+
+def _normal(panel: PanelMesh) -> np.ndarray:
+    """The panel's unit normal in the world, from its placed triangles (area-weighted)."""
+    p = panel.positions[panel.triangles]
+    n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]).sum(axis=0)
+    return n / np.linalg.norm(n)
+
+
+def _outline(panel: PanelMesh) -> np.ndarray:
+    """The placed boundary loop (cm): each edge's vertices from start to end, the last left out."""
+    return np.concatenate([panel.positions[ids[:-1]] for ids in panel.edge_vertices])
+
+
+def _plane_basis(normal: np.ndarray) -> np.ndarray:
+    helper = np.array([0.0, 1.0, 0.0]) if abs(normal[1]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    u = np.cross(normal, helper)
+    u /= np.linalg.norm(u)
+    return np.stack([u, np.cross(normal, u)])
+
+
+def overlapping_pairs(garment: GarmentMesh, gap_cm: float = LAYER_GAP_CM) -> list[tuple[int, int, float]]:
+    """(panel i, panel j, shared area in cm^2) for every two panels that are parallel, whose
+    planes are closer than ``gap_cm``, and whose outlines overlap by ``MIN_OVERLAP_CM2`` or more."""
+    normals = [_normal(p) for p in garment.panels]
+    outlines = [_outline(p) for p in garment.panels]
+    out = []
+    for i in range(len(garment.panels)):
+        basis = _plane_basis(normals[i])
+        polygon_i = None
+        for j in range(i + 1, len(garment.panels)):
+            if abs(normals[i] @ normals[j]) < PARALLEL_COS:
+                continue
+            if abs(normals[i] @ (outlines[j].mean(axis=0) - outlines[i].mean(axis=0))) >= gap_cm:
+                continue
+            if polygon_i is None:
+                polygon_i = shapely.Polygon(outlines[i] @ basis.T).buffer(0)
+            area = polygon_i.intersection(shapely.Polygon(outlines[j] @ basis.T).buffer(0)).area
+            if area >= MIN_OVERLAP_CM2:
+                out.append((i, j, float(area)))
+    return out
+
+
+def _groups(count: int, pairs) -> list[list[int]]:
+    """Connected groups of the overlap graph (each with more than one panel), in panel order."""
+    parent = list(range(count))
+
+    def root(k: int) -> int:
+        while parent[k] != k:
+            parent[k] = parent[parent[k]]
+            k = parent[k]
+        return k
+
+    for i, j, _ in pairs:
+        parent[root(j)] = root(i)
+    groups: dict[int, list[int]] = {}
+    for k in range(count):
+        groups.setdefault(root(k), []).append(k)
+    return [g for g in groups.values() if len(g) > 1]
+
+
+def layer_shifts(garment: GarmentMesh, gap_cm: float = LAYER_GAP_CM) -> dict[int, float]:
+    """Panel index -> distance (cm) to move it along its group's normal (the group's first panel's,
+    which GarmentCode's winding makes point away from the body).
+
+    In each group the panels are coloured greedily, highest first (a tier over the one below it,
+    like shingles; then by name), so that no two overlapping panels share a layer; layer k of L
+    lies at (L - 1) / 2 - k gaps, the highest outermost."""
+    pairs = overlapping_pairs(garment, gap_cm)
+    touching: dict[int, set[int]] = {}
+    for i, j, _ in pairs:
+        touching.setdefault(i, set()).add(j)
+        touching.setdefault(j, set()).add(i)
+    shifts: dict[int, float] = {}
+    for group in _groups(len(garment.panels), pairs):
+        axis = _normal(garment.panels[group[0]])
+        order = sorted(group, key=lambda k: (-garment.panels[k].positions[:, 1].mean(), garment.panels[k].name))
+        layer: dict[int, int] = {}
+        for k in order:
+            taken = {layer[m] for m in touching[k] if m in layer}
+            layer[k] = next(c for c in range(len(group)) if c not in taken)
+        centre = np.mean([axis @ garment.panels[k].positions.mean(axis=0) for k in group])
+        top = max(layer.values()) / 2
+        for k in group:
+            target = centre + (top - layer[k]) * gap_cm
+            own = axis @ garment.panels[k].positions.mean(axis=0)
+            shifts[k] = float(target - own) * float(np.sign(axis @ _normal(garment.panels[k])) or 1.0)
+    return {k: s for k, s in shifts.items() if abs(s) > 1e-9}
+
+
+def separate_layers(garment: GarmentMesh, gap_cm: float = LAYER_GAP_CM) -> GarmentMesh:
+    """The garment with each overlapping coplanar panel moved to its layer (:func:`layer_shifts`);
+    the same garment when there are none. The shifts are kept in ``garment.layer_shifts_cm``."""
+    shifts = layer_shifts(garment, gap_cm)
+    if not shifts:
+        return garment
+    panels = list(garment.panels)
+    for k, s in shifts.items():
+        panels[k] = replace(panels[k], positions=panels[k].positions + s * _normal(panels[k]))
+    moved = tuple((garment.panels[k].name, round(s, 4)) for k, s in sorted(shifts.items()))
+    return replace(garment, panels=tuple(panels), layer_shifts_cm=moved)
