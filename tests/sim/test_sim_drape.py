@@ -200,9 +200,9 @@ def test_a_garment_that_explodes_in_a_batch_is_switched_off_and_the_others_go_on
     assert not kept.exploded and kept.frames == 6
     assert np.isfinite(kept.positions).all() and np.abs(kept.positions).max() < 3.0
     (alone,) = simulate_batch(garments[:1], body, [none], SimOptions(max_frames=6))
-    # not bit-equal: the batch colours its graph with the other garment in it, so Gauss-Seidel
-    # visits the vertices in another order while the seams are closing fast (measured: 2.4 cm)
-    assert np.abs(kept.positions - alone.positions).max() < 0.05  # metres
+    # each garment of a batch is coloured as when alone and is a world of its own, so the one
+    # that goes on moves exactly as it does alone (before per-garment colouring: up to 2.4 cm off)
+    assert np.array_equal(kept.positions, alone.positions)
 
 
 def test_sewing_frames_can_take_their_own_substep_count(skirt_pattern, body):
