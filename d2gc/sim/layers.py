@@ -16,8 +16,11 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
+import scipy.sparse as sp
 import shapely
+from scipy.sparse.csgraph import connected_components
 
+from d2gc.sim.measure_body import plane_frame
 from d2gc.sim.mesh import GarmentMesh, PanelMesh
 
 #: Distance between two layers (cm): five times the cloth's 2 mm self-contact distance, so the
@@ -42,26 +45,26 @@ def _outline(panel: PanelMesh) -> np.ndarray:
     return np.concatenate([panel.positions[ids[:-1]] for ids in panel.edge_vertices])
 
 
-def _plane_basis(normal: np.ndarray) -> np.ndarray:
-    helper = np.array([0.0, 1.0, 0.0]) if abs(normal[1]) < 0.9 else np.array([1.0, 0.0, 0.0])
-    u = np.cross(normal, helper)
-    u /= np.linalg.norm(u)
-    return np.stack([u, np.cross(normal, u)])
+def _depth(panel: PanelMesh, axis: np.ndarray) -> float:
+    """Where the (flat) panel lies along ``axis`` (cm)."""
+    return float(axis @ panel.positions.mean(axis=0))
 
 
-def overlapping_pairs(garment: GarmentMesh, gap_cm: float = LAYER_GAP_CM) -> list[tuple[int, int, float]]:
+def overlapping_pairs(garment: GarmentMesh, gap_cm: float = LAYER_GAP_CM,
+                      normals: list[np.ndarray] | None = None) -> list[tuple[int, int, float]]:
     """(panel i, panel j, shared area in cm^2) for every two panels that are parallel, whose
     planes are closer than ``gap_cm``, and whose outlines overlap by ``MIN_OVERLAP_CM2`` or more."""
-    normals = [_normal(p) for p in garment.panels]
+    normals = normals if normals is not None else [_normal(p) for p in garment.panels]
     outlines = [_outline(p) for p in garment.panels]
     out = []
-    for i in range(len(garment.panels)):
-        basis = _plane_basis(normals[i])
+    for i, panel in enumerate(garment.panels):
+        u, _, w = plane_frame(normals[i])
+        basis = np.stack([u, w])
         polygon_i = None
         for j in range(i + 1, len(garment.panels)):
             if abs(normals[i] @ normals[j]) < PARALLEL_COS:
                 continue
-            if abs(normals[i] @ (outlines[j].mean(axis=0) - outlines[i].mean(axis=0))) >= gap_cm:
+            if abs(_depth(garment.panels[j], normals[i]) - _depth(panel, normals[i])) >= gap_cm:
                 continue
             if polygon_i is None:
                 polygon_i = shapely.Polygon(outlines[i] @ basis.T).buffer(0)
@@ -71,50 +74,36 @@ def overlapping_pairs(garment: GarmentMesh, gap_cm: float = LAYER_GAP_CM) -> lis
     return out
 
 
-def _groups(count: int, pairs) -> list[list[int]]:
-    """Connected groups of the overlap graph (each with more than one panel), in panel order."""
-    parent = list(range(count))
-
-    def root(k: int) -> int:
-        while parent[k] != k:
-            parent[k] = parent[parent[k]]
-            k = parent[k]
-        return k
-
-    for i, j, _ in pairs:
-        parent[root(j)] = root(i)
-    groups: dict[int, list[int]] = {}
-    for k in range(count):
-        groups.setdefault(root(k), []).append(k)
-    return [g for g in groups.values() if len(g) > 1]
-
-
 def layer_shifts(garment: GarmentMesh, gap_cm: float = LAYER_GAP_CM) -> dict[int, float]:
-    """Panel index -> distance (cm) to move it along its group's normal (the group's first panel's,
-    which GarmentCode's winding makes point away from the body).
+    """Panel index -> distance (cm) to move it along its own normal.
 
-    In each group the panels are coloured greedily, highest first (a tier over the one below it,
-    like shingles; then by name), so that no two overlapping panels share a layer; layer k of L
-    lies at (L - 1) / 2 - k gaps, the highest outermost."""
-    pairs = overlapping_pairs(garment, gap_cm)
-    touching: dict[int, set[int]] = {}
-    for i, j, _ in pairs:
-        touching.setdefault(i, set()).add(j)
-        touching.setdefault(j, set()).add(i)
+    The panels of each connected group of overlaps are coloured greedily, highest first (a tier
+    over the one below it, like shingles; then by name), so that no two overlapping panels share
+    a layer; along the group's first panel's normal (which GarmentCode's winding makes point away
+    from the body) layer k of L lies at (L - 1) / 2 - k gaps from the group's mean depth, the
+    highest outermost."""
+    panels = garment.panels
+    normals = [_normal(p) for p in panels]
+    pairs = overlapping_pairs(garment, gap_cm, normals)
+    if not pairs:
+        return {}
+    i, j = np.array([a for a, _, _ in pairs]), np.array([b for _, b, _ in pairs])
+    graph = sp.coo_matrix((np.ones(len(i)), (i, j)), shape=(len(panels), len(panels))).tocsr()
+    touching = graph + graph.T
+    _, labels = connected_components(touching, directed=False)
     shifts: dict[int, float] = {}
-    for group in _groups(len(garment.panels), pairs):
-        axis = _normal(garment.panels[group[0]])
-        order = sorted(group, key=lambda k: (-garment.panels[k].positions[:, 1].mean(), garment.panels[k].name))
+    for label in np.unique(labels[i]):
+        group = [k for k in range(len(panels)) if labels[k] == label]
+        axis = normals[group[0]]
         layer: dict[int, int] = {}
-        for k in order:
-            taken = {layer[m] for m in touching[k] if m in layer}
+        for k in sorted(group, key=lambda k: (-panels[k].positions[:, 1].mean(), panels[k].name)):
+            taken = {layer[m] for m in touching[k].indices if m in layer}
             layer[k] = next(c for c in range(len(group)) if c not in taken)
-        centre = np.mean([axis @ garment.panels[k].positions.mean(axis=0) for k in group])
+        centre = np.mean([_depth(panels[k], axis) for k in group])
         top = max(layer.values()) / 2
         for k in group:
-            target = centre + (top - layer[k]) * gap_cm
-            own = axis @ garment.panels[k].positions.mean(axis=0)
-            shifts[k] = float(target - own) * float(np.sign(axis @ _normal(garment.panels[k])) or 1.0)
+            along_axis = centre + (top - layer[k]) * gap_cm - _depth(panels[k], axis)
+            shifts[k] = along_axis * float(np.sign(axis @ normals[k]))  # the panel faces +-axis
     return {k: s for k, s in shifts.items() if abs(s) > 1e-9}
 
 
