@@ -3,7 +3,8 @@
 * signed distance of every cloth vertex to the body (angle-weighted pseudo-normal sign);
 * segments (cloth edges, seam pairs) that pass through the body (any-hit ray queries);
 * cloth self-intersection: cloth edges that cross a cloth triangle they do not touch
-  (AABB broad phase, exact segment-triangle test; vertices sewn together count as one).
+  (AABB broad phase; an edge crosses when its ends lie on opposite sides of the triangle's plane
+  and the crossing point inside it; vertices sewn together count as one).
 """
 
 from __future__ import annotations
@@ -13,11 +14,17 @@ import functools
 import numpy as np
 
 _FAR = 1.0  # metres: farther than any query distance that matters here
+#: An edge crosses a triangle only if its ends lie farther than this (m) on either side of the
+#: triangle's plane: 1 micrometre, ten times float32's resolution at a metre from the origin and
+#: far below the cloth's 2 mm self-contact distance.
+SIDE_EPS = 1.0e-6
 
 
 @functools.lru_cache(maxsize=None)
 def _kernels(wp):
     """The Warp kernels, built once per process (Warp caches their compilation)."""
+    side_eps = wp.constant(SIDE_EPS)
+
     @wp.kernel
     def signed_distance(mesh: wp.uint64, pts: wp.array(dtype=wp.vec3), out: wp.array(dtype=wp.float32)):
         i = wp.tid()
@@ -63,21 +70,23 @@ def _kernels(wp):
             touches = r0 == ra or r1 == ra or r2 == ra or r0 == rb or r1 == rb or r2 == rb
             if not touches:
                 v0 = pts[t0]
-                v1 = pts[t1]
-                v2 = pts[t2]
-                d = r - p
-                e1v = v1 - v0
-                e2v = v2 - v0
-                h = wp.cross(d, e2v)
-                det = wp.dot(e1v, h)
-                if wp.abs(det) > 1.0e-14:
-                    s = p - v0
-                    u = wp.dot(s, h) / det
-                    qv = wp.cross(s, e1v)
-                    v = wp.dot(d, qv) / det
-                    t = wp.dot(e2v, qv) / det
-                    if u >= 0.0 and v >= 0.0 and u + v <= 1.0 and t >= 0.0 and t <= 1.0:
-                        out[i] = 1
+                n = wp.cross(pts[t1] - v0, pts[t2] - v0)
+                area2 = wp.length(n)
+                if area2 > 0.0:
+                    n = n / area2
+                    side_p = wp.dot(n, p - v0)
+                    side_r = wp.dot(n, r - v0)
+                    # the ends strictly on opposite sides of the plane: an edge in (or grazing) the
+                    # triangle's plane does not pass through it, and in float32 the intersection
+                    # parameters of such an edge are noise (flat cloth gave false crossings)
+                    if (side_p > side_eps and side_r < -side_eps) or (side_p < -side_eps and side_r > side_eps):
+                        q = p + (r - p) * (side_p / (side_p - side_r))
+                        # inside: q on the inner side of all three edges
+                        w0 = wp.dot(n, wp.cross(pts[t1] - v0, q - v0))
+                        w1 = wp.dot(n, wp.cross(pts[t2] - pts[t1], q - pts[t1]))
+                        w2 = wp.dot(n, wp.cross(v0 - pts[t2], q - pts[t2]))
+                        if w0 >= 0.0 and w1 >= 0.0 and w2 >= 0.0:
+                            out[i] = 1
 
     return signed_distance, segment_hits, edge_tri_crossings
 
