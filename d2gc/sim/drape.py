@@ -23,7 +23,7 @@ from d2gc.sim.checks import CheckResult, decide, measure
 from d2gc.sim.layers import separate_layers
 from d2gc.sim.maps import Maps, compute_maps
 from d2gc.sim.mesh import GarmentMesh, MeshingError, mesh_pattern
-from d2gc.sim.solver import PreparedBatch, SimOptions, SimRun, prepare_batch, run_batch
+from d2gc.sim.solver import DEVICE_WORK, PreparedBatch, SimOptions, SimRun, prepare_batch, run_batch
 
 # Edges held at their height during the first frames (GarmentCodeData's attachments).
 ATTACHED_LABELS = ("lower_interface", "right_collar", "left_collar", "strapless_top")
@@ -190,10 +190,11 @@ def prepare_drapes(patterns: Sequence[Pattern], body: BodyMesh, options: DrapeOp
     try:
         from d2gc.sim.queries import BodyQueries
 
-        prepared.queries = BodyQueries(body.vertices, body.triangles, options.sim.device)
-        prepared.initials = [prepared.queries.signed_distance(g.positions() * 0.01) for _, g, _ in garments]
-        prepared.batch = prepare_batch([g for _, g, _ in garments], body,
-                                       [held_vertices(patterns[k], g) for k, g, _ in garments], options.sim)
+        with DEVICE_WORK:  # no launch of these may fall into another thread's graph capture
+            prepared.queries = BodyQueries(body.vertices, body.triangles, options.sim.device)
+            prepared.initials = [prepared.queries.signed_distance(g.positions() * 0.01) for _, g, _ in garments]
+            prepared.batch = prepare_batch([g for _, g, _ in garments], body,
+                                           [held_vertices(patterns[k], g) for k, g, _ in garments], options.sim)
     except ImportError as exc:
         diag = make("drape-simulator-missing", f"the cloth simulator cannot be loaded ({exc})", Location(),
                     missing=str(exc))

@@ -483,10 +483,14 @@ def _moving_fraction(before: np.ndarray, now: np.ndarray, frames_between: int, o
     return float((step > opts.settle_cm * CM).mean())
 
 
-#: Held while a CUDA graph is captured and while a batch is built on the device: a capture records
-#: whatever is launched on its stream meanwhile, so no other thread may build then (a caller may
-#: build the next batch in a thread while one steps)
-DEVICE_WORK = threading.Lock()
+#: Held while a CUDA graph is captured and while anything is launched for a batch being prepared
+#: (the body's queries, the model): a capture records whatever its stream runs meanwhile, and Warp's
+#: current stream is the device's, shared by all threads, so no other thread may launch then (a
+#: caller may prepare the next batch in a thread while one steps). Re-entrant: ``prepare_drapes``
+#: holds it around ``prepare_batch``, which takes it too. Measured on the H100 (session 8): with the
+#: body queries of a batch prepared ahead outside it, a compaction's new captures overlapped them
+#: and the run died ("Warp error: unknown stream", then a segmentation fault).
+DEVICE_WORK = threading.RLock()
 
 
 class _Stepper:

@@ -182,6 +182,33 @@ def test_a_pattern_the_mesher_gives_up_on_comes_back_as_a_diagnostic_without_sim
     assert result.diagnostics[0].ctx["panel"] == "skirt_front"
 
 
+def test_preparing_a_batch_keeps_other_threads_from_launching(skirt_pattern, body, monkeypatch):
+    # a batch prepared in a thread while another steps must not launch into that one's CUDA
+    # graph capture (Warp's stream is the device's): everything it launches, the body queries
+    # included, runs under DEVICE_WORK; prepare_batch takes the lock again inside (re-entrant)
+    import threading
+
+    import d2gc.sim.queries as queries
+    from d2gc.sim.drape import prepare_drapes
+    from d2gc.sim.solver import DEVICE_WORK
+
+    seen = {}
+
+    class Probe:
+        def __init__(self, *args):
+            other = threading.Thread(target=lambda: seen.setdefault("other_got_it", DEVICE_WORK.acquire(blocking=False)))
+            other.start()
+            other.join()
+            raise ImportError("stopped by the test")
+
+    monkeypatch.setattr(queries, "BodyQueries", Probe)
+    prepared = prepare_drapes([skirt_pattern], body, OPTIONS)
+    assert seen == {"other_got_it": False}
+    assert prepared.results[0].reason == "simulator-missing"
+    assert DEVICE_WORK.acquire(blocking=False)  # released again
+    DEVICE_WORK.release()
+
+
 def test_a_garment_that_explodes_in_a_batch_is_switched_off_and_the_others_go_on(skirt_pattern, body):
     # the second skirt starts 20 m up: "explosion" (farther than 10 m) at the first frame; its
     # particles are switched off and the first skirt drapes on as if alone
