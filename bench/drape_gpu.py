@@ -1,6 +1,6 @@
 """Drape every `ok` case of ../shared/corpus and print SSR and drape times.
 
-    python bench/drape_gpu.py --device cuda --out DIR [--resolution 1.0] [--limit N] [--cases GLOB]
+    python bench/drape_gpu.py --device cuda --out DIR [--resolution 1.0] [--limit N] [--cases GLOB]...
 
 For each case: mesh at the resolution, simulate on the device, run the success checks;
 per-case report.json under DIR/<case>/ (with pictures if --pictures), and a summary
@@ -103,7 +103,8 @@ def main() -> int:
     ap.add_argument("--solver", default="vbd")
     ap.add_argument("--frames", type=int, default=None)
     ap.add_argument("--limit", type=int, default=0, help="only the first N cases (0: all)")
-    ap.add_argument("--cases", default="*/*", help="glob of case folders under corpus/")
+    ap.add_argument("--cases", action="append", metavar="GLOB",
+                    help="glob of case folders under corpus/ (repeatable: the cases of any; default */*)")
     ap.add_argument("--body", default=str(SHARED / "garmentcode" / "bodies" / "mean_all.obj"))
     ap.add_argument("--pictures", action="store_true")
     ap.add_argument("--no-graph", action="store_true", help="run frames eagerly (no CUDA graph capture)")
@@ -147,7 +148,7 @@ def main() -> int:
     except ValueError as exc:
         raise SystemExit(f"--set: {exc}") from None
     options = DrapeOptions(args.resolution, sim)
-    cases = ok_cases(args.cases)[:: args.every]
+    cases = sorted({case for pattern_glob in args.cases or ["*/*"] for case in ok_cases(pattern_glob)})[:: args.every]
     shard, shards = (int(x) for x in args.shard.split("/"))
     cases = cases[shard::shards]
     if args.spread:
