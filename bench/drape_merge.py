@@ -21,6 +21,9 @@ TIMINGS = ("wall_s", "meshing_s", "build_s", "first_frame_s", "steps_s", "checks
 
 
 def main(argv: list[str]) -> int:
+    if len(argv) < 2 or argv[0] in ("-h", "--help"):
+        print(__doc__)
+        return 0 if argv[:1] in (["-h"], ["--help"]) else 2
     merge(Path(argv[0]), [Path(name) for name in argv[1:]])
     return 0
 

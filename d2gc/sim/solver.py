@@ -487,9 +487,9 @@ def _moving_fraction(before: np.ndarray, now: np.ndarray, frames_between: int, o
 #: (the body's queries, the model): a capture records whatever its stream runs meanwhile, and Warp's
 #: current stream is the device's, shared by all threads, so no other thread may launch then (a
 #: caller may prepare the next batch in a thread while one steps). Re-entrant: ``prepare_drapes``
-#: holds it around ``prepare_batch``, which takes it too. Measured on the H100 (session 8): with the
-#: body queries of a batch prepared ahead outside it, a compaction's new captures overlapped them
-#: and the run died ("Warp error: unknown stream", then a segmentation fault).
+#: holds it around ``prepare_batch``, which takes it too. On the H100 (session 8) a run preparing
+#: ahead died ("Warp error: unknown stream", then a segmentation fault) when the body queries were
+#: launched outside the lock: the one launch path that could meet a compaction's new captures.
 DEVICE_WORK = threading.RLock()
 
 
