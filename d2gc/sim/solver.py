@@ -114,6 +114,11 @@ class SimOptions:
     # newton's default) or "pre" (before only)
     self_contact_detection: str = "pre_post"
     cuda_graph: bool = True  # replay each frame as a CUDA graph where Warp can capture it
+    # newton's VBD on CUDA only (both ignored on CPU): its tiled elasticity solve and kernels built
+    # with fast math (approximate division and square root), newton's defaults. Session 8's H100
+    # failures settle on CPU, so these GPU-only paths are among what the next GPU run compares
+    vbd_tile_solve: bool = True
+    vbd_fast_math: bool = True
 
 
 def parse_sim_overrides(items: list[str]) -> dict:
@@ -428,6 +433,8 @@ def _vbd(newton, model, opts: SimOptions, seam_pairs: np.ndarray):
                                       particle_self_contact_margin=opts.self_contact_distance,
                                       particle_self_contact_gap=opts.self_contact_distance,
                                       particle_topological_contact_filter_threshold=1,
+                                      particle_enable_tile_solve=opts.vbd_tile_solve,
+                                      enable_fast_math=opts.vbd_fast_math,
                                       collision_frequency_type=schedule if opts.self_contact else None)
     if opts.self_contact:
         solver.trimesh_collision_detector.set_collision_filter_list(

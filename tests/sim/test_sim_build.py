@@ -138,6 +138,23 @@ def test_vbd_detector_gets_the_filter_lists(newton_wp, garment, body, rings):
     assert np.array_equal(detector.edge_filtering_list_offsets.numpy(), edge_edges.indptr)
 
 
+@pytest.mark.parametrize("tile,fast", [(True, True), (False, False)])
+def test_vbd_gets_the_gpu_solve_options(newton_wp, garment, body, monkeypatch, tile, fast):
+    # the tiled solve and fast math act on CUDA only, so what newton is asked for is what is checked
+    newton, wp = newton_wp
+    asked = {}
+    real = newton.solvers.SolverVBD
+
+    def recording(model, **kwargs):
+        asked.update(kwargs)
+        return real(model, **kwargs)
+
+    monkeypatch.setattr(newton.solvers, "SolverVBD", recording)
+    opts = S.SimOptions(vbd_tile_solve=tile, vbd_fast_math=fast)
+    S._vbd(newton, S._build(newton, wp, garment, body, opts), opts, garment.seam_pairs)
+    assert asked["particle_enable_tile_solve"] is tile and asked["enable_fast_math"] is fast
+
+
 def test_batched_garments_are_shifted_apart_with_their_seams_renumbered(skirt_pattern, shirt_pattern):
     from d2gc.sim.mesh import mesh_pattern
     from d2gc.sim.solver import BATCH_SPACING_M, _batched
