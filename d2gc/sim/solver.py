@@ -115,8 +115,8 @@ class SimOptions:
     self_contact_detection: str = "pre_post"
     cuda_graph: bool = True  # replay each frame as a CUDA graph where Warp can capture it
     # newton's VBD on CUDA only (both ignored on CPU): its tiled elasticity solve and kernels built
-    # with fast math (approximate division and square root), newton's defaults. Session 8's H100
-    # failures settle on CPU, so these GPU-only paths are among what the next GPU run compares
+    # with fast math (approximate division and square root), newton's defaults; options so that a
+    # GPU run can compare them (docs/drape.md, session 8)
     vbd_tile_solve: bool = True
     vbd_fast_math: bool = True
 
