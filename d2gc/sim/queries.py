@@ -70,7 +70,9 @@ def _kernels(wp):
             touches = r0 == ra or r1 == ra or r2 == ra or r0 == rb or r1 == rb or r2 == rb
             if not touches:
                 v0 = pts[t0]
-                n = wp.cross(pts[t1] - v0, pts[t2] - v0)
+                v1 = pts[t1]
+                v2 = pts[t2]
+                n = wp.cross(v1 - v0, v2 - v0)
                 area2 = wp.length(n)
                 if area2 > 0.0:
                     n = n / area2
@@ -82,9 +84,9 @@ def _kernels(wp):
                     if (side_p > side_eps and side_r < -side_eps) or (side_p < -side_eps and side_r > side_eps):
                         q = p + (r - p) * (side_p / (side_p - side_r))
                         # inside: q on the inner side of all three edges
-                        w0 = wp.dot(n, wp.cross(pts[t1] - v0, q - v0))
-                        w1 = wp.dot(n, wp.cross(pts[t2] - pts[t1], q - pts[t1]))
-                        w2 = wp.dot(n, wp.cross(v0 - pts[t2], q - pts[t2]))
+                        w0 = wp.dot(n, wp.cross(v1 - v0, q - v0))
+                        w1 = wp.dot(n, wp.cross(v2 - v1, q - v1))
+                        w2 = wp.dot(n, wp.cross(v0 - v2, q - v2))
                         if w0 >= 0.0 and w1 >= 0.0 and w2 >= 0.0:
                             out[i] = 1
 
