@@ -123,8 +123,8 @@ def main() -> int:
     ap.add_argument("--case-dir", default=None,
                     help="where per-case reports go (default OUT/cases; the summary stays in OUT)")
     ap.add_argument("--batch", type=int, default=1,
-                    help="drape this many garments together in one model (each on its own copy of the body); "
-                         "a garment's wall_s is its share of the batch's wall time")
+                    help="drape this many garments together (each in a model of its own; on CUDA side by side, "
+                         "each on a stream of its own); a garment's wall_s is its share of the batch's wall time")
     ap.add_argument("--mesh-workers", type=int, default=0,
                     help="mesh the garments in this many other processes, ahead of the batch that "
                          "simulates (0: each batch meshes its own garments first, in this process)")

@@ -58,7 +58,7 @@ def frame_times(garments, body, helds, opts: S.SimOptions) -> tuple[list[float],
     batch = S.prepare_batch(garments, body, helds, opts)
     stamps = [time.perf_counter()]
     run = S.run_batch(batch, progress=lambda *_: stamps.append(time.perf_counter()))[0]
-    return [b - a for a, b in zip(stamps[1:], stamps[2:])], run.timings, len(batch.model.particle_color_groups)
+    return [b - a for a, b in zip(stamps[1:], stamps[2:])], run.timings, max(len(r.model.particle_color_groups) for r in batch.runs)
 
 
 def kernel_totals(wp, garments, body, helds, opts: S.SimOptions) -> list[tuple[str, float, int]]:
@@ -101,7 +101,7 @@ def main() -> int:
     print(f"{len(cases)} garments, {vertices} vertices, body {Path(body.source).stem}", flush=True)
 
     # every frame at the full substep count (no cheaper sewing frames), so frames compare
-    base = S.SimOptions(device=args.device, max_frames=args.frames, switch_off_settled=False, sew_substeps=0)
+    base = S.SimOptions(device=args.device, max_frames=args.frames, settle_fraction=0.0, sew_substeps=0)
     base_frame = None
     for name, fields in [("base", {})] + [parse_variant(v) for v in args.variant]:
         try:

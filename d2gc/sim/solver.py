@@ -98,14 +98,6 @@ class SimOptions:
     # measured over a window of frames (net motion / window): contact jitter that goes back
     # and forth does not count, a slow slide does
     settle_window: int = 10
-    # a garment of a batch that has settled stops taking part (its particles are switched off), so
-    # the frames the batch's slowest garment still needs cost only the garments still moving
-    switch_off_settled: bool = True
-    # once every garment of a batch is past its sewing and holds, and the garments still moving have
-    # at most this share of the batch's vertices, they go on in a model of their own (compact_batch);
-    # 0: never. Switched-off garments still cost: VBD's passes over the whole model, the self-contact
-    # detection and the body contacts run over their particles too
-    compact_below: float = 0.5
     # colour the vertices of bending stencils apart too (newton's include_bending). Off: by the
     # triangles alone, 4 colours instead of 7 at 1 cm, and VBD runs passes over the whole model
     # per colour (docs/drape.md); the weak bending terms then see a Jacobi neighbour now and then
@@ -162,33 +154,25 @@ def _import_newton():
     return newton, wp
 
 
-def _build(newton, wp, garment: GarmentMesh, body: BodyMesh, opts: SimOptions, body_shifts=(0.0,),
-           parts: Sequence[tuple[int, int]] | None = None):
-    """The newton model of ``garment`` on the body (one copy per shift). ``parts``: the vertex
-    ranges of the batch's garments, which share no triangle or seam, each coloured on its own."""
+def _build(newton, wp, garment: GarmentMesh, body: BodyMesh, opts: SimOptions):
+    """The newton model of ``garment`` on the body, both where they stand (near the origin)."""
     builder = newton.ModelBuilder(up_axis=newton.Axis.Y, gravity=(0.0, -9.81, 0.0))
     shape_cfg = newton.ModelBuilder.ShapeConfig(mu=opts.friction, ke=opts.contact_ke, kd=opts.contact_kd,
                                                 margin=opts.body_gap, has_shape_collision=False)
     body_mesh = newton.Mesh(body.vertices.astype(np.float32), body.triangles.flatten().astype(np.int32))
-    # garment k and its copy of the body form world k: the body collision pipeline pairs a
-    # particle with the shapes of its own world only; in one world it paired every particle
-    # with every body of the batch (16 x the candidate pairs for 16 garments), though only
-    # its own can touch it
-    added = []
     # newton's builder keeps everything as Python lists (a few hundred thousand of them for a
     # garment at 1 cm); the cyclic garbage collector scanning them took half the build time
     with _gc_paused():
-        for dx, part in zip(body_shifts, _split(garment, parts), strict=True):
-            builder.begin_world()
-            xform = None if dx == 0.0 else wp.transform(wp.vec3(dx, 0.0, 0.0), wp.quat_identity())
-            builder.add_shape_mesh(body=-1, xform=xform, mesh=body_mesh, cfg=shape_cfg)
-            added.append(_add_cloth(wp, builder, part, opts))
-            builder.end_world()
-        tris, edges = (np.concatenate([a[i] for a in added]) for i in (0, 1))
+        # the garment and the body form world 0: the body collision pipeline pairs a particle
+        # with the shapes of its own world, as when batches shared one model (their pairs kept)
+        builder.begin_world()
+        builder.add_shape_mesh(body=-1, mesh=body_mesh, cfg=shape_cfg)
+        tris, edges = _add_cloth(wp, builder, garment, opts)
+        builder.end_world()
         for i, j in garment.seam_pairs.tolist():
             builder.add_spring(i, j, opts.seam_ke, opts.seam_kd, 0.0)
         if opts.solver == "vbd":
-            _color(wp, builder, tris, edges, opts, parts)
+            _color(wp, builder, tris, edges, opts)
         model = builder.finalize(device=opts.device)
     if model.spring_count:
         model.spring_rest_length.zero_()  # sewn: zero rest length (simulate ramps it down from the start gap)
@@ -251,18 +235,6 @@ def _add_cloth(wp, builder, garment: GarmentMesh, opts: SimOptions) -> tuple[np.
     return kept_tris, rows
 
 
-def _split(garment: GarmentMesh, parts: Sequence[tuple[int, int]] | None) -> list[GarmentMesh]:
-    """The garments of a batch (``parts``: their vertex ranges) as garments of their own, seams left out."""
-    if not parts:
-        return [garment]
-    out = []
-    for a, b in parts:
-        ids = [k for k, o in enumerate(garment.offsets) if a <= o < b]
-        out.append(GarmentMesh(tuple(garment.panels[k] for k in ids), tuple(garment.offsets[k] - a for k in ids),
-                               np.zeros((0, 2), dtype=int), garment.resolution_cm))
-    return out
-
-
 def _tri_ranges(garment: GarmentMesh) -> list[tuple[int, int]]:
     ends = np.cumsum([len(p.triangles) for p in garment.panels])
     return list(zip(np.r_[0, ends[:-1]].tolist(), ends.tolist()))
@@ -296,27 +268,11 @@ def _bending_edges(tris: np.ndarray) -> np.ndarray:
     return rows
 
 
-def _color(wp, builder, tris: np.ndarray, bend: np.ndarray, opts: SimOptions,
-           parts: Sequence[tuple[int, int]] | None = None) -> None:
+def _color(wp, builder, tris: np.ndarray, bend: np.ndarray, opts: SimOptions) -> None:
     """VBD's vertex colouring, as ``builder.color(include_bending=True)`` makes it for a builder
     holding only the cloth's ``tris`` and bending edges ``bend``, with the graph's edges made
-    unique by one integer sort instead of newton's row-wise np.unique.
-
-    The garments of a batch (``parts``, vertex ranges) are coloured one by one and colour k of
-    the batch is every garment's colour k: a garment is then coloured as when it drapes alone,
-    and the colouring's balancing step, which grows faster than the graph (7.0 s for a batch of
-    16 garments at 1 cm, 0.9 s for the 16 one by one), runs on small graphs."""
-    n = builder.particle_count
-    ranges = list(parts) if parts else [(0, n)]
-    per_part = []
-    for a, b in ranges:
-        in_part_tris = tris[(tris[:, 0] >= a) & (tris[:, 0] < b)] - a
-        in_part_bend = bend[(bend[:, 2] >= a) & (bend[:, 2] < b)]
-        in_part_bend = np.where(in_part_bend >= 0, in_part_bend - a, -1)
-        per_part.append([group + a for group in _color_groups(wp, b - a, in_part_tris, in_part_bend, opts)])
-    colours = max(len(groups) for groups in per_part)
-    builder.set_coloring([np.concatenate([groups[k] for groups in per_part if k < len(groups)])
-                          for k in range(colours)])
+    unique by one integer sort instead of newton's row-wise np.unique."""
+    builder.set_coloring(_color_groups(wp, builder.particle_count, tris, bend, opts))
 
 
 def _color_groups(wp, n: int, tris: np.ndarray, bend: np.ndarray, opts: SimOptions) -> list[np.ndarray]:
@@ -490,27 +446,34 @@ def _moving_fraction(before: np.ndarray, now: np.ndarray, frames_between: int, o
     return float((step > opts.settle_cm * CM).mean())
 
 
-#: Held while a CUDA graph is captured and while anything is launched for a batch being prepared
-#: (the body's queries, the model): a capture records whatever its stream runs meanwhile, and Warp's
-#: current stream is the device's, shared by all threads, so no other thread may launch then (a
-#: caller may prepare the next batch in a thread while one steps). Re-entrant: ``prepare_drapes``
-#: holds it around ``prepare_batch``, which takes it too. On the H100 (session 8) a run preparing
-#: ahead died ("Warp error: unknown stream", then a segmentation fault) when the body queries were
-#: launched outside the lock: the one launch path that could meet a compaction's new captures.
+#: Held while a CUDA graph is captured, while a batch's frames are launched and while anything is
+#: launched for a batch being prepared (the body's queries, the models): a capture records whatever
+#: its stream runs meanwhile, and Warp's current stream is the device's, shared by all threads, so no
+#: other thread may launch then (a caller may prepare the next batch in a thread while one steps).
+#: Re-entrant: ``prepare_drapes`` holds it around ``prepare_batch``, which takes it too. On the H100
+#: (session 8) a run preparing ahead died ("Warp error: unknown stream", then a segmentation fault)
+#: when the body queries were launched outside the lock.
 DEVICE_WORK = threading.RLock()
 
 
 class _Stepper:
-    """Runs one frame of substeps; on CUDA, replays a captured graph of it when Warp can
-    capture one (one graph per kind of frame: with or without the height holds, and per
-    substep count), else runs it eagerly."""
+    """Runs one frame of substeps of one garment's model; on CUDA on a stream of its own (the
+    garments of a batch run side by side), replaying a captured graph of the frame when Warp can
+    capture one (one graph per kind of frame: with or without the height holds, and per substep
+    count), else eagerly."""
 
     def __init__(self, wp, model, solver, pipeline, contacts, held, held_y, opts: SimOptions):
         self.wp, self.model, self.solver, self.pipeline, self.contacts = wp, model, solver, pipeline, contacts
         self.s0, self.s1, self.control = model.state(), model.state(), model.control()
         self.held, self.held_y, self.opts = held, held_y, opts
-        self.on_cuda = opts.cuda_graph and wp.get_device(opts.device).is_cuda
+        is_cuda = wp.get_device(opts.device).is_cuda
+        self.stream = wp.Stream(opts.device) if is_cuda else None
+        self.on_cuda = opts.cuda_graph and is_cuda
         self.graphs: dict[tuple[bool, int], object] = {}
+
+    def on_stream(self):
+        """The context in which this garment's work is launched: its stream (CUDA), or as it comes."""
+        return self.wp.ScopedStream(self.stream) if self.stream is not None else contextlib.nullcontext()
 
     def _substeps(self, holding: bool, count: int) -> None:
         wp = self.wp
@@ -532,7 +495,7 @@ class _Stepper:
         if key not in self.graphs:
             states = (self.s0, self.s1)
             try:
-                with DEVICE_WORK, self.wp.ScopedCapture() as capture:
+                with DEVICE_WORK, self.on_stream(), self.wp.ScopedCapture() as capture:
                     self._substeps(holding, count)
                 self.graphs[key] = capture.graph
             except Exception:  # a host call inside the solver cannot be captured: run eagerly
@@ -541,32 +504,20 @@ class _Stepper:
         return self.graphs[key]
 
     def frame(self, holding: bool, count: int) -> None:
+        """Launches the frame on the garment's stream; it runs on while the caller goes on."""
         # graphs replay fixed buffers: an even substep count brings s0 back to where it started
         graph = self._graph(holding, count) if self.on_cuda and count % 2 == 0 else None
-        if graph is None:
-            self._substeps(holding, count)
-        else:
-            self.wp.capture_launch(graph)
+        with self.on_stream():
+            if graph is None:
+                self._substeps(holding, count)
+            else:
+                self.wp.capture_launch(graph)
 
     def positions(self) -> np.ndarray:
+        """Every particle's position once the launched frames have run."""
+        if self.stream is not None:
+            self.wp.synchronize_stream(self.stream)
         return self.s0.particle_q.numpy().copy()
-
-    def set_state(self, positions: np.ndarray, velocities: np.ndarray) -> None:
-        """Every particle's position and velocity (both states: a graph may start from either)."""
-        for state in (self.s0, self.s1):
-            state.particle_q.assign(positions.astype(np.float32))
-            state.particle_qd.assign(velocities.astype(np.float32))
-
-    def switch_off(self, a: int, b: int, at: np.ndarray) -> None:
-        """Particles a..b-1 stop taking part (inactive), parked at the finite positions ``at``."""
-        flags = self.model.particle_flags.numpy()
-        flags[a:b] = 0
-        self.model.particle_flags.assign(flags)
-        for state in (self.s0, self.s1):
-            q, qd = state.particle_q.numpy(), state.particle_qd.numpy()
-            q[a:b], qd[a:b] = at, 0.0
-            state.particle_q.assign(q)
-            state.particle_qd.assign(qd)
 
 
 def substeps_for(resolution_cm: float) -> int:
@@ -596,39 +547,6 @@ def for_resolution(opts: SimOptions, resolution_cm: float) -> SimOptions:
                    seam_ke=opts.seam_ke or seam_ke_for(resolution_cm))
 
 
-#: Garments draped together in one model stand this far apart along x, each on its own copy
-#: of the body: farther than a garment reaches from its body, so they never meet.
-BATCH_SPACING_M = 4.0
-
-
-def _batched(garments: Sequence[GarmentMesh], shifts: Sequence[float] | None = None
-             ) -> tuple[GarmentMesh, list[tuple[int, int]], list[float]]:
-    """One garment made of ``garments``, garment k shifted by ``shifts[k]`` (metres, along x;
-    default k * BATCH_SPACING_M); with each garment's vertex range and its shift."""
-    shifts = list(shifts) if shifts is not None else [k * BATCH_SPACING_M for k in range(len(garments))]
-    if len(garments) == 1 and shifts[0] == 0.0:
-        g = garments[0]
-        return g, [(0, g.vertex_count)], shifts
-    panels, offsets, seams, ranges, start = [], [], [], [], 0
-    for g, dx in zip(garments, shifts):
-        for p, o in zip(g.panels, g.offsets):
-            panels.append(replace(p, positions=p.positions + np.array([dx / CM, 0.0, 0.0])))
-            offsets.append(start + o)
-        seams.append(g.seam_pairs + start)
-        ranges.append((start, start + g.vertex_count))
-        start += g.vertex_count
-    merged = GarmentMesh(tuple(panels), tuple(offsets), np.concatenate(seams).astype(int),
-                         garments[0].resolution_cm)
-    return merged, ranges, shifts
-
-
-def _unshifted(x: np.ndarray, dx: float) -> np.ndarray:
-    """Positions of a batched garment back in its own frame."""
-    local = x.copy()
-    local[:, 0] -= dx
-    return local
-
-
 def simulate(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts: SimOptions,
              progress: Callable[[int, int], None] | None = None) -> SimRun:
     """Sew and drape ``garment`` on ``body``; ``held`` are the vertex ids held at their height."""
@@ -637,14 +555,58 @@ def simulate(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts: SimOp
 
 def simulate_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Sequence[np.ndarray], opts: SimOptions,
                    progress: Callable[[int, int], None] | None = None) -> list[SimRun]:
-    """Drape several garments in one model, so that every kernel launch serves all of them (a
-    garment at 1 cm is too small to fill a GPU). Each garment, on its own copy of the body
-    (:data:`BATCH_SPACING_M` apart), settles, explodes or runs out of frames on its own and
-    comes back in its own frame; the frames run until every garment has ended, and
-    ``opts.timeout_s`` bounds the whole batch. An exploded garment's particles are switched
-    off so that its NaNs cannot reach the others through the shared contact structures.
-    The timings are the batch's (``batch_size`` says how many shared them)."""
+    """Drape several garments side by side: each in a model of its own, on the body where both
+    stand, and on CUDA on a stream of its own, so that the GPU runs the garments' frames at the
+    same time (one garment at 1 cm is too small to fill it). A garment drapes exactly as it does
+    alone, whatever else is in its batch; it settles, explodes or runs out of frames on its own,
+    and from then on no more of its frames run. The frames go on until every garment has ended;
+    ``opts.timeout_s`` bounds the whole batch. The timings are the batch's (``batch_size`` says
+    how many shared them).
+
+    Why not one model for the batch, the garments standing apart: far from the origin float32
+    positions are coarse (0.5 um at 4 m against 0.1 um within 1.7 m) and VBD's small corrections
+    are lost in them; heavy skirts 4 m and more from the origin never settled (docs/drape.md,
+    session 8). newton's cloth self-contact is not kept within a world, so garments of one model
+    could not share the origin either."""
     return run_batch(prepare_batch(garments, body, helds, opts), progress)
+
+
+class _GarmentRun:
+    """One garment of a batch: its model and stepper, and what its frames have shown so far."""
+
+    def __init__(self, garment: GarmentMesh, model, stepper: _Stepper, opts: SimOptions):
+        self.model, self.stepper, self.opts = model, stepper, opts
+        self.prev = stepper.positions()
+        self.start_gaps = _seam_gaps(self.prev, garment.seam_pairs)
+        self.history = [self.prev]  # positions of the last settle_window frames
+        self.moving = 1.0
+
+    def launch(self, frame: int) -> None:
+        """Sets up frame ``frame`` (gravity, seam rest lengths) and launches it."""
+        opts, model = self.opts, self.model
+        with self.stepper.on_stream():
+            if frame in (0, opts.sew_frames):
+                _gravity(model, frame >= opts.sew_frames)
+            if frame <= opts.seam_ramp_frames and model.spring_count:
+                _set_seam_rest(model, self.start_gaps, frame, opts)
+        sewing = frame < opts.sew_frames and opts.sew_substeps
+        self.stepper.frame(frame < opts.hold_frames, min(opts.sew_substeps, opts.substeps) if sewing else opts.substeps)
+
+    def outcome(self, frame: int) -> tuple | None:
+        """After frame ``frame`` ran: (positions, frames, settled, timed_out, exploded, moving) if
+        the garment has ended with it (exploded: its last finite positions), else None."""
+        opts, now = self.opts, self.stepper.positions()
+        if not np.isfinite(now).all() or np.abs(now).max() > 10.0:
+            return self.prev, frame + 1, False, False, True, self.moving
+        self.history = (self.history + [now])[-(opts.settle_window + 1):]
+        self.moving = _moving_fraction(self.history[0], now, len(self.history) - 1, opts)
+        self.prev = now
+        if frame >= opts.hold_frames + opts.settle_window and self.moving < opts.settle_fraction:
+            return now, frame + 1, True, False, False, self.moving
+        return None
+
+    def unfinished(self, frames: int, timed_out: bool) -> tuple:
+        return self.prev, frames, False, timed_out, False, self.moving
 
 
 @dataclass
@@ -653,11 +615,7 @@ class PreparedBatch:
 
     garments: Sequence[GarmentMesh]
     body: BodyMesh
-    merged: GarmentMesh
-    ranges: list[tuple[int, int]]
-    shifts: list[float]
-    model: object
-    stepper: _Stepper
+    runs: list[_GarmentRun]
     opts: SimOptions  # with the fields "by resolution" filled in
     build_s: float
 
@@ -668,31 +626,31 @@ class PreparedBatch:
 
 def frames_alike_from(opts: SimOptions) -> int:
     """The first frame from which every frame is alike: gravity on, no holds, seams at zero rest
-    length. No new CUDA graph is captured from then on (but after a compaction)."""
+    length. No new CUDA graph is captured from then on."""
     return max(opts.sew_frames, opts.hold_frames, opts.seam_ramp_frames + 1)
 
 
 def prepare_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Sequence[np.ndarray],
-                  opts: SimOptions, shifts: Sequence[float] | None = None) -> PreparedBatch:
-    """The model, solver, collision pipeline and stepper of :func:`simulate_batch`, on the host and
-    the device, before any frame: so that a caller can build the next batch while one steps.
-    ``shifts``: where the garments stand (default: :data:`BATCH_SPACING_M` apart from 0)."""
+                  opts: SimOptions) -> PreparedBatch:
+    """The models, solvers, collision pipelines and steppers of :func:`simulate_batch`, on the host
+    and the device, before any frame: so that a caller can build the next batch while one steps."""
     t0 = time.perf_counter()
     newton, wp = _import_newton()
     wp.init()
-    merged, ranges, shifts = _batched(garments, shifts)
-    opts = for_resolution(opts, merged.resolution_cm)
-    held = np.concatenate([h + a for h, (a, _) in zip(helds, ranges)]).astype(int)
+    opts = for_resolution(opts, garments[0].resolution_cm)
+    runs = []
     with DEVICE_WORK, wp.ScopedDevice(opts.device):
-        model = _build(newton, wp, merged, body, opts, shifts, ranges)
-        solver = SOLVERS[opts.solver](newton, model, opts, merged.seam_pairs)
-        pipeline = newton.CollisionPipeline(model, soft_contact_gap=opts.body_gap)
-        held_ids = wp.array(held.astype(np.int32), dtype=wp.int32)
-        held_y = wp.array((merged.positions()[held, 1] * CM).astype(np.float32), dtype=wp.float32)
-        stepper = _Stepper(wp, model, solver, pipeline, pipeline.contacts(), held_ids, held_y, opts)
+        for garment, held in zip(garments, helds, strict=True):
+            model = _build(newton, wp, garment, body, opts)
+            solver = SOLVERS[opts.solver](newton, model, opts, garment.seam_pairs)
+            pipeline = newton.CollisionPipeline(model, soft_contact_gap=opts.body_gap)
+            held = np.asarray(held, dtype=int)
+            held_ids = wp.array(held.astype(np.int32), dtype=wp.int32)
+            held_y = wp.array((garment.positions()[held, 1] * CM).astype(np.float32), dtype=wp.float32)
+            stepper = _Stepper(wp, model, solver, pipeline, pipeline.contacts(), held_ids, held_y, opts)
+            runs.append(_GarmentRun(garment, model, stepper, opts))
         wp.synchronize_device()
-    return PreparedBatch(list(garments), body, merged, ranges, shifts, model, stepper, opts,
-                         time.perf_counter() - t0)
+    return PreparedBatch(list(garments), body, runs, opts, time.perf_counter() - t0)
 
 
 def run_batch(batch: PreparedBatch, progress: Callable[[int, int], None] | None = None) -> list[SimRun]:
@@ -701,92 +659,34 @@ def run_batch(batch: PreparedBatch, progress: Callable[[int, int], None] | None 
     t0 = time.perf_counter() - batch.build_s  # the timeout and the timings count the build
     _, wp = _import_newton()
     opts, count, t_build = batch.opts, batch.count, batch.build_s
-    live = _Live(batch, list(range(count)))
-    alike_from = frames_alike_from(opts)
+    ended: dict[int, tuple] = {}  # garment -> (positions, frames, settled, timed_out, exploded, moving)
+    t_first = None
+    frame = -1
     with wp.ScopedDevice(opts.device):
-        prev = now = live.batch.stepper.positions()
-        start_gaps = _seam_gaps(now, batch.merged.seam_pairs)
-        history = [prev]  # positions of the last settle_window frames
-        ended: dict[int, tuple] = {}  # garment -> (positions, frames, settled, timed_out, exploded, moving)
-        moving = np.ones(count)
-        t_first = None
-        frame = -1
         for frame in range(opts.max_frames):
-            model, stepper = live.batch.model, live.batch.stepper
-            _gravity(model, frame >= opts.sew_frames)
-            if frame <= opts.seam_ramp_frames and model.spring_count:
-                _set_seam_rest(model, start_gaps, frame, opts)
-            sewing = frame < opts.sew_frames and opts.sew_substeps
-            stepper.frame(frame < opts.hold_frames, min(opts.sew_substeps, opts.substeps) if sewing else opts.substeps)
-            now = stepper.positions()
+            going = [k for k in range(count) if k not in ended]
+            with DEVICE_WORK:  # every garment's frame is launched before any is waited for
+                for k in going:
+                    batch.runs[k].launch(frame)
+            for k in going:
+                outcome = batch.runs[k].outcome(frame)
+                if outcome is not None:
+                    ended[k] = outcome
             if t_first is None:
                 t_first = time.perf_counter() - t0 - t_build
             if progress is not None:
                 progress(frame + 1, opts.max_frames)
-            history = (history + [now])[-(opts.settle_window + 1):]
-            for j, k, (a, b), dx in live.garments():
-                if k in ended:
-                    continue
-                local = _unshifted(now[a:b], dx)
-                if not np.isfinite(local).all() or np.abs(local).max() > 10.0:
-                    ended[k] = (_unshifted(prev[a:b], dx), frame + 1, False, False, True, moving[k])
-                    stepper.switch_off(a, b, prev[a:b])
-                    continue
-                moving[k] = _moving_fraction(history[0][a:b], now[a:b], len(history) - 1, opts)
-                if frame >= opts.hold_frames + opts.settle_window and moving[k] < opts.settle_fraction:
-                    ended[k] = (local, frame + 1, True, False, False, moving[k])
-                    if opts.switch_off_settled and len(ended) < count:
-                        stepper.switch_off(a, b, now[a:b])
-            prev = now
             if len(ended) == count:
                 break
             if time.perf_counter() - t0 > opts.timeout_s:
-                for j, k, (a, b), dx in live.garments():
-                    ended.setdefault(k, (_unshifted(now[a:b], dx), frame + 1, False, True, False, moving[k]))
+                for k in range(count):
+                    ended.setdefault(k, batch.runs[k].unfinished(frame + 1, True))
                 break
-            if frame + 1 >= alike_from and live.worth_compacting(ended, opts.compact_below):
-                history = live.compact(ended, history)
-                prev = now = history[-1]
-        for j, k, (a, b), dx in live.garments():  # out of frames
-            ended.setdefault(k, (_unshifted(now[a:b], dx), frame + 1, False, False, False, moving[k]))
+        for k in range(count):  # out of frames
+            ended.setdefault(k, batch.runs[k].unfinished(frame + 1, False))
     t_end = time.perf_counter() - t0
     timings = {"build_s": t_build, "first_frame_s": t_first or 0.0, "steps_s": t_end - t_build - (t_first or 0.0)}
     if count > 1:
         timings["batch_size"] = float(count)
     return [SimRun(x, frames, settled, timed_out, exploded, float(mov), dict(timings), opts.device)
             for x, frames, settled, timed_out, exploded, mov in (ended[k] for k in range(count))]
-
-
-class _Live:
-    """The model a batch's frames run on and which of the batch's garments are in it: at first
-    the prepared batch; after :meth:`compact`, a batch of the garments that were still moving."""
-
-    def __init__(self, batch: PreparedBatch, ids: list[int]):
-        self.batch, self.ids = batch, ids  # ids[j]: the original index of the model's garment j
-
-    def garments(self):
-        """(index in the model, original index, vertex range, shift) of every garment of the model."""
-        return [(j, k, r, dx) for j, (k, r, dx) in enumerate(zip(self.ids, self.batch.ranges, self.batch.shifts))]
-
-    def worth_compacting(self, ended: dict, below: float) -> bool:
-        going = [b - a for _, k, (a, b), _ in self.garments() if k not in ended]
-        total = self.batch.ranges[-1][1]
-        return bool(going) and len(going) < len(self.ids) and sum(going) <= below * total
-
-    def compact(self, ended: dict, history: list[np.ndarray]) -> list[np.ndarray]:
-        """Go on with the garments not ended, in a model of their own, from their positions and
-        velocities; returns ``history`` in the new model's vertex order. Each garment keeps its
-        place (its shift), so its coordinates stay the same; its drape does to within float32
-        rounding (the self-contact detection, built over other triangles, sums contacts in
-        another order: 4 micrometres on the 4 cm skirt, test)."""
-        old = self.batch
-        going = [j for j, k, _, _ in self.garments() if k not in ended]
-        new = prepare_batch([old.garments[j] for j in going], old.body, [np.zeros(0, dtype=int)] * len(going),
-                            old.opts, shifts=[old.shifts[j] for j in going])
-
-        def moved(x: np.ndarray) -> np.ndarray:
-            return np.concatenate([x[slice(*old.ranges[j])] for j in going])
-
-        new.stepper.set_state(moved(old.stepper.s0.particle_q.numpy()), moved(old.stepper.s0.particle_qd.numpy()))
-        self.batch, self.ids = new, [self.ids[j] for j in going]
-        return [moved(x) for x in history]

@@ -155,38 +155,22 @@ def test_vbd_gets_the_gpu_solve_options(newton_wp, garment, body, monkeypatch, t
     assert asked["particle_enable_tile_solve"] is tile and asked["enable_fast_math"] is fast
 
 
-def test_batched_garments_are_shifted_apart_with_their_seams_renumbered(skirt_pattern, shirt_pattern):
-    from d2gc.sim.mesh import mesh_pattern
-    from d2gc.sim.solver import BATCH_SPACING_M, _batched
-
-    a, b = mesh_pattern(skirt_pattern, 4.0), mesh_pattern(shirt_pattern, 4.0)
-    merged, ranges, shifts = _batched([a, b])
-    assert ranges == [(0, a.vertex_count), (a.vertex_count, a.vertex_count + b.vertex_count)]
-    assert merged.vertex_count == a.vertex_count + b.vertex_count
-    assert np.array_equal(merged.seam_pairs, np.concatenate([a.seam_pairs, b.seam_pairs + a.vertex_count]))
-    x = merged.positions()
-    assert np.allclose(x[: a.vertex_count], a.positions())
-    assert np.allclose(x[a.vertex_count:] - [BATCH_SPACING_M * 100, 0, 0], b.positions())
-    assert shifts == [0.0, BATCH_SPACING_M]
-    assert np.array_equal(merged.triangles(), np.concatenate([a.triangles(), b.triangles() + a.vertex_count]))
-
-
-def test_each_garment_of_a_batch_is_a_world_with_its_own_body(newton_wp, skirt_pattern, shirt_pattern, body):
-    """The body collision pipeline pairs a particle with the shapes of its world only: one body
-    per particle, not every body of the batch."""
+def test_each_garment_of_a_batch_gets_a_model_of_its_own_where_it_stands(skirt_pattern, shirt_pattern, body):
+    """No garment of a batch is moved away from the origin (float32 positions there are coarse:
+    session 8's unsettled skirts); each model holds one garment, one body and one body
+    collision candidate per particle."""
     from d2gc.sim.mesh import mesh_pattern
 
-    newton, wp = newton_wp
     a, b = mesh_pattern(skirt_pattern, 4.0), mesh_pattern(shirt_pattern, 4.0)
-    merged, ranges, shifts = S._batched([a, b])
-    opts = S.for_resolution(S.SimOptions(), 4.0)
-    model = S._build(newton, wp, merged, body, opts, shifts, ranges)
-    worlds = model.particle_world.numpy()
-    assert model.world_count == 2 and model.shape_count == 2
-    assert (worlds[: a.vertex_count] == 0).all() and (worlds[a.vertex_count:] == 1).all()
-    assert model.shape_world.numpy().tolist() == [0, 1]
-    pipeline = newton.CollisionPipeline(model, soft_contact_gap=opts.body_gap)
-    assert pipeline.soft_contact_pair_count == merged.vertex_count
+    none = np.zeros(0, dtype=int)
+    batch = S.prepare_batch([a, b], body, [none, none], S.SimOptions())
+    assert batch.count == 2 and len(batch.runs) == 2
+    for garment, run in zip((a, b), batch.runs):
+        model = run.model
+        assert model.particle_count == garment.vertex_count and model.shape_count == 1
+        assert model.world_count == 1 and (model.particle_world.numpy() == 0).all()
+        assert np.allclose(run.stepper.positions(), garment.positions() * S.CM, atol=1e-6)
+        assert run.stepper.pipeline.soft_contact_pair_count == garment.vertex_count
 
 
 @pytest.mark.parametrize("bending", [True, False])

@@ -69,10 +69,15 @@ def test_same_input_drapes_the_same_way(skirt_pattern, body, skirt_drape):
     assert np.array_equal(again.run.positions, skirt_drape.run.positions)
 
 
-def test_shirt_drapes_successfully_with_its_seams_shut(shirt_pattern, body):
+@pytest.fixture(scope="module")
+def shirt_drape(shirt_pattern, body):
+    return drape(shirt_pattern, body, OPTIONS)
+
+
+def test_shirt_drapes_successfully_with_its_seams_shut(shirt_drape):
     # a shirt's side, sleeve and shoulder seams start up to 55 cm apart, across the arms and
     # shoulders: they must close around the body, not through it (docs/drape.md, sewing)
-    r = drape(shirt_pattern, body, OPTIONS)
+    r = shirt_drape
     assert r.success, r.report()
     m = r.checks.measures
     assert m["seam_crossing_fraction"] == 0.0 and m["inside_fraction"] == 0.0
@@ -125,27 +130,25 @@ def test_patterns_built_to_fail_fail_for_the_right_reason(variant, skirt_pattern
     assert r.diagnostics and r.diagnostics[0].code == EXPECTED[variant][1]
 
 
-def test_garments_draped_in_one_batch_each_drape_in_their_own_frame(skirt_pattern, shirt_pattern, body,
-                                                                    skirt_drape):
-    # one model, two garments on two copies of the body 4 m apart (the GPU benchmark's --batch),
-    # meshed beforehand as the benchmark's worker processes do
+def test_garments_draped_in_one_batch_each_drape_exactly_as_alone(skirt_pattern, shirt_pattern, body,
+                                                                  skirt_drape, shirt_drape):
+    # the GPU benchmark's --batch: each garment in a model of its own, on the body where both
+    # stand, meshed beforehand as the benchmark's worker processes do; the skirt comes second (in
+    # session 8's one model for the batch it stood 4 m along x, where float32 is 5 times coarser)
     from d2gc.sim.drape import drape_batch, mesh_for_drape
 
-    meshed = [mesh_for_drape(pattern, COARSE_CM) for pattern in (skirt_pattern, shirt_pattern)]
-    skirt, shirt = drape_batch([skirt_pattern, shirt_pattern], body, OPTIONS, meshed=meshed)
-    assert skirt.timings["meshing_s"] == meshed[0].seconds
-    assert skirt.success, skirt.report()
-    assert shirt.success, shirt.report()
-    for r in (skirt, shirt):
-        # positions come back in the garment's own frame, on the body, not on its shifted copy
-        centre_x = body.vertices[:, 0].mean()
-        assert abs(np.median(r.run.positions[:, 0]) - centre_x) < 0.1
-        assert r.timings["batch_size"] == 2.0
-    # each garment of a batch is coloured as when alone, so the first one (not shifted) drapes to
-    # the very positions of its solo drape
-    assert skirt.run.frames == skirt_drape.run.frames
-    assert np.array_equal(skirt.run.positions, skirt_drape.run.positions)
-    assert skirt.garment.vertex_count == skirt_drape.garment.vertex_count
+    pair = (shirt_pattern, skirt_pattern)
+    meshed = [mesh_for_drape(pattern, COARSE_CM) for pattern in pair]
+    shirt, skirt = drape_batch(pair, body, OPTIONS, meshed=meshed)
+    assert skirt.timings["meshing_s"] == meshed[1].seconds
+    for batched, alone in ((shirt, shirt_drape), (skirt, skirt_drape)):
+        assert batched.success, batched.report()
+        assert batched.timings["batch_size"] == 2.0
+        # its own frames (the one that settles first stops there), to the very positions of its solo drape
+        assert batched.run.frames == alone.run.frames
+        assert np.array_equal(batched.run.positions, alone.run.positions)
+        assert batched.checks.measures == alone.checks.measures
+    assert shirt.run.frames != skirt.run.frames
 
 
 def test_a_pattern_with_errors_comes_back_as_their_diagnostics_without_meshing(body):
@@ -209,9 +212,9 @@ def test_preparing_a_batch_keeps_other_threads_from_launching(skirt_pattern, bod
     DEVICE_WORK.release()
 
 
-def test_a_garment_that_explodes_in_a_batch_is_switched_off_and_the_others_go_on(skirt_pattern, body):
-    # the second skirt starts 20 m up: "explosion" (farther than 10 m) at the first frame; its
-    # particles are switched off and the first skirt drapes on as if alone
+def test_a_garment_that_explodes_in_a_batch_ends_and_the_others_go_on(skirt_pattern, body):
+    # the second skirt starts 20 m up: "explosion" (farther than 10 m) at the first frame; no more
+    # of its frames run and the first skirt drapes on as if alone
     from dataclasses import replace as _replace
 
     from d2gc.sim.mesh import mesh_pattern
@@ -227,8 +230,7 @@ def test_a_garment_that_explodes_in_a_batch_is_switched_off_and_the_others_go_on
     assert not kept.exploded and kept.frames == 6
     assert np.isfinite(kept.positions).all() and np.abs(kept.positions).max() < 3.0
     (alone,) = simulate_batch(garments[:1], body, [none], SimOptions(max_frames=6))
-    # each garment of a batch is coloured as when alone and is a world of its own, so the one
-    # that goes on moves exactly as it does alone (before per-garment colouring: up to 2.4 cm off)
+    # each garment of a batch is a model of its own, so the one that goes on moves exactly as alone
     assert np.array_equal(kept.positions, alone.positions)
 
 
@@ -243,71 +245,3 @@ def test_sewing_frames_can_take_their_own_substep_count(skirt_pattern, body):
     assert np.isfinite(fewer.positions).all()
     assert not np.array_equal(base.positions, fewer.positions)  # the sewing frames ran 2 substeps, not 6
     assert np.abs(base.positions - fewer.positions).max() < 0.05
-
-
-@pytest.mark.slow
-def test_switching_off_settled_garments_of_a_batch_changes_no_result(skirt_pattern, shirt_pattern, body):
-    # the shirt settles ~50 frames before the skirt; from then on only the skirt's particles take
-    # part, and every garment's positions, frames and measures stay bit for bit the same
-    from dataclasses import replace
-
-    from d2gc.sim.drape import drape_batch
-
-    pair = [skirt_pattern, shirt_pattern]
-    kept_on = replace(OPTIONS, sim=replace(OPTIONS.sim, switch_off_settled=False))
-    switched = drape_batch(pair, body, OPTIONS)
-    running = drape_batch(pair, body, kept_on)
-    assert switched[0].run.frames != switched[1].run.frames
-    for a, b in zip(switched, running):
-        assert a.run.frames == b.run.frames
-        assert np.array_equal(a.run.positions, b.run.positions)
-        assert a.checks.measures == b.checks.measures
-
-
-def test_a_compacted_batch_goes_on_with_the_garments_still_moving(skirt_pattern, shirt_pattern, body):
-    # no frame runs: the batch is built, the shirt (garment 1) marked as ended, and the skirt moved
-    # into a model of its own, with its positions, velocities and position history
-    from d2gc.sim import solver as S
-    from d2gc.sim.mesh import mesh_pattern
-
-    garments = [mesh_pattern(p, COARSE_CM) for p in (skirt_pattern, shirt_pattern)]
-    none = np.zeros(0, dtype=int)
-    batch = S.prepare_batch(garments, body, [none, none], SimOptions())
-    live = S._Live(batch, [0, 1])
-    skirt = garments[0].vertex_count
-    x = batch.stepper.positions()
-    v = np.random.default_rng(0).normal(size=x.shape).astype(np.float32)
-    batch.stepper.set_state(x, v)
-    ended = {1: "settled"}
-    assert live.worth_compacting(ended, 0.5)  # the skirt has 41 % of the vertices
-    assert not live.worth_compacting(ended, 0.3)
-    assert not live.worth_compacting({}, 0.5)  # nothing ended: nothing to gain
-    history = live.compact(ended, [x, x + 1.0])
-    assert live.ids == [0] and live.batch.count == 1 and live.batch.model.particle_count == skirt
-    assert np.array_equal(live.batch.stepper.positions(), x[:skirt])
-    assert np.array_equal(live.batch.stepper.s1.particle_qd.numpy(), v[:skirt])
-    assert [h.shape for h in history] == [(skirt, 3)] * 2 and np.array_equal(history[1], x[:skirt] + 1.0)
-    assert not live.worth_compacting(ended, 0.5)  # one garment left: nothing to compact
-    # the shirt going on alone keeps its place, 4 m along x: the very same coordinates
-    other = S._Live(batch, [0, 1])
-    other.compact({0: "settled"}, [x])
-    assert other.ids == [1] and other.batch.shifts == [S.BATCH_SPACING_M]
-    assert np.array_equal(other.batch.stepper.positions(), x[skirt:])
-
-
-@pytest.mark.slow
-def test_compacting_a_batch_changes_no_result(skirt_pattern, shirt_pattern, body):
-    # the skirt (41 % of the vertices) goes on alone once the shirt has settled, in a model of its
-    # own where it keeps its place 4 m along x
-    from dataclasses import replace
-
-    from d2gc.sim.drape import drape_batch
-
-    pair = [shirt_pattern, skirt_pattern]
-    never = replace(OPTIONS, sim=replace(OPTIONS.sim, compact_below=0.0))
-    for a, b in zip(drape_batch(pair, body, OPTIONS), drape_batch(pair, body, never)):
-        assert a.run.frames == b.run.frames and a.success == b.success
-        # not always to the bit: the skirt's vertices are numbered from 0 in its own model, and the
-        # self-contact detection's tree, built over other triangles, lists its contacts in another
-        # order (float32 sums); measured: 4 micrometres
-        assert np.abs(a.run.positions - b.run.positions).max() < 1e-4
