@@ -216,7 +216,7 @@ def finish_drapes(prepared: PreparedDrapes, progress: Callable[[int, int], None]
     shared = len(prepared.garments)
     for (k, garment, t_mesh), initial, run in zip(prepared.garments, prepared.initials, runs):
         timings = {"meshing_s": t_mesh}
-        timings.update({name: value / shared for name, value in run.timings.items() if name != "batch_size"})
+        timings.update(run.timings)  # the garment's own build and its share of the frames
         if shared > 1:
             timings.update(batch_size=float(shared), batch_wall_s=batch_wall)
         results[k] = _judge(garment, run, prepared.body, prepared.queries, initial, prepared.options, timings)

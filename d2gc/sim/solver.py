@@ -19,11 +19,12 @@ from __future__ import annotations
 import contextlib
 import functools
 import gc
+import itertools
 import math
 import threading
 import time
 from dataclasses import dataclass, field, replace
-from typing import Callable, Sequence
+from typing import Callable, Iterable, Iterator, Sequence
 
 import numpy as np
 import scipy.sparse as sp
@@ -472,8 +473,8 @@ class _Stepper:
         self.graphs: dict[tuple[bool, int], object] = {}
 
     def on_stream(self):
-        """The context in which this garment's work is launched: its stream (CUDA), or as it comes."""
-        return self.wp.ScopedStream(self.stream) if self.stream is not None else contextlib.nullcontext()
+        """The context in which this garment's work is launched: its stream (CUDA), or its device."""
+        return self.wp.ScopedStream(self.stream) if self.stream is not None else self.wp.ScopedDevice(self.opts.device)
 
     def _substeps(self, holding: bool, count: int) -> None:
         wp = self.wp
@@ -515,7 +516,7 @@ class _Stepper:
 
     def positions(self) -> np.ndarray:
         """Every particle's position once the launched frames have run."""
-        if self.stream is not None:
+        if self.stream is not None:  # Warp copies to the host on the CUDA default stream, not this one
             self.wp.synchronize_stream(self.stream)
         return self.s0.particle_q.numpy().copy()
 
@@ -572,18 +573,21 @@ def simulate_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Seque
 
 
 class _GarmentRun:
-    """One garment of a batch: its model and stepper, and what its frames have shown so far."""
+    """One garment being draped: its model and stepper, its frames so far and what they have shown."""
 
-    def __init__(self, garment: GarmentMesh, model, stepper: _Stepper, opts: SimOptions):
+    def __init__(self, garment: GarmentMesh, model, stepper: _Stepper, opts: SimOptions, build_s: float):
         self.model, self.stepper, self.opts = model, stepper, opts
         self.prev = stepper.positions()
         self.start_gaps = _seam_gaps(self.prev, garment.seam_pairs)
         self.history = [self.prev]  # positions of the last settle_window frames
         self.moving = 1.0
+        self.frame = 0  # frames run
+        self.t0 = time.perf_counter() - build_s  # its timeout counts its build
+        self.timings = {"build_s": build_s, "first_frame_s": 0.0, "steps_s": 0.0}
 
-    def launch(self, frame: int) -> None:
-        """Sets up frame ``frame`` (gravity, seam rest lengths) and launches it."""
-        opts, model = self.opts, self.model
+    def launch(self) -> None:
+        """Sets up the next frame (gravity, seam rest lengths) and launches it."""
+        opts, model, frame = self.opts, self.model, self.frame
         with self.stepper.on_stream():
             if frame in (0, opts.sew_frames):
                 _gravity(model, frame >= opts.sew_frames)
@@ -592,21 +596,51 @@ class _GarmentRun:
         sewing = frame < opts.sew_frames and opts.sew_substeps
         self.stepper.frame(frame < opts.hold_frames, min(opts.sew_substeps, opts.substeps) if sewing else opts.substeps)
 
-    def outcome(self, frame: int) -> tuple | None:
-        """After frame ``frame`` ran: (positions, frames, settled, timed_out, exploded, moving) if
+    def outcome(self) -> tuple | None:
+        """After the launched frame ran: (positions, frames, settled, timed_out, exploded, moving) if
         the garment has ended with it (exploded: its last finite positions), else None."""
-        opts, now = self.opts, self.stepper.positions()
+        opts, now, frame = self.opts, self.stepper.positions(), self.frame
+        self.frame += 1
         if not np.isfinite(now).all() or np.abs(now).max() > 10.0:
-            return self.prev, frame + 1, False, False, True, self.moving
+            return self.prev, self.frame, False, False, True, self.moving
         self.history = (self.history + [now])[-(opts.settle_window + 1):]
         self.moving = _moving_fraction(self.history[0], now, len(self.history) - 1, opts)
         self.prev = now
         if frame >= opts.hold_frames + opts.settle_window and self.moving < opts.settle_fraction:
-            return now, frame + 1, True, False, False, self.moving
+            return now, self.frame, True, False, False, self.moving
+        if time.perf_counter() - self.t0 > opts.timeout_s:
+            return self.unfinished(timed_out=True)
+        if self.frame >= opts.max_frames:
+            return self.unfinished(timed_out=False)
         return None
 
-    def unfinished(self, frames: int, timed_out: bool) -> tuple:
-        return self.prev, frames, False, timed_out, False, self.moving
+    def unfinished(self, timed_out: bool) -> tuple:
+        return self.prev, self.frame, False, timed_out, False, self.moving
+
+    def charge(self, seconds: float) -> None:
+        """Its share of a frame's wall time (the first frame, with its graph captures, apart)."""
+        self.timings["first_frame_s" if self.frame == 1 else "steps_s"] += seconds
+
+    def result(self, ended: tuple) -> SimRun:
+        x, frames, settled, timed_out, exploded, moving = ended
+        return SimRun(x, frames, settled, timed_out, exploded, float(moving), dict(self.timings), self.opts.device)
+
+
+def prepare_garment(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts: SimOptions) -> _GarmentRun:
+    """The model, solver, collision pipeline and stepper of one garment, on the host and the
+    device, before any frame (``opts`` with the fields "by resolution" filled in)."""
+    t0 = time.perf_counter()
+    newton, wp = _import_newton()
+    with DEVICE_WORK, wp.ScopedDevice(opts.device):
+        model = _build(newton, wp, garment, body, opts)
+        solver = SOLVERS[opts.solver](newton, model, opts, garment.seam_pairs)
+        pipeline = newton.CollisionPipeline(model, soft_contact_gap=opts.body_gap)
+        held = np.asarray(held, dtype=int)
+        held_ids = wp.array(held.astype(np.int32), dtype=wp.int32)
+        held_y = wp.array((garment.positions()[held, 1] * CM).astype(np.float32), dtype=wp.float32)
+        stepper = _Stepper(wp, model, solver, pipeline, pipeline.contacts(), held_ids, held_y, opts)
+        wp.synchronize_device()
+        return _GarmentRun(garment, model, stepper, opts, time.perf_counter() - t0)
 
 
 @dataclass
@@ -617,7 +651,6 @@ class PreparedBatch:
     body: BodyMesh
     runs: list[_GarmentRun]
     opts: SimOptions  # with the fields "by resolution" filled in
-    build_s: float
 
     @property
     def count(self) -> int:
@@ -632,61 +665,53 @@ def frames_alike_from(opts: SimOptions) -> int:
 
 def prepare_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Sequence[np.ndarray],
                   opts: SimOptions) -> PreparedBatch:
-    """The models, solvers, collision pipelines and steppers of :func:`simulate_batch`, on the host
-    and the device, before any frame: so that a caller can build the next batch while one steps."""
-    t0 = time.perf_counter()
-    newton, wp = _import_newton()
+    """The garments of :func:`simulate_batch`, each prepared (:func:`prepare_garment`): so that a
+    caller can build the next batch while one steps."""
+    _, wp = _import_newton()
     wp.init()
     opts = for_resolution(opts, garments[0].resolution_cm)
-    runs = []
-    with DEVICE_WORK, wp.ScopedDevice(opts.device):
-        for garment, held in zip(garments, helds, strict=True):
-            model = _build(newton, wp, garment, body, opts)
-            solver = SOLVERS[opts.solver](newton, model, opts, garment.seam_pairs)
-            pipeline = newton.CollisionPipeline(model, soft_contact_gap=opts.body_gap)
-            held = np.asarray(held, dtype=int)
-            held_ids = wp.array(held.astype(np.int32), dtype=wp.int32)
-            held_y = wp.array((garment.positions()[held, 1] * CM).astype(np.float32), dtype=wp.float32)
-            stepper = _Stepper(wp, model, solver, pipeline, pipeline.contacts(), held_ids, held_y, opts)
-            runs.append(_GarmentRun(garment, model, stepper, opts))
-        wp.synchronize_device()
-    return PreparedBatch(list(garments), body, runs, opts, time.perf_counter() - t0)
+    runs = [prepare_garment(g, body, held, opts) for g, held in zip(garments, helds, strict=True)]
+    return PreparedBatch(list(garments), body, runs, opts)
+
+
+def run_side_by_side(runs: Iterable[_GarmentRun], slots: int,
+                     progress: Callable[[int, int], None] | None = None) -> Iterator[tuple[int, SimRun]]:
+    """Drapes the garments ``runs`` yields, at most ``slots`` at a time, taking the next one as a
+    slot frees up (``runs`` may build each only when it is asked for); yields (its index in
+    ``runs``, its SimRun) as each ends. A round launches one frame of every garment in a slot
+    (on CUDA each runs on its own stream, so they run side by side) and then waits for each in
+    turn; a garment's ``steps_s`` is its share of the rounds it was in (their wall time divided
+    among the garments in them). ``progress(rounds, max_frames)`` after every round."""
+    source = enumerate(runs)
+    live: dict[int, _GarmentRun] = {}
+    rounds = 0
+    while True:
+        for k, run in itertools.islice(source, max(0, slots - len(live))):
+            if run.opts.max_frames <= 0:
+                yield k, run.result(run.unfinished(timed_out=False))
+            else:
+                live[k] = run
+        if not live:
+            return
+        t = time.perf_counter()
+        with DEVICE_WORK:  # every garment's frame is launched before any is waited for
+            for run in live.values():
+                run.launch()
+        ended = [(k, outcome) for k, outcome in ((k, run.outcome()) for k, run in live.items()) if outcome]
+        share = (time.perf_counter() - t) / len(live)
+        for run in live.values():
+            run.charge(share)
+        rounds += 1
+        if progress is not None:
+            progress(rounds, max(run.opts.max_frames for run in live.values()))
+        for k, outcome in ended:
+            yield k, live.pop(k).result(outcome)
 
 
 def run_batch(batch: PreparedBatch, progress: Callable[[int, int], None] | None = None) -> list[SimRun]:
-    """The frames of a prepared batch, until every garment has ended (see :func:`simulate_batch`);
-    ``opts.timeout_s`` bounds the build and the frames together."""
-    t0 = time.perf_counter() - batch.build_s  # the timeout and the timings count the build
+    """The frames of a prepared batch, all its garments side by side, until every one has ended
+    (see :func:`simulate_batch`); each garment's ``opts.timeout_s`` counts its build and frames."""
     _, wp = _import_newton()
-    opts, count, t_build = batch.opts, batch.count, batch.build_s
-    ended: dict[int, tuple] = {}  # garment -> (positions, frames, settled, timed_out, exploded, moving)
-    t_first = None
-    frame = -1
-    with wp.ScopedDevice(opts.device):
-        for frame in range(opts.max_frames):
-            going = [k for k in range(count) if k not in ended]
-            with DEVICE_WORK:  # every garment's frame is launched before any is waited for
-                for k in going:
-                    batch.runs[k].launch(frame)
-            for k in going:
-                outcome = batch.runs[k].outcome(frame)
-                if outcome is not None:
-                    ended[k] = outcome
-            if t_first is None:
-                t_first = time.perf_counter() - t0 - t_build
-            if progress is not None:
-                progress(frame + 1, opts.max_frames)
-            if len(ended) == count:
-                break
-            if time.perf_counter() - t0 > opts.timeout_s:
-                for k in range(count):
-                    ended.setdefault(k, batch.runs[k].unfinished(frame + 1, True))
-                break
-        for k in range(count):  # out of frames
-            ended.setdefault(k, batch.runs[k].unfinished(frame + 1, False))
-    t_end = time.perf_counter() - t0
-    timings = {"build_s": t_build, "first_frame_s": t_first or 0.0, "steps_s": t_end - t_build - (t_first or 0.0)}
-    if count > 1:
-        timings["batch_size"] = float(count)
-    return [SimRun(x, frames, settled, timed_out, exploded, float(mov), dict(timings), opts.device)
-            for x, frames, settled, timed_out, exploded, mov in (ended[k] for k in range(count))]
+    with wp.ScopedDevice(batch.opts.device):
+        ended = dict(run_side_by_side(batch.runs, len(batch.runs), progress))
+    return [ended[k] for k in range(batch.count)]
