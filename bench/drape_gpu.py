@@ -13,7 +13,13 @@ Every case is draped on GarmentCode's mean_all.obj unless --body names another m
 The corpus drafts 78 of its 492 `ok` cases for mean_female or mean_male, for which
 GarmentCode ships no mesh: with --bodies DIR each case drapes on DIR/<its meta.json body>.obj
 where that file exists (``python bench/corpus_bodies.py DIR`` writes mean_all.obj and anny
-fitted to the other two), and a batch only holds cases of one body.
+fitted to the other two).
+
+``--batch N`` drapes N garments side by side (``drape_side_by_side``: each in a model of its own,
+on CUDA each on a stream of its own), taking the next case as one ends; a row's ``wall_s`` is the
+garment's own build, its share of the frames' wall time and its checks (and its meshing when it
+was meshed in this process). The first N cases to start are marked ``first_batch``: they share
+Warp's kernel compilation.
 """
 
 from __future__ import annotations
@@ -23,7 +29,7 @@ import json
 import multiprocessing
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 from pathlib import Path
 
@@ -34,8 +40,8 @@ sys.path.insert(0, str(ROOT))
 import drape_merge  # noqa: E402 - bench/ is on sys.path when this script runs
 from d2gc.compiler.gcjson import read_pattern_file  # noqa: E402
 from d2gc.sim.bodymesh import read_body_mesh  # noqa: E402
-from d2gc.sim.drape import DrapeOptions, finish_drapes, mesh_for_drape, prepare_drapes, write_drape  # noqa: E402
-from d2gc.sim.solver import SimOptions, frames_alike_from, parse_sim_overrides  # noqa: E402
+from d2gc.sim.drape import DrapeJob, DrapeOptions, drape_side_by_side, mesh_for_drape, write_drape  # noqa: E402
+from d2gc.sim.solver import SimOptions, parse_sim_overrides  # noqa: E402
 
 SHARED = ROOT / ".." / "shared"
 
@@ -53,20 +59,6 @@ def spread_order(items: list) -> list:
     spread evenly over the original order (a low-discrepancy sequence), and the order is fixed."""
     golden = (5 ** 0.5 - 1) / 2
     return [items[i] for i in sorted(range(len(items)), key=lambda i: (i * golden) % 1.0)]
-
-
-def batches(cases: list, size: int, key=lambda case: None) -> list[list]:
-    """Groups of ``size`` cases with the same ``key`` (a batch drapes on one body), in the order
-    the cases come: a group is closed when it fills, the unfilled ones at the end."""
-    size = max(1, size)
-    open_groups: dict[object, list] = {}
-    out = []
-    for case in cases:
-        group = open_groups.setdefault(key(case), [])
-        group.append(case)
-        if len(group) == size:
-            out.append(open_groups.pop(key(case)))
-    return out + list(open_groups.values())
 
 
 def body_name(case: Path) -> str:
@@ -123,15 +115,11 @@ def main() -> int:
     ap.add_argument("--case-dir", default=None,
                     help="where per-case reports go (default OUT/cases; the summary stays in OUT)")
     ap.add_argument("--batch", type=int, default=1,
-                    help="drape this many garments together (each in a model of its own; on CUDA side by side, "
-                         "each on a stream of its own); a garment's wall_s is its share of the batch's wall time")
+                    help="drape this many garments side by side (each in a model of its own, on CUDA each on a "
+                         "stream of its own), the next case starting as one ends")
     ap.add_argument("--mesh-workers", type=int, default=0,
-                    help="mesh the garments in this many other processes, ahead of the batch that "
-                         "simulates (0: each batch meshes its own garments first, in this process)")
-    ap.add_argument("--build-ahead", action="store_true",
-                    help="build the next batch's model in a thread while this one steps, from the frame "
-                         "after its last regular CUDA graph capture (captures and builds on the device "
-                         "exclude each other: a capture records whatever its stream runs meanwhile)")
+                    help="mesh the cases in this many other processes, ahead of the garments that simulate "
+                         "(0: each case is meshed in this process when a slot frees up for it)")
     ap.add_argument("--bodies", default=None, metavar="DIR",
                     help="drape each case on DIR/<its meta.json body>.obj where that exists "
                          "(bench/corpus_bodies.py writes them), else on --body")
@@ -168,71 +156,44 @@ def main() -> int:
         with open(out / "rows.jsonl", "a") as log:
             log.write(json.dumps(row, sort_keys=True, default=float) + "\n")
 
-    groups = [[(f"{case.parent.name}/{case.name}", case, read_pattern_file(str(case / "specification.json"))[0])
-               for case in group] for group in batches(cases, args.batch, bodies.name_for)]
+    named = [(f"{case.parent.name}/{case.name}", case, read_pattern_file(str(case / "specification.json"))[0])
+             for case in cases]
+    for name, _, pattern in named:
+        if pattern is None:
+            emit({"case": name, "success": False, "reason": "unreadable", "reasons": ["unreadable"]})
+    named = [item for item in named if item[2] is not None]
     # spawn, not fork: the workers must not inherit this process' CUDA context
     pool = (ProcessPoolExecutor(args.mesh_workers, mp_context=multiprocessing.get_context("spawn"))
             if args.mesh_workers else None)
-    pending = [[pool.submit(mesh_for_drape, pattern, args.resolution) for _, _, pattern in group if pattern is not None]
-               for group in groups] if pool else [None] * len(groups)
-
-    def readable(index: int) -> list:
-        return [item for item in groups[index] if item[2] is not None]
-
-    def prepare(index: int):
-        """The batch's drapes up to their first frame (the patterns meshed in the workers if any)."""
-        named = readable(index)
-        meshed = [future.result() for future in pending[index]] if pending[index] is not None else None
-        return prepare_drapes([pattern for _, _, pattern in named], bodies.mesh_for(named[0][1]), options,
-                              meshed=meshed)
-
-    ahead = ThreadPoolExecutor(1) if args.build_ahead else None
-    built: dict[int, object] = {}  # batch index -> its prepare() future, submitted ahead
-    # the frame after which a batch captures no more graphs of its own
-    last_capture = frames_alike_from(sim) + 1
+    jobs = [DrapeJob(pattern, bodies.mesh_for(case),
+                     pool.submit(mesh_for_drape, pattern, args.resolution).result if pool else None)
+            for _, case, pattern in named]
     t_run = time.perf_counter()
-    for batch_index, named in enumerate(groups):
-        for name, _, pattern in named:
-            if pattern is None:
-                emit({"case": name, "success": False, "reason": "unreadable", "reasons": ["unreadable"]})
-        named = readable(batch_index)
-        if not named:
-            continue
-        case_body = bodies.mesh_for(named[0][1])
-        following = next((i for i in range(batch_index + 1, len(groups)) if readable(i)), None)
-        t0 = time.perf_counter()
-        prepared = built.pop(batch_index).result() if batch_index in built else prepare(batch_index)
-
-        def build_next(frame: int, _frames: int) -> None:
-            if ahead is not None and following is not None and frame == last_capture and following not in built:
-                built[following] = ahead.submit(prepare, following)
-
-        results = finish_drapes(prepared, build_next)
-        wall = (time.perf_counter() - t0) / len(named)  # each garment's share of the batch
-        for (name, _, _), result in zip(named, results):
-            write_drape(result, case_body, case_dir / name, pictures=args.pictures)
-            row = {"case": name, "body": bodies.name_for(named[0][1]) or Path(case_body.source).stem,
-                   "success": result.success, "reason": result.reason, "wall_s": wall,
-                   "vertices": result.garment.vertex_count if result.garment else 0,
-                   "frames": result.run.frames if result.run else 0, **result.timings,
-                   "reasons": list(result.checks.reasons) if result.checks else [result.reason],
-                   "measures": result.checks.measures if result.checks else {},
-                   "elapsed_s": time.perf_counter() - t_run}
-            if batch_index == 0 and len(named) > 1:
-                row["first_batch"] = True  # paid the kernel compilation, as the first case does
-            emit(row)
-            done += 1
-            print(f"[{done}/{len(cases)}] {name}: {'ok' if result.success else 'FAIL ' + str(result.reason)} "
-                  f"{wall:.2f} s, {row['vertices']} vertices, {row['frames']} frames", flush=True)
-    if ahead:
-        ahead.shutdown()
+    for k, result in drape_side_by_side(jobs, options, args.batch):
+        name, case, _ = named[k]
+        write_drape(result, jobs[k].body, case_dir / name, pictures=args.pictures)
+        own = ("build_s", "first_frame_s", "steps_s", "checks_s") + (() if pool else ("meshing_s",))
+        row = {"case": name, "body": bodies.name_for(case) or Path(jobs[k].body.source).stem,
+               "success": result.success, "reason": result.reason,
+               "wall_s": sum(result.timings.get(key, 0.0) for key in own),
+               "vertices": result.garment.vertex_count if result.garment else 0,
+               "frames": result.run.frames if result.run else 0, **result.timings,
+               "reasons": list(result.checks.reasons) if result.checks else [result.reason],
+               "measures": result.checks.measures if result.checks else {},
+               "elapsed_s": time.perf_counter() - t_run, "slots": args.batch}
+        if k < args.batch and args.batch > 1:
+            row["first_batch"] = True  # started with the first slots: shared the kernel compilation
+        emit(row)
+        done += 1
+        print(f"[{done}/{len(cases)}] {name}: {'ok' if result.success else 'FAIL ' + str(result.reason)} "
+              f"{row['wall_s']:.2f} s, {row['vertices']} vertices, {row['frames']} frames", flush=True)
     if pool:
         pool.shutdown()
     # the one summary (SSR, failures, timings without the kernel-compiling first case) is drape_merge's
     meta = {"device": args.device, "resolution_cm": args.resolution, "solver": args.solver,
             "overrides": args.set, "shard": args.shard, "every": args.every, "batch": args.batch,
             "spread": args.spread, "skip": args.skip, "excluded": len(done_before), "bodies": args.bodies,
-            "mesh_workers": args.mesh_workers, "build_ahead": args.build_ahead}
+            "mesh_workers": args.mesh_workers}
     drape_merge.merge(out, [out / "rows.jsonl"], meta)
     return 0
 

@@ -59,7 +59,7 @@ def merge(out: Path, row_files: list[Path], meta: dict | None = None) -> dict:
     (out / "summary.json").write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
     print(f"SSR {summary['ssr'] * 100:.1f}% ({len(ok)}/{len(rows)}); failures by reason: {summary['reasons']}")
     if summary["throughput_s_per_garment"] is not None:
-        print(f"  throughput     {summary['throughput_s_per_garment']:.3f} s per garment after the first batch")
+        print(f"  throughput     {summary['throughput_s_per_garment']:.3f} s per garment after the warm-up")
     for key in TIMINGS:
         s = summary[key]
         if s["median"] is not None:
@@ -80,9 +80,14 @@ def _warm_up_split(shard: list[dict]) -> tuple[list[dict], list[dict]]:
 
 def _steady_span(first: list[dict], later: list[dict]) -> tuple[float, int]:
     """(seconds, garments) of a shard's run after its warm-up, from the rows' ``elapsed_s`` (the
-    run's clock when the row was written); (0, 0) for rows without it."""
+    run's clock when the row was written); (0, 0) for rows without it. Garments draped side by
+    side (rows with ``slots``) end at any time, the first ones among later ones: there it is
+    the span from the first garment's end to the last one's, over the garments that ended in it."""
     first = [r for r in first if "elapsed_s" in r]
     later = [r for r in later if "elapsed_s" in r]
+    if any("slots" in r for r in first + later):
+        ends = sorted(r["elapsed_s"] for r in first + later)
+        return (ends[-1] - ends[0], len(ends) - 1) if len(ends) > 1 else (0.0, 0)
     if not first or not later:
         return 0.0, 0
     return max(r["elapsed_s"] for r in later) - max(r["elapsed_s"] for r in first), len(later)

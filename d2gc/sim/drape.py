@@ -12,7 +12,7 @@ import json
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Callable, Sequence
+from typing import Callable, Iterable, Iterator, Sequence
 
 import numpy as np
 
@@ -23,7 +23,7 @@ from d2gc.sim.checks import CheckResult, decide, measure
 from d2gc.sim.layers import separate_layers
 from d2gc.sim.maps import Maps, compute_maps
 from d2gc.sim.mesh import GarmentMesh, MeshingError, mesh_pattern
-from d2gc.sim.solver import DEVICE_WORK, PreparedBatch, SimOptions, SimRun, prepare_batch, run_batch
+from d2gc.sim.solver import DEVICE_WORK, SimOptions, SimRun
 
 # Edges held at their height during the first frames (GarmentCodeData's attachments).
 ATTACHED_LABELS = ("lower_interface", "right_collar", "left_collar", "strapless_top")
@@ -145,83 +145,101 @@ def drape(pattern: Pattern, body: BodyMesh, options: DrapeOptions = DrapeOptions
 def drape_batch(patterns: Sequence[Pattern], body: BodyMesh, options: DrapeOptions = DrapeOptions(),
                 progress: Callable[[int, int], None] | None = None,
                 meshed: Sequence[Meshed] | None = None) -> list[DrapeResult]:
-    """:func:`drape` for several patterns simulated together in one model (``simulate_batch``):
-    the same checks and maps per garment. A garment's ``timings`` are its own meshing and
-    checks plus an equal share of the batch's build and steps; ``batch_size`` and
-    ``batch_wall_s`` say what was shared. ``meshed``: the patterns' :func:`mesh_for_drape`
-    outcomes when the caller meshed them already (e.g. ahead, in other processes)."""
-    return finish_drapes(prepare_drapes(patterns, body, options, meshed), progress)
+    """:func:`drape` for several patterns on one body, all simulated side by side
+    (:func:`drape_side_by_side` with a slot for each). ``meshed``: the patterns'
+    :func:`mesh_for_drape` outcomes when the caller meshed them already (e.g. in other processes)."""
+    jobs = [DrapeJob(pattern, body, meshed[k] if meshed is not None else None) for k, pattern in enumerate(patterns)]
+    t0 = time.perf_counter()
+    results = dict(drape_side_by_side(jobs, options, max(1, len(jobs)), progress))
+    if len(jobs) > 1:
+        wall = time.perf_counter() - t0
+        for result in results.values():
+            result.timings.update(batch_size=float(len(jobs)), batch_wall_s=wall)
+    return [results[k] for k in range(len(jobs))]
+
+
+@dataclass(frozen=True)
+class DrapeJob:
+    """A pattern to drape on a body; ``meshed``: its :func:`mesh_for_drape` outcome if the caller
+    has it, or a callable giving it (e.g. a future's ``result``, meshed in another process)."""
+
+    pattern: Pattern
+    body: BodyMesh
+    meshed: Meshed | Callable[[], Meshed] | None = None
+
+    def meshing(self, resolution_cm: float) -> Meshed:
+        if self.meshed is None:
+            return mesh_for_drape(self.pattern, resolution_cm)
+        return self.meshed() if callable(self.meshed) else self.meshed
 
 
 @dataclass
-class PreparedDrapes:
-    """A batch of drapes up to its first frame (:func:`prepare_drapes`): the meshing failures, the
-    garments to simulate, the body queries and the built simulation."""
+class _Draping:
+    """What the checks of a garment being simulated need once its run has ended."""
 
-    patterns: Sequence[Pattern]
+    job: int
+    garment: GarmentMesh
     body: BodyMesh
-    options: DrapeOptions
-    results: list[DrapeResult | None]  # pattern, meshing or simulator failures, else None
-    garments: list[tuple[int, GarmentMesh, float]]  # (index, garment, meshing seconds)
-    queries: object = None
-    initials: list[np.ndarray] = field(default_factory=list)
-    batch: PreparedBatch | None = None
-    build_s: float = 0.0
+    queries: object
+    initial: np.ndarray
+    meshing_s: float
 
 
-def prepare_drapes(patterns: Sequence[Pattern], body: BodyMesh, options: DrapeOptions = DrapeOptions(),
-                   meshed: Sequence[Meshed] | None = None) -> PreparedDrapes:
-    """Everything :func:`drape_batch` does before the first frame; no frame runs, so a caller can
-    prepare the next batch while one simulates (:func:`finish_drapes` runs it)."""
-    if meshed is None:
-        meshed = [mesh_for_drape(pattern, options.resolution_cm) for pattern in patterns]
-    results: list[DrapeResult | None] = [None] * len(patterns)
-    garments = []
-    for k, outcome in enumerate(meshed):
-        if outcome.garment is None:
-            results[k] = DrapeResult(False, outcome.reason, list(outcome.failures),
-                                     timings={"meshing_s": outcome.seconds})
-        else:
-            garments.append((k, outcome.garment, outcome.seconds))
-    prepared = PreparedDrapes(patterns, body, options, results, garments)
-    if not garments:
-        return prepared
-    t0 = time.perf_counter()
-    try:
-        from d2gc.sim.queries import BodyQueries
+def drape_side_by_side(jobs: Iterable[DrapeJob], options: DrapeOptions = DrapeOptions(), slots: int = 1,
+                       progress: Callable[[int, int], None] | None = None) -> Iterator[tuple[int, DrapeResult]]:
+    """:func:`drape` for every job, ``slots`` garments simulating at a time
+    (:func:`d2gc.sim.solver.run_side_by_side`: the next job is meshed, if it was not, and built
+    as a slot frees up); yields (the job's index, its result) as each ends, in no fixed order. A
+    job whose pattern or meshing fails takes no slot. Each garment drapes as it does alone, and
+    its timings are its own meshing, build and checks and its share of the frames' wall time."""
+    from d2gc.sim.solver import for_resolution, prepare_garment, run_side_by_side
 
-        with DEVICE_WORK:  # no launch of these may fall into another thread's graph capture
-            prepared.queries = BodyQueries(body.vertices, body.triangles, options.sim.device)
-            prepared.initials = [prepared.queries.signed_distance(g.positions() * 0.01) for _, g, _ in garments]
-            prepared.batch = prepare_batch([g for _, g, _ in garments], body,
-                                           [held_vertices(patterns[k], g) for k, g, _ in garments], options.sim)
-    except ImportError as exc:
-        diag = make("drape-simulator-missing", f"the cloth simulator cannot be loaded ({exc})", Location(),
-                    missing=str(exc))
-        for k, g, t_mesh in garments:
-            results[k] = DrapeResult(False, "simulator-missing", [diag], g, timings={"meshing_s": t_mesh})
-        prepared.garments = []
-    prepared.build_s = time.perf_counter() - t0
-    return prepared
+    sim = options.sim
+    done_early: list[tuple[int, DrapeResult]] = []  # jobs that ended before simulating
+    draping: list[_Draping] = []  # by run index
+    queries_of: dict[int, object] = {}  # id(body) -> its BodyQueries
+
+    def garment_runs():
+        for k, job in enumerate(jobs):
+            outcome = job.meshing(options.resolution_cm)
+            if outcome.garment is None:
+                done_early.append((k, DrapeResult(False, outcome.reason, list(outcome.failures),
+                                                  timings={"meshing_s": outcome.seconds})))
+                continue
+            garment = outcome.garment
+            try:
+                with DEVICE_WORK:  # no launch of these may fall into another thread's graph capture
+                    queries = queries_of.get(id(job.body))
+                    if queries is None:
+                        from d2gc.sim.queries import BodyQueries
+
+                        queries = queries_of[id(job.body)] = BodyQueries(job.body.vertices, job.body.triangles,
+                                                                         sim.device)
+                    initial = queries.signed_distance(garment.positions() * 0.01)
+                    run = prepare_garment(garment, job.body, held_vertices(job.pattern, garment),
+                                          for_resolution(sim, garment.resolution_cm))
+            except ImportError as exc:
+                diag = make("drape-simulator-missing", f"the cloth simulator cannot be loaded ({exc})", Location(),
+                            missing=str(exc))
+                done_early.append((k, DrapeResult(False, "simulator-missing", [diag], garment,
+                                                  timings={"meshing_s": outcome.seconds})))
+                continue
+            draping.append(_Draping(k, garment, job.body, queries, initial, outcome.seconds))
+            yield run
+
+    for index, run in run_side_by_side(garment_runs(), slots, progress):
+        yield from _drain(done_early)
+        d = draping[index]
+        timings = {"meshing_s": d.meshing_s, **run.timings}
+        result = _judge(d.garment, run, d.body, d.queries, d.initial, options, timings)
+        timings["total_s"] = d.meshing_s + sum(run.timings.values()) + timings["checks_s"]
+        yield d.job, result
+    yield from _drain(done_early)
 
 
-def finish_drapes(prepared: PreparedDrapes, progress: Callable[[int, int], None] | None = None) -> list[DrapeResult]:
-    """The frames, checks and maps of a prepared batch: :func:`drape_batch`'s results."""
-    results = list(prepared.results)
-    if not prepared.garments:
-        return results
-    t0 = time.perf_counter() - prepared.build_s
-    runs = run_batch(prepared.batch, progress)
-    batch_wall = time.perf_counter() - t0
-    shared = len(prepared.garments)
-    for (k, garment, t_mesh), initial, run in zip(prepared.garments, prepared.initials, runs):
-        timings = {"meshing_s": t_mesh}
-        timings.update(run.timings)  # the garment's own build and its share of the frames
-        if shared > 1:
-            timings.update(batch_size=float(shared), batch_wall_s=batch_wall)
-        results[k] = _judge(garment, run, prepared.body, prepared.queries, initial, prepared.options, timings)
-        timings["total_s"] = t_mesh + batch_wall / shared + timings["checks_s"]
-    return results
+def _drain(items: list) -> Iterator:
+    while items:
+        yield items.pop(0)
 
 
 def _judge(garment: GarmentMesh, run: SimRun, body: BodyMesh, queries, initial: np.ndarray,

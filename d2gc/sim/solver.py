@@ -451,7 +451,7 @@ def _moving_fraction(before: np.ndarray, now: np.ndarray, frames_between: int, o
 #: launched for a batch being prepared (the body's queries, the models): a capture records whatever
 #: its stream runs meanwhile, and Warp's current stream is the device's, shared by all threads, so no
 #: other thread may launch then (a caller may prepare the next batch in a thread while one steps).
-#: Re-entrant: ``prepare_drapes`` holds it around ``prepare_batch``, which takes it too. On the H100
+#: Re-entrant: ``drape_side_by_side`` holds it around ``prepare_garment``, which takes it too. On the H100
 #: (session 8) a run preparing ahead died ("Warp error: unknown stream", then a segmentation fault)
 #: when the body queries were launched outside the lock.
 DEVICE_WORK = threading.RLock()
@@ -631,6 +631,7 @@ def prepare_garment(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts
     device, before any frame (``opts`` with the fields "by resolution" filled in)."""
     t0 = time.perf_counter()
     newton, wp = _import_newton()
+    wp.init()
     with DEVICE_WORK, wp.ScopedDevice(opts.device):
         model = _build(newton, wp, garment, body, opts)
         solver = SOLVERS[opts.solver](newton, model, opts, garment.seam_pairs)
@@ -667,8 +668,6 @@ def prepare_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Sequen
                   opts: SimOptions) -> PreparedBatch:
     """The garments of :func:`simulate_batch`, each prepared (:func:`prepare_garment`): so that a
     caller can build the next batch while one steps."""
-    _, wp = _import_newton()
-    wp.init()
     opts = for_resolution(opts, garments[0].resolution_cm)
     runs = [prepare_garment(g, body, held, opts) for g, held in zip(garments, helds, strict=True)]
     return PreparedBatch(list(garments), body, runs, opts)

@@ -185,14 +185,14 @@ def test_a_pattern_the_mesher_gives_up_on_comes_back_as_a_diagnostic_without_sim
     assert result.diagnostics[0].ctx["panel"] == "skirt_front"
 
 
-def test_preparing_a_batch_keeps_other_threads_from_launching(skirt_pattern, body, monkeypatch):
-    # a batch prepared in a thread while another steps must not launch into that one's CUDA
-    # graph capture (Warp's stream is the device's): everything it launches, the body queries
-    # included, runs under DEVICE_WORK; prepare_batch takes the lock again inside (re-entrant)
+def test_preparing_a_garment_keeps_other_threads_from_launching(skirt_pattern, body, monkeypatch):
+    # a garment prepared while another thread steps must not launch into that one's CUDA graph
+    # capture (Warp's stream is the device's): everything it launches, the body queries included,
+    # runs under DEVICE_WORK; prepare_garment takes the lock again inside (re-entrant)
     import threading
 
     import d2gc.sim.queries as queries
-    from d2gc.sim.drape import prepare_drapes
+    from d2gc.sim.drape import drape_batch
     from d2gc.sim.solver import DEVICE_WORK
 
     seen = {}
@@ -205,9 +205,10 @@ def test_preparing_a_batch_keeps_other_threads_from_launching(skirt_pattern, bod
             raise ImportError("stopped by the test")
 
     monkeypatch.setattr(queries, "BodyQueries", Probe)
-    prepared = prepare_drapes([skirt_pattern], body, OPTIONS)
+    (result,) = drape_batch([skirt_pattern], body, OPTIONS)
     assert seen == {"other_got_it": False}
-    assert prepared.results[0].reason == "simulator-missing"
+    assert result.reason == "simulator-missing" and result.run is None
+    assert [d.code for d in result.diagnostics] == ["drape-simulator-missing"]
     assert DEVICE_WORK.acquire(blocking=False)  # released again
     DEVICE_WORK.release()
 
@@ -245,3 +246,25 @@ def test_sewing_frames_can_take_their_own_substep_count(skirt_pattern, body):
     assert np.isfinite(fewer.positions).all()
     assert not np.array_equal(base.positions, fewer.positions)  # the sewing frames ran 2 substeps, not 6
     assert np.abs(base.positions - fewer.positions).max() < 0.05
+
+
+def test_draping_side_by_side_refills_a_slot_as_a_garment_ends(skirt_pattern, shirt_pattern, body):
+    # one slot for three jobs: the bow tie's pattern errors come back without taking it, the skirt
+    # and then the shirt drape in it, each as it does alone (a few frames only)
+    from d2gc.compiler.ir import Edge, Panel, Pattern
+    from d2gc.sim.drape import DrapeJob, drape_side_by_side
+
+    few = DrapeOptions(COARSE_CM, SimOptions(max_frames=4))
+    bow = Pattern("bow", (Panel("bow", ((0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)),
+                                (Edge(0, 1), Edge(1, 2), Edge(2, 3), Edge(3, 0))),), ())
+    jobs = [DrapeJob(skirt_pattern, body), DrapeJob(bow, body), DrapeJob(shirt_pattern, body)]
+    got = list(drape_side_by_side(jobs, few, slots=1))
+    assert sorted(k for k, _ in got) == [0, 1, 2]
+    results = dict(got)
+    assert results[1].reason == "pattern" and results[1].run is None
+    assert [k for k, _ in got].index(0) < [k for k, _ in got].index(2)  # one slot: the skirt first
+    for k, pattern in ((0, skirt_pattern), (2, shirt_pattern)):
+        alone = drape(pattern, body, few)
+        assert results[k].run.frames == alone.run.frames == 4
+        assert np.array_equal(results[k].run.positions, alone.run.positions)
+        assert results[k].timings["steps_s"] > 0.0 and "batch_size" not in results[k].timings
