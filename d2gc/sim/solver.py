@@ -677,10 +677,12 @@ def run_side_by_side(runs: Iterable[_GarmentRun], slots: int,
                      progress: Callable[[int, int], None] | None = None) -> Iterator[tuple[int, SimRun]]:
     """Drapes the garments ``runs`` yields, at most ``slots`` at a time, taking the next one as a
     slot frees up (``runs`` may build each only when it is asked for); yields (its index in
-    ``runs``, its SimRun) as each ends. A round launches one frame of every garment in a slot
-    (on CUDA each runs on its own stream, so they run side by side) and then waits for each in
-    turn; a garment's ``steps_s`` is its share of the rounds it was in (their wall time divided
-    among the garments in them). ``progress(rounds, max_frames)`` after every round."""
+    ``runs``, its SimRun) as each ends. On CUDA each garment runs on its own stream: a round
+    waits for each garment's frame in turn, looks at it and at once launches the garment's next
+    one, so the GPU runs the others' frames meanwhile, and the frames launched last run while
+    the caller deals with the garments that ended and this builds the next ones. A garment's
+    ``steps_s`` is its share of the rounds it was in (their wall time divided among the
+    garments in them). ``progress(rounds, max_frames)`` after every round."""
     source = enumerate(runs)
     live: dict[int, _GarmentRun] = {}
     rounds = 0
@@ -688,15 +690,21 @@ def run_side_by_side(runs: Iterable[_GarmentRun], slots: int,
         for k, run in itertools.islice(source, max(0, slots - len(live))):
             if run.opts.max_frames <= 0:
                 yield k, run.result(run.unfinished(timed_out=False))
-            else:
-                live[k] = run
+                continue
+            with DEVICE_WORK:
+                run.launch()
+            live[k] = run
         if not live:
             return
         t = time.perf_counter()
-        with DEVICE_WORK:  # every garment's frame is launched before any is waited for
-            for run in live.values():
-                run.launch()
-        ended = [(k, outcome) for k, outcome in ((k, run.outcome()) for k, run in live.items()) if outcome]
+        ended = []
+        for k, run in live.items():
+            outcome = run.outcome()
+            if outcome is not None:
+                ended.append((k, outcome))
+            else:
+                with DEVICE_WORK:
+                    run.launch()
         share = (time.perf_counter() - t) / len(live)
         for run in live.values():
             run.charge(share)
