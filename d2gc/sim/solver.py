@@ -469,6 +469,8 @@ class _Stepper:
         self.held, self.held_y, self.opts = held, held_y, opts
         is_cuda = wp.get_device(opts.device).is_cuda
         self.stream = wp.Stream(opts.device) if is_cuda else None
+        # where the positions come back to the host: page-locked, so the copy runs on the stream
+        self.host_q = wp.empty(model.particle_count, dtype=wp.vec3, device="cpu", pinned=True) if is_cuda else None
         self.on_cuda = opts.cuda_graph and is_cuda
         self.graphs: dict[tuple[bool, int], object] = {}
 
@@ -516,9 +518,13 @@ class _Stepper:
 
     def positions(self) -> np.ndarray:
         """Every particle's position once the launched frames have run."""
-        if self.stream is not None:  # Warp copies to the host on the CUDA default stream, not this one
-            self.wp.synchronize_stream(self.stream)
-        return self.s0.particle_q.numpy().copy()
+        if self.stream is None:
+            return self.s0.particle_q.numpy().copy()
+        # copied on the garment's stream, after its frames: array.numpy() copies on the CUDA
+        # default stream, which would wait for the other garments' frames too
+        self.wp.copy(self.host_q, self.s0.particle_q, stream=self.stream)
+        self.wp.synchronize_stream(self.stream)
+        return self.host_q.numpy().copy()
 
 
 def substeps_for(resolution_cm: float) -> int:
