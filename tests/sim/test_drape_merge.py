@@ -1,0 +1,41 @@
+"""bench/drape_merge.py's summary: SSR, failures and the throughput per garment."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+BENCH = Path(__file__).resolve().parents[2] / "bench"
+sys.path.insert(0, str(BENCH))
+
+import drape_merge  # noqa: E402
+
+
+def _rows(path: Path, rows: list[dict]) -> Path:
+    path.write_text("".join(json.dumps(r) + "\n" for r in rows))
+    return path
+
+
+def _row(case: str, elapsed: float, success: bool = True, **extra) -> dict:
+    return {"case": case, "success": success, "reason": None if success else "slid-off",
+            "reasons": [] if success else ["slid-off"], "wall_s": 1.0, "elapsed_s": elapsed, **extra}
+
+
+def test_garments_side_by_side_count_from_the_first_end_to_the_last(tmp_path, capsys):
+    # four garments in two slots end at 10, 12, 20 and 26 s: three ended in the 16 s after the first
+    rows = [_row("a", 10.0, slots=2, first_batch=True), _row("b", 12.0, slots=2, first_batch=True),
+            _row("c", 20.0, slots=2), _row("d", 26.0, False, slots=2)]
+    summary = drape_merge.merge(tmp_path / "out", [_rows(tmp_path / "rows.jsonl", rows)])
+    assert summary["throughput_s_per_garment"] == 16.0 / 3
+    assert (summary["cases"], summary["succeeded"]) == (4, 3)
+    assert summary["failures"] == {"d": ["slid-off"]}
+    assert "after the warm-up" in capsys.readouterr().out
+
+
+def test_batches_count_from_the_end_of_the_first_batch(tmp_path):
+    # without slots the garments of a batch end together: the first batch's end is the warm-up
+    rows = [_row("a", 10.0, first_batch=True), _row("b", 10.0, first_batch=True),
+            _row("c", 18.0), _row("d", 18.0)]
+    summary = drape_merge.merge(tmp_path / "out", [_rows(tmp_path / "rows.jsonl", rows)])
+    assert summary["throughput_s_per_garment"] == 4.0
