@@ -160,7 +160,7 @@ def _build(newton, wp, garment: GarmentMesh, body: BodyMesh, opts: SimOptions):
     builder = newton.ModelBuilder(up_axis=newton.Axis.Y, gravity=(0.0, -9.81, 0.0))
     shape_cfg = newton.ModelBuilder.ShapeConfig(mu=opts.friction, ke=opts.contact_ke, kd=opts.contact_kd,
                                                 margin=opts.body_gap, has_shape_collision=False)
-    body_mesh = newton.Mesh(body.vertices.astype(np.float32), body.triangles.flatten().astype(np.int32))
+    body_mesh = _body_collider(newton, body)
     # newton's builder keeps everything as Python lists (a few hundred thousand of them for a
     # garment at 1 cm); the cyclic garbage collector scanning them took half the build time
     with _gc_paused():
@@ -181,6 +181,23 @@ def _build(newton, wp, garment: GarmentMesh, body: BodyMesh, opts: SimOptions):
     model.soft_contact_kd = opts.contact_kd
     model.soft_contact_mu = opts.friction
     return model
+
+
+#: newton meshes of the bodies draped on lately: id(body) -> (body, mesh). The garments of a run
+#: share their body's mesh, and newton keeps a mesh's device copy and its BVH once per device
+#: (built for the first model, 0.05 s a garment at 1 cm); the body itself is kept so that its
+#: id cannot be reused by another.
+_BODY_COLLIDERS: dict[int, tuple[BodyMesh, object]] = {}
+
+
+def _body_collider(newton, body: BodyMesh):
+    kept = _BODY_COLLIDERS.get(id(body))
+    if kept is None or kept[0] is not body:
+        while len(_BODY_COLLIDERS) >= 4:
+            _BODY_COLLIDERS.pop(next(iter(_BODY_COLLIDERS)))
+        mesh = newton.Mesh(body.vertices.astype(np.float32), body.triangles.flatten().astype(np.int32))
+        kept = _BODY_COLLIDERS[id(body)] = (body, mesh)
+    return kept[1]
 
 
 @contextlib.contextmanager

@@ -193,3 +193,19 @@ def test_colouring_separates_what_each_vertex_solve_reads(newton_wp, garment, bo
         assert not clash.any() and groups >= 6
     else:
         assert clash.any() and groups <= 5
+
+
+def test_the_garments_on_one_body_share_its_collider(newton_wp, skirt_pattern, shirt_pattern, body):
+    """newton keeps a mesh's device copy and BVH once per device: the models of the garments on
+    one body point at the same one (built once), another body gets its own."""
+    from dataclasses import replace as _replace
+
+    from d2gc.sim.mesh import mesh_pattern
+
+    newton, wp = newton_wp
+    opts = S.for_resolution(S.SimOptions(), 4.0)
+    a, b = (S._build(newton, wp, mesh_pattern(p, 4.0), body, opts) for p in (skirt_pattern, shirt_pattern))
+    assert a.shape_source_ptr.numpy()[0] == b.shape_source_ptr.numpy()[0]
+    other = _replace(body, vertices=body.vertices.copy())
+    c = S._build(newton, wp, mesh_pattern(skirt_pattern, 4.0), other, opts)
+    assert c.shape_source_ptr.numpy()[0] != a.shape_source_ptr.numpy()[0]
