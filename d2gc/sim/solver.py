@@ -584,8 +584,8 @@ def simulate_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Seque
     same time (one garment at 1 cm is too small to fill it). A garment drapes exactly as it does
     alone, whatever else is in its batch; it settles, explodes or runs out of frames on its own,
     and from then on no more of its frames run. The frames go on until every garment has ended;
-    ``opts.timeout_s`` bounds the whole batch. The timings are the batch's (``batch_size`` says
-    how many shared them).
+    ``opts.timeout_s`` bounds each garment's build and frames. A garment's timings are its own
+    build and its share of the frames' wall time (:func:`run_side_by_side`).
 
     Why not one model for the batch, the garments standing apart: far from the origin float32
     positions are coarse (0.5 um at 4 m against 0.1 um within 1.7 m) and VBD's small corrections
