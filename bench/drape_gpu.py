@@ -180,7 +180,7 @@ def main() -> int:
                "frames": result.run.frames if result.run else 0, **result.timings,
                "reasons": list(result.checks.reasons) if result.checks else [result.reason],
                "measures": result.checks.measures if result.checks else {},
-               "elapsed_s": time.perf_counter() - t_run, "slots": args.batch}
+               "elapsed_s": time.perf_counter() - t_run, "slots": args.batch, "overrides": args.set}
         if k < args.batch and args.batch > 1:
             row["first_batch"] = True  # started with the first slots: shared the kernel compilation
         emit(row)
