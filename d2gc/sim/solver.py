@@ -192,7 +192,7 @@ _BODY_COLLIDERS: dict[int, tuple[BodyMesh, object]] = {}
 
 def _body_collider(newton, body: BodyMesh):
     kept = _BODY_COLLIDERS.get(id(body))
-    if kept is None or kept[0] is not body:
+    if kept is None:
         while len(_BODY_COLLIDERS) >= 4:
             _BODY_COLLIDERS.pop(next(iter(_BODY_COLLIDERS)))
         mesh = newton.Mesh(body.vertices.astype(np.float32), body.triangles.flatten().astype(np.int32))
@@ -671,20 +671,12 @@ def prepare_garment(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts
 class PreparedBatch:
     """A batch built and ready for its first frame (:func:`prepare_batch`); :func:`run_batch` runs it once."""
 
-    garments: Sequence[GarmentMesh]
-    body: BodyMesh
     runs: list[_GarmentRun]
     opts: SimOptions  # with the fields "by resolution" filled in
 
     @property
     def count(self) -> int:
-        return len(self.garments)
-
-
-def frames_alike_from(opts: SimOptions) -> int:
-    """The first frame from which every frame is alike: gravity on, no holds, seams at zero rest
-    length. No new CUDA graph is captured from then on."""
-    return max(opts.sew_frames, opts.hold_frames, opts.seam_ramp_frames + 1)
+        return len(self.runs)
 
 
 def prepare_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Sequence[np.ndarray],
@@ -693,7 +685,7 @@ def prepare_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Sequen
     caller can build the next batch while one steps."""
     opts = for_resolution(opts, garments[0].resolution_cm)
     runs = [prepare_garment(g, body, held, opts) for g, held in zip(garments, helds, strict=True)]
-    return PreparedBatch(list(garments), body, runs, opts)
+    return PreparedBatch(runs, opts)
 
 
 def run_side_by_side(runs: Iterable[_GarmentRun], slots: int,
@@ -743,5 +735,5 @@ def run_batch(batch: PreparedBatch, progress: Callable[[int, int], None] | None 
     (see :func:`simulate_batch`); each garment's ``opts.timeout_s`` counts its build and frames."""
     _, wp = _import_newton()
     with wp.ScopedDevice(batch.opts.device):
-        ended = dict(run_side_by_side(batch.runs, len(batch.runs), progress))
+        ended = dict(run_side_by_side(batch.runs, batch.count, progress))
     return [ended[k] for k in range(batch.count)]
