@@ -1,6 +1,6 @@
 """How long one frame takes for a garment alone and for N garments side by side.
 
-    python bench/drape_rounds.py [--device cuda] [--count 16] [--resolution 1.0] [--repeat 10]
+    python bench/drape_rounds.py [--device cuda] [--count 16] [--resolution 1.0] [--repeat 10] [--set F=V]...
 
 Builds the first ``--count`` cases of the benchmark's spread order on mean_all.obj (each in a
 model of its own, as ``drape_side_by_side`` does), runs one frame of each so that its CUDA graph
@@ -9,6 +9,7 @@ side by side (launched on their own streams, then waited for), and reading every
 positions back. "host" is the time the launches take to return, "wall" the time until the
 device has run them. Every frame is a regular one (gravity on, no holds, seams at rest length),
 so this measures the steady state that most of a drape's frames are, not any outcome.
+``--set FIELD=VALUE`` overrides a SimOptions field (as in drape_gpu.py), to time a setting.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ import argparse
 import json
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -50,12 +52,18 @@ def main() -> int:
     ap.add_argument("--count", type=int, default=16)
     ap.add_argument("--resolution", type=float, default=1.0)
     ap.add_argument("--repeat", type=int, default=10)
+    ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                    help="override a SimOptions field (repeatable), e.g. --set iterations=5")
     args = ap.parse_args()
 
     _, wp = S._import_newton()
     wp.init()
     body = read_body_mesh(SHARED / "garmentcode" / "bodies" / "mean_all.obj")
     regular = S.SimOptions(device=args.device, settle_fraction=0.0, sew_frames=0, hold_frames=0, seam_ramp_frames=0)
+    try:
+        regular = replace(regular, **S.parse_sim_overrides(args.set))
+    except ValueError as exc:
+        raise SystemExit(f"--set: {exc}") from None
     opts = S.for_resolution(regular, args.resolution)
     none = np.zeros(0, dtype=int)
     garments = [mesh_pattern(read_pattern_file(str(case / "specification.json"))[0], args.resolution)
@@ -73,7 +81,7 @@ def main() -> int:
     side = timed(wp, lambda: [stepper.frame(False, opts.substeps) for stepper in steppers], args.repeat)
     reads = timed(wp, lambda: [stepper.positions() for stepper in steppers], args.repeat)
     vertices = [g.vertex_count for g in garments]
-    row = {"device": wp.get_device(args.device).name, "resolution_cm": args.resolution,
+    row = {"device": wp.get_device(args.device).name, "resolution_cm": args.resolution, "overrides": args.set,
            "substeps": opts.substeps, "graphs": all(s.graphs.get((False, opts.substeps)) is not None for s in steppers),
            "vertices": vertices, "alone_host_ms": 1e3 * alone[0], "alone_wall_ms": 1e3 * alone[1],
            "alone_us_per_vertex": 1e6 * alone[1] / vertices[0],
