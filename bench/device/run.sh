@@ -1,0 +1,101 @@
+#!/bin/bash
+# The drape benchmark on the GPU machine (the second call after bench/device/kit.sh's first):
+#
+#   bash bench/device/run.sh "STEP ARG..." ["STEP ARG..." ...]
+#
+# Installs Warp, newton and shapely into /tmp/site ($SITE) once per machine and unpacks the corpus and the
+# bodies beside the repo, then runs each quoted step in turn:
+#   "cases TAG FILE [drape_gpu.py options]"  drape the cases FILE lists (one per line), 16 slots
+#   "more SECONDS TAG [options]"             drape the cases not yet draped, in spread order, for
+#                                            at most SECONDS: cases with a row in any rows file of
+#                                            this machine, in .device/w2/rows-*.jsonl (carried) or
+#                                            in the files $EXCLUDE names (a glob in the repo) are left out
+#   "det CASE [options]"                     drape CASE alone twice, each in a fresh process, and
+#                                            print how far apart the two meshes end
+#   "rounds [options]"                       bench/drape_rounds.py: a frame alone, 16 side by side
+# Each step's log and rows come back under $OUT (TAG.log, rows-TAG.jsonl; at most 8 files come back).
+set -u
+export PYTHONUNBUFFERED=1
+repo=$(pwd)
+kit=$repo/.device/w2
+site=${SITE:-/tmp/site}
+common=(--device "${DEVICE:-cuda}" --bodies /tmp/bodies --set timeout_s=400 --mesh-workers 8)
+
+install_site() {
+  if [ -f "$site"/.ok ]; then return; fi
+  mkdir -p "$site"
+  cat /tmp/parts/warp.part00 "$kit/warp.part01" > /tmp/warp.tar.xz
+  echo "$(cat "$kit/warp.sha")  /tmp/warp.tar.xz" | sha256sum -c --quiet - || { echo "call 1 missing: start again"; exit 3; }
+  xz -d -T8 < /tmp/warp.tar.xz | tar -x -C "$site" || return 1
+  xz -d -c "$kit/warp-clang.so.xz" > "$site"/warp/bin/warp-clang.so || return 1
+  python3 -m pip install -q --no-index --no-deps --no-compile --no-cache-dir --target "$site" \
+    /tmp/parts/*.whl "$kit"/*.whl || return 1
+  touch "$site"/.ok
+}
+
+unpack_shared() {
+  mkdir -p /tmp/bodies && tar -xJf "$kit/shared.tar.xz" -C "$repo/.." && cp "$repo/../shared/bodies/"*.obj /tmp/bodies/
+}
+
+excluded() {
+  local f
+  for f in /tmp/runs/*/rows.jsonl "$kit"/rows-*.jsonl ${EXCLUDE:+$repo/$EXCLUDE}; do
+    [ -s "$f" ] && printf -- '--exclude-rows\n%s\n' "$f"
+  done
+}
+
+step_cases() {
+  local tag=$1 file=$2; shift 2
+  local args=() c
+  for c in $(cat "$file"); do args+=(--cases "$c"); done
+  python3 bench/drape_gpu.py "${common[@]}" --batch 16 "${args[@]}" "$@" --out "/tmp/runs/$tag" > "$OUT/$tag.log" 2>&1
+  cp "/tmp/runs/$tag/rows.jsonl" "$OUT/rows-$tag.jsonl"
+  tail -16 "$OUT/$tag.log"
+}
+
+step_more() {
+  local secs=$1 tag=$2; shift 2
+  local skip
+  mapfile -t skip < <(excluded)
+  mkdir -p "/tmp/runs/$tag"
+  timeout "$secs" python3 bench/drape_gpu.py "${common[@]}" --batch 16 --spread "${skip[@]}" "$@" \
+    --out "/tmp/runs/$tag" > "$OUT/$tag.log" 2>&1
+  cp "/tmp/runs/$tag/rows.jsonl" "$OUT/rows-$tag.jsonl"
+  tail -2 "$OUT/$tag.log"
+}
+
+step_det() {
+  local case=$1 k; shift
+  for k in 1 2; do
+    python3 bench/drape_gpu.py "${common[@]}" --cases "$case" "$@" --out "/tmp/det$k" | tail -1
+  done
+  python3 - "/tmp/det1/cases/$case/drape.obj" "/tmp/det2/cases/$case/drape.obj" <<'PY'
+import sys
+import numpy as np
+def vertices(path):
+    return np.array([[float(t) for t in line.split()[1:4]] for line in open(path) if line.startswith("v ")])
+a, b = (vertices(p) for p in sys.argv[1:3])
+d = np.linalg.norm(a - b, axis=1) if a.shape == b.shape else None
+print("det: vertices", len(a), "max distance", None if d is None else f"{d.max():.5f}",
+      "median", None if d is None else f"{np.median(d):.6f}", "(units of the OBJ)")
+PY
+}
+
+step_rounds() {
+  python3 bench/drape_rounds.py --device "${DEVICE:-cuda}" --count 16 --repeat 10 "$@" 2>> "$OUT/rounds.err" | tail -1 | tee -a "$OUT/rounds.jsonl"
+}
+
+nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader
+t0=$(date +%s)
+install_site && unpack_shared || exit 3
+export PYTHONPATH="$site"
+echo "ready after $(( $(date +%s) - t0 )) s"
+(nvidia-smi dmon -s u -d 5 > "$OUT/dmon.txt" 2>&1 &)
+for spec in "$@"; do
+  read -r -a words <<< "$spec"
+  case ${words[0]} in
+    cases|more|det|rounds) "step_${words[0]}" "${words[@]:1}" ;;
+    *) echo "unknown step: ${words[0]}"; exit 2 ;;
+  esac
+  echo "== ${words[0]} done at $(( $(date +%s) - t0 )) s"
+done
