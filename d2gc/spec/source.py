@@ -312,6 +312,8 @@ def _load_yaml(text: str, path: str | None, is_json: bool) -> tuple[Document | N
     except yaml.MarkedYAMLError as exc:
         if is_json:  # valid JSON that PyYAML cannot compose: fall back to the JSON parser
             return _load_json_plain(text, path)
+        if _LIBYAML_DEPTH_LIMIT in (exc.problem or ""):
+            return None, [_too_deep_at(exc.problem_mark, path)]
         return None, [_yaml_syntax(exc, text, path)]
     except yaml.YAMLError as exc:
         return None, [make("yaml-syntax", str(exc).splitlines()[0], Location(file=path))]
@@ -332,6 +334,18 @@ def _load_yaml(text: str, path: str | None, is_json: bool) -> tuple[Document | N
         return None, [make("yaml-syntax", f"cannot read a number: {exc}", Location(file=path))]
     doc = Document(path, text, data, MappingProxyType(builder.value_spans), MappingProxyType(builder.key_spans))
     return doc, builder.diagnostics
+
+
+#: libyaml (bundled with PyYAML 6.0.5 and later) stops at 1,000 nested flow collections with a
+#: scanner error of this text; the pure-Python parser hits Python's recursion limit instead. Both
+#: are the same input problem as MAX_DEPTH, so both get input-too-deep.
+_LIBYAML_DEPTH_LIMIT = "exceeded maximum nesting depth"
+
+
+def _too_deep_at(mark, path: str | None) -> Diagnostic:
+    where = (Location(path, mark.line + 1, mark.column + 1, mark.line + 1, mark.column + 2)
+             if mark is not None else Location(file=path))
+    return make("input-too-deep", f"the document nests deeper than {MAX_DEPTH} levels", where, max=MAX_DEPTH)
 
 
 def _yaml_syntax(exc: yaml.MarkedYAMLError, text: str, path: str | None) -> Diagnostic:

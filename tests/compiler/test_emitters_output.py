@@ -101,7 +101,11 @@ def test_dxf_curves_are_exact():
             start, end = panel.vertices[edge.start], panel.vertices[edge.end]
             if entity.dxftype() == "SPLINE":
                 controls = [tuple(p)[:2] for p in entity.control_points]
-                assert controls == pytest.approx(list(geometry.bezier_controls(start, end, edge.curvature)))
+                exact = list(geometry.bezier_controls(start, end, edge.curvature))
+                assert len(controls) == len(exact)
+                # flat: pytest.approx compares no nested sequences (pytest 9.2 refuses them)
+                assert [c for point in controls for c in point] == pytest.approx(
+                    [c for point in exact for c in point])
                 degree = len(controls) - 1
                 assert entity.dxf.degree == degree and list(entity.knots) == [0.0] * (degree + 1) + [1.0] * (degree + 1)
             if entity.dxftype() == "ARC":
