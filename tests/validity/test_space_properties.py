@@ -268,7 +268,7 @@ def _naming_cases():
         yield pytest.param(path, marks=marks, id=path.name)
 
 
-@pytest.mark.parametrize("path", _naming_cases())
+@pytest.mark.parametrize("path", list(_naming_cases()))
 def test_regressions_name_their_parameters(checked_library, path):
     # strict for a file with a `# gap:` line: when the gap is closed this fails, and the line goes
     check_named(*_replayed(path))
