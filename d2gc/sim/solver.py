@@ -112,6 +112,11 @@ class SimOptions:
     # GPU run can compare them (docs/drape.md, session 8)
     vbd_tile_solve: bool = True
     vbd_fast_math: bool = True
+    # VBD's contact sums in a fixed order (newton's run-to-run deterministic mode: per-particle
+    # gathers instead of atomic additions), so that the same input drapes to the same positions on
+    # a GPU, run after run. Off, a GPU adds them in whatever order its threads finish: one garment
+    # draped twice ended up to 1.6 cm apart (H200, session 10). CPU kernels run in a fixed order.
+    deterministic: bool = True
 
 
 def parse_sim_overrides(items: list[str]) -> dict:
@@ -409,6 +414,8 @@ def _vbd(newton, model, opts: SimOptions, seam_pairs: np.ndarray):
                                       particle_topological_contact_filter_threshold=1,
                                       particle_enable_tile_solve=opts.vbd_tile_solve,
                                       enable_fast_math=opts.vbd_fast_math,
+                                      deterministic=(wp.DeterministicMode.RUN_TO_RUN if opts.deterministic
+                                                     else wp.DeterministicMode.NOT_GUARANTEED),
                                       collision_frequency_type=schedule if opts.self_contact else None)
     if opts.self_contact:
         solver.trimesh_collision_detector.set_collision_filter_list(

@@ -36,9 +36,12 @@ def shape():
     if not any((fb.cache_dir() / "anny").rglob("*.safetensors")):
         pytest.skip(f"anny's cache under {fb.cache_dir() / 'anny'} is empty: fit a body once to build it")
     fit = fb.cached_fit(_mean_all_yaml())
-    if fit is not None:
-        return fit.parameters["phenotypes"], fit.parameters["local_changes"]
-    return {k: 0.5 for k in ("gender", "age", "muscle", "weight", "height", "proportions")}, {}
+    if fit is None:
+        # the claims are the fitted mean_all's: anny's neutral shape turns its measured arm line
+        # 10.7 degrees for 12 of the bones (session 10), outside the 1 degree asserted below
+        pytest.skip(f"no cached fit of mean_all under {fb.cache_dir()}: run the slow fit test once "
+                    "(python -m pytest -m slow tests/sim/test_fitted_body_fit.py)")
+    return fit.parameters["phenotypes"], fit.parameters["local_changes"]
 
 
 @pytest.fixture(scope="module")
