@@ -301,8 +301,7 @@ def _json_syntax(text: str, path: str | None) -> Diagnostic | None:
     except json.JSONDecodeError as exc:
         return make("json-syntax", exc.msg, Location(path, exc.lineno, exc.colno, exc.lineno, exc.colno + 1))
     except RecursionError:
-        return make("input-too-deep", f"the document nests deeper than {MAX_DEPTH} levels",
-                    Location(file=path), max=MAX_DEPTH)
+        return _too_deep_at(None, path)
     return None
 
 
@@ -318,8 +317,7 @@ def _load_yaml(text: str, path: str | None, is_json: bool) -> tuple[Document | N
     except yaml.YAMLError as exc:
         return None, [make("yaml-syntax", str(exc).splitlines()[0], Location(file=path))]
     except RecursionError:
-        return None, [make("input-too-deep", f"the document nests deeper than {MAX_DEPTH} levels",
-                           Location(file=path), max=MAX_DEPTH)]
+        return None, [_too_deep_at(None, path)]
     if node is None:
         return None, [make("file-empty", "the document is empty", Location(file=path))]
     builder = _Builder(path, is_json)
@@ -336,13 +334,14 @@ def _load_yaml(text: str, path: str | None, is_json: bool) -> tuple[Document | N
     return doc, builder.diagnostics
 
 
-#: libyaml (bundled with PyYAML 6.0.5 and later) stops at 1,000 nested flow collections with a
-#: scanner error of this text; the pure-Python parser hits Python's recursion limit instead. Both
-#: are the same input problem as MAX_DEPTH, so both get input-too-deep.
+#: libyaml (as bundled with PyYAML 6.0.5) stops deeply nested flow collections (about 1,000
+#: levels) with a scanner error of this text, where older releases and the pure-Python parser hit
+#: Python's recursion limit: the same input problem as MAX_DEPTH, so both get input-too-deep.
 _LIBYAML_DEPTH_LIMIT = "exceeded maximum nesting depth"
 
 
 def _too_deep_at(mark, path: str | None) -> Diagnostic:
+    """input-too-deep, at the parser's mark where it has one."""
     where = (Location(path, mark.line + 1, mark.column + 1, mark.line + 1, mark.column + 2)
              if mark is not None else Location(file=path))
     return make("input-too-deep", f"the document nests deeper than {MAX_DEPTH} levels", where, max=MAX_DEPTH)
