@@ -74,11 +74,11 @@ def main() -> int:
         run.outcome()
     steppers = [run.stepper for run in runs]
 
-    def frame_of(stepper):
-        return lambda: stepper.frame(False, opts.substeps)
+    def frames(of):
+        return lambda: [stepper.frame(False, opts.substeps) for stepper in of]
 
-    alone = timed(wp, frame_of(steppers[0]), args.repeat)
-    side = timed(wp, lambda: [stepper.frame(False, opts.substeps) for stepper in steppers], args.repeat)
+    alone = timed(wp, frames(steppers[:1]), args.repeat)
+    side = timed(wp, frames(steppers), args.repeat)
     reads = timed(wp, lambda: [stepper.positions() for stepper in steppers], args.repeat)
     vertices = [g.vertex_count for g in garments]
     row = {"device": wp.get_device(args.device).name, "resolution_cm": args.resolution, "overrides": args.set,

@@ -71,10 +71,11 @@ step_det() {
   done
   python3 - "/tmp/det1/cases/$case/drape.obj" "/tmp/det2/cases/$case/drape.obj" <<'PY'
 import sys
+from pathlib import Path
 import numpy as np
-def vertices(path):
-    return np.array([[float(t) for t in line.split()[1:4]] for line in open(path) if line.startswith("v ")])
-a, b = (vertices(p) for p in sys.argv[1:3])
+sys.path.insert(0, "bench")
+from edge_stretch import obj_vertices
+a, b = (obj_vertices(Path(p)) for p in sys.argv[1:3])
 d = np.linalg.norm(a - b, axis=1) if a.shape == b.shape else None
 print("det: vertices", len(a), "max distance", None if d is None else f"{d.max():.5f}",
       "median", None if d is None else f"{np.median(d):.6f}", "(units of the OBJ)")
