@@ -13,6 +13,9 @@
 #   "det CASE [options]"                     drape CASE alone twice, each in a fresh process, and
 #                                            print how far apart the two meshes end
 #   "rounds [options]"                       bench/drape_rounds.py: a frame alone, 16 side by side
+#   "kcache"                                 pack Warp's kernel cache into $OUT/kcache.tar.xz
+#                                            (when under 15 MB): carried back in .device/w3/, a fresh
+#                                            machine loads it and skips the first compilation (~90 s)
 # Each step's log and rows come back under $OUT (TAG.log, rows-TAG.jsonl; at most 8 files come back).
 set -u
 export PYTHONUNBUFFERED=1
@@ -86,16 +89,35 @@ step_rounds() {
   python3 bench/drape_rounds.py --device "${DEVICE:-cuda}" --count 16 --repeat 10 "$@" 2>> "$OUT/rounds.err" | tail -1 | tee -a "$OUT/rounds.jsonl"
 }
 
+step_kcache() {
+  tar -C "$HOME/.cache" -cf - warp | xz -T8 -6 > "$OUT/kcache.tar.xz"
+  local size
+  size=$(stat -c %s "$OUT/kcache.tar.xz")
+  echo "kernel cache: $(du -sh "$HOME/.cache/warp" | cut -f1) unpacked, $size bytes as xz"
+  [ "$size" -lt 15000000 ] || { rm -f "$OUT/kcache.tar.xz"; echo "kernel cache too large to come back"; }
+}
+
+load_kcache() {
+  local pack
+  for pack in "$repo/.device/w3/kcache.tar.xz" "$kit/kcache.tar.xz"; do
+    if [ -f "$pack" ] && [ ! -f "$HOME/.cache/.kcache-loaded" ]; then
+      mkdir -p "$HOME/.cache" && xz -d -c "$pack" | tar -x -C "$HOME/.cache" && touch "$HOME/.cache/.kcache-loaded"
+      echo "kernel cache loaded from $pack"
+    fi
+  done
+}
+
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader
 t0=$(date +%s)
 install_site && unpack_shared || exit 3
+load_kcache
 export PYTHONPATH="$site"
 echo "ready after $(( $(date +%s) - t0 )) s"
 (nvidia-smi dmon -s u -d 5 > "$OUT/dmon.txt" 2>&1 &)
 for spec in "$@"; do
   read -r -a words <<< "$spec"
   case ${words[0]} in
-    cases|more|det|rounds) "step_${words[0]}" "${words[@]:1}" ;;
+    cases|more|det|rounds|kcache) "step_${words[0]}" "${words[@]:1}" ;;
     *) echo "unknown step: ${words[0]}"; exit 2 ;;
   esac
   echo "== ${words[0]} done at $(( $(date +%s) - t0 )) s"

@@ -652,7 +652,11 @@ class _GarmentRun:
         self.timings["first_frame_s" if self.frame == 1 else "steps_s"] += seconds
 
     def result(self, ended: tuple) -> SimRun:
+        """The garment's SimRun; it has ended, so its narrow phase is free for the next garment."""
         x, frames, settled, timed_out, exploded, moving = ended
+        if self.stepper.pipeline is not None:
+            _release_narrow_phase(self.model, self.stepper.pipeline)
+            self.stepper.pipeline = None
         return SimRun(x, frames, settled, timed_out, exploded, float(moving), dict(self.timings), self.opts.device)
 
 
@@ -665,13 +669,42 @@ def prepare_garment(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts
     with DEVICE_WORK, wp.ScopedDevice(opts.device):
         model = _build(newton, wp, garment, body, opts)
         solver = SOLVERS[opts.solver](newton, model, opts, garment.seam_pairs)
-        pipeline = newton.CollisionPipeline(model, soft_contact_gap=opts.body_gap)
+        pipeline = _collision_pipeline(newton, model, opts)
         held = np.asarray(held, dtype=int)
         held_ids = wp.array(held.astype(np.int32), dtype=wp.int32)
         held_y = wp.array((garment.positions()[held, 1] * CM).astype(np.float32), dtype=wp.float32)
         stepper = _Stepper(wp, model, solver, pipeline, pipeline.contacts(), held_ids, held_y, opts)
         wp.synchronize_device()
         return _GarmentRun(garment, model, stepper, opts, time.perf_counter() - t0)
+
+
+#: Narrow phases free for the next garment's collision pipeline, by (device, shape count). A
+#: garment's model holds one shape, the body, and no shape pair, so its narrow phase never finds a
+#: pair; newton nonetheless generates and loads its rigid-contact kernels for each pipeline it
+#: constructs (0.057 s of a 7,000-vertex garment's 0.2 s build on CPU). A garment takes one from
+#: here when it is built and gives it back when it has ended: one narrow phase serves one live
+#: garment at a time, since collide() writes the shapes' bounds into its buffers (and a CUDA
+#: graph replays them), so garments side by side never share one.
+_FREE_NARROW_PHASES: dict[tuple[str, int], list] = {}
+
+
+def _collision_pipeline(newton, model, opts: SimOptions):
+    """The body collision pipeline of a garment's model, on a narrow phase from the free list where
+    the model has no shape pair (else, or when none is free, newton builds one)."""
+    key = (str(model.device), model.shape_count)
+    free = _FREE_NARROW_PHASES.setdefault(key, [])
+    pairs = getattr(model, "shape_contact_pairs", None)
+    if free and (pairs is None or len(pairs) == 0):
+        return newton.CollisionPipeline(model, soft_contact_gap=opts.body_gap,
+                                        broad_phase=newton.geometry.BroadPhaseExplicit(), narrow_phase=free.pop())
+    return newton.CollisionPipeline(model, soft_contact_gap=opts.body_gap)
+
+
+def _release_narrow_phase(model, pipeline) -> None:
+    """Gives an ended garment's narrow phase back to the free list (models without shape pairs only)."""
+    pairs = getattr(model, "shape_contact_pairs", None)
+    if pairs is None or len(pairs) == 0:
+        _FREE_NARROW_PHASES.setdefault((str(model.device), model.shape_count), []).append(pipeline.narrow_phase)
 
 
 @dataclass

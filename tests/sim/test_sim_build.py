@@ -209,3 +209,23 @@ def test_the_garments_on_one_body_share_its_collider(newton_wp, skirt_pattern, s
     other = _replace(body, vertices=body.vertices.copy())
     c = S._build(newton, wp, mesh_pattern(skirt_pattern, 4.0), other, opts)
     assert c.shape_source_ptr.numpy()[0] != a.shape_source_ptr.numpy()[0]
+
+
+def test_an_ended_garments_narrow_phase_serves_the_next_garment_and_never_two_at_once(skirt_pattern, shirt_pattern,
+                                                                                      body):
+    """newton generates a narrow phase's kernels anew for each pipeline; a garment's model has no
+    shape pair, so the next garment takes over an ended one's narrow phase, while garments built
+    side by side each get their own (collide writes the body's bounds into it)."""
+    from d2gc.sim.mesh import mesh_pattern
+
+    S._FREE_NARROW_PHASES.clear()
+    a, b = mesh_pattern(skirt_pattern, 4.0), mesh_pattern(shirt_pattern, 4.0)
+    none = np.zeros(0, dtype=int)
+    first, second = (S.prepare_garment(g, body, none, S.SimOptions()) for g in (a, b))
+    used = first.stepper.pipeline.narrow_phase
+    assert second.stepper.pipeline.narrow_phase is not used
+    first.result(first.unfinished(timed_out=False))
+    assert first.stepper.pipeline is None
+    third = S.prepare_garment(a, body, none, S.SimOptions())
+    assert third.stepper.pipeline.narrow_phase is used
+    assert third.stepper.pipeline.soft_contact_pair_count == a.vertex_count
