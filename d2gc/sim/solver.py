@@ -113,10 +113,12 @@ class SimOptions:
     vbd_tile_solve: bool = True
     vbd_fast_math: bool = True
     # VBD's contact sums in a fixed order (newton's run-to-run deterministic mode: per-particle
-    # gathers instead of atomic additions), so that the same input drapes to the same positions on
-    # a GPU, run after run. Off, a GPU adds them in whatever order its threads finish: one garment
-    # draped twice ended up to 1.6 cm apart (H200, session 10). CPU kernels run in a fixed order.
-    deterministic: bool = True
+    # gathers instead of atomic additions). Off by default: on CUDA its sorts allocate scratch memory
+    # while a frame's graph is captured, the capture fails and every frame runs eagerly, 17x slower
+    # (H200, session 11: 914 ms against 53 ms for a 16,737-vertex frame). CPU kernels run in a fixed
+    # order either way (the same input drapes to the same bits); on a GPU without it one garment
+    # draped twice ended up to 1.6 cm apart (H200, session 10).
+    deterministic: bool = False
 
 
 def parse_sim_overrides(items: list[str]) -> dict:

@@ -248,17 +248,18 @@ def test_sewing_frames_can_take_their_own_substep_count(skirt_pattern, body):
     assert np.abs(base.positions - fewer.positions).max() < 0.05
 
 
-def test_deterministic_contact_sums_are_the_default_and_change_no_physics(skirt_pattern, body):
+def test_deterministic_contact_sums_are_an_option_off_by_default_and_change_no_physics(skirt_pattern, body):
     # newton's run-to-run mode gathers the contact forces per particle instead of adding them with
-    # atomics (for the GPU's sake); on CPU either way drapes the same cloth, up to float rounding
+    # atomics; it is off by default (on CUDA it defeats the frames' graph capture); on CPU either
+    # way drapes the same cloth, up to float rounding
     from d2gc.sim.mesh import mesh_pattern
     from d2gc.sim.solver import simulate
 
-    assert SimOptions().deterministic
+    assert not SimOptions().deterministic
     garment = mesh_pattern(skirt_pattern, COARSE_CM)
     none = np.zeros(0, dtype=int)
-    gathered = simulate(garment, body, none, SimOptions(max_frames=3))
-    atomic = simulate(garment, body, none, SimOptions(max_frames=3, deterministic=False))
+    gathered = simulate(garment, body, none, SimOptions(max_frames=3, deterministic=True))
+    atomic = simulate(garment, body, none, SimOptions(max_frames=3))
     assert np.isfinite(atomic.positions).all()
     assert np.abs(gathered.positions - atomic.positions).max() < 1e-3
 
