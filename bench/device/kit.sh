@@ -35,5 +35,8 @@ cp "$bodies"/*.obj .device/kit/pack/shared/bodies/
 cp "$shared/garmentcode/bodies/mean_all.obj" .device/kit/pack/shared/garmentcode/bodies/
 cp -r "$shared/corpus" .device/kit/pack/shared/
 tar -C .device/kit/pack -cJf .device/w2/shared.tar.xz shared
+# Warp's kernel cache from an earlier machine (run.sh's "kcache" step; save its $OUT/kcache.tar.xz
+# as .device/kcache.tar.xz): a fresh machine loads it instead of compiling for about 90 s
+[ ! -f .device/kcache.tar.xz ] || cp .device/kcache.tar.xz .device/w2/
 rm -rf .device/kit
 du -sh .device/w1 .device/w2

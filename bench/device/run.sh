@@ -60,6 +60,9 @@ step_more() {
   local secs=$1 tag=$2; shift 2
   local skip
   mapfile -t skip < <(excluded)
+  # said at once, so that a run that leaves out fewer cases than meant can be stopped early
+  # (session 11's first "more" ran without EXCLUDE and re-draped 136 cases already measured)
+  echo "more $tag: leaving out the cases of $(( ${#skip[@]} / 2 )) rows files: ${skip[*]//--exclude-rows/}"
   mkdir -p "/tmp/runs/$tag"
   timeout "$secs" python3 bench/drape_gpu.py "${common[@]}" --batch 16 --spread "${skip[@]}" "$@" \
     --out "/tmp/runs/$tag" > "$OUT/$tag.log" 2>&1

@@ -103,9 +103,13 @@ class SimOptions:
     # triangles alone, 4 colours instead of 7 at 1 cm, and VBD runs passes over the whole model
     # per colour (docs/drape.md); the weak bending terms then see a Jacobi neighbour now and then
     color_bending: bool = False
-    # cloth self-contact detection per substep: "pre_post" (before and after VBD's initial guess,
-    # newton's default) or "pre" (before only)
-    self_contact_detection: str = "pre_post"
+    # cloth self-contact detection per substep: "pre" (before VBD's initial guess only),
+    # "pre_post" (before and after it, newton's default) or "" (by the substep count:
+    # self_contact_detection_for). Measured (H200, session 11): at 1 cm "pre" takes a round of 16
+    # garments' frames from 285 to 197 ms and drapes 79 of 80 corpus cases (the 32 of them draped
+    # before with "pre_post" succeed both ways, with as many crossing edges); at 4 cm (6 substeps)
+    # it leaves 3.8 % of the CI shirt's seam pairs open, "pre_post" none
+    self_contact_detection: str = ""
     cuda_graph: bool = True  # replay each frame as a CUDA graph where Warp can capture it
     # newton's VBD on CUDA only (both ignored on CPU): its tiled elasticity solve and kernels built
     # with fast math (approximate division and square root), newton's defaults; options so that a
@@ -119,6 +123,13 @@ class SimOptions:
     # order either way (the same input drapes to the same bits); on a GPU without it one garment
     # draped twice ended up to 1.6 cm apart (H200, session 10).
     deterministic: bool = False
+    # strain limiting (Provot 1995): after each substep, cloth edges longer than (1 + strain_limit)
+    # times their rest length are pulled back to it, strain_limit_passes Jacobi passes; 0: off.
+    # Why: a soft membrane solved by a few Gauss-Seidel iterations stretches far more than the fabric
+    # would (skirts whose waists end 15-28 % longer slide over the hips, docs/drape.md), and a
+    # stiffer membrane made tops slide off the shoulders instead
+    strain_limit: float = 0.0
+    strain_limit_passes: int = 2
 
 
 def parse_sim_overrides(items: list[str]) -> dict:
@@ -402,12 +413,13 @@ def _vbd(newton, model, opts: SimOptions, seam_pairs: np.ndarray):
     if opts.self_contact:
         filters = contact_filters(model.particle_count, model.tri_indices.numpy(), model.edge_indices.numpy(),
                                   seam_pairs, opts.contact_filter_rings, opts.seam_contact_filter)
-    if opts.self_contact_detection not in SELF_CONTACT_DETECTION:
-        raise ValueError(f"self_contact_detection must be one of {', '.join(SELF_CONTACT_DETECTION)}, "
-                         f"not {opts.self_contact_detection!r}")
+    detection = opts.self_contact_detection or self_contact_detection_for(opts.substeps)
+    if detection not in SELF_CONTACT_DETECTION:
+        raise ValueError(f"self_contact_detection must be one of {', '.join(SELF_CONTACT_DETECTION)} or '' "
+                         f"(by the substep count), not {opts.self_contact_detection!r}")
     base = newton.solvers.SolverBase
     schedule = {base.CollisionSlot.SOFT_SELF_CONTACT:
-                getattr(base.CollisionFrequencyType, SELF_CONTACT_DETECTION[opts.self_contact_detection])}
+                getattr(base.CollisionFrequencyType, SELF_CONTACT_DETECTION[detection])}
     # the filters are handed to the detector below, so newton is asked to build none (threshold 1)
     solver = newton.solvers.SolverVBD(model, iterations=opts.iterations, friction_epsilon=opts.friction_epsilon,
                                       particle_enable_self_contact=opts.self_contact,
@@ -453,6 +465,69 @@ def _kernels(wp):
     return hold_height, damp
 
 
+def _strain_kernels(wp):
+    """The two kernels of a strain-limiting pass: each over-stretched edge asks for a correction of
+    its two ends (half the excess each), then each vertex moves by the mean of what its edges asked
+    (Jacobi with constraint averaging: stable whatever a vertex's valence) and its velocity follows."""
+    @wp.kernel
+    def ask(q: wp.array(dtype=wp.vec3), edges: wp.array(dtype=wp.vec2i), longest: wp.array(dtype=wp.float32),
+            delta: wp.array(dtype=wp.vec3), count: wp.array(dtype=wp.float32)):
+        e = wp.tid()
+        i = edges[e][0]
+        j = edges[e][1]
+        d = q[j] - q[i]
+        length = wp.length(d)
+        if length > longest[e]:
+            c = d * (0.5 * (length - longest[e]) / length)
+            wp.atomic_add(delta, i, c)
+            wp.atomic_add(delta, j, -c)
+            wp.atomic_add(count, i, 1.0)
+            wp.atomic_add(count, j, 1.0)
+
+    @wp.kernel
+    def move(q: wp.array(dtype=wp.vec3), qd: wp.array(dtype=wp.vec3), delta: wp.array(dtype=wp.vec3),
+             count: wp.array(dtype=wp.float32), inv_dt: float):
+        i = wp.tid()
+        n = count[i]
+        if n > 0.0:
+            dx = delta[i] / n
+            q[i] = q[i] + dx
+            qd[i] = qd[i] + dx * inv_dt
+            delta[i] = wp.vec3(0.0, 0.0, 0.0)
+            count[i] = 0.0
+
+    return ask, move
+
+
+def cloth_edges(triangles: np.ndarray) -> np.ndarray:
+    """The unique edges (i < j) of a triangle mesh, sorted."""
+    pairs = np.sort(np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]]), axis=1)
+    return np.unique(pairs, axis=0)
+
+
+class _StrainLimit:
+    """A garment's strain limit on the device: its edges, their longest allowed lengths (rest length
+    times 1 + limit; the rest shape is the flat panel, as the triangles'), and the scratch buffers."""
+
+    def __init__(self, wp, garment: GarmentMesh, opts: SimOptions):
+        x = garment.positions() * CM
+        edges = cloth_edges(garment.triangles())
+        longest = np.linalg.norm(x[edges[:, 1]] - x[edges[:, 0]], axis=1) * (1.0 + opts.strain_limit)
+        self.wp, self.passes = wp, opts.strain_limit_passes
+        self.edges = wp.array(edges.astype(np.int32), dtype=wp.vec2i)
+        self.longest = wp.array(longest.astype(np.float32), dtype=wp.float32)
+        self.delta = wp.zeros(len(x), dtype=wp.vec3)
+        self.count = wp.zeros(len(x), dtype=wp.float32)
+
+    def apply(self, state, dt: float) -> None:
+        ask, move = _strain_kernels(self.wp)
+        for _ in range(self.passes):
+            self.wp.launch(ask, dim=self.edges.shape[0],
+                           inputs=[state.particle_q, self.edges, self.longest, self.delta, self.count])
+            self.wp.launch(move, dim=self.delta.shape[0],
+                           inputs=[state.particle_q, state.particle_qd, self.delta, self.count, 1.0 / dt])
+
+
 def _gravity(model, on: bool):
     model.set_gravity((0.0, -9.81 if on else 0.0, 0.0))  # every world's
 
@@ -489,8 +564,10 @@ class _Stepper:
     capture one (one graph per kind of frame: with or without the height holds, and per substep
     count), else eagerly."""
 
-    def __init__(self, wp, model, solver, pipeline, contacts, held, held_y, opts: SimOptions):
+    def __init__(self, wp, model, solver, pipeline, contacts, held, held_y, opts: SimOptions,
+                 strain_limit: _StrainLimit | None = None):
         self.wp, self.model, self.solver, self.pipeline, self.contacts = wp, model, solver, pipeline, contacts
+        self.strain_limit = strain_limit
         self.s0, self.s1, self.control = model.state(), model.state(), model.control()
         self.held, self.held_y, self.opts = held, held_y, opts
         is_cuda = wp.get_device(opts.device).is_cuda
@@ -514,6 +591,8 @@ class _Stepper:
             self.pipeline.collide(self.s0, self.contacts)
             self.solver.step(self.s0, self.s1, self.control, self.contacts, dt)
             self.s0, self.s1 = self.s1, self.s0
+            if self.strain_limit is not None:
+                self.strain_limit.apply(self.s0, dt)
             if holding and self.held.shape[0]:
                 wp.launch(hold_height, dim=self.held.shape[0],
                           inputs=[self.s0.particle_q, self.s0.particle_qd, self.held, self.held_y])
@@ -574,10 +653,18 @@ def seam_ke_for(resolution_cm: float) -> float:
     return coarse + (fine - coarse) * min(1.0, max(0.0, share))
 
 
+def self_contact_detection_for(substeps: int) -> str:
+    """The default self-contact schedule: once per substep ("pre") from 18 substeps a frame (1 cm
+    and finer), where a substep moves the cloth little and one detection costs a third of a frame
+    (session 11, H200); twice ("pre_post") with fewer, longer substeps, where once left seams open."""
+    return "pre" if substeps >= 18 else "pre_post"
+
+
 def for_resolution(opts: SimOptions, resolution_cm: float) -> SimOptions:
-    """``opts`` with the fields left at 0 ("by the mesh's resolution") filled in for this one."""
-    return replace(opts, substeps=opts.substeps or substeps_for(resolution_cm),
-                   seam_ke=opts.seam_ke or seam_ke_for(resolution_cm))
+    """``opts`` with the fields left at 0 or "" ("by the mesh's resolution") filled in for this one."""
+    substeps = opts.substeps or substeps_for(resolution_cm)
+    return replace(opts, substeps=substeps, seam_ke=opts.seam_ke or seam_ke_for(resolution_cm),
+                   self_contact_detection=opts.self_contact_detection or self_contact_detection_for(substeps))
 
 
 def simulate(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts: SimOptions,
@@ -675,7 +762,8 @@ def prepare_garment(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts
         held = np.asarray(held, dtype=int)
         held_ids = wp.array(held.astype(np.int32), dtype=wp.int32)
         held_y = wp.array((garment.positions()[held, 1] * CM).astype(np.float32), dtype=wp.float32)
-        stepper = _Stepper(wp, model, solver, pipeline, pipeline.contacts(), held_ids, held_y, opts)
+        limit = _StrainLimit(wp, garment, opts) if opts.strain_limit > 0.0 and opts.strain_limit_passes > 0 else None
+        stepper = _Stepper(wp, model, solver, pipeline, pipeline.contacts(), held_ids, held_y, opts, limit)
         wp.synchronize_device()
         return _GarmentRun(garment, model, stepper, opts, time.perf_counter() - t0)
 

@@ -229,3 +229,13 @@ def test_an_ended_garments_narrow_phase_serves_the_next_garment_and_never_two_at
     third = S.prepare_garment(a, body, none, S.SimOptions())
     assert third.stepper.pipeline.narrow_phase is used
     assert third.stepper.pipeline.soft_contact_pair_count == a.vertex_count
+
+
+def test_self_contact_is_detected_once_per_substep_at_1cm_and_twice_on_coarse_meshes():
+    """At 1 cm (18 substeps) one detection per substep drapes as well as two, a third of a frame
+    faster (GPU, session 11); at 4 cm (6 substeps) once left the CI shirt's seams open."""
+    assert S.for_resolution(S.SimOptions(), 1.0).self_contact_detection == "pre"
+    assert S.for_resolution(S.SimOptions(), 4.0).self_contact_detection == "pre_post"
+    assert S.for_resolution(S.SimOptions(), 1.5).self_contact_detection == "pre_post"  # 12 substeps: not measured
+    chosen = S.SimOptions(self_contact_detection="pre_post")
+    assert S.for_resolution(chosen, 1.0).self_contact_detection == "pre_post"
