@@ -124,11 +124,12 @@ class SimOptions:
     # draped twice ended up to 1.6 cm apart (H200, session 10).
     deterministic: bool = False
     # strain limiting (Provot 1995): after each substep, cloth edges longer than (1 + strain_limit)
-    # times their rest length are pulled back to it, strain_limit_passes Jacobi passes; 0: off.
-    # Why: a soft membrane solved by a few Gauss-Seidel iterations stretches far more than the fabric
-    # would (skirts whose waists end 15-28 % longer slide over the hips, docs/drape.md), and a
-    # stiffer membrane made tops slide off the shoulders instead
-    strain_limit: float = 0.0
+    # times their rest length are pulled back to it, strain_limit_passes Jacobi passes; 0: off;
+    # None: by the substep count (strain_limit_for). Why: a soft membrane solved by a few
+    # Gauss-Seidel iterations stretches far more than the fabric would (skirts whose waists end
+    # 15-28 % longer slide over the hips, docs/drape.md), and a stiffer membrane made tops slide
+    # off the shoulders instead
+    strain_limit: float | None = None
     strain_limit_passes: int = 2
 
 
@@ -465,6 +466,7 @@ def _kernels(wp):
     return hold_height, damp
 
 
+@functools.lru_cache(maxsize=None)
 def _strain_kernels(wp):
     """The two kernels of a strain-limiting pass: each over-stretched edge asks for a correction of
     its two ends (half the excess each), then each vertex moves by the mean of what its edges asked
@@ -653,18 +655,34 @@ def seam_ke_for(resolution_cm: float) -> float:
     return coarse + (fine - coarse) * min(1.0, max(0.0, share))
 
 
+#: From this many substeps a frame (1 cm and finer) the fine-mesh settings apply: the corpus at
+#: 1 cm is where they were measured, and on the CI's 4 cm meshes (6 substeps) each left 2-4 % of
+#: the shirt's seam pairs open that the coarse settings close
+FINE_SUBSTEPS = 18
+
+
 def self_contact_detection_for(substeps: int) -> str:
-    """The default self-contact schedule: once per substep ("pre") from 18 substeps a frame (1 cm
-    and finer), where a substep moves the cloth little and one detection costs a third of a frame
-    (session 11, H200); twice ("pre_post") with fewer, longer substeps, where once left seams open."""
-    return "pre" if substeps >= 18 else "pre_post"
+    """The default self-contact schedule: once per substep ("pre") on fine meshes, where a substep
+    moves the cloth little and one detection costs a third of a frame (session 11, H200); twice
+    ("pre_post") with fewer, longer substeps, where once left 3.8 % of the shirt's seams open."""
+    return "pre" if substeps >= FINE_SUBSTEPS else "pre_post"
+
+
+def strain_limit_for(substeps: int) -> float:
+    """The default strain limit: 10 % on fine meshes, where VBD's under-converged membrane let the
+    waists of skirts stretch 15-28 % and slide (random/dev_1051 at 1 cm on CPU: slid 10.4 cm
+    without, within 1.4 cm with it; the tops dev_1032 and dev_1212 drape as without); none on
+    coarse meshes, which converge (the 4 cm skirt holds) and where it kept 2.3 % of the CI shirt's
+    seam pairs from closing."""
+    return 0.1 if substeps >= FINE_SUBSTEPS else 0.0
 
 
 def for_resolution(opts: SimOptions, resolution_cm: float) -> SimOptions:
     """``opts`` with the fields left at 0 or "" ("by the mesh's resolution") filled in for this one."""
     substeps = opts.substeps or substeps_for(resolution_cm)
     return replace(opts, substeps=substeps, seam_ke=opts.seam_ke or seam_ke_for(resolution_cm),
-                   self_contact_detection=opts.self_contact_detection or self_contact_detection_for(substeps))
+                   self_contact_detection=opts.self_contact_detection or self_contact_detection_for(substeps),
+                   strain_limit=strain_limit_for(substeps) if opts.strain_limit is None else opts.strain_limit)
 
 
 def simulate(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts: SimOptions,
@@ -762,7 +780,8 @@ def prepare_garment(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts
         held = np.asarray(held, dtype=int)
         held_ids = wp.array(held.astype(np.int32), dtype=wp.int32)
         held_y = wp.array((garment.positions()[held, 1] * CM).astype(np.float32), dtype=wp.float32)
-        limit = _StrainLimit(wp, garment, opts) if opts.strain_limit > 0.0 and opts.strain_limit_passes > 0 else None
+        limited = (opts.strain_limit or 0.0) > 0.0 and opts.strain_limit_passes > 0
+        limit = _StrainLimit(wp, garment, opts) if limited else None
         stepper = _Stepper(wp, model, solver, pipeline, pipeline.contacts(), held_ids, held_y, opts, limit)
         wp.synchronize_device()
         return _GarmentRun(garment, model, stepper, opts, time.perf_counter() - t0)

@@ -56,5 +56,37 @@ def test_a_stretched_square_is_pulled_back_to_the_limit_and_its_velocities_follo
     assert np.abs(state.particle_qd.numpy()).max() * dt < 1e-6
 
 
-def test_the_limit_is_off_by_default():
-    assert S.SimOptions().strain_limit == 0.0
+def test_the_limit_holds_fine_meshes_only_unless_chosen():
+    """10 % at 1 cm (18 substeps), where the skirts' waists stretched; off at 4 cm, where it kept
+    the CI shirt's seams from closing."""
+    assert S.SimOptions().strain_limit is None
+    assert S.for_resolution(S.SimOptions(), 1.0).strain_limit == 0.1
+    assert S.for_resolution(S.SimOptions(), 4.0).strain_limit == 0.0
+    assert S.for_resolution(S.SimOptions(strain_limit=0.05), 4.0).strain_limit == 0.05
+    assert S.for_resolution(S.SimOptions(strain_limit=0.0), 1.0).strain_limit == 0.0
+
+
+def test_a_garment_with_a_limit_gets_its_edges_and_stretches_less(wp, skirt_pattern, body_obj_path):
+    """The 4 cm skirt over its 60 held frames: without a limit its most stretched edge ends 26 %
+    longer than at rest; with 10 % (two Jacobi passes a substep, which a chain of stretched edges
+    does not fully satisfy) about 16 %."""
+    from d2gc.sim.bodymesh import read_body_mesh
+    from d2gc.sim.mesh import mesh_pattern
+
+    garment = mesh_pattern(skirt_pattern, 4.0)
+    body = read_body_mesh(body_obj_path)
+    none = np.zeros(0, dtype=int)
+    limited, free = (S.for_resolution(S.SimOptions(strain_limit=k, max_frames=60), 4.0) for k in (0.1, 0.0))
+    edges = S.cloth_edges(garment.triangles())
+    assert S.prepare_garment(garment, body, none, limited).stepper.strain_limit.edges.shape[0] == len(edges)
+    assert S.prepare_garment(garment, body, none, free).stepper.strain_limit is None
+    rest = garment.positions() * S.CM
+    rest_lengths = np.linalg.norm(rest[edges[:, 1]] - rest[edges[:, 0]], axis=1)
+
+    def most_stretched(opts):
+        x = S.simulate(garment, body, none, opts).positions
+        assert np.isfinite(x).all()
+        return (np.linalg.norm(x[edges[:, 1]] - x[edges[:, 0]], axis=1) / rest_lengths).max()
+
+    with_limit, without = most_stretched(limited), most_stretched(free)
+    assert without > 1.2 and with_limit < 1.18 and with_limit < without - 0.05
