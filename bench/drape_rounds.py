@@ -82,7 +82,7 @@ def main() -> int:
     reads = timed(wp, lambda: [stepper.positions() for stepper in steppers], args.repeat)
     vertices = [g.vertex_count for g in garments]
     row = {"device": wp.get_device(args.device).name, "resolution_cm": args.resolution, "overrides": args.set,
-           "substeps": opts.substeps, "graphs": all(s.graphs.get((False, opts.substeps)) is not None for s in steppers),
+           "substeps": opts.substeps, "graphs": all(s.graphs.get((False, opts.substeps, True)) is not None for s in steppers),
            "vertices": vertices, "alone_host_ms": 1e3 * alone[0], "alone_wall_ms": 1e3 * alone[1],
            "alone_us_per_vertex": 1e6 * alone[1] / vertices[0],
            "side_by_side_host_ms": 1e3 * side[0], "side_by_side_wall_ms": 1e3 * side[1],

@@ -74,6 +74,8 @@ class DrapeResult:
                 out["layer_shifts_cm"] = dict(self.garment.layer_shifts_cm)
         if self.run is not None:
             out.update(frames=self.run.frames, settled=self.run.settled, device=self.run.device)
+            if self.run.settings:
+                out["settings"] = dict(self.run.settings)
         if self.checks is not None:
             out["measures"] = {k: (round(v, 6) if isinstance(v, float) else v) for k, v in self.checks.measures.items()}
         if self.body_fit is not None:

@@ -23,7 +23,7 @@ import itertools
 import math
 import threading
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import asdict, dataclass, field, replace
 from typing import Callable, Iterable, Iterator, Sequence
 
 import numpy as np
@@ -123,13 +123,13 @@ class SimOptions:
     # order either way (the same input drapes to the same bits); on a GPU without it one garment
     # draped twice ended up to 1.6 cm apart (H200, session 10).
     deterministic: bool = False
-    # strain limiting (Provot 1995): after each substep, cloth edges longer than (1 + strain_limit)
-    # times their rest length are pulled back to it, strain_limit_passes Jacobi passes; 0: off;
-    # None: by the substep count (strain_limit_for). Why: a soft membrane solved by a few
-    # Gauss-Seidel iterations stretches far more than the fabric would (skirts whose waists end
-    # 15-28 % longer slide over the hips, docs/drape.md), and a stiffer membrane made tops slide
-    # off the shoulders instead
-    strain_limit: float | None = None
+    # strain limiting (Provot 1995): from the first frame with gravity, after each substep, cloth
+    # edges longer than (1 + strain_limit) times their rest length are pulled back to it,
+    # strain_limit_passes Jacobi passes; 0: off (the default). Measured at 1 cm on CPU (session 11,
+    # docs/drape.md): 0.1 holds the waist of random/dev_1051 (it slid 10.4 cm without), but the top
+    # random/dev_1212, which drapes without, falls 25 cm with a seam 25 cm open: a garment that needs
+    # its cloth stretched to close around the body pulls its seams apart instead
+    strain_limit: float = 0.0
     strain_limit_passes: int = 2
 
 
@@ -162,6 +162,8 @@ class SimRun:
     moving_fraction: float
     timings: dict[str, float] = field(default_factory=dict)
     device: str = "cpu"
+    # the SimOptions it ran with, the fields "by resolution" filled in (the report's "settings")
+    settings: dict = field(default_factory=dict)
 
 
 def _import_newton():
@@ -583,7 +585,7 @@ class _Stepper:
         """The context in which this garment's work is launched: its stream (CUDA), or its device."""
         return self.wp.ScopedStream(self.stream) if self.stream is not None else self.wp.ScopedDevice(self.opts.device)
 
-    def _substeps(self, holding: bool, count: int) -> None:
+    def _substeps(self, holding: bool, count: int, limiting: bool) -> None:
         wp = self.wp
         hold_height, damp = _kernels(wp)
         dt = 1.0 / self.opts.fps / count
@@ -593,33 +595,34 @@ class _Stepper:
             self.pipeline.collide(self.s0, self.contacts)
             self.solver.step(self.s0, self.s1, self.control, self.contacts, dt)
             self.s0, self.s1 = self.s1, self.s0
-            if self.strain_limit is not None:
+            if limiting and self.strain_limit is not None:
                 self.strain_limit.apply(self.s0, dt)
             if holding and self.held.shape[0]:
                 wp.launch(hold_height, dim=self.held.shape[0],
                           inputs=[self.s0.particle_q, self.s0.particle_qd, self.held, self.held_y])
             wp.launch(damp, dim=self.model.particle_count, inputs=[self.s0.particle_qd, keep])
 
-    def _graph(self, holding: bool, count: int):
-        key = (holding, count)
+    def _graph(self, holding: bool, count: int, limiting: bool):
+        key = (holding, count, limiting)
         if key not in self.graphs:
             states = (self.s0, self.s1)
             try:
                 with DEVICE_WORK, self.on_stream(), self.wp.ScopedCapture() as capture:
-                    self._substeps(holding, count)
+                    self._substeps(holding, count, limiting)
                 self.graphs[key] = capture.graph
             except Exception:  # a host call inside the solver cannot be captured: run eagerly
                 self.graphs[key] = None
             self.s0, self.s1 = states
         return self.graphs[key]
 
-    def frame(self, holding: bool, count: int) -> None:
-        """Launches the frame on the garment's stream; it runs on while the caller goes on."""
+    def frame(self, holding: bool, count: int, limiting: bool = True) -> None:
+        """Launches the frame on the garment's stream; it runs on while the caller goes on.
+        ``limiting``: with the strain limit, where the garment has one."""
         # graphs replay fixed buffers: an even substep count brings s0 back to where it started
-        graph = self._graph(holding, count) if self.on_cuda and count % 2 == 0 else None
+        graph = self._graph(holding, count, limiting) if self.on_cuda and count % 2 == 0 else None
         with self.on_stream():
             if graph is None:
-                self._substeps(holding, count)
+                self._substeps(holding, count, limiting)
             else:
                 self.wp.capture_launch(graph)
 
@@ -655,9 +658,9 @@ def seam_ke_for(resolution_cm: float) -> float:
     return coarse + (fine - coarse) * min(1.0, max(0.0, share))
 
 
-#: From this many substeps a frame (1 cm and finer) the fine-mesh settings apply: the corpus at
-#: 1 cm is where they were measured, and on the CI's 4 cm meshes (6 substeps) each left 2-4 % of
-#: the shirt's seam pairs open that the coarse settings close
+#: From this many substeps a frame (1 cm and finer) self-contact is detected once per substep: the
+#: corpus at 1 cm is where that was measured, and on the CI's 4 cm meshes (6 substeps) it left
+#: 3.8 % of the shirt's seam pairs open that two detections close
 FINE_SUBSTEPS = 18
 
 
@@ -668,21 +671,11 @@ def self_contact_detection_for(substeps: int) -> str:
     return "pre" if substeps >= FINE_SUBSTEPS else "pre_post"
 
 
-def strain_limit_for(substeps: int) -> float:
-    """The default strain limit: 10 % on fine meshes, where VBD's under-converged membrane let the
-    waists of skirts stretch 15-28 % and slide (random/dev_1051 at 1 cm on CPU: slid 10.4 cm
-    without, within 1.4 cm with it; the tops dev_1032 and dev_1212 drape as without); none on
-    coarse meshes, which converge (the 4 cm skirt holds) and where it kept 2.3 % of the CI shirt's
-    seam pairs from closing."""
-    return 0.1 if substeps >= FINE_SUBSTEPS else 0.0
-
-
 def for_resolution(opts: SimOptions, resolution_cm: float) -> SimOptions:
     """``opts`` with the fields left at 0 or "" ("by the mesh's resolution") filled in for this one."""
     substeps = opts.substeps or substeps_for(resolution_cm)
     return replace(opts, substeps=substeps, seam_ke=opts.seam_ke or seam_ke_for(resolution_cm),
-                   self_contact_detection=opts.self_contact_detection or self_contact_detection_for(substeps),
-                   strain_limit=strain_limit_for(substeps) if opts.strain_limit is None else opts.strain_limit)
+                   self_contact_detection=opts.self_contact_detection or self_contact_detection_for(substeps))
 
 
 def simulate(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts: SimOptions,
@@ -731,7 +724,11 @@ class _GarmentRun:
             if frame <= opts.seam_ramp_frames and model.spring_count:
                 _set_seam_rest(model, self.start_gaps, frame, opts)
         sewing = frame < opts.sew_frames and opts.sew_substeps
-        self.stepper.frame(frame < opts.hold_frames, min(opts.sew_substeps, opts.substeps) if sewing else opts.substeps)
+        # the strain limit from the first frame with gravity: while seams are pulled shut the
+        # cloth may stretch (random/dev_1212, a top, limited while sewn: a seam stayed 22 cm open
+        # and it fell 28 cm; 1 cm, CPU)
+        self.stepper.frame(frame < opts.hold_frames, min(opts.sew_substeps, opts.substeps) if sewing else opts.substeps,
+                           limiting=frame >= opts.sew_frames)
 
     def outcome(self) -> tuple | None:
         """After the launched frame ran: (positions, frames, settled, timed_out, exploded, moving) if
@@ -764,7 +761,8 @@ class _GarmentRun:
         if self.stepper.pipeline is not None:
             _release_narrow_phase(self.model, self.stepper.pipeline)
             self.stepper.pipeline = None
-        return SimRun(x, frames, settled, timed_out, exploded, float(moving), dict(self.timings), self.opts.device)
+        return SimRun(x, frames, settled, timed_out, exploded, float(moving), dict(self.timings), self.opts.device,
+                      asdict(self.opts))
 
 
 def prepare_garment(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts: SimOptions) -> _GarmentRun:
@@ -780,7 +778,7 @@ def prepare_garment(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts
         held = np.asarray(held, dtype=int)
         held_ids = wp.array(held.astype(np.int32), dtype=wp.int32)
         held_y = wp.array((garment.positions()[held, 1] * CM).astype(np.float32), dtype=wp.float32)
-        limited = (opts.strain_limit or 0.0) > 0.0 and opts.strain_limit_passes > 0
+        limited = opts.strain_limit > 0.0 and opts.strain_limit_passes > 0
         limit = _StrainLimit(wp, garment, opts) if limited else None
         stepper = _Stepper(wp, model, solver, pipeline, pipeline.contacts(), held_ids, held_y, opts, limit)
         wp.synchronize_device()

@@ -61,6 +61,10 @@ def test_outputs_are_written(skirt_drape, body, tmp_path):
     assert report["success"] is True and report["failure_reason"] is None
     assert set(report["panels"]) == {"skirt_front", "skirt_back", "wb_front", "wb_back"}
     assert report["vertex_count"] == skirt_drape.garment.vertex_count
+    # the settings it ran with, those chosen by the resolution filled in (4 cm: 6 substeps)
+    settings = report["settings"]
+    assert settings["substeps"] == 6 and settings["self_contact_detection"] == "pre_post"
+    assert settings["strain_limit"] == 0.0 and settings["solver"] == "vbd"
 
 
 @pytest.mark.slow

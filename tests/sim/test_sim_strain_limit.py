@@ -56,14 +56,11 @@ def test_a_stretched_square_is_pulled_back_to_the_limit_and_its_velocities_follo
     assert np.abs(state.particle_qd.numpy()).max() * dt < 1e-6
 
 
-def test_the_limit_holds_fine_meshes_only_unless_chosen():
-    """10 % at 1 cm (18 substeps), where the skirts' waists stretched; off at 4 cm, where it kept
-    the CI shirt's seams from closing."""
-    assert S.SimOptions().strain_limit is None
-    assert S.for_resolution(S.SimOptions(), 1.0).strain_limit == 0.1
-    assert S.for_resolution(S.SimOptions(), 4.0).strain_limit == 0.0
-    assert S.for_resolution(S.SimOptions(strain_limit=0.05), 4.0).strain_limit == 0.05
-    assert S.for_resolution(S.SimOptions(strain_limit=0.0), 1.0).strain_limit == 0.0
+def test_the_limit_is_off_unless_chosen():
+    """Off by default: at 1 cm it held a sliding skirt but made a top that drapes without it fall
+    (random/dev_1212, CPU, session 11)."""
+    assert S.SimOptions().strain_limit == 0.0
+    assert S.for_resolution(S.SimOptions(), 1.0).strain_limit == 0.0
 
 
 def test_a_garment_with_a_limit_gets_its_edges_and_stretches_less(wp, skirt_pattern, body_obj_path):
@@ -90,3 +87,17 @@ def test_a_garment_with_a_limit_gets_its_edges_and_stretches_less(wp, skirt_patt
 
     with_limit, without = most_stretched(limited), most_stretched(free)
     assert without > 1.2 and with_limit < 1.18 and with_limit < without - 0.05
+
+
+def test_the_limit_starts_with_gravity_not_while_the_seams_are_sewn(wp, skirt_pattern, body_obj_path, monkeypatch):
+    """Sewing may stretch the cloth to close a seam (random/dev_1212, limited from frame 0, kept a
+    seam 22 cm open and fell): the limit runs in every substep of the frames after sew_frames."""
+    from d2gc.sim.bodymesh import read_body_mesh
+    from d2gc.sim.mesh import mesh_pattern
+
+    calls = []
+    monkeypatch.setattr(S._StrainLimit, "apply", lambda self, state, dt: calls.append(dt))
+    garment = mesh_pattern(skirt_pattern, 4.0)
+    opts = S.for_resolution(S.SimOptions(strain_limit=0.1, sew_frames=2, hold_frames=3, max_frames=5), 4.0)
+    S.simulate(garment, read_body_mesh(body_obj_path), np.zeros(0, dtype=int), opts)
+    assert len(calls) == 3 * opts.substeps
