@@ -31,6 +31,7 @@ import scipy.sparse as sp
 
 from d2gc.sim.bodymesh import BodyMesh
 from d2gc.sim.mesh import GarmentMesh
+from d2gc.sim.queries import mesh_edges
 
 CM = 0.01
 
@@ -503,19 +504,13 @@ def _strain_kernels(wp):
     return ask, move
 
 
-def cloth_edges(triangles: np.ndarray) -> np.ndarray:
-    """The unique edges (i < j) of a triangle mesh, sorted."""
-    pairs = np.sort(np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]]), axis=1)
-    return np.unique(pairs, axis=0)
-
-
 class _StrainLimit:
     """A garment's strain limit on the device: its edges, their longest allowed lengths (rest length
     times 1 + limit; the rest shape is the flat panel, as the triangles'), and the scratch buffers."""
 
     def __init__(self, wp, garment: GarmentMesh, opts: SimOptions):
         x = garment.positions() * CM
-        edges = cloth_edges(garment.triangles())
+        edges = mesh_edges(garment.triangles())
         longest = np.linalg.norm(x[edges[:, 1]] - x[edges[:, 0]], axis=1) * (1.0 + opts.strain_limit)
         self.wp, self.passes = wp, opts.strain_limit_passes
         self.edges = wp.array(edges.astype(np.int32), dtype=wp.vec2i)
@@ -795,23 +790,30 @@ def prepare_garment(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts
 _FREE_NARROW_PHASES: dict[tuple[str, int], list] = {}
 
 
+def _free_narrow_phases(model) -> list | None:
+    """The free list a model's narrow phase is taken from and given back to; None for a model with
+    shape pairs, whose narrow phase does real work and is not shared."""
+    pairs = getattr(model, "shape_contact_pairs", None)
+    if pairs is not None and len(pairs) > 0:
+        return None
+    return _FREE_NARROW_PHASES.setdefault((str(model.device), model.shape_count), [])
+
+
 def _collision_pipeline(newton, model, opts: SimOptions):
     """The body collision pipeline of a garment's model, on a narrow phase from the free list where
-    the model has no shape pair (else, or when none is free, newton builds one)."""
-    key = (str(model.device), model.shape_count)
-    free = _FREE_NARROW_PHASES.setdefault(key, [])
-    pairs = getattr(model, "shape_contact_pairs", None)
-    if free and (pairs is None or len(pairs) == 0):
+    there is one (else newton builds one)."""
+    free = _free_narrow_phases(model)
+    if free:
         return newton.CollisionPipeline(model, soft_contact_gap=opts.body_gap,
                                         broad_phase=newton.geometry.BroadPhaseExplicit(), narrow_phase=free.pop())
     return newton.CollisionPipeline(model, soft_contact_gap=opts.body_gap)
 
 
 def _release_narrow_phase(model, pipeline) -> None:
-    """Gives an ended garment's narrow phase back to the free list (models without shape pairs only)."""
-    pairs = getattr(model, "shape_contact_pairs", None)
-    if pairs is None or len(pairs) == 0:
-        _FREE_NARROW_PHASES.setdefault((str(model.device), model.shape_count), []).append(pipeline.narrow_phase)
+    """Gives an ended garment's narrow phase back to its free list (models without shape pairs only)."""
+    free = _free_narrow_phases(model)
+    if free is not None:
+        free.append(pipeline.narrow_phase)
 
 
 @dataclass

@@ -12,6 +12,7 @@ pytest.importorskip("warp", reason="strain limiting needs warp-lang (pip install
 pytest.importorskip("newton", reason="strain limiting needs newton (pip install newton==1.8.0)")
 
 from d2gc.sim import solver as S  # noqa: E402
+from d2gc.sim.queries import mesh_edges  # noqa: E402
 
 # a unit square of two triangles (cm), flat: its rest shape
 SQUARE = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]])
@@ -26,12 +27,12 @@ def wp():
 
 
 def edge_lengths(x: np.ndarray) -> np.ndarray:
-    edges = S.cloth_edges(TRIANGLES)
+    edges = mesh_edges(TRIANGLES)
     return np.linalg.norm(x[edges[:, 1]] - x[edges[:, 0]], axis=1)
 
 
-def test_cloth_edges_are_each_edge_once():
-    assert S.cloth_edges(TRIANGLES).tolist() == [[0, 1], [0, 2], [0, 3], [1, 2], [2, 3]]
+def test_the_limited_edges_are_each_edge_once():
+    assert mesh_edges(TRIANGLES).tolist() == [[0, 1], [0, 2], [0, 3], [1, 2], [2, 3]]
 
 
 def test_a_stretched_square_is_pulled_back_to_the_limit_and_its_velocities_follow(wp):
@@ -74,7 +75,7 @@ def test_a_garment_with_a_limit_gets_its_edges_and_stretches_less(wp, skirt_patt
     body = read_body_mesh(body_obj_path)
     none = np.zeros(0, dtype=int)
     limited, free = (S.for_resolution(S.SimOptions(strain_limit=k, max_frames=60), 4.0) for k in (0.1, 0.0))
-    edges = S.cloth_edges(garment.triangles())
+    edges = mesh_edges(garment.triangles())
     assert S.prepare_garment(garment, body, none, limited).stepper.strain_limit.edges.shape[0] == len(edges)
     assert S.prepare_garment(garment, body, none, free).stepper.strain_limit is None
     rest = garment.positions() * S.CM
