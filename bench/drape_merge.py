@@ -1,11 +1,15 @@
 """Merge the rows.jsonl files of parallel drape_gpu.py shards into one summary.
 
-    python bench/drape_merge.py OUT_DIR ROWS.jsonl [ROWS.jsonl ...]
+    python bench/drape_merge.py [--recheck] OUT_DIR ROWS.jsonl [ROWS.jsonl ...]
 
 Writes OUT_DIR/rows.jsonl (all rows, sorted by case) and OUT_DIR/summary.json, and prints
 the SSR, the failures by reason, and median/p95 of each timing. Each shard's first case (its
 first batch, when garments were draped in batches) paid Warp's kernel compilation, so those
-rows are left out of the timing figures.
+rows are left out of the timing figures. A case with rows in several files counts once, by its
+row in the last of them (a re-run); the timings keep every row. ``--recheck`` judges every row
+again by the current checks (``d2gc.sim.checks.decide``) from the measures it carries and the run's
+own outcome (settled, timed out, exploded), so rows of older runs count by today's thresholds; a
+measure a row lacks counts as passing, and the summary says how many rows lacked one.
 """
 
 from __future__ import annotations
@@ -21,14 +25,38 @@ TIMINGS = ("wall_s", "meshing_s", "build_s", "first_frame_s", "steps_s", "checks
 
 
 def main(argv: list[str]) -> int:
+    recheck = "--recheck" in argv
+    argv = [a for a in argv if a != "--recheck"]
     if len(argv) < 2 or argv[0] in ("-h", "--help"):
         print(__doc__)
         return 0 if argv[:1] in (["-h"], ["--help"]) else 2
-    merge(Path(argv[0]), [Path(name) for name in argv[1:]])
+    merge(Path(argv[0]), [Path(name) for name in argv[1:]], recheck=recheck)
     return 0
 
 
-def merge(out: Path, row_files: list[Path], meta: dict | None = None) -> dict:
+def judged_again(row: dict) -> dict:
+    """The row with its success and reasons decided by the current checks from its measures."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+    from d2gc.sim.checks import Thresholds, decide
+    from d2gc.sim.solver import SimRun
+
+    measures = row.get("measures") or {}
+    if not measures:  # it never simulated (meshing failed, unreadable): nothing to judge again
+        return row
+    had = set(row.get("reasons") or [])
+    run = SimRun(np.zeros((0, 3)), row.get("frames", 0), "not-settled" not in had, "timeout" in had,
+                 "explosion" in had, measures.get("moving_fraction", 0.0))
+    result = decide(run, {**{k: 0.0 for k in _MEASURES}, **measures}, Thresholds())
+    return {**row, "success": result.success, "reason": result.reason, "reasons": list(result.reasons),
+            "judged_before": {"success": row["success"], "reasons": sorted(had)}}
+
+
+# the measures decide() reads (a row of an older run may lack one)
+_MEASURES = ("inside_fraction", "placed_inside_fraction", "body_crossing_fraction", "seam_crossing_fraction",
+             "self_crossing_fraction", "median_drop_m", "held_drop_m", "seam_open_fraction")
+
+
+def merge(out: Path, row_files: list[Path], meta: dict | None = None, recheck: bool = False) -> dict:
     """Merge the row files into OUT/rows.jsonl and OUT/summary.json (with ``meta``), print, return it."""
     out.mkdir(parents=True, exist_ok=True)
     rows, steady, spans = [], [], []
@@ -38,11 +66,18 @@ def merge(out: Path, row_files: list[Path], meta: dict | None = None) -> dict:
         first, later = _warm_up_split(shard)
         steady += later
         spans.append(_steady_span(first, later))
-    rows.sort(key=lambda r: r["case"])
+    latest = {r["case"]: r for r in rows}  # files in order: a re-run's row replaces the earlier one
+    repeated = len(rows) - len(latest)
+    rows = sorted(latest.values(), key=lambda r: r["case"])
+    lacking = 0
+    if recheck:
+        lacking = sum(1 for r in rows if r.get("measures") and not set(_MEASURES) <= set(r["measures"]))
+        rows = [judged_again(r) for r in rows]
     ok = [r for r in rows if r["success"]]
     summary = {
         **(meta or {}),
-        "cases": len(rows), "succeeded": len(ok), "ssr": len(ok) / max(len(rows), 1),
+        "cases": len(rows), "rows_replaced_by_reruns": repeated,
+        **({"rechecked": True, "rows_lacking_a_measure": lacking} if recheck else {}), "succeeded": len(ok), "ssr": len(ok) / max(len(rows), 1),
         "reasons": dict(Counter(r["reason"] for r in rows if not r["success"]).most_common()),
         "failures": {r["case"]: r.get("reasons") or [r["reason"]] for r in rows if not r["success"]},
     }

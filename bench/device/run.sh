@@ -6,6 +6,7 @@
 # Installs Warp, newton and shapely into /tmp/site ($SITE) once per machine and unpacks the corpus and the
 # bodies beside the repo, then runs each quoted step in turn:
 #   "cases TAG FILE [drape_gpu.py options]"  drape the cases FILE lists (one per line), 16 slots
+#                                            (for at most $SECS seconds where SECS is set)
 #   "more SECONDS TAG [options]"             drape the cases not yet draped, in spread order, for
 #                                            at most SECONDS: cases with a row in any rows file of
 #                                            this machine, in .device/w2/rows-*.jsonl (carried) or
@@ -13,6 +14,9 @@
 #   "det CASE [options]"                     drape CASE alone twice, each in a fresh process, and
 #                                            print how far apart the two meshes end
 #   "rounds [options]"                       bench/drape_rounds.py: a frame alone, 16 side by side
+#   "objs TAG"                               pack the draped meshes (drape.obj) of run TAG's failed
+#                                            cases and of those with cloth on the floor into
+#                                            $OUT/objs-TAG.tar.xz, to be looked at (pictures) here
 #   "kcache"                                 pack Warp's kernel cache into $OUT/kcache.tar.xz
 #                                            (when under 15 MB): carried back in .device/w3/, a fresh
 #                                            machine loads it and skips the first compilation (~90 s)
@@ -51,7 +55,9 @@ step_cases() {
   local tag=$1 file=$2; shift 2
   local args=() c
   for c in $(cat "$file"); do args+=(--cases "$c"); done
-  python3 bench/drape_gpu.py "${common[@]}" --batch 16 "${args[@]}" "$@" --out "/tmp/runs/$tag" > "$OUT/$tag.log" 2>&1
+  # at most $SECS seconds (default: no limit); the rows of the cases that ended come back either way
+  timeout "${SECS:-0}" python3 bench/drape_gpu.py "${common[@]}" --batch 16 "${args[@]}" "$@" --out "/tmp/runs/$tag" \
+    > "$OUT/$tag.log" 2>&1
   cp "/tmp/runs/$tag/rows.jsonl" "$OUT/rows-$tag.jsonl"
   tail -16 "$OUT/$tag.log"
 }
@@ -92,6 +98,19 @@ step_rounds() {
   python3 bench/drape_rounds.py --device "${DEVICE:-cuda}" --count 16 --repeat 10 "$@" 2>> "$OUT/rounds.err" | tail -1 | tee -a "$OUT/rounds.jsonl"
 }
 
+step_objs() {
+  local tag=$1 run=/tmp/runs/$1
+  python3 - "$run/rows.jsonl" > "/tmp/objs-$tag.txt" <<'PY'
+import json, sys
+for line in open(sys.argv[1]):
+    row = json.loads(line)
+    if not row.get("success") or row.get("measures", {}).get("on_floor_fraction", 0) > 0:
+        print(f"cases/{row['case']}/drape.obj")
+PY
+  tar -C "$run" -cf - -T "/tmp/objs-$tag.txt" | xz -T8 -6 > "$OUT/objs-$tag.tar.xz"
+  echo "objs $tag: $(wc -l < "/tmp/objs-$tag.txt") meshes, $(stat -c %s "$OUT/objs-$tag.tar.xz") bytes"
+}
+
 step_kcache() {
   tar -C "$HOME/.cache" -cf - warp | xz -T8 -6 > "$OUT/kcache.tar.xz"
   local size
@@ -120,7 +139,7 @@ echo "ready after $(( $(date +%s) - t0 )) s"
 for spec in "$@"; do
   read -r -a words <<< "$spec"
   case ${words[0]} in
-    cases|more|det|rounds|kcache) "step_${words[0]}" "${words[@]:1}" ;;
+    cases|more|det|rounds|kcache|objs) "step_${words[0]}" "${words[@]:1}" ;;
     *) echo "unknown step: ${words[0]}"; exit 2 ;;
   esac
   echo "== ${words[0]} done at $(( $(date +%s) - t0 )) s"

@@ -43,10 +43,10 @@ CODES = (
          stitch (the edge orientation of a seam is reversed) or a panel folded through another.""",
          "Check the orientation of the stitches (which edge end meets which) of the crossed panels."),
     code("drape-slid-off", "error", "The garment slid off the body",
-         """The garment as a whole (its median vertex) dropped more than 10 cm during the drape
-         (ctx.median_drop_m; ctx.top_drop_m is the drop of its top) or cloth fell more than 10 cm
-         onto the floor: the garment is too wide to hold on the body (a waist far larger than the
-         body's) or it is not attached at a waist or neckline.""",
+         """The garment as a whole (its median vertex, ctx.median_drop_m) or the lines it hangs
+         from (its waist, collar or strapless top: ctx.held_drop_m) dropped more than 10 cm during
+         the drape (ctx.top_drop_m is the drop of its top): the garment is too wide to hold on the
+         body (a waist far larger than the body's) or it is not attached at a waist or neckline.""",
          "Check the waist/neck circumference of the pattern against the body measurements."),
     code("drape-seam-open", "error", "Seams did not close",
          """More than 5 % of the seam vertex pairs are still farther than 2 cm apart at the end

@@ -31,7 +31,9 @@ class Thresholds:
     seam_open_fraction: float = 0.05  # ... and this share of pairs may be
     placed_inside_depth_m: float = 0.05  # at the start, a vertex this deep inside the body ...
     placed_inside_fraction: float = 0.15  # ... on this share of one panel's vertices: placed inside
-    slide_drop_m: float = 0.10  # the garment as a whole (its median vertex) fell farther than this
+    # the garment as a whole (its median vertex) or the lines it hangs from (its waist, collar,
+    # strapless top: the median of their vertices) fell farther than this
+    slide_drop_m: float = 0.10
     floor_m: float = 0.02  # a vertex this close to the body's lowest point lies on the floor
 
 
@@ -69,16 +71,18 @@ def placed_inside_fraction(garment: GarmentMesh, initial_signed: np.ndarray, t: 
 def fallen_to_floor_fraction(start_y: np.ndarray, end_y: np.ndarray, floor_y: float,
                              t: "Thresholds | None" = None) -> float:
     """Share of the vertices that fell onto the floor: at the floor now, and more than the slide
-    distance lower than they started. A floor-length hem drafted to reach the floor is not sliding
-    (measured: sweep pencil_skirt.length 0.95 at 3 cm, 3 % of its hem at the floor, else draped well)."""
+    distance lower than they started. Reported, not a failure: it was one until session 12, when 7
+    floor-length gowns of the corpus failed by it with their waists and shoulders in place."""
     t = t or Thresholds()
     fallen = (end_y < floor_y + t.floor_m) & (start_y - end_y > t.slide_drop_m)
     return float(fallen.mean()) if len(fallen) else 0.0
 
 
 def measure(run: SimRun, garment: GarmentMesh, body_min_y: float, signed_dist: np.ndarray,
-            queries: BodyQueries, device: str, initial_signed: np.ndarray | None = None) -> dict:
-    """The numbers the checks decide on (all also written to the report)."""
+            queries: BodyQueries, device: str, initial_signed: np.ndarray | None = None,
+            held: np.ndarray | None = None) -> dict:
+    """The numbers the checks decide on (all also written to the report). ``held``: the vertices
+    of the attached lines (waist, collar, strapless top), whose drop tells a garment that slid."""
     x = run.positions
     tris = garment.triangles()
     edges = mesh_edges(tris)
@@ -103,8 +107,18 @@ def measure(run: SimRun, garment: GarmentMesh, body_min_y: float, signed_dist: n
         # 10 cm and more while the garment stays where it belongs (docs/drape.md)
         "median_drop_m": float(np.median(start[:, 1] - x[:, 1])) if finite else 0.0,
         "on_floor_fraction": fallen_to_floor_fraction(start[:, 1], x[:, 1], body_min_y),
+        "held_drop_m": _held_drop(start, x, held) if finite else 0.0,
     }
     return out
+
+
+def _held_drop(start: np.ndarray, x: np.ndarray, held: np.ndarray | None) -> float:
+    """How far the attached lines (the lines that hold a garment up: its waist, collar, strapless
+    top) dropped, their median vertex; 0 for a garment without such lines."""
+    if held is None or len(held) == 0:
+        return 0.0
+    held = np.asarray(held, dtype=int)
+    return float(np.median(start[held, 1] - x[held, 1]))
 
 
 def _self_crossing(x: np.ndarray, tris: np.ndarray, seams: np.ndarray, device: str, finite: bool) -> dict:
@@ -125,7 +139,9 @@ def decide(run: SimRun, m: dict, t: Thresholds = Thresholds()) -> CheckResult:
         or m["body_crossing_fraction"] > t.body_crossing_fraction
         or m["seam_crossing_fraction"] > t.seam_crossing_fraction,
         "self-intersection": m["self_crossing_fraction"] > t.self_crossing_fraction,
-        "slid-off": m["median_drop_m"] > t.slide_drop_m or m["on_floor_fraction"] > 0.0,
+        # not cloth on the floor: the body has no floor under it, and the hems of gowns drafted to
+        # the floor hang past the feet while their waists stay up (docs/drape.md, session 12)
+        "slid-off": m["median_drop_m"] > t.slide_drop_m or m.get("held_drop_m", 0.0) > t.slide_drop_m,
         "seam-open": m["seam_open_fraction"] > t.seam_open_fraction,
         "not-settled": not run.settled and not run.exploded and not run.timed_out,
     }

@@ -27,6 +27,11 @@ from d2gc.sim.solver import DEVICE_WORK, SimOptions, SimRun
 
 # Edges held at their height during the first frames (GarmentCodeData's attachments).
 ATTACHED_LABELS = ("lower_interface", "right_collar", "left_collar", "strapless_top")
+# Edges whose lines keep their drafted length (SimOptions.line_stay): the lines a garment hangs
+# from where nothing but the line's own girth holds it, the waist and the top of a strapless top.
+# Not the collars: a neckline rests on the shoulders, and a top may need its cloth stretched to close
+# around the body (random/dev_1212 fell with its cloth edges limited, docs/drape.md).
+STAYED_LABELS = ("lower_interface", "strapless_top")
 
 FAILURE_CODES = {
     "explosion": "drape-explosion",
@@ -93,6 +98,16 @@ def held_vertices(pattern: Pattern, garment: GarmentMesh) -> np.ndarray:
         if edge.label in ATTACHED_LABELS
     ]
     return np.unique(np.concatenate(ids)) if ids else np.zeros(0, dtype=int)
+
+
+def stayed_segments(pattern: Pattern, garment: GarmentMesh) -> np.ndarray:
+    """The (m, 2) vertex pairs of consecutive vertices along the edges labelled STAYED_LABELS."""
+    runs = [garment.global_edge_vertices(pi, k)
+            for pi, panel in enumerate(pattern.panels)
+            for k, edge in enumerate(panel.edges)
+            if edge.label in STAYED_LABELS]
+    pairs = [np.stack([r[:-1], r[1:]], axis=1) for r in runs if len(r) > 1]
+    return np.concatenate(pairs).astype(int) if pairs else np.zeros((0, 2), dtype=int)
 
 
 def _mesh_failure(pattern: Pattern, exc: MeshingError) -> Diagnostic:
@@ -185,6 +200,7 @@ class _Draping:
     queries: object
     initial: np.ndarray
     meshing_s: float
+    held: np.ndarray
 
 
 def drape_side_by_side(jobs: Iterable[DrapeJob], options: DrapeOptions = DrapeOptions(), slots: int = 1,
@@ -218,22 +234,23 @@ def drape_side_by_side(jobs: Iterable[DrapeJob], options: DrapeOptions = DrapeOp
                         queries = queries_of[id(job.body)] = BodyQueries(job.body.vertices, job.body.triangles,
                                                                          sim.device)
                     initial = queries.signed_distance(garment.positions() * 0.01)
-                    run = prepare_garment(garment, job.body, held_vertices(job.pattern, garment),
-                                          for_resolution(sim, garment.resolution_cm))
+                    held = held_vertices(job.pattern, garment)
+                    run = prepare_garment(garment, job.body, held, for_resolution(sim, garment.resolution_cm),
+                                          stayed_segments(job.pattern, garment))
             except ImportError as exc:
                 diag = make("drape-simulator-missing", f"the cloth simulator cannot be loaded ({exc})", Location(),
                             missing=str(exc))
                 done_early.append((k, DrapeResult(False, "simulator-missing", [diag], garment,
                                                   timings={"meshing_s": outcome.seconds})))
                 continue
-            draping.append(_Draping(k, garment, job.body, queries, initial, outcome.seconds))
+            draping.append(_Draping(k, garment, job.body, queries, initial, outcome.seconds, held))
             yield run
 
     for index, run in run_side_by_side(garment_runs(), slots, progress):
         yield from _drain(done_early)
         d = draping[index]
         timings = {"meshing_s": d.meshing_s, **run.timings}
-        result = _judge(d.garment, run, d.body, d.queries, d.initial, options, timings)
+        result = _judge(d, run, options, timings)
         timings["total_s"] = d.meshing_s + sum(run.timings.values()) + timings["checks_s"]
         yield d.job, result
     yield from _drain(done_early)
@@ -244,13 +261,13 @@ def _drain(items: list) -> Iterator:
         yield items.pop(0)
 
 
-def _judge(garment: GarmentMesh, run: SimRun, body: BodyMesh, queries, initial: np.ndarray,
-           options: DrapeOptions, timings: dict[str, float]) -> DrapeResult:
+def _judge(d: _Draping, run: SimRun, options: DrapeOptions, timings: dict[str, float]) -> DrapeResult:
     """The checks, the maps and the diagnostics of one simulated garment."""
     t1 = time.perf_counter()
+    garment, queries = d.garment, d.queries
     signed = queries.signed_distance(run.positions) if np.isfinite(run.positions).all() else np.full(len(run.positions), -1.0)
-    checks = decide(run, measure(run, garment, float(body.vertices[:, 1].min()), signed, queries,
-                                 options.sim.device, initial))
+    checks = decide(run, measure(run, garment, float(d.body.vertices[:, 1].min()), signed, queries,
+                                 options.sim.device, d.initial, d.held))
     band = options.sim.body_gap + options.sim.particle_radius
     maps = compute_maps(garment, run.positions, signed, band, options.sim.contact_ke)
     timings["checks_s"] = time.perf_counter() - t1

@@ -28,6 +28,7 @@ from typing import Callable, Iterable, Iterator, Sequence
 
 import numpy as np
 import scipy.sparse as sp
+from scipy.sparse.csgraph import connected_components
 
 from d2gc.sim.bodymesh import BodyMesh
 from d2gc.sim.mesh import GarmentMesh
@@ -132,6 +133,22 @@ class SimOptions:
     # its cloth stretched to close around the body pulls its seams apart instead
     strain_limit: float = 0.0
     strain_limit_passes: int = 2
+    # the stay of the waist (a stay tape, as a tailor sews into a waistline so it keeps its
+    # length): from the first frame with gravity (sew_frames), after each substep, each closed line
+    # of the stayed edges (drape.STAYED_LABELS: the waist and the strapless top) longer than its
+    # longest length is scaled about its centre back to it (_LineStay); 0: off. The longest length:
+    # (1 + line_stay) times the drafted length, or (1 + line_stay_give) times the line's length
+    # once sewn (when gravity comes on), the longer. 0.12 allows the 6 % by which a ring kept the
+    # contact distance (8 mm) off an 85 cm waist is longer than the waist, and 6 % of give, as much
+    # as the waistbands of skirts that hold stretch (4-9 %, docs/drape.md). The length once sewn
+    # keeps a line that GarmentCode places lower than the girth it is drafted for (46 of the
+    # corpus' 262 stayed lines: shirt hems drafted to the waist, placed on the hips) from being
+    # squeezed; it is taken before gravity, since a circle skirt's weight, pulling outwards, widens
+    # its waist even while the waist is held at its height (random/dev_1125 slid 61 cm with the
+    # length taken when the holds were let go, 20 frames after gravity; CPU, 1 cm)
+    line_stay: float = 0.0
+    line_stay_give: float = 0.02
+    line_stay_passes: int = 1
 
 
 def parse_sim_overrides(items: list[str]) -> dict:
@@ -513,10 +530,17 @@ class _StrainLimit:
         edges = mesh_edges(garment.triangles())
         longest = np.linalg.norm(x[edges[:, 1]] - x[edges[:, 0]], axis=1) * (1.0 + opts.strain_limit)
         self.wp, self.passes = wp, opts.strain_limit_passes
+        # from the first frame with gravity: while seams are pulled shut the cloth may stretch
+        # (random/dev_1212, a top, limited while sewn: a seam stayed 22 cm open and it fell 28 cm;
+        # 1 cm, CPU)
+        self.first_frame = opts.sew_frames
         self.edges = wp.array(edges.astype(np.int32), dtype=wp.vec2i)
         self.longest = wp.array(longest.astype(np.float32), dtype=wp.float32)
         self.delta = wp.zeros(len(x), dtype=wp.vec3)
         self.count = wp.zeros(len(x), dtype=wp.float32)
+
+    def begin(self, state) -> None:
+        """Nothing to set up: the longest lengths are the rest shape's."""
 
     def apply(self, state, dt: float) -> None:
         ask, move = _strain_kernels(self.wp)
@@ -525,6 +549,159 @@ class _StrainLimit:
                            inputs=[state.particle_q, self.edges, self.longest, self.delta, self.count])
             self.wp.launch(move, dim=self.delta.shape[0],
                            inputs=[state.particle_q, state.particle_qd, self.delta, self.count, 1.0 / dt])
+
+
+@functools.lru_cache(maxsize=None)
+def _stay_kernels(wp):
+    """The kernels of the line stay: each line's length and centre (the mean of its points; a
+    point: the vertices a seam sews together, which coincide), then each over-long line scaled
+    about its centre to its longest length, its vertices' velocities following the move. A
+    uniform scale meets the one constraint 'length <= longest' exactly in one pass whatever the
+    line's shape; a step along the length's gradient (the minimal move) does not on a wrinkled
+    line, whose gradient is largest at the wrinkles (measured on a drape of
+    sweep_levels_skirt.base__AsymmSkirtCircle: four such steps left its waist 1-3 % too long)."""
+    @wp.kernel
+    def reset(length: wp.array(dtype=wp.float32), centre: wp.array(dtype=wp.vec3), count: wp.array(dtype=wp.float32)):
+        c = wp.tid()
+        length[c] = 0.0
+        centre[c] = wp.vec3(0.0, 0.0, 0.0)
+        count[c] = 0.0
+
+    @wp.kernel
+    def measure(q: wp.array(dtype=wp.vec3), segments: wp.array(dtype=wp.vec2i), line_of: wp.array(dtype=wp.int32),
+                length: wp.array(dtype=wp.float32)):
+        s = wp.tid()
+        wp.atomic_add(length, line_of[s], wp.length(q[segments[s][1]] - q[segments[s][0]]))
+
+    @wp.kernel
+    def gather(q: wp.array(dtype=wp.vec3), points: wp.array(dtype=wp.int32), point_line: wp.array(dtype=wp.int32),
+               centre: wp.array(dtype=wp.vec3), count: wp.array(dtype=wp.float32)):
+        k = wp.tid()
+        wp.atomic_add(centre, point_line[k], q[points[k]])
+        wp.atomic_add(count, point_line[k], 1.0)
+
+    @wp.kernel
+    def scale(q: wp.array(dtype=wp.vec3), qd: wp.array(dtype=wp.vec3), vertices: wp.array(dtype=wp.int32),
+              vertex_line: wp.array(dtype=wp.int32), length: wp.array(dtype=wp.float32),
+              longest: wp.array(dtype=wp.float32), centre: wp.array(dtype=wp.vec3),
+              count: wp.array(dtype=wp.float32), inv_dt: float):
+        k = wp.tid()
+        v = vertices[k]
+        c = vertex_line[k]
+        if length[c] > longest[c] and count[c] > 0.0:
+            middle = centre[c] / count[c]
+            dx = (q[v] - middle) * (longest[c] / length[c] - 1.0)
+            q[v] = q[v] + dx
+            qd[v] = qd[v] + dx * inv_dt
+
+    @wp.kernel
+    def fit(length: wp.array(dtype=wp.float32), drafted: wp.array(dtype=wp.float32), give: float,
+            longest: wp.array(dtype=wp.float32)):
+        c = wp.tid()
+        longest[c] = wp.max(drafted[c], length[c] * (1.0 + give))
+
+    return reset, measure, gather, scale, fit
+
+
+def _components(n: int, links: np.ndarray) -> np.ndarray:
+    links = np.asarray(links, dtype=int).reshape(-1, 2)
+    graph = sp.coo_matrix((np.ones(len(links)), (links[:, 0], links[:, 1])), shape=(n, n))
+    return connected_components(graph, directed=False)[1]
+
+
+@dataclass(frozen=True)
+class StayedLines:
+    """The closed lines among a garment's stayed segments. A point is a set of vertices a seam sews
+    together (they coincide once sewn; the front and back halves of a waist meet at the side
+    seams); a line is a connected set of segments; a line is closed when each of its points has
+    two segments, and only closed lines are stayed: a line holds a garment up by going round the
+    body, and the length of an open one bounds no girth."""
+
+    segments: np.ndarray  # (m, 2) vertex ids, on closed lines only, one per pair of points
+    line_of: np.ndarray  # (m,) each segment's line, 0..
+    vertices: np.ndarray  # (k,) every vertex of a point on a stayed line (sewn partners too)
+    point_of: np.ndarray  # (k,) each one's point: the smallest vertex id sewn to it
+    vertex_line: np.ndarray  # (k,) each one's line
+
+    @classmethod
+    def of(cls, segments: np.ndarray, seam_pairs: np.ndarray) -> "StayedLines":
+        segments = np.asarray(segments, dtype=int).reshape(-1, 2)
+        on_line = np.unique(segments)  # sorted: a vertex's local index by searchsorted
+        point = _points(on_line, np.asarray(seam_pairs, dtype=int).reshape(-1, 2))
+        ends = point[np.searchsorted(on_line, segments)]  # each segment's two points (local indices)
+        # two labelled lines sewn to each other along their length (a waistband's lower edge and
+        # a skirt's top) are one line: their segments join the same points, and each is kept once
+        once = np.sort(np.unique(np.sort(ends, axis=1), axis=0, return_index=True)[1])
+        segments, ends = segments[once], ends[once]
+        line = _components(len(on_line), ends)  # by point
+        keep = _closed(line, ends)[line[ends[:, 0]]]
+        kept_lines, line_of = np.unique(line[ends[keep, 0]], return_inverse=True)
+        on_kept = np.isin(line[point], kept_lines)
+        return cls(segments[keep], line_of.astype(int), on_line[on_kept], on_line[point[on_kept]],
+                   np.searchsorted(kept_lines, line[point[on_kept]]).astype(int))
+
+
+def _points(on_line: np.ndarray, seam_pairs: np.ndarray) -> np.ndarray:
+    """Each vertex of ``on_line`` (sorted ids) as its point: the local index of the smallest vertex
+    a seam pair among them sews it to (itself where none)."""
+    pairs = seam_pairs[np.isin(seam_pairs, on_line).all(axis=1)]
+    group = _components(len(on_line), np.searchsorted(on_line, pairs))
+    smallest = np.full(group.max() + 1 if len(group) else 0, len(on_line))
+    np.minimum.at(smallest, group, np.arange(len(on_line)))
+    return smallest[group]
+
+
+def _closed(line: np.ndarray, ends: np.ndarray) -> np.ndarray:
+    """By line label: whether each point of the line has exactly two of its segments."""
+    degree = np.bincount(ends.ravel(), minlength=len(line))
+    closed = np.ones(len(line), dtype=bool)
+    np.logical_and.at(closed, line[ends[:, 0]], (degree[ends] == 2).all(axis=1))
+    return closed
+
+
+class _LineStay:
+    """A garment's stayed lines on the device (:class:`StayedLines`): their segments, each line's
+    longest allowed length (set once the garment is sewn: :meth:`begin`), and the scratch buffers."""
+
+    def __init__(self, wp, garment: GarmentMesh, lines: StayedLines, opts: SimOptions):
+        x = garment.positions() * CM
+        count = int(lines.line_of.max()) + 1
+        rest = np.linalg.norm(x[lines.segments[:, 1]] - x[lines.segments[:, 0]], axis=1)
+        drafted = np.bincount(lines.line_of, weights=rest, minlength=count) * (1.0 + opts.line_stay)
+        points, first = np.unique(lines.point_of, return_index=True)
+        self.wp, self.passes, self.lines, self.give = wp, opts.line_stay_passes, count, opts.line_stay_give
+        self.first_frame = opts.sew_frames
+        i32 = lambda a: wp.array(np.asarray(a).astype(np.int32), dtype=wp.int32)  # noqa: E731
+        f32 = lambda a: wp.array(np.asarray(a).astype(np.float32), dtype=wp.float32)  # noqa: E731
+        self.segments = wp.array(lines.segments.astype(np.int32), dtype=wp.vec2i)
+        self.line_of = i32(lines.line_of)
+        self.vertices, self.vertex_line = i32(lines.vertices), i32(lines.vertex_line)
+        self.points, self.point_line = i32(points), i32(lines.vertex_line[first])
+        self.drafted, self.longest = f32(drafted), f32(drafted)
+        self.length, self.count = wp.zeros(count, dtype=wp.float32), wp.zeros(count, dtype=wp.float32)
+        self.centre = wp.zeros(count, dtype=wp.vec3)
+
+    def _measure(self, state) -> None:
+        reset, measure, gather, *_ = _stay_kernels(self.wp)
+        launch = self.wp.launch
+        launch(reset, dim=self.lines, inputs=[self.length, self.centre, self.count])
+        launch(measure, dim=self.segments.shape[0], inputs=[state.particle_q, self.segments, self.line_of, self.length])
+        launch(gather, dim=self.points.shape[0],
+               inputs=[state.particle_q, self.points, self.point_line, self.centre, self.count])
+
+    def begin(self, state) -> None:
+        """Once, before the first limited frame: each line's longest length from its length now."""
+        fit = _stay_kernels(self.wp)[-1]
+        self._measure(state)
+        self.wp.launch(fit, dim=self.lines, inputs=[self.length, self.drafted, self.give, self.longest])
+
+    def apply(self, state, dt: float) -> None:
+        scale = _stay_kernels(self.wp)[3]
+        for _ in range(self.passes):
+            self._measure(state)
+            self.wp.launch(scale, dim=self.vertices.shape[0],
+                           inputs=[state.particle_q, state.particle_qd, self.vertices, self.vertex_line, self.length,
+                                   self.longest, self.centre, self.count, 1.0 / dt])
 
 
 def _gravity(model, on: bool):
@@ -564,9 +741,10 @@ class _Stepper:
     count), else eagerly."""
 
     def __init__(self, wp, model, solver, pipeline, contacts, held, held_y, opts: SimOptions,
-                 strain_limit: _StrainLimit | None = None):
+                 limits: Sequence = ()):
         self.wp, self.model, self.solver, self.pipeline, self.contacts = wp, model, solver, pipeline, contacts
-        self.strain_limit = strain_limit
+        # the projections after each substep of the frames with gravity (strain limit, line stay)
+        self.limits = tuple(limits)
         self.s0, self.s1, self.control = model.state(), model.state(), model.control()
         self.held, self.held_y, self.opts = held, held_y, opts
         is_cuda = wp.get_device(opts.device).is_cuda
@@ -580,7 +758,7 @@ class _Stepper:
         """The context in which this garment's work is launched: its stream (CUDA), or its device."""
         return self.wp.ScopedStream(self.stream) if self.stream is not None else self.wp.ScopedDevice(self.opts.device)
 
-    def _substeps(self, holding: bool, count: int, limiting: bool) -> None:
+    def _substeps(self, holding: bool, count: int, active: tuple[bool, ...]) -> None:
         wp = self.wp
         hold_height, damp = _kernels(wp)
         dt = 1.0 / self.opts.fps / count
@@ -590,34 +768,39 @@ class _Stepper:
             self.pipeline.collide(self.s0, self.contacts)
             self.solver.step(self.s0, self.s1, self.control, self.contacts, dt)
             self.s0, self.s1 = self.s1, self.s0
-            if limiting and self.strain_limit is not None:
-                self.strain_limit.apply(self.s0, dt)
+            for limit, on in zip(self.limits, active):
+                if on:
+                    limit.apply(self.s0, dt)
             if holding and self.held.shape[0]:
                 wp.launch(hold_height, dim=self.held.shape[0],
                           inputs=[self.s0.particle_q, self.s0.particle_qd, self.held, self.held_y])
             wp.launch(damp, dim=self.model.particle_count, inputs=[self.s0.particle_qd, keep])
 
-    def _graph(self, holding: bool, count: int, limiting: bool):
-        key = (holding, count, limiting)
+    def _graph(self, holding: bool, count: int, active: tuple[bool, ...]):
+        key = (holding, count, active)
         if key not in self.graphs:
             states = (self.s0, self.s1)
             try:
                 with DEVICE_WORK, self.on_stream(), self.wp.ScopedCapture() as capture:
-                    self._substeps(holding, count, limiting)
+                    self._substeps(holding, count, active)
                 self.graphs[key] = capture.graph
             except Exception:  # a host call inside the solver cannot be captured: run eagerly
                 self.graphs[key] = None
             self.s0, self.s1 = states
         return self.graphs[key]
 
-    def frame(self, holding: bool, count: int, limiting: bool = True) -> None:
-        """Launches the frame on the garment's stream; it runs on while the caller goes on.
-        ``limiting``: with the strain limit, where the garment has one."""
+    def frame(self, holding: bool, count: int, number: int = 0) -> None:
+        """Launches frame ``number`` on the garment's stream; it runs on while the caller goes on.
+        A limit (strain limit, line stay) runs from its first frame on, and is set up just before it."""
+        active = tuple(number >= limit.first_frame for limit in self.limits)
         # graphs replay fixed buffers: an even substep count brings s0 back to where it started
-        graph = self._graph(holding, count, limiting) if self.on_cuda and count % 2 == 0 else None
+        graph = self._graph(holding, count, active) if self.on_cuda and count % 2 == 0 else None
         with self.on_stream():
+            for limit in self.limits:
+                if number == limit.first_frame:
+                    limit.begin(self.s0)
             if graph is None:
-                self._substeps(holding, count, limiting)
+                self._substeps(holding, count, active)
             else:
                 self.wp.capture_launch(graph)
 
@@ -719,11 +902,8 @@ class _GarmentRun:
             if frame <= opts.seam_ramp_frames and model.spring_count:
                 _set_seam_rest(model, self.start_gaps, frame, opts)
         sewing = frame < opts.sew_frames and opts.sew_substeps
-        # the strain limit from the first frame with gravity: while seams are pulled shut the
-        # cloth may stretch (random/dev_1212, a top, limited while sewn: a seam stayed 22 cm open
-        # and it fell 28 cm; 1 cm, CPU)
         self.stepper.frame(frame < opts.hold_frames, min(opts.sew_substeps, opts.substeps) if sewing else opts.substeps,
-                           limiting=frame >= opts.sew_frames)
+                           frame)
 
     def outcome(self) -> tuple | None:
         """After the launched frame ran: (positions, frames, settled, timed_out, exploded, moving) if
@@ -760,9 +940,11 @@ class _GarmentRun:
                       asdict(self.opts))
 
 
-def prepare_garment(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts: SimOptions) -> _GarmentRun:
+def prepare_garment(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts: SimOptions,
+                    stayed: np.ndarray | None = None) -> _GarmentRun:
     """The model, solver, collision pipeline and stepper of one garment, on the host and the
-    device, before any frame (``opts`` with the fields "by resolution" filled in)."""
+    device, before any frame (``opts`` with the fields "by resolution" filled in). ``stayed``: the
+    (m, 2) vertex pairs of the segments along the stayed lines (``opts.line_stay``)."""
     t0 = time.perf_counter()
     newton, wp = _import_newton()
     wp.init()
@@ -773,9 +955,13 @@ def prepare_garment(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts
         held = np.asarray(held, dtype=int)
         held_ids = wp.array(held.astype(np.int32), dtype=wp.int32)
         held_y = wp.array((garment.positions()[held, 1] * CM).astype(np.float32), dtype=wp.float32)
-        limited = opts.strain_limit > 0.0 and opts.strain_limit_passes > 0
-        limit = _StrainLimit(wp, garment, opts) if limited else None
-        stepper = _Stepper(wp, model, solver, pipeline, pipeline.contacts(), held_ids, held_y, opts, limit)
+        limits = []
+        if opts.strain_limit > 0.0 and opts.strain_limit_passes > 0:
+            limits.append(_StrainLimit(wp, garment, opts))
+        lines = StayedLines.of(stayed, garment.seam_pairs) if opts.line_stay > 0.0 and stayed is not None else None
+        if lines is not None and len(lines.segments) and opts.line_stay_passes > 0:
+            limits.append(_LineStay(wp, garment, lines, opts))
+        stepper = _Stepper(wp, model, solver, pipeline, pipeline.contacts(), held_ids, held_y, opts, limits)
         wp.synchronize_device()
         return _GarmentRun(garment, model, stepper, opts, time.perf_counter() - t0)
 

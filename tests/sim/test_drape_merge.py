@@ -39,3 +39,25 @@ def test_batches_count_from_the_end_of_the_first_batch(tmp_path):
             _row("c", 18.0), _row("d", 18.0)]
     summary = drape_merge.merge(tmp_path / "out", [_rows(tmp_path / "rows.jsonl", rows)])
     assert summary["throughput_s_per_garment"] == 4.0
+
+
+def test_a_case_draped_again_counts_once_by_its_last_row(tmp_path):
+    first = _rows(tmp_path / "first.jsonl", [_row("a", 1.0), _row("b", 2.0, False)])
+    again = _rows(tmp_path / "again.jsonl", [_row("b", 1.0), _row("c", 2.0)])
+    summary = drape_merge.merge(tmp_path / "out", [first, again])
+    assert (summary["cases"], summary["succeeded"], summary["rows_replaced_by_reruns"]) == (3, 3, 1)
+    assert summary["failures"] == {}
+
+
+def test_recheck_judges_old_rows_by_the_current_checks(tmp_path):
+    """A gown whose hem hung to the floor failed by the floor rule of its day; by today's checks
+    (the waist line's drop) it succeeds, and a waist that dropped 12 cm fails."""
+    gown = _row("gown", 1.0, False, frames=200,
+                measures={"on_floor_fraction": 0.02, "median_drop_m": -0.02, "held_drop_m": 0.06})
+    slid = _row("slid", 2.0, True, frames=200, measures={"median_drop_m": 0.05, "held_drop_m": 0.12})
+    old = _row("old", 3.0, True, frames=100, measures={"median_drop_m": 0.0})  # no held_drop_m: passes
+    summary = drape_merge.merge(tmp_path / "out", [_rows(tmp_path / "rows.jsonl", [gown, slid, old])], recheck=True)
+    assert summary["failures"] == {"slid": ["slid-off"]}
+    assert summary["rows_lacking_a_measure"] == 3  # none has every measure decide() reads
+    rows = [json.loads(line) for line in (tmp_path / "out" / "rows.jsonl").read_text().splitlines()]
+    assert rows[0]["judged_before"] == {"success": False, "reasons": ["slid-off"]}

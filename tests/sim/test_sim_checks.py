@@ -13,7 +13,7 @@ from d2gc.sim.solver import SimRun
 GOOD = {"frames": 100, "moving_fraction": 0.0, "inside_fraction": 0.0, "placed_inside_fraction": 0.0, "body_crossing_fraction": 0.0,
         "seam_crossing_fraction": 0.0, "self_crossing_fraction": 0.0, "seam_gap_max_m": 0.004,
         "seam_open_fraction": 0.0, "top_drop_m": 0.01, "median_drop_m": 0.01,
-        "on_floor_fraction": 0.0}
+        "on_floor_fraction": 0.0, "held_drop_m": 0.0}
 
 
 def _run(**kw):
@@ -36,7 +36,7 @@ def test_a_good_drape_succeeds():
     ({}, {"placed_inside_fraction": 0.3}, "penetration"),
     ({}, {"self_crossing_fraction": 0.05}, "self-intersection"),
     ({}, {"median_drop_m": 0.3}, "slid-off"),
-    ({}, {"on_floor_fraction": 0.1}, "slid-off"),
+    ({}, {"held_drop_m": 0.12}, "slid-off"),
     ({}, {"seam_open_fraction": 0.5}, "seam-open"),
     ({"settled": False}, {}, "not-settled"),
 ])
@@ -70,3 +70,10 @@ def test_a_hem_drafted_to_the_floor_has_not_fallen_but_cloth_dropping_onto_it_ha
     assert fallen_to_floor_fraction(start, settled, floor) == 0.0
     slid = np.array([0.005, 0.01, 0.98, 0.01])  # two vertices fell 50-60 cm onto the floor
     assert fallen_to_floor_fraction(start, slid, floor) == 0.5
+
+
+def test_a_gown_whose_hem_hangs_to_the_floor_has_not_slid():
+    """random/dev_1168 at 1 cm (H200, session 12): 1.9 % of its cloth more than 10 cm lower at the
+    body's lowest point, its median 1.8 cm higher, its waist and top 6.5 cm lower: it sits right."""
+    result = decide(_run(), {**GOOD, "on_floor_fraction": 0.019, "median_drop_m": -0.018, "held_drop_m": 0.065})
+    assert result.success

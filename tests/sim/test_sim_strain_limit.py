@@ -76,8 +76,8 @@ def test_a_garment_with_a_limit_gets_its_edges_and_stretches_less(wp, skirt_patt
     none = np.zeros(0, dtype=int)
     limited, free = (S.for_resolution(S.SimOptions(strain_limit=k, max_frames=60), 4.0) for k in (0.1, 0.0))
     edges = mesh_edges(garment.triangles())
-    assert S.prepare_garment(garment, body, none, limited).stepper.strain_limit.edges.shape[0] == len(edges)
-    assert S.prepare_garment(garment, body, none, free).stepper.strain_limit is None
+    assert S.prepare_garment(garment, body, none, limited).stepper.limits[0].edges.shape[0] == len(edges)
+    assert S.prepare_garment(garment, body, none, free).stepper.limits == ()
     rest = garment.positions() * S.CM
     rest_lengths = np.linalg.norm(rest[edges[:, 1]] - rest[edges[:, 0]], axis=1)
 
