@@ -27,11 +27,14 @@ from d2gc.sim.solver import DEVICE_WORK, SimOptions, SimRun
 
 # Edges held at their height during the first frames (GarmentCodeData's attachments).
 ATTACHED_LABELS = ("lower_interface", "right_collar", "left_collar", "strapless_top")
-# Edges whose lines keep their drafted length (SimOptions.line_stay): the lines a garment hangs
-# from where nothing but the line's own girth holds it, the waist and the top of a strapless top.
-# Not the collars: a neckline rests on the shoulders, and a top may need its cloth stretched to close
-# around the body (random/dev_1212 fell with its cloth edges limited, docs/drape.md).
-STAYED_LABELS = ("lower_interface", "strapless_top")
+# The lines a garment hangs from where nothing but the line's own girth holds it up, which keep
+# their drafted length (SimOptions.line_stay): a strapless top's top line, else the waist of a
+# garment without a collar (a skirt, a pair of pants). Not a garment with a collar: it hangs from
+# the shoulders, and its lower_interface is a hem that GarmentCode may place on a girth larger than
+# it is drafted for (random/dev_1049's, 1.36 times too short, pushed into the body and tore its
+# seams open when stayed: docs/drape.md)
+COLLAR_LABELS = ("right_collar", "left_collar")
+STAYED_LABELS = ("strapless_top", "lower_interface")  # the first of them the pattern has
 
 FAILURE_CODES = {
     "explosion": "drape-explosion",
@@ -101,11 +104,16 @@ def held_vertices(pattern: Pattern, garment: GarmentMesh) -> np.ndarray:
 
 
 def stayed_segments(pattern: Pattern, garment: GarmentMesh) -> np.ndarray:
-    """The (m, 2) vertex pairs of consecutive vertices along the edges labelled STAYED_LABELS."""
+    """The (m, 2) vertex pairs of consecutive vertices along the lines the garment hangs from: the
+    edges with the first of STAYED_LABELS the pattern has, none where it has a collar."""
+    labels = {edge.label for panel in pattern.panels for edge in panel.edges}
+    if labels & set(COLLAR_LABELS):
+        return np.zeros((0, 2), dtype=int)
+    label = next((name for name in STAYED_LABELS if name in labels), None)
     runs = [garment.global_edge_vertices(pi, k)
             for pi, panel in enumerate(pattern.panels)
             for k, edge in enumerate(panel.edges)
-            if edge.label in STAYED_LABELS]
+            if edge.label == label]
     pairs = [np.stack([r[:-1], r[1:]], axis=1) for r in runs if len(r) > 1]
     return np.concatenate(pairs).astype(int) if pairs else np.zeros((0, 2), dtype=int)
 

@@ -135,19 +135,15 @@ class SimOptions:
     strain_limit_passes: int = 2
     # the stay of the waist (a stay tape, as a tailor sews into a waistline so it keeps its
     # length): from the first frame with gravity (sew_frames), after each substep, each closed line
-    # of the stayed edges (drape.STAYED_LABELS: the waist and the strapless top) longer than its
-    # longest length is scaled about its centre back to it (_LineStay); 0: off. The longest length:
-    # (1 + line_stay) times the drafted length, or (1 + line_stay_give) times the line's length
-    # once sewn (when gravity comes on), the longer. 0.12 allows the 6 % by which a ring kept the
-    # contact distance (8 mm) off an 85 cm waist is longer than the waist, and 6 % of give, as much
-    # as the waistbands of skirts that hold stretch (4-9 %, docs/drape.md). The length once sewn
-    # keeps a line that GarmentCode places lower than the girth it is drafted for (46 of the
-    # corpus' 262 stayed lines: shirt hems drafted to the waist, placed on the hips) from being
-    # squeezed; it is taken before gravity, since a circle skirt's weight, pulling outwards, widens
-    # its waist even while the waist is held at its height (random/dev_1125 slid 61 cm with the
-    # length taken when the holds were let go, 20 frames after gravity; CPU, 1 cm)
+    # the garment hangs from (drape.stayed_segments: a skirt's or a pair of pants' waist, a
+    # strapless top's top line) longer than (1 + line_stay) times its drafted length is scaled
+    # about its centre back to it (_LineStay). 0: off, the default: run after the solve, it pulls
+    # the line through the body it should rest on (random/dev_1125 at 3 cm: held at +12 %, it slid
+    # 13.5 cm through the hips; docs/drape.md, session 12). 0.12 allows the 6 % by which a ring
+    # kept the contact distance (8 mm) off an 85 cm waist is longer than the waist, and 6 % of
+    # give. A line's length once sewn is no measure of what it may keep: sewing stretched
+    # random/dev_1125's waist 26 % before gravity came on
     line_stay: float = 0.0
-    line_stay_give: float = 0.02
     line_stay_passes: int = 1
 
 
@@ -539,9 +535,6 @@ class _StrainLimit:
         self.delta = wp.zeros(len(x), dtype=wp.vec3)
         self.count = wp.zeros(len(x), dtype=wp.float32)
 
-    def begin(self, state) -> None:
-        """Nothing to set up: the longest lengths are the rest shape's."""
-
     def apply(self, state, dt: float) -> None:
         ask, move = _strain_kernels(self.wp)
         for _ in range(self.passes):
@@ -594,13 +587,7 @@ def _stay_kernels(wp):
             q[v] = q[v] + dx
             qd[v] = qd[v] + dx * inv_dt
 
-    @wp.kernel
-    def fit(length: wp.array(dtype=wp.float32), drafted: wp.array(dtype=wp.float32), give: float,
-            longest: wp.array(dtype=wp.float32)):
-        c = wp.tid()
-        longest[c] = wp.max(drafted[c], length[c] * (1.0 + give))
-
-    return reset, measure, gather, scale, fit
+    return reset, measure, gather, scale
 
 
 def _components(n: int, links: np.ndarray) -> np.ndarray:
@@ -661,15 +648,16 @@ def _closed(line: np.ndarray, ends: np.ndarray) -> np.ndarray:
 
 class _LineStay:
     """A garment's stayed lines on the device (:class:`StayedLines`): their segments, each line's
-    longest allowed length (set once the garment is sewn: :meth:`begin`), and the scratch buffers."""
+    longest allowed length ((1 + line_stay) times its drafted length, the flat panels'), and the
+    scratch buffers."""
 
     def __init__(self, wp, garment: GarmentMesh, lines: StayedLines, opts: SimOptions):
         x = garment.positions() * CM
         count = int(lines.line_of.max()) + 1
         rest = np.linalg.norm(x[lines.segments[:, 1]] - x[lines.segments[:, 0]], axis=1)
-        drafted = np.bincount(lines.line_of, weights=rest, minlength=count) * (1.0 + opts.line_stay)
+        longest = np.bincount(lines.line_of, weights=rest, minlength=count) * (1.0 + opts.line_stay)
         points, first = np.unique(lines.point_of, return_index=True)
-        self.wp, self.passes, self.lines, self.give = wp, opts.line_stay_passes, count, opts.line_stay_give
+        self.wp, self.passes, self.lines = wp, opts.line_stay_passes, count
         self.first_frame = opts.sew_frames
         i32 = lambda a: wp.array(np.asarray(a).astype(np.int32), dtype=wp.int32)  # noqa: E731
         f32 = lambda a: wp.array(np.asarray(a).astype(np.float32), dtype=wp.float32)  # noqa: E731
@@ -677,23 +665,17 @@ class _LineStay:
         self.line_of = i32(lines.line_of)
         self.vertices, self.vertex_line = i32(lines.vertices), i32(lines.vertex_line)
         self.points, self.point_line = i32(points), i32(lines.vertex_line[first])
-        self.drafted, self.longest = f32(drafted), f32(drafted)
+        self.longest = f32(longest)
         self.length, self.count = wp.zeros(count, dtype=wp.float32), wp.zeros(count, dtype=wp.float32)
         self.centre = wp.zeros(count, dtype=wp.vec3)
 
     def _measure(self, state) -> None:
-        reset, measure, gather, *_ = _stay_kernels(self.wp)
+        reset, measure, gather, _ = _stay_kernels(self.wp)
         launch = self.wp.launch
         launch(reset, dim=self.lines, inputs=[self.length, self.centre, self.count])
         launch(measure, dim=self.segments.shape[0], inputs=[state.particle_q, self.segments, self.line_of, self.length])
         launch(gather, dim=self.points.shape[0],
                inputs=[state.particle_q, self.points, self.point_line, self.centre, self.count])
-
-    def begin(self, state) -> None:
-        """Once, before the first limited frame: each line's longest length from its length now."""
-        fit = _stay_kernels(self.wp)[-1]
-        self._measure(state)
-        self.wp.launch(fit, dim=self.lines, inputs=[self.length, self.drafted, self.give, self.longest])
 
     def apply(self, state, dt: float) -> None:
         scale = _stay_kernels(self.wp)[3]
@@ -791,14 +773,11 @@ class _Stepper:
 
     def frame(self, holding: bool, count: int, number: int = 0) -> None:
         """Launches frame ``number`` on the garment's stream; it runs on while the caller goes on.
-        A limit (strain limit, line stay) runs from its first frame on, and is set up just before it."""
+        A limit (strain limit, line stay) runs from its first frame on."""
         active = tuple(number >= limit.first_frame for limit in self.limits)
         # graphs replay fixed buffers: an even substep count brings s0 back to where it started
         graph = self._graph(holding, count, active) if self.on_cuda and count % 2 == 0 else None
         with self.on_stream():
-            for limit in self.limits:
-                if number == limit.first_frame:
-                    limit.begin(self.s0)
             if graph is None:
                 self._substeps(holding, count, active)
             else:

@@ -111,48 +111,19 @@ def test_the_corpus_skirt_gets_its_waist_stayed_and_the_shirt_nothing(wp, skirt_
     assert not any(isinstance(limit, S._LineStay) for limit in run.stepper.limits)
 
 
-def test_a_line_already_longer_once_sewn_keeps_that_length_and_a_little(wp):
-    """GarmentCode places some lines lower than the girth they are drafted for (a shirt's hem,
-    drafted to the waist, on the hips): such a line is stretched once sewn, and the stay keeps it
-    at (1 + line_stay_give) times the length it has when gravity comes on instead of squeezing it."""
-    from d2gc.sim import solver as S
-
-    x, segments, seams = halves()
-    garment = SimpleNamespace(positions=lambda: x, seam_pairs=seams)
-    opts = S.SimOptions(line_stay=0.12, line_stay_give=0.02, line_stay_passes=1)
-    stay = S._LineStay(wp, garment, StayedLines.of(segments, seams), opts)
-    assert stay.first_frame == opts.sew_frames
-    sewn = (x * S.CM * 1.3).astype(np.float32)
-    state = SimpleNamespace(particle_q=wp.array(sewn, dtype=wp.vec3), particle_qd=wp.zeros(len(x), dtype=wp.vec3))
-    stay.begin(state)
-    rest = ring_length(x * S.CM, segments)
-    assert stay.longest.numpy()[0] == pytest.approx(rest * 1.3 * 1.02, rel=1e-4)
-    stay.apply(state, 1.0 / 1080)
-    assert np.abs(state.particle_q.numpy() - sewn).max() < 1e-6  # within its longest length: left alone
-    further = (x * S.CM * 1.4).astype(np.float32)  # then it grows on: pulled back to 1.3 x 1.02
-    state.particle_q = wp.array(further, dtype=wp.vec3)
-    stay.apply(state, 1.0 / 1080)
-    assert ring_length(state.particle_q.numpy(), segments) == pytest.approx(rest * 1.3 * 1.02, rel=1e-4)
-    # a line shorter than its drafted length when let go keeps the drafted allowance
-    state.particle_q = wp.array((x * S.CM).astype(np.float32), dtype=wp.vec3)
-    stay.begin(state)
-    assert stay.longest.numpy()[0] == pytest.approx(rest * 1.12, rel=1e-4)
-
-
 def test_a_draped_skirt_is_stayed_from_the_first_frame_with_gravity(wp, skirt_pattern, body_obj_path, monkeypatch):
-    """The drape hands the waist's segments to the solver; the stay takes the line's length once
-    sewn (frame sew_frames, gravity on) and pulls it back in every substep of every frame after."""
+    """The drape hands the waist's segments to the solver; the stay pulls the line back in every
+    substep of every frame from the first with gravity (sew_frames)."""
     from d2gc.sim import solver as S
     from d2gc.sim.bodymesh import read_body_mesh
     from d2gc.sim.drape import DrapeOptions, drape
 
-    begun, applied = [], []
-    monkeypatch.setattr(S._LineStay, "begin", lambda self, state: begun.append(self.lines))
+    applied = []
     monkeypatch.setattr(S._LineStay, "apply", lambda self, state, dt: applied.append(dt))
     sim = S.SimOptions(line_stay=0.12, sew_frames=2, hold_frames=3, max_frames=5)
     drape(skirt_pattern, read_body_mesh(body_obj_path), DrapeOptions(4.0, sim))
     substeps = S.for_resolution(sim, 4.0).substeps
-    assert begun == [1] and len(applied) == 3 * substeps  # frames 2, 3 and 4
+    assert len(applied) == 3 * substeps  # frames 2, 3 and 4
 
 
 def test_a_wrinkled_ring_is_brought_to_its_longest_length_in_one_pass(wp):
@@ -173,3 +144,23 @@ def test_a_wrinkled_ring_is_brought_to_its_longest_length_in_one_pass(wp):
     stay.apply(state, 1.0 / 1080)
     assert ring_length(state.particle_q.numpy(), segments) == pytest.approx(ring_length(x * S.CM, segments) * 1.12,
                                                                            rel=1e-4)
+
+
+def test_only_a_garment_without_a_collar_is_stayed_and_a_strapless_top_by_its_top_line(
+        skirt_pattern, shirt_pattern):
+    """A skirt hangs from its waist; a shirt from its shoulders (its lower_interface is a hem, which
+    GarmentCode may place on a girth larger than drafted: random/dev_1049's, stayed, was pushed into
+    the body); a strapless dress from its top line (its waist ring may sit on the hips, held up)."""
+    from d2gc.sim.drape import stayed_segments
+    from d2gc.sim.mesh import mesh_pattern
+    from simcase import load_case
+
+    skirt = mesh_pattern(skirt_pattern, 4.0)
+    assert len(stayed_segments(skirt_pattern, skirt)) > 0
+    shirt_with_hem = load_case("random/dev_1049")
+    assert len(stayed_segments(shirt_with_hem, mesh_pattern(shirt_with_hem, 4.0))) == 0
+    strapless = load_case("random/dev_1168")
+    garment = mesh_pattern(strapless, 4.0)
+    labels = {(pi, k) for pi, p in enumerate(strapless.panels) for k, e in enumerate(p.edges) if e.label == "strapless_top"}
+    top = np.unique(np.concatenate([garment.global_edge_vertices(pi, k) for pi, k in labels]))
+    assert set(np.unique(stayed_segments(strapless, garment)).tolist()) == set(top.tolist())
