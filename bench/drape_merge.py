@@ -21,6 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # d2gc, for --recheck
+
 TIMINGS = ("wall_s", "meshing_s", "build_s", "first_frame_s", "steps_s", "checks_s", "vertices", "frames")
 
 
@@ -36,7 +38,6 @@ def main(argv: list[str]) -> int:
 
 def judged_again(row: dict) -> dict:
     """The row with its success and reasons decided by the current checks from its measures."""
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
     from d2gc.sim.checks import Thresholds, decide
     from d2gc.sim.solver import SimRun
 

@@ -117,7 +117,6 @@ def _held_drop(start: np.ndarray, x: np.ndarray, held: np.ndarray | None) -> flo
     top) dropped, their median vertex; 0 for a garment without such lines."""
     if held is None or len(held) == 0:
         return 0.0
-    held = np.asarray(held, dtype=int)
     return float(np.median(start[held, 1] - x[held, 1]))
 
 

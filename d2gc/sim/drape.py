@@ -93,13 +93,16 @@ class DrapeResult:
         return out
 
 
+def _labelled_runs(pattern: Pattern, garment: GarmentMesh, labels) -> list[np.ndarray]:
+    """The garment's vertex ids along each edge whose label is in ``labels``, in edge order."""
+    return [garment.global_edge_vertices(pi, k)
+            for pi, panel in enumerate(pattern.panels)
+            for k, edge in enumerate(panel.edges)
+            if edge.label in labels]
+
+
 def held_vertices(pattern: Pattern, garment: GarmentMesh) -> np.ndarray:
-    ids = [
-        garment.global_edge_vertices(pi, k)
-        for pi, panel in enumerate(pattern.panels)
-        for k, edge in enumerate(panel.edges)
-        if edge.label in ATTACHED_LABELS
-    ]
+    ids = _labelled_runs(pattern, garment, ATTACHED_LABELS)
     return np.unique(np.concatenate(ids)) if ids else np.zeros(0, dtype=int)
 
 
@@ -110,10 +113,7 @@ def stayed_segments(pattern: Pattern, garment: GarmentMesh) -> np.ndarray:
     if labels & set(COLLAR_LABELS):
         return np.zeros((0, 2), dtype=int)
     label = next((name for name in STAYED_LABELS if name in labels), None)
-    runs = [garment.global_edge_vertices(pi, k)
-            for pi, panel in enumerate(pattern.panels)
-            for k, edge in enumerate(panel.edges)
-            if edge.label == label]
+    runs = _labelled_runs(pattern, garment, (label,))
     pairs = [np.stack([r[:-1], r[1:]], axis=1) for r in runs if len(r) > 1]
     return np.concatenate(pairs).astype(int) if pairs else np.zeros((0, 2), dtype=int)
 
@@ -243,8 +243,8 @@ def drape_side_by_side(jobs: Iterable[DrapeJob], options: DrapeOptions = DrapeOp
                                                                          sim.device)
                     initial = queries.signed_distance(garment.positions() * 0.01)
                     held = held_vertices(job.pattern, garment)
-                    run = prepare_garment(garment, job.body, held, for_resolution(sim, garment.resolution_cm),
-                                          stayed_segments(job.pattern, garment))
+                    stayed = stayed_segments(job.pattern, garment) if sim.line_stay > 0.0 else None
+                    run = prepare_garment(garment, job.body, held, for_resolution(sim, garment.resolution_cm), stayed)
             except ImportError as exc:
                 diag = make("drape-simulator-missing", f"the cloth simulator cannot be loaded ({exc})", Location(),
                             missing=str(exc))
