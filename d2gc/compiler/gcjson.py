@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import re
 from pathlib import PurePath
 from typing import Any, Callable
@@ -290,10 +291,11 @@ def pattern_name_from_path(path: str | None) -> str:
     return stem or "pattern"
 
 
-def read_pattern_file(path: str) -> tuple[Pattern | None, list[Diagnostic]]:
+def read_pattern_file(path: str | os.PathLike) -> tuple[Pattern | None, list[Diagnostic]]:
     """Read a pattern file from disk (size and encoding checked by the safe loader)."""
     from d2gc.spec.source import _decode, read_bytes
 
+    path = os.fspath(path)  # the locations name the file as text
     raw, problems = read_bytes(path)
     if raw is None:
         return None, problems

@@ -113,6 +113,13 @@ class SimOptions:
     # it leaves 3.8 % of the CI shirt's seam pairs open, "pre_post" none
     self_contact_detection: str = ""
     cuda_graph: bool = True  # replay each frame as a CUDA graph where Warp can capture it
+    # where VBD's iterations start each substep: the VBD paper's adaptive guess (x + h v + h^2 a, a
+    # the last step's acceleration along gravity, between 0 and g: _adaptive_forward_step), or
+    # newton's start, the inertial target x + h v + h^2 g. Measured (1 cm, CPU, session 13): from
+    # newton's start six iterations never lift a resting waist back by the g h^2 of every substep,
+    # and random/dev_1125 (a circle skirt, mean_male) slid 64 cm; from the adaptive one its waist
+    # stays 0.5 cm from where it was sewn, at +5 % (the contact distance round the body)
+    vbd_adaptive_start: bool = True
     # newton's VBD on CUDA only (both ignored on CPU): its tiled elasticity solve and kernels built
     # with fast math (approximate division and square root), newton's defaults; options so that a
     # GPU run can compare them (docs/drape.md, session 8)
@@ -145,6 +152,12 @@ class SimOptions:
     # random/dev_1125's waist 26 % before gravity came on
     line_stay: float = 0.0
     line_stay_passes: int = 1
+    # hold the labelled edges from the first frame with gravity on, at the heights the sewing left
+    # them at, instead of from the first frame at their placed heights: held while sewn, a waist
+    # keeps the shape of the flat panel's edge and stretches to close round the body (random/dev_1125
+    # at 3 cm: +25 %, +50 % at the side seams, which the flat circle-skirt panel puts 13 cm higher
+    # than its middle; docs/drape.md)
+    hold_sewn: bool = False
 
 
 def parse_sim_overrides(items: list[str]) -> dict:
@@ -438,7 +451,8 @@ def _vbd(newton, model, opts: SimOptions, seam_pairs: np.ndarray):
     schedule = {base.CollisionSlot.SOFT_SELF_CONTACT:
                 getattr(base.CollisionFrequencyType, SELF_CONTACT_DETECTION[detection])}
     # the filters are handed to the detector below, so newton is asked to build none (threshold 1)
-    solver = newton.solvers.SolverVBD(model, iterations=opts.iterations, friction_epsilon=opts.friction_epsilon,
+    kind = _warm_started_vbd(newton) if opts.vbd_adaptive_start else newton.solvers.SolverVBD
+    solver = kind(model, iterations=opts.iterations, friction_epsilon=opts.friction_epsilon,
                                       particle_enable_self_contact=opts.self_contact,
                                       particle_self_contact_margin=opts.self_contact_distance,
                                       particle_self_contact_gap=opts.self_contact_distance,
@@ -452,6 +466,74 @@ def _vbd(newton, model, opts: SimOptions, seam_pairs: np.ndarray):
         solver.trimesh_collision_detector.set_collision_filter_list(
             *_filter_lists(wp, filters[0], model.device), *_filter_lists(wp, filters[1], model.device))
     return solver
+
+
+@functools.lru_cache(maxsize=None)
+def _adaptive_forward_step(wp):
+    """newton's VBD forward step (the inertial target x + h v + h^2 g of every particle, and where
+    the iterations start) with the VBD paper's adaptive start (Chen et al. 2024, section 3.6): the
+    iterations start from x + h v + h^2 a, a the part of the last step's acceleration along
+    gravity, clamped between 0 and g; the target keeps the whole of gravity. newton starts from the
+    target itself: every substep each vertex of a garment at rest is moved g h^2 down and the
+    iterations must lift it back, which six Gauss-Seidel passes do for each vertex's neighbourhood
+    but not for a whole waist, whose length is the slowest mode of the cloth: the waist stretches a
+    little every substep and the skirt creeps down over the hips (docs/drape.md)."""
+    @wp.kernel
+    def forward_step(dt: float, gravity: wp.array(dtype=wp.vec3), particle_world: wp.array(dtype=wp.int32),
+                     pos_prev: wp.array(dtype=wp.vec3), pos: wp.array(dtype=wp.vec3), vel: wp.array(dtype=wp.vec3),
+                     vel_before: wp.array(dtype=wp.vec3), inv_mass: wp.array(dtype=float),
+                     external_force: wp.array(dtype=wp.vec3), flags: wp.array(dtype=wp.int32), active: int,
+                     inertia_out: wp.array(dtype=wp.vec3), displacements_out: wp.array(dtype=wp.vec3)):
+        i = wp.tid()
+        pos_prev[i] = pos[i]
+        if (flags[i] & active) == 0 or inv_mass[i] == 0.0:
+            inertia_out[i] = pos[i]
+            displacements_out[i] = wp.vec3(0.0, 0.0, 0.0)
+            return
+        g = gravity[particle_world[i]]
+        v = vel[i]
+        inertia_out[i] = pos[i] + (v + (g + external_force[i] * inv_mass[i]) * dt) * dt
+        start = v * dt
+        g_length = wp.length(g)
+        if g_length > 0.0 and dt > 0.0:
+            down = g / g_length
+            along = wp.clamp(wp.dot(v - vel_before[i], down) / dt, 0.0, g_length)
+            start = start + down * (along * dt * dt)
+        displacements_out[i] = start
+        vel_before[i] = v
+
+    return forward_step
+
+
+@functools.lru_cache(maxsize=None)
+def _warm_started_vbd(newton):
+    """SolverVBD whose iterations start where :func:`_adaptive_forward_step` says."""
+    class WarmStartedVBD(newton.solvers.SolverVBD):
+        def __init__(self, model, **kwargs):
+            import warp as wp
+
+            super().__init__(model, **kwargs)
+            # each particle's velocity at the start of the last step (allocated here: none may be
+            # while a frame's CUDA graph is captured)
+            self._velocity_before = wp.zeros_like(model.particle_qd)
+
+        def _initialize_particles(self, state_in, state_out, contacts, dt):
+            import warp as wp
+
+            model = self.model
+            if model.particle_count == 0:
+                return
+            if not self.rigid_soft_enable_dat and not self.particle_enable_self_contact:
+                self.pos_prev_collision_detection.assign(state_in.particle_q)
+                self.particle_displacements.zero_()
+            wp.launch(_adaptive_forward_step(wp), dim=model.particle_count,
+                      inputs=[dt, model.gravity, model.particle_world, self.particle_q_prev, state_in.particle_q,
+                              state_in.particle_qd, self._velocity_before, model.particle_inv_mass,
+                              state_in.particle_f, model.particle_flags, int(newton.ParticleFlags.ACTIVE)],
+                      outputs=[self.inertia, self.particle_displacements], device=self.device)
+            self._penetration_free_truncation(state_in, contacts)
+
+    return WarmStartedVBD
 
 
 def _xpbd(newton, model, opts: SimOptions, seam_pairs: np.ndarray):
@@ -475,11 +557,16 @@ def _kernels(wp):
         qd[i] = wp.vec3(v[0], 0.0, v[2])
 
     @wp.kernel
+    def take_heights(q: wp.array(dtype=wp.vec3), ids: wp.array(dtype=wp.int32), target: wp.array(dtype=wp.float32)):
+        k = wp.tid()
+        target[k] = q[ids[k]][1]
+
+    @wp.kernel
     def damp(qd: wp.array(dtype=wp.vec3), keep: float):
         i = wp.tid()
         qd[i] = qd[i] * keep
 
-    return hold_height, damp
+    return hold_height, damp, take_heights
 
 
 @functools.lru_cache(maxsize=None)
@@ -736,13 +823,19 @@ class _Stepper:
         self.on_cuda = opts.cuda_graph and is_cuda
         self.graphs: dict[tuple[bool, int], object] = {}
 
+    def take_held_heights(self) -> None:
+        """The held vertices are held from now on at the heights they are at."""
+        if self.held.shape[0]:
+            with self.on_stream():
+                self.wp.launch(_kernels(self.wp)[2], dim=self.held.shape[0], inputs=[self.s0.particle_q, self.held, self.held_y])
+
     def on_stream(self):
         """The context in which this garment's work is launched: its stream (CUDA), or its device."""
         return self.wp.ScopedStream(self.stream) if self.stream is not None else self.wp.ScopedDevice(self.opts.device)
 
     def _substeps(self, holding: bool, count: int, active: tuple[bool, ...]) -> None:
         wp = self.wp
-        hold_height, damp = _kernels(wp)
+        hold_height, damp = _kernels(wp)[:2]
         dt = 1.0 / self.opts.fps / count
         keep = float((1.0 - self.opts.damping) ** (1.0 / count))
         for _ in range(count):
@@ -881,7 +974,10 @@ class _GarmentRun:
             if frame <= opts.seam_ramp_frames and model.spring_count:
                 _set_seam_rest(model, self.start_gaps, frame, opts)
         sewing = frame < opts.sew_frames and opts.sew_substeps
-        self.stepper.frame(frame < opts.hold_frames, min(opts.sew_substeps, opts.substeps) if sewing else opts.substeps,
+        if opts.hold_sewn and frame == opts.sew_frames:
+            self.stepper.take_held_heights()
+        holding = frame < opts.hold_frames and (frame >= opts.sew_frames or not opts.hold_sewn)
+        self.stepper.frame(holding, min(opts.sew_substeps, opts.substeps) if sewing else opts.substeps,
                            frame)
 
     def outcome(self) -> tuple | None:

@@ -1,0 +1,105 @@
+"""One corpus case draped frame by frame, printing how the lines it hangs from behave.
+
+    python bench/drape_trace.py CASE [--body OBJ] [--resolution CM] [--device cpu] [--every N]
+                                     [--set FIELD=VALUE]...
+
+CASE is a folder under ../shared/corpus (``random/dev_1125``). Each printed frame gives, for
+every closed line of the garment's waist or strapless top (``drape.stayed_segments`` joined through
+their seams, ``solver.StayedLines``): its length against the drafted length, and its mean height;
+the garment's median drop from where it was placed; the widest seam gap. That is where a slide
+shows itself first: a waist stretched by the sewing or by the weight below it, then moving down.
+Nothing is written; the final check result is printed at the end.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+SHARED = ROOT.parent / "shared"
+sys.path.insert(0, str(ROOT))
+
+from d2gc.compiler.gcjson import read_pattern_file  # noqa: E402
+from d2gc.sim.bodymesh import read_body_mesh  # noqa: E402
+from d2gc.sim.drape import DrapeJob, DrapeOptions, drape_side_by_side, mesh_for_drape, stayed_segments  # noqa: E402
+from d2gc.sim.solver import SimOptions, StayedLines, parse_sim_overrides  # noqa: E402
+
+
+def line_table(garment, pattern) -> list[tuple[np.ndarray, float]]:
+    """Each closed stayed line as (its segments, its drafted length in metres)."""
+    lines = StayedLines.of(stayed_segments(pattern, garment), garment.seam_pairs)
+    rest = garment.positions() * 0.01
+    out = []
+    for c in range(int(lines.line_of.max()) + 1 if len(lines.line_of) else 0):
+        seg = lines.segments[lines.line_of == c]
+        out.append((seg, float(np.linalg.norm(rest[seg[:, 1]] - rest[seg[:, 0]], axis=1).sum())))
+    return out
+
+
+def describe(frame: int, x: np.ndarray, x0: np.ndarray, lines, pairs: np.ndarray) -> str:
+    parts = [f"frame {frame:4d}"]
+    for k, (seg, drafted) in enumerate(lines):
+        length = float(np.linalg.norm(x[seg[:, 1]] - x[seg[:, 0]], axis=1).sum())
+        parts.append(f"line{k} {100 * length:6.1f} cm ({100 * (length / drafted - 1):+5.1f} %) "
+                     f"y {100 * x[np.unique(seg), 1].mean():6.1f}")
+    parts.append(f"median drop {100 * float(np.median(x0[:, 1] - x[:, 1])):5.1f} cm")
+    if len(pairs):
+        parts.append(f"seam gap max {100 * float(np.linalg.norm(x[pairs[:, 0]] - x[pairs[:, 1]], axis=1).max()):5.1f} cm")
+    return "  ".join(parts)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("case")
+    ap.add_argument("--body", default=None, help="body OBJ (default: GarmentCode's mean_all.obj)")
+    ap.add_argument("--resolution", type=float, default=1.0)
+    ap.add_argument("--device", default="cpu")
+    ap.add_argument("--every", type=int, default=10, help="print every N-th frame")
+    ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE", help="a SimOptions field")
+    args = ap.parse_args()
+    case = SHARED / "corpus" / args.case
+    pattern = read_pattern_file(case / "specification.json")[0]
+    body = read_body_mesh(Path(args.body) if args.body else SHARED / "garmentcode" / "bodies" / "mean_all.obj")
+    meshed = mesh_for_drape(pattern, args.resolution)
+    if meshed.garment is None:
+        print("not meshed:", [d.message for d in meshed.failures])
+        return 1
+    garment = meshed.garment
+    lines = line_table(garment, pattern)
+    x0 = garment.positions() * 0.01
+    print(f"{args.case}: {garment.vertex_count} vertices; drafted lines "
+          + ", ".join(f"{100 * d:.1f} cm" for _, d in lines))
+    sim = SimOptions(device=args.device, **parse_sim_overrides(args.set))
+
+    def progress(rounds: int, _cap: int) -> None:
+        pass
+
+    # the trace taps each frame's positions through the stepper (one garment, one slot)
+    from d2gc.sim import solver
+
+    original = solver._GarmentRun.outcome
+
+    def traced(run):
+        ended = original(run)
+        if run.frame % args.every == 0 or ended is not None:
+            print(describe(run.frame, run.prev, x0, lines, garment.seam_pairs), flush=True)
+        return ended
+
+    solver._GarmentRun.outcome = traced
+    options = DrapeOptions(resolution_cm=args.resolution, sim=sim)
+    [(_, result)] = list(drape_side_by_side([DrapeJob(pattern, body, meshed)], options, 1, progress))
+    m = result.checks.measures if result.checks else {}
+    for diagnostic in result.diagnostics:
+        print(f"{diagnostic.code}: {diagnostic.message}")
+    print(json.dumps({"success": result.success, "reason": result.reason,
+                      **{k: (round(v, 4) if isinstance(v, float) else v) for k, v in m.items()}}))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
