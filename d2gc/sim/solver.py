@@ -60,7 +60,10 @@ class SimOptions:
     # rest length at once, seams 50 cm apart close in ~10 frames, faster than the body's
     # contacts can stop them, and shirts are sewn through the arms and shoulders
     seam_ramp_frames: int = 40
-    max_frames: int = 400
+    # the frame cap: GarmentCodeData's is 2400 frames (max_sim_steps). 400 until session 13, when 6
+    # of the 492 corpus cases on the H200 were still moving at 400 (very full skirts on the hands,
+    # ruffled tiers), the median garment settling at 118
+    max_frames: int = 800
     timeout_s: float = 600.0
     # fabric (a light cotton): areal density kg/m^2, membrane and bending stiffness
     density: float = 0.15
