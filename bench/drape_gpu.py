@@ -61,6 +61,13 @@ def spread_order(items: list) -> list:
     return [items[i] for i in sorted(range(len(items)), key=lambda i: (i * golden) % 1.0)]
 
 
+def first_listed(cases: list[Path], names: list[str]) -> list[Path]:
+    """``cases`` with those ``names`` lists (GROUP/CASE) first, in the order of ``names``."""
+    rank = {name: k for k, name in enumerate(names)}
+    key = lambda case: rank.get(f"{case.parent.name}/{case.name}", len(rank))  # noqa: E731
+    return sorted(cases, key=key)  # stable: the others keep their order
+
+
 def body_name(case: Path) -> str:
     """The body GarmentCode drafted the case for (its meta.json's ``body``)."""
     return str(json.loads((case / "meta.json").read_text()).get("body", ""))
@@ -106,6 +113,9 @@ def main() -> int:
     ap.add_argument("--spread", action="store_true",
                     help="drape the cases in an order whose every prefix is spread over the whole list "
                          "(a run cut short is still a fair sample)")
+    ap.add_argument("--first", default=None, metavar="FILE",
+                    help="drape the cases FILE lists (one per line, as corpus/GROUP/CASE) before the others, "
+                         "in its order: a run cut short has measured those")
     ap.add_argument("--skip", type=int, default=0, help="leave out the first N cases (after --spread): "
                                                        "go on from where a run cut short stopped")
     ap.add_argument("--exclude-rows", action="append", default=[], metavar="ROWS",
@@ -141,6 +151,8 @@ def main() -> int:
     cases = cases[shard::shards]
     if args.spread:
         cases = spread_order(cases)
+    if args.first:
+        cases = first_listed(cases, Path(args.first).read_text().split())
     cases = cases[args.skip:]
     done_before = {json.loads(line)["case"] for rows in args.exclude_rows
                    for line in Path(rows).read_text().splitlines() if line.strip()}

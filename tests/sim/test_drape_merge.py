@@ -61,3 +61,11 @@ def test_recheck_judges_old_rows_by_the_current_checks(tmp_path):
     assert summary["rows_lacking_a_measure"] == 3  # none has every measure decide() reads
     rows = [json.loads(line) for line in (tmp_path / "out" / "rows.jsonl").read_text().splitlines()]
     assert rows[0]["judged_before"] == {"success": False, "reasons": ["slid-off"]}
+
+
+def test_the_cases_a_list_names_go_first_in_its_order_and_the_others_keep_theirs():
+    import drape_gpu
+
+    cases = [Path("/c/random/a"), Path("/c/random/b"), Path("/c/sweep/c"), Path("/c/random/d")]
+    ordered = drape_gpu.first_listed(cases, ["sweep/c", "random/b", "random/not_there"])
+    assert [f"{p.parent.name}/{p.name}" for p in ordered] == ["sweep/c", "random/b", "random/a", "random/d"]
