@@ -6,7 +6,8 @@
 CASE is a folder under ../shared/corpus (``random/dev_1125``). Each printed frame gives, for
 every closed line of the garment's waist or strapless top (``drape.stayed_segments`` joined through
 their seams, ``solver.StayedLines``): its length against the drafted length, and its mean height;
-the garment's median drop from where it was placed; the widest seam gap. That is where a slide
+the garment's median drop from where it was placed; the widest seam gap; the share of vertices
+moving (the settle check's measure: net motion over the last frames faster than settle_cm a frame). That is where a slide
 shows itself first: a waist stretched by the sewing or by the weight below it, then moving down.
 Nothing is written; the final check result is printed at the end.
 """
@@ -87,7 +88,8 @@ def main() -> int:
     def traced(run):
         ended = original(run)
         if run.frame % args.every == 0 or ended is not None:
-            print(describe(run.frame, run.prev, x0, lines, garment.seam_pairs), flush=True)
+            print(describe(run.frame, run.prev, x0, lines, garment.seam_pairs)
+                  + f"  moving {100 * run.moving:5.1f} %", flush=True)
         return ended
 
     solver._GarmentRun.outcome = traced
