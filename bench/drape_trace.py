@@ -77,10 +77,8 @@ def main() -> int:
           + ", ".join(f"{100 * d:.1f} cm" for _, d in lines))
     sim = SimOptions(device=args.device, **parse_sim_overrides(args.set))
 
-    def progress(rounds: int, _cap: int) -> None:
-        pass
-
-    # the trace taps each frame's positions through the stepper (one garment, one slot)
+    # the drape's own loop, watched: each frame's outcome (which every garment's run reads once a
+    # frame) prints the positions it has just read; put back when the drape has ended
     from d2gc.sim import solver
 
     original = solver._GarmentRun.outcome
@@ -92,9 +90,12 @@ def main() -> int:
                   + f"  moving {100 * run.moving:5.1f} %", flush=True)
         return ended
 
-    solver._GarmentRun.outcome = traced
     options = DrapeOptions(resolution_cm=args.resolution, sim=sim)
-    [(_, result)] = list(drape_side_by_side([DrapeJob(pattern, body, meshed)], options, 1, progress))
+    solver._GarmentRun.outcome = traced
+    try:
+        [(_, result)] = list(drape_side_by_side([DrapeJob(pattern, body, meshed)], options, 1))
+    finally:
+        solver._GarmentRun.outcome = original
     m = result.checks.measures if result.checks else {}
     for diagnostic in result.diagnostics:
         print(f"{diagnostic.code}: {diagnostic.message}")
