@@ -25,3 +25,15 @@ def body_obj_path() -> Path:
     if not BODY_OBJ.exists():
         pytest.skip(f"GarmentCode body mesh not found at {BODY_OBJ} (needs ../shared)")
     return BODY_OBJ
+
+
+@pytest.fixture(scope="session")
+def wp():
+    """Warp, initialised, as the solver imports it (the tests that use it skip without warp and newton)."""
+    pytest.importorskip("warp", reason="the solver needs warp-lang (pip install warp-lang==1.19.0)")
+    pytest.importorskip("newton", reason="the solver needs newton (pip install newton==1.8.0)")
+    from d2gc.sim import solver as S
+
+    _, wp = S._import_newton()
+    wp.init()
+    return wp

@@ -52,17 +52,6 @@ def test_no_segments_no_lines():
     assert len(lines.segments) == len(lines.vertices) == 0
 
 
-@pytest.fixture(scope="module")
-def wp():
-    pytest.importorskip("warp", reason="the line stay needs warp-lang (pip install warp-lang==1.19.0)")
-    pytest.importorskip("newton", reason="the line stay needs newton (pip install newton==1.8.0)")
-    from d2gc.sim import solver as S
-
-    _, wp = S._import_newton()
-    wp.init()
-    return wp
-
-
 def ring_length(x: np.ndarray, segments: np.ndarray) -> float:
     return float(np.linalg.norm(x[segments[:, 1]] - x[segments[:, 0]], axis=1).sum())
 

@@ -10,17 +10,6 @@ DT = 1.0 / 60.0 / 18.0
 G = np.array([0.0, -9.81, 0.0])
 
 
-@pytest.fixture(scope="module")
-def wp():
-    pytest.importorskip("warp", reason="the solver needs warp-lang (pip install warp-lang==1.19.0)")
-    pytest.importorskip("newton", reason="the solver needs newton (pip install newton==1.8.0)")
-    from d2gc.sim import solver as S
-
-    _, wp = S._import_newton()
-    wp.init()
-    return wp
-
-
 def forward(wp, x, v, v_before, active=(1, 1, 1, 1), inv_mass=(1.0, 1.0, 1.0, 1.0)):
     from d2gc.sim import solver as S
 
