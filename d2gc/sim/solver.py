@@ -155,6 +155,9 @@ class SimOptions:
     # random/dev_1125's waist 26 % before gravity came on
     line_stay: float = 0.0
     line_stay_passes: int = 1
+    # a floor (a plane at the body's lowest point, with the body's friction): a hem longer than the
+    # body below it lies on the floor instead of hanging past the feet
+    floor: bool = False
     # hold the labelled edges from the first frame with gravity on, at the heights the sewing left
     # them at, instead of from the first frame at their placed heights: held while sewn, a waist
     # keeps the shape of the flat panel's edge and stretches to close round the body (random/dev_1125
@@ -219,6 +222,8 @@ def _build(newton, wp, garment: GarmentMesh, body: BodyMesh, opts: SimOptions):
         # with the shapes of its own world, as when batches shared one model (their pairs kept)
         builder.begin_world()
         builder.add_shape_mesh(body=-1, mesh=body_mesh, cfg=shape_cfg)
+        if opts.floor:
+            builder.add_ground_plane(height=float(body.vertices[:, 1].min()), cfg=shape_cfg)
         tris, edges = _add_cloth(wp, builder, garment, opts)
         builder.end_world()
         for i, j in garment.seam_pairs.tolist():

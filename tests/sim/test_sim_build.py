@@ -174,6 +174,23 @@ def test_each_garment_of_a_batch_gets_a_model_of_its_own_where_it_stands(skirt_p
         assert run.stepper.pipeline.soft_contact_pair_count == garment.vertex_count
 
 
+def test_a_floor_is_a_plane_at_the_bodys_lowest_point_that_the_cloth_collides_with(newton_wp, garment, body):
+    """``SimOptions.floor``: a second static shape, a plane facing up at the body's lowest height,
+    with the body's friction; each particle then has two collision candidates."""
+    newton, wp = newton_wp
+    opts = S.for_resolution(S.SimOptions(floor=True), garment.resolution_cm)
+    run = S.prepare_garment(garment, body, np.zeros(0, dtype=int), opts)
+    model = run.model
+    assert model.shape_count == 2
+    assert int(model.shape_type.numpy()[1]) == int(newton.GeoType.PLANE)
+    floor_height = float(model.shape_transform.numpy()[1][1])  # the plane's origin, y up
+    assert floor_height == pytest.approx(float(body.vertices[:, 1].min()), abs=1e-6)
+    assert model.shape_material_mu.numpy()[1] == pytest.approx(opts.friction)
+    assert run.stepper.pipeline.soft_contact_pair_count == 2 * garment.vertex_count
+    # without it the body is alone
+    assert S.prepare_garment(garment, body, np.zeros(0, dtype=int), S.for_resolution(S.SimOptions(), 4.0)).model.shape_count == 1
+
+
 @pytest.mark.parametrize("bending", [True, False])
 def test_colouring_separates_what_each_vertex_solve_reads(newton_wp, garment, body, bending):
     """No two vertices of a triangle share a colour; with ``color_bending`` neither do two of a
