@@ -480,8 +480,9 @@ def _vbd(newton, model, opts: SimOptions, seam_pairs: np.ndarray):
 def _adaptive_forward_step(wp):
     """newton's VBD forward step (the inertial target x + h v + h^2 g of every particle, and where
     the iterations start) with the VBD paper's adaptive start (Chen et al. 2024, section 3.6): the
-    iterations start from x + h v + h^2 a, a the part of the last step's acceleration along
-    gravity, clamped between 0 and g; the target keeps the whole of gravity. newton starts from the
+    iterations start from x + h v + h^2 a, a the part of the last step's acceleration along the
+    external one (gravity and any applied force), clamped between 0 and it; the target keeps the
+    whole of it. newton starts from the
     target itself: every substep each vertex of a garment at rest is moved g h^2 down and the
     iterations must lift it back, which six Gauss-Seidel passes do for each vertex's neighbourhood
     but not for a whole waist, whose length is the slowest mode of the cloth: the waist stretches a
@@ -498,15 +499,16 @@ def _adaptive_forward_step(wp):
             inertia_out[i] = pos[i]
             displacements_out[i] = wp.vec3(0.0, 0.0, 0.0)
             return
-        g = gravity[particle_world[i]]
+        # the external acceleration: gravity and any applied force (none in a drape)
+        outer = gravity[particle_world[i]] + external_force[i] * inv_mass[i]
         v = vel[i]
-        inertia_out[i] = pos[i] + (v + (g + external_force[i] * inv_mass[i]) * dt) * dt
+        inertia_out[i] = pos[i] + (v + outer * dt) * dt
         start = v * dt
-        g_length = wp.length(g)
-        if g_length > 0.0 and dt > 0.0:
-            down = g / g_length
-            along = wp.clamp(wp.dot(v - vel_before[i], down) / dt, 0.0, g_length)
-            start = start + down * (along * dt * dt)
+        outer_length = wp.length(outer)
+        if outer_length > 0.0 and dt > 0.0:
+            way = outer / outer_length
+            along = wp.clamp(wp.dot(v - vel_before[i], way) / dt, 0.0, outer_length)
+            start = start + way * (along * dt * dt)
         displacements_out[i] = start
         vel_before[i] = v
 

@@ -100,3 +100,22 @@ def test_by_default_the_edges_are_held_at_their_placed_heights_from_the_first_fr
     placed = run.stepper.held_y.numpy().copy()
     x = frames(run, 4)[-1]
     assert np.allclose(x[held, 1], placed, atol=1e-6)
+
+
+def test_an_applied_force_counts_as_gravity_does(wp):
+    """The start follows the whole external acceleration (gravity + force / mass), as the target does."""
+    from d2gc.sim import solver as S
+
+    vec = lambda a: wp.array(np.asarray(a, dtype=np.float32), dtype=wp.vec3, device="cpu")  # noqa: E731
+    push = np.array([[0.0, 9.81, 0.0]])  # a force per unit mass that cancels gravity
+    inertia, start = vec(np.zeros((1, 3))), vec(np.zeros((1, 3)))
+    v = G * DT  # sped up by g dt since the last step
+    wp.launch(S._adaptive_forward_step(wp), dim=1, device="cpu",
+              inputs=[DT, vec([G]), wp.zeros(1, dtype=wp.int32, device="cpu"), vec(np.zeros((1, 3))),
+                      vec(np.zeros((1, 3))), vec([v]), vec(np.zeros((1, 3))),
+                      wp.array(np.ones(1, dtype=np.float32), dtype=float, device="cpu"), vec(push),
+                      wp.ones(1, dtype=wp.int32, device="cpu"), 1],
+              outputs=[inertia, start])
+    # no external acceleration left: the start is x + h v and the target too
+    assert np.allclose(start.numpy()[0], v * DT, atol=1e-9)
+    assert np.allclose(inertia.numpy()[0], v * DT, atol=1e-9)
