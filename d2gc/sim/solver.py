@@ -116,13 +116,14 @@ class SimOptions:
     # it leaves 3.8 % of the CI shirt's seam pairs open, "pre_post" none
     self_contact_detection: str = ""
     cuda_graph: bool = True  # replay each frame as a CUDA graph where Warp can capture it
-    # where VBD's iterations start each substep: the VBD paper's adaptive guess (x + h v + h^2 a, a
-    # the last step's acceleration along gravity, between 0 and g: _adaptive_forward_step), or
-    # newton's start, the inertial target x + h v + h^2 g. Measured (1 cm, CPU, session 13): from
-    # newton's start six iterations never lift a resting waist back by the g h^2 of every substep,
-    # and random/dev_1125 (a circle skirt, mean_male) slid 64 cm; from the adaptive one its waist
-    # stays 0.5 cm from where it was sewn, at +5 % (the contact distance round the body)
-    vbd_adaptive_start: bool = True
+    # where VBD's iterations start each substep (VBD_STARTS): "adaptive", the VBD paper's guess
+    # (x + h v + h^2 a, a the last step's acceleration along gravity, between 0 and g:
+    # _adaptive_forward_step); "velocity", x + h v; "inertia", newton's own start, the inertial
+    # target x + h v + h^2 g. Measured (1 cm, CPU, session 13): from newton's start six iterations
+    # never lift a resting waist back by the g h^2 of every substep, and random/dev_1125 (a circle
+    # skirt, mean_male) slid 64 cm; from the adaptive one its waist stays 0.7 cm from where it was
+    # sewn, at +4.9 % (the contact distance round the body)
+    vbd_start: str = "adaptive"
     # newton's VBD on CUDA only (both ignored on CPU): its tiled elasticity solve and kernels built
     # with fast math (approximate division and square root), newton's defaults; options so that a
     # GPU run can compare them (docs/drape.md, session 8)
@@ -459,7 +460,10 @@ def _vbd(newton, model, opts: SimOptions, seam_pairs: np.ndarray):
     schedule = {base.CollisionSlot.SOFT_SELF_CONTACT:
                 getattr(base.CollisionFrequencyType, SELF_CONTACT_DETECTION[detection])}
     # the filters are handed to the detector below, so newton is asked to build none (threshold 1)
-    kind = _warm_started_vbd(newton) if opts.vbd_adaptive_start else newton.solvers.SolverVBD
+    if opts.vbd_start not in VBD_STARTS:
+        raise ValueError(f"vbd_start must be one of {', '.join(VBD_STARTS)}, not {opts.vbd_start!r}")
+    mode = VBD_STARTS[opts.vbd_start]
+    kind = newton.solvers.SolverVBD if mode is None else _warm_started_vbd(newton, mode)
     solver = kind(model, iterations=opts.iterations, friction_epsilon=opts.friction_epsilon,
                                       particle_enable_self_contact=opts.self_contact,
                                       particle_self_contact_margin=opts.self_contact_distance,
@@ -474,6 +478,10 @@ def _vbd(newton, model, opts: SimOptions, seam_pairs: np.ndarray):
         solver.trimesh_collision_detector.set_collision_filter_list(
             *_filter_lists(wp, filters[0], model.device), *_filter_lists(wp, filters[1], model.device))
     return solver
+
+
+#: SimOptions.vbd_start -> the start _adaptive_forward_step computes (None: newton's own forward step)
+VBD_STARTS: dict[str, int | None] = {"inertia": None, "adaptive": 0, "velocity": 1}
 
 
 @functools.lru_cache(maxsize=None)
@@ -492,7 +500,7 @@ def _adaptive_forward_step(wp):
                      pos_prev: wp.array(dtype=wp.vec3), pos: wp.array(dtype=wp.vec3), vel: wp.array(dtype=wp.vec3),
                      vel_before: wp.array(dtype=wp.vec3), inv_mass: wp.array(dtype=float),
                      external_force: wp.array(dtype=wp.vec3), flags: wp.array(dtype=wp.int32), active: int,
-                     inertia_out: wp.array(dtype=wp.vec3), displacements_out: wp.array(dtype=wp.vec3)):
+                     mode: int, inertia_out: wp.array(dtype=wp.vec3), displacements_out: wp.array(dtype=wp.vec3)):
         i = wp.tid()
         pos_prev[i] = pos[i]
         if (flags[i] & active) == 0 or inv_mass[i] == 0.0:
@@ -505,7 +513,7 @@ def _adaptive_forward_step(wp):
         inertia_out[i] = pos[i] + (v + outer * dt) * dt
         start = v * dt
         outer_length = wp.length(outer)
-        if outer_length > 0.0 and dt > 0.0:
+        if mode == 0 and outer_length > 0.0 and dt > 0.0:
             way = outer / outer_length
             along = wp.clamp(wp.dot(v - vel_before[i], way) / dt, 0.0, outer_length)
             start = start + way * (along * dt * dt)
@@ -516,8 +524,9 @@ def _adaptive_forward_step(wp):
 
 
 @functools.lru_cache(maxsize=None)
-def _warm_started_vbd(newton):
-    """SolverVBD whose iterations start where :func:`_adaptive_forward_step` says."""
+def _warm_started_vbd(newton, mode: int = 0):
+    """SolverVBD whose iterations start where :func:`_adaptive_forward_step` says (``mode``: 0 the
+    adaptive start, 1 x + h v)."""
     class WarmStartedVBD(newton.solvers.SolverVBD):
         def __init__(self, model, **kwargs):
             import warp as wp
@@ -539,7 +548,7 @@ def _warm_started_vbd(newton):
             wp.launch(_adaptive_forward_step(wp), dim=model.particle_count,
                       inputs=[dt, model.gravity, model.particle_world, self.particle_q_prev, state_in.particle_q,
                               state_in.particle_qd, self._velocity_before, model.particle_inv_mass,
-                              state_in.particle_f, model.particle_flags, int(newton.ParticleFlags.ACTIVE)],
+                              state_in.particle_f, model.particle_flags, int(newton.ParticleFlags.ACTIVE), mode],
                       outputs=[self.inertia, self.particle_displacements], device=self.device)
             self._penetration_free_truncation(state_in, contacts)
 

@@ -150,7 +150,7 @@ def test_vbd_gets_the_gpu_solve_options(newton_wp, garment, body, monkeypatch, t
         return real(model, **kwargs)
 
     monkeypatch.setattr(newton.solvers, "SolverVBD", recording)
-    monkeypatch.setattr(S, "_warm_started_vbd", lambda newton: recording)
+    monkeypatch.setattr(S, "_warm_started_vbd", lambda newton, mode: recording)
     opts = S.SimOptions(vbd_tile_solve=tile, vbd_fast_math=fast)
     S._vbd(newton, S._build(newton, wp, garment, body, opts), opts, garment.seam_pairs)
     assert asked["particle_enable_tile_solve"] is tile and asked["enable_fast_math"] is fast

@@ -1,4 +1,4 @@
-"""Where VBD's iterations start (``SimOptions.vbd_adaptive_start``) and where the labelled edges are
+"""Where VBD's iterations start (``SimOptions.vbd_start``) and where the labelled edges are
 held (``SimOptions.hold_sewn``)."""
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ DT = 1.0 / 60.0 / 18.0
 G = np.array([0.0, -9.81, 0.0])
 
 
-def forward(wp, x, v, v_before, active=(1, 1, 1, 1), inv_mass=(1.0, 1.0, 1.0, 1.0)):
+def forward(wp, x, v, v_before, active=(1, 1, 1, 1), inv_mass=(1.0, 1.0, 1.0, 1.0), mode=0):
     from d2gc.sim import solver as S
 
     n = len(x)
@@ -20,7 +20,7 @@ def forward(wp, x, v, v_before, active=(1, 1, 1, 1), inv_mass=(1.0, 1.0, 1.0, 1.
     wp.launch(S._adaptive_forward_step(wp), dim=n, device="cpu",
               inputs=[DT, vec([G]), wp.zeros(n, dtype=wp.int32, device="cpu"), prev, vec(x), vec(v), before,
                       wp.array(np.asarray(inv_mass, dtype=np.float32), dtype=float, device="cpu"),
-                      vec(np.zeros((n, 3))), wp.array(np.asarray(active, dtype=np.int32), dtype=wp.int32, device="cpu"), 1],
+                      vec(np.zeros((n, 3))), wp.array(np.asarray(active, dtype=np.int32), dtype=wp.int32, device="cpu"), 1, mode],
               outputs=[inertia, start])
     return inertia.numpy(), start.numpy(), before.numpy(), prev.numpy()
 
@@ -72,8 +72,8 @@ def test_without_gravity_the_adaptive_start_drapes_as_newton_does(wp, skirt_patt
     """While sewing (no gravity) both start from x + h v: the override reproduces newton's step."""
     from d2gc.sim import solver as S
 
-    plain = frames(skirt_run(wp, skirt_pattern, body_obj_path, sew_frames=3, max_frames=10, vbd_adaptive_start=False), 3)
-    run = skirt_run(wp, skirt_pattern, body_obj_path, sew_frames=3, max_frames=10, vbd_adaptive_start=True)
+    plain = frames(skirt_run(wp, skirt_pattern, body_obj_path, sew_frames=3, max_frames=10, vbd_start="inertia"), 3)
+    run = skirt_run(wp, skirt_pattern, body_obj_path, sew_frames=3, max_frames=10, vbd_start="adaptive")
     assert type(run.stepper.solver).__name__ == "WarmStartedVBD"
     assert isinstance(run.stepper.solver, S._import_newton()[0].solvers.SolverVBD)
     adaptive = frames(run, 3)
@@ -114,8 +114,21 @@ def test_an_applied_force_counts_as_gravity_does(wp):
               inputs=[DT, vec([G]), wp.zeros(1, dtype=wp.int32, device="cpu"), vec(np.zeros((1, 3))),
                       vec(np.zeros((1, 3))), vec([v]), vec(np.zeros((1, 3))),
                       wp.array(np.ones(1, dtype=np.float32), dtype=float, device="cpu"), vec(push),
-                      wp.ones(1, dtype=wp.int32, device="cpu"), 1],
+                      wp.ones(1, dtype=wp.int32, device="cpu"), 1, 0],
               outputs=[inertia, start])
     # no external acceleration left: the start is x + h v and the target too
     assert np.allclose(start.numpy()[0], v * DT, atol=1e-9)
     assert np.allclose(inertia.numpy()[0], v * DT, atol=1e-9)
+
+
+def test_the_velocity_start_leaves_the_acceleration_out(wp):
+    x = np.zeros((4, 3))
+    v = np.tile(G * DT, (4, 1))  # falling
+    inertia, start, _, _ = forward(wp, x, v, np.zeros((4, 3)), mode=1)
+    assert np.allclose(start, v * DT, atol=1e-9)
+    assert np.allclose(inertia, x + (v + G * DT) * DT, atol=1e-9)
+
+
+def test_an_unknown_start_is_refused(wp, skirt_pattern, body_obj_path):
+    with pytest.raises(ValueError, match="vbd_start must be one of inertia, adaptive, velocity"):
+        skirt_run(wp, skirt_pattern, body_obj_path, vbd_start="guess")
