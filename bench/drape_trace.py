@@ -3,13 +3,14 @@
     python bench/drape_trace.py CASE [--body OBJ] [--resolution CM] [--device cpu] [--every N]
                                      [--set FIELD=VALUE]...
 
-CASE is a folder under ../shared/corpus (``random/dev_1125``). Each printed frame gives, for
-every closed line of the garment's waist or strapless top (``drape.stayed_segments`` joined through
-their seams, ``solver.StayedLines``): its length against the drafted length, and its mean height;
-the garment's median drop from where it was placed and its lowest point; the widest seam gap; the share of vertices
-moving (the settle check's measure: net motion over the last frames faster than settle_cm a frame). That is where a slide
-shows itself first: a waist stretched by the sewing or by the weight below it, then moving down.
-Nothing is written; the final check result is printed at the end.
+CASE is a folder under ../shared/corpus (``random/dev_1125``). Each printed frame gives, for every
+closed line of the garment's waist or strapless top (``drape.stayed_segments`` joined through their
+seams, ``solver.StayedLines``): its length against the drafted length, and its mean height; the
+garment's median drop from where it was placed and its lowest point; the widest seam gap; the share
+of vertices moving (the settle check's measure: net motion over the last frames faster than
+settle_cm a frame). That is where a slide shows itself first: a waist stretched by the sewing or by
+the weight below it, then moving down. Nothing is written; the final check result is printed at the
+end.
 """
 
 from __future__ import annotations
@@ -51,7 +52,8 @@ def describe(frame: int, x: np.ndarray, x0: np.ndarray, lines, pairs: np.ndarray
     parts.append(f"median drop {100 * float(np.median(x0[:, 1] - x[:, 1])):5.1f} cm")
     parts.append(f"lowest y {100 * float(x[:, 1].min()):5.1f}")
     if len(pairs):
-        parts.append(f"seam gap max {100 * float(np.linalg.norm(x[pairs[:, 0]] - x[pairs[:, 1]], axis=1).max()):5.1f} cm")
+        widest = float(np.linalg.norm(x[pairs[:, 0]] - x[pairs[:, 1]], axis=1).max())
+        parts.append(f"seam gap max {100 * widest:5.1f} cm")
     return "  ".join(parts)
 
 

@@ -490,11 +490,10 @@ def _adaptive_forward_step(wp):
     the iterations start) with the VBD paper's adaptive start (Chen et al. 2024, section 3.6): the
     iterations start from x + h v + h^2 a, a the part of the last step's acceleration along the
     external one (gravity and any applied force), clamped between 0 and it; the target keeps the
-    whole of it. newton starts from the
-    target itself: every substep each vertex of a garment at rest is moved g h^2 down and the
-    iterations must lift it back, which six Gauss-Seidel passes do for each vertex's neighbourhood
-    but not for a whole waist, whose length is the slowest mode of the cloth: the waist stretches a
-    little every substep and the skirt creeps down over the hips (docs/drape.md)."""
+    whole of it. newton starts from the target itself: every substep each vertex of a garment at rest is
+    moved g h^2 down and the iterations must lift it back, which six Gauss-Seidel passes do for each
+    vertex's neighbourhood but not for a whole waist, whose length is the slowest mode of the cloth: the
+    waist stretches a little every substep and the skirt creeps down over the hips (docs/drape.md)."""
     @wp.kernel
     def forward_step(dt: float, gravity: wp.array(dtype=wp.vec3), particle_world: wp.array(dtype=wp.int32),
                      pos_prev: wp.array(dtype=wp.vec3), pos: wp.array(dtype=wp.vec3), vel: wp.array(dtype=wp.vec3),
@@ -527,6 +526,8 @@ def _adaptive_forward_step(wp):
 def _warm_started_vbd(newton, mode: int = 0):
     """SolverVBD whose iterations start where :func:`_adaptive_forward_step` says (``mode``: 0 the
     adaptive start, 1 x + h v)."""
+    # _initialize_particles is newton 1.8.0's own (the version pinned), its forward step swapped:
+    # tests/sim/test_sim_warm_start.py checks that without gravity it drapes to newton's bits
     class WarmStartedVBD(newton.solvers.SolverVBD):
         def __init__(self, model, **kwargs):
             import warp as wp
@@ -846,7 +847,8 @@ class _Stepper:
         """The held vertices are held from now on at the heights they are at."""
         if self.held.shape[0]:
             with self.on_stream():
-                self.wp.launch(_kernels(self.wp)[2], dim=self.held.shape[0], inputs=[self.s0.particle_q, self.held, self.held_y])
+                self.wp.launch(_kernels(self.wp)[2], dim=self.held.shape[0],
+                               inputs=[self.s0.particle_q, self.held, self.held_y])
 
     def on_stream(self):
         """The context in which this garment's work is launched: its stream (CUDA), or its device."""

@@ -188,7 +188,8 @@ def test_a_floor_is_a_plane_at_the_bodys_lowest_point_that_the_cloth_collides_wi
     assert model.shape_material_mu.numpy()[1] == pytest.approx(opts.friction)
     assert run.stepper.pipeline.soft_contact_pair_count == 2 * garment.vertex_count
     # without it the body is alone
-    assert S.prepare_garment(garment, body, np.zeros(0, dtype=int), S.for_resolution(S.SimOptions(), 4.0)).model.shape_count == 1
+    alone = S.prepare_garment(garment, body, np.zeros(0, dtype=int), S.for_resolution(S.SimOptions(), 4.0))
+    assert alone.model.shape_count == 1
 
 
 @pytest.mark.parametrize("bending", [True, False])

@@ -20,7 +20,8 @@ def forward(wp, x, v, v_before, active=(1, 1, 1, 1), inv_mass=(1.0, 1.0, 1.0, 1.
     wp.launch(S._adaptive_forward_step(wp), dim=n, device="cpu",
               inputs=[DT, vec([G]), wp.zeros(n, dtype=wp.int32, device="cpu"), prev, vec(x), vec(v), before,
                       wp.array(np.asarray(inv_mass, dtype=np.float32), dtype=float, device="cpu"),
-                      vec(np.zeros((n, 3))), wp.array(np.asarray(active, dtype=np.int32), dtype=wp.int32, device="cpu"), 1, mode],
+                      vec(np.zeros((n, 3))), wp.array(np.asarray(active, dtype=np.int32), dtype=wp.int32, device="cpu"),
+                      1, mode],
               outputs=[inertia, start])
     return inertia.numpy(), start.numpy(), before.numpy(), prev.numpy()
 
