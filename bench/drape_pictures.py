@@ -11,7 +11,6 @@ and a thin line at the body's lowest point, the floor. Writes OUT_DIR/<case>-fro
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
@@ -19,6 +18,10 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+
+sys.path.insert(0, str(ROOT / "bench"))
+
+from drape_gpu import body_name  # noqa: E402
 
 from d2gc.sim.bodymesh import read_body_mesh  # noqa: E402
 from d2gc.sim.render import GARMENT_RGB, render_views  # noqa: E402
@@ -42,11 +45,6 @@ def read_drape_obj(path: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return np.array(verts), np.array(tris, dtype=int), np.array(groups, dtype=int)
 
 
-def body_of(case: str) -> str:
-    meta = CORPUS / case / "meta.json"
-    return json.loads(meta.read_text()).get("body", "mean_all") if meta.is_file() else "mean_all"
-
-
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("run_dir")
@@ -59,7 +57,7 @@ def main() -> int:
     bodies: dict[str, object] = {}
     for obj in sorted((Path(args.run_dir) / "cases").glob(f"{args.case}/drape.obj")):
         case = f"{obj.parent.parent.name}/{obj.parent.name}"
-        name = body_of(case)
+        name = body_name(CORPUS / case) or "mean_all"
         if name not in bodies:
             bodies[name] = read_body_mesh(Path(args.bodies_dir) / f"{name}.obj")
         body = bodies[name]

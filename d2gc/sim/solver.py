@@ -577,16 +577,22 @@ def _kernels(wp):
         qd[i] = wp.vec3(v[0], 0.0, v[2])
 
     @wp.kernel
-    def take_heights(q: wp.array(dtype=wp.vec3), ids: wp.array(dtype=wp.int32), target: wp.array(dtype=wp.float32)):
-        k = wp.tid()
-        target[k] = q[ids[k]][1]
-
-    @wp.kernel
     def damp(qd: wp.array(dtype=wp.vec3), keep: float):
         i = wp.tid()
         qd[i] = qd[i] * keep
 
-    return hold_height, damp, take_heights
+    return hold_height, damp
+
+
+@functools.lru_cache(maxsize=None)
+def _take_heights_kernel(wp):
+    """The kernel that sets each held vertex's target height to its height now (hold_sewn)."""
+    @wp.kernel
+    def take_heights(q: wp.array(dtype=wp.vec3), ids: wp.array(dtype=wp.int32), target: wp.array(dtype=wp.float32)):
+        k = wp.tid()
+        target[k] = q[ids[k]][1]
+
+    return take_heights
 
 
 @functools.lru_cache(maxsize=None)
@@ -847,7 +853,7 @@ class _Stepper:
         """The held vertices are held from now on at the heights they are at."""
         if self.held.shape[0]:
             with self.on_stream():
-                self.wp.launch(_kernels(self.wp)[2], dim=self.held.shape[0],
+                self.wp.launch(_take_heights_kernel(self.wp), dim=self.held.shape[0],
                                inputs=[self.s0.particle_q, self.held, self.held_y])
 
     def on_stream(self):
@@ -856,7 +862,7 @@ class _Stepper:
 
     def _substeps(self, holding: bool, count: int, active: tuple[bool, ...]) -> None:
         wp = self.wp
-        hold_height, damp = _kernels(wp)[:2]
+        hold_height, damp = _kernels(wp)
         dt = 1.0 / self.opts.fps / count
         keep = float((1.0 - self.opts.damping) ** (1.0 / count))
         for _ in range(count):

@@ -10,7 +10,8 @@ DT = 1.0 / 60.0 / 18.0
 G = np.array([0.0, -9.81, 0.0])
 
 
-def forward(wp, x, v, v_before, active=(1, 1, 1, 1), inv_mass=(1.0, 1.0, 1.0, 1.0), mode=0):
+def forward(wp, x, v, v_before, active=(1, 1, 1, 1), inv_mass=(1.0, 1.0, 1.0, 1.0), mode=0, force=None):
+    """One launch of the start's kernel on CPU: (inertial target, start, velocity kept, previous positions)."""
     from d2gc.sim import solver as S
 
     n = len(x)
@@ -20,8 +21,8 @@ def forward(wp, x, v, v_before, active=(1, 1, 1, 1), inv_mass=(1.0, 1.0, 1.0, 1.
     wp.launch(S._adaptive_forward_step(wp), dim=n, device="cpu",
               inputs=[DT, vec([G]), wp.zeros(n, dtype=wp.int32, device="cpu"), prev, vec(x), vec(v), before,
                       wp.array(np.asarray(inv_mass, dtype=np.float32), dtype=float, device="cpu"),
-                      vec(np.zeros((n, 3))), wp.array(np.asarray(active, dtype=np.int32), dtype=wp.int32, device="cpu"),
-                      1, mode],
+                      vec(np.zeros((n, 3)) if force is None else force),
+                      wp.array(np.asarray(active, dtype=np.int32), dtype=wp.int32, device="cpu"), 1, mode],
               outputs=[inertia, start])
     return inertia.numpy(), start.numpy(), before.numpy(), prev.numpy()
 
@@ -105,21 +106,12 @@ def test_by_default_the_edges_are_held_at_their_placed_heights_from_the_first_fr
 
 def test_an_applied_force_counts_as_gravity_does(wp):
     """The start follows the whole external acceleration (gravity + force / mass), as the target does."""
-    from d2gc.sim import solver as S
-
-    vec = lambda a: wp.array(np.asarray(a, dtype=np.float32), dtype=wp.vec3, device="cpu")  # noqa: E731
-    push = np.array([[0.0, 9.81, 0.0]])  # a force per unit mass that cancels gravity
-    inertia, start = vec(np.zeros((1, 3))), vec(np.zeros((1, 3)))
-    v = G * DT  # sped up by g dt since the last step
-    wp.launch(S._adaptive_forward_step(wp), dim=1, device="cpu",
-              inputs=[DT, vec([G]), wp.zeros(1, dtype=wp.int32, device="cpu"), vec(np.zeros((1, 3))),
-                      vec(np.zeros((1, 3))), vec([v]), vec(np.zeros((1, 3))),
-                      wp.array(np.ones(1, dtype=np.float32), dtype=float, device="cpu"), vec(push),
-                      wp.ones(1, dtype=wp.int32, device="cpu"), 1, 0],
-              outputs=[inertia, start])
+    push = np.tile([0.0, 9.81, 0.0], (4, 1))  # a force per unit mass that cancels gravity
+    v = np.tile(G * DT, (4, 1))  # sped up by g dt since the last step
+    inertia, start, _, _ = forward(wp, np.zeros((4, 3)), v, np.zeros((4, 3)), force=push)
     # no external acceleration left: the start is x + h v and the target too
-    assert np.allclose(start.numpy()[0], v * DT, atol=1e-9)
-    assert np.allclose(inertia.numpy()[0], v * DT, atol=1e-9)
+    assert np.allclose(start, v * DT, atol=1e-9)
+    assert np.allclose(inertia, v * DT, atol=1e-9)
 
 
 def test_the_velocity_start_leaves_the_acceleration_out(wp):
