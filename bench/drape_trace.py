@@ -78,7 +78,10 @@ def main() -> int:
     x0 = garment.positions() * 0.01
     print(f"{args.case}: {garment.vertex_count} vertices; drafted lines "
           + ", ".join(f"{100 * d:.1f} cm" for _, d in lines))
-    sim = SimOptions(device=args.device, **parse_sim_overrides(args.set))
+    try:
+        sim = SimOptions(device=args.device, **parse_sim_overrides(args.set))
+    except ValueError as exc:
+        raise SystemExit(f"--set: {exc}") from None
 
     # the drape's own loop, watched: each frame's outcome (which every garment's run reads once a
     # frame) prints the positions it has just read; put back when the drape has ended
