@@ -30,6 +30,7 @@ from d2gc.compiler.gcjson import read_pattern_file  # noqa: E402
 from d2gc.sim.bodymesh import read_body_mesh  # noqa: E402
 from d2gc.sim.drape import DrapeJob, DrapeOptions, drape_side_by_side, mesh_for_drape, stayed_segments  # noqa: E402
 from d2gc.sim.solver import SimOptions, StayedLines, parse_sim_overrides  # noqa: E402
+from drape_gpu import body_name  # noqa: E402
 
 
 def line_table(garment, pattern) -> list[tuple[np.ndarray, float]]:
@@ -57,18 +58,43 @@ def describe(frame: int, x: np.ndarray, x0: np.ndarray, lines, pairs: np.ndarray
     return "  ".join(parts)
 
 
+def panels_moving(garment, history: list[np.ndarray], settle_cm: float, top: int) -> str:
+    """The panels with the largest share of vertices moving (net over the window, as the settle
+    check measures it), each with its moving share and mean net velocity (x, y, z cm/frame):
+    a slide shows as a steady -y, a swing as a velocity that turns round from print to print."""
+    frames = len(history) - 1
+    if frames < 1:
+        return ""
+    velocity = 100 * (history[-1] - history[0]) / frames
+    moving = np.linalg.norm(velocity, axis=1) > settle_cm
+    rows = []
+    for panel, start in zip(garment.panels, garment.offsets):
+        part = slice(start, start + len(panel.uv))
+        rows.append((float(moving[part].mean()), panel.name, velocity[part].mean(axis=0)))
+    rows.sort(key=lambda r: -r[0])
+    return "\n    " + "\n    ".join(f"{name:24s} moving {100 * share:5.1f} %  v "
+                                    + " ".join(f"{c:+.3f}" for c in v) for share, name, v in rows[:top])
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("case")
     ap.add_argument("--body", default=None, help="body OBJ (default: GarmentCode's mean_all.obj)")
+    ap.add_argument("--bodies", default=None, metavar="DIR",
+                    help="the body the case was drafted for: DIR/<its meta.json's body>.obj (drape_gpu's --bodies)")
     ap.add_argument("--resolution", type=float, default=1.0)
     ap.add_argument("--device", default="cpu")
     ap.add_argument("--every", type=int, default=10, help="print every N-th frame")
     ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE", help="a SimOptions field")
+    ap.add_argument("--panels", type=int, default=0, metavar="K",
+                    help="also print the K panels moving most, with their mean velocity (cm/frame)")
     args = ap.parse_args()
     case = SHARED / "corpus" / args.case
     pattern = read_pattern_file(case / "specification.json")[0]
-    body = read_body_mesh(Path(args.body) if args.body else SHARED / "garmentcode" / "bodies" / "mean_all.obj")
+    body_file = Path(args.body) if args.body else SHARED / "garmentcode" / "bodies" / "mean_all.obj"
+    if args.bodies:
+        body_file = Path(args.bodies) / f"{body_name(case)}.obj"
+    body = read_body_mesh(body_file)
     meshed = mesh_for_drape(pattern, args.resolution)
     if meshed.garment is None:
         print("not meshed:", [d.message for d in meshed.failures])
@@ -93,7 +119,9 @@ def main() -> int:
         ended = original(run)
         if run.frame % args.every == 0 or ended is not None:
             print(describe(run.frame, run.prev, x0, lines, garment.seam_pairs)
-                  + f"  moving {100 * run.moving:5.1f} %", flush=True)
+                  + f"  moving {100 * run.moving:5.1f} %"
+                  + (panels_moving(garment, run.history, sim.settle_cm, args.panels) if args.panels else ""),
+                  flush=True)
         return ended
 
     options = DrapeOptions(resolution_cm=args.resolution, sim=sim)

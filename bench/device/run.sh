@@ -13,6 +13,8 @@
 #                                            in the files $EXCLUDE names (a glob in the repo) are left out
 #   "det CASE [options]"                     drape CASE alone twice, each in a fresh process, and
 #                                            print how far apart the two meshes end
+#   "trace TAG FILE [drape_trace.py options]"  bench/drape_trace.py on each case FILE lists, side by
+#                                            side (one process each), into $OUT/trace-TAG.txt
 #   "rounds [options]"                       bench/drape_rounds.py: a frame alone, 16 side by side
 #   "objs TAG"                               pack the draped meshes (drape.obj) of run TAG's failed
 #                                            cases and of those with cloth on the floor into
@@ -94,6 +96,18 @@ print("det: vertices", len(a), "max distance", None if d is None else f"{d.max()
 PY
 }
 
+step_trace() {
+  local tag=$1 file=$2 c; shift 2
+  mkdir -p "/tmp/trace-$tag"
+  for c in $(cat "$file"); do
+    python3 bench/drape_trace.py "$c" --device "${DEVICE:-cuda}" --bodies /tmp/bodies "$@" \
+      > "/tmp/trace-$tag/${c//\//_}.txt" 2>&1 &
+  done
+  wait
+  for c in $(cat "$file"); do cat "/tmp/trace-$tag/${c//\//_}.txt"; echo; done > "$OUT/trace-$tag.txt"
+  grep -h '^{' "/tmp/trace-$tag/"*.txt
+}
+
 step_rounds() {
   python3 bench/drape_rounds.py --device "${DEVICE:-cuda}" --count 16 --repeat 10 "$@" 2>> "$OUT/rounds.err" | tail -1 | tee -a "$OUT/rounds.jsonl"
 }
@@ -136,11 +150,29 @@ load_kcache
 export PYTHONPATH="$site"
 echo "ready after $(( $(date +%s) - t0 )) s"
 (nvidia-smi dmon -s u -d 5 > "$OUT/dmon.txt" 2>&1 &)
+# a step written "&STEP ..." runs in the background beside the next ones (variants of a few cases
+# share the GPU); the step "wait" waits for all of those
 for spec in "$@"; do
   read -r -a words <<< "$spec"
-  case ${words[0]} in
-    cases|more|det|rounds|kcache|objs) "step_${words[0]}" "${words[@]:1}" ;;
+  name=${words[0]#&}
+  case $name in
+    cases|more|det|rounds|kcache|objs|trace)
+      if [ "$name" != "${words[0]}" ]; then
+        ( "step_$name" "${words[@]:1}" > "/tmp/bg-$$-${words[1]}.txt"; echo "== $name ${words[1]} done at $(( $(date +%s) - t0 )) s" >> "/tmp/bg-$$-${words[1]}.txt" ) &
+        continue
+      fi
+      "step_$name" "${words[@]:1}" ;;
+    wait) wait; cat /tmp/bg-$$-*.txt 2>/dev/null; rm -f /tmp/bg-$$-*.txt ;;
     *) echo "unknown step: ${words[0]}"; exit 2 ;;
   esac
   echo "== ${words[0]} done at $(( $(date +%s) - t0 )) s"
 done
+wait
+cat /tmp/bg-$$-*.txt 2>/dev/null
+# at most 8 files come back from the machine: logs, rows and traces go into one pack when more
+files=$(find "$OUT" -maxdepth 1 -type f \( -name '*.log' -o -name '*.jsonl' -o -name '*.txt' \) | wc -l)
+if [ "$files" -gt 5 ]; then
+  (cd "$OUT" && shopt -s nullglob && packed=(*.log *.jsonl *.txt) \
+    && tar -cJf results.tar.xz -- "${packed[@]}" && rm -f -- "${packed[@]}")
+  echo "logs, rows and traces packed into results.tar.xz"
+fi
