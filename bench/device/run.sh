@@ -15,6 +15,7 @@
 #                                            print how far apart the two meshes end
 #   "trace TAG FILE [drape_trace.py options]"  bench/drape_trace.py on each case FILE lists, side by
 #                                            side (one process each), into $OUT/trace-TAG.txt
+#                                            (each for at most $SECS seconds where SECS is set)
 #   "rounds [options]"                       bench/drape_rounds.py: a frame alone, 16 side by side
 #   "objs TAG"                               pack the draped meshes (drape.obj) of run TAG's failed
 #                                            cases and of those with cloth on the floor into
@@ -100,7 +101,8 @@ step_trace() {
   local tag=$1 file=$2 c; shift 2
   mkdir -p "/tmp/trace-$tag"
   for c in $(cat "$file"); do
-    python3 bench/drape_trace.py "$c" --device "${DEVICE:-cuda}" --bodies /tmp/bodies "$@" \
+    # capped as the cases steps are: session 14's first call waited 600 s on six uncapped traces
+    timeout "${SECS:-0}" python3 bench/drape_trace.py "$c" --device "${DEVICE:-cuda}" --bodies /tmp/bodies "$@" \
       > "/tmp/trace-$tag/${c//\//_}.txt" 2>&1 &
   done
   wait

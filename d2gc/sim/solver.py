@@ -60,10 +60,11 @@ class SimOptions:
     # rest length at once, seams 50 cm apart close in ~10 frames, faster than the body's
     # contacts can stop them, and shirts are sewn through the arms and shoulders
     seam_ramp_frames: int = 40
-    # the frame cap: GarmentCodeData's is 2400 frames (max_sim_steps). 400 until session 13, when 6
-    # of the 492 corpus cases on the H200 were still moving at 400 (very full skirts on the hands,
-    # ruffled tiers), the median garment settling at 118
-    max_frames: int = 800
+    # the frame cap: GarmentCodeData's (max_sim_steps). 400 until session 13, when 6 of the 492
+    # corpus cases on the H200 were still moving at 400 (very full skirts on the hands, ruffled
+    # tiers), the median garment settling at 118; 800 in session 13, where the same 6 still moved
+    # at 800; 2400 with the settle damping since session 14 (the slowest of them settled at 357)
+    max_frames: int = 2400
     timeout_s: float = 600.0
     # fabric (a light cotton): areal density kg/m^2, membrane and bending stiffness
     density: float = 0.15
@@ -85,6 +86,13 @@ class SimOptions:
     contact_ke: float = 1.0e4
     contact_kd: float = 1.0e-2
     damping: float = 0.05  # fraction of velocity removed per frame
+    # the damping from frame settle_damping_frame on, for a garment not static by then: the motion
+    # left after 5 s of simulated time is a slow swing that the light damping lets go on for
+    # hundreds of frames; velocity damping does not move where the cloth comes to rest. Measured
+    # (H100, session 14): damping 0.15 from the start settled 3 of session 13's 6 unsettled
+    # garments by frame 160; 0 (or settle_damping = damping): off
+    settle_damping: float = 0.15
+    settle_damping_frame: int = 300
     self_contact: bool = True  # measured: needed for layered garments (docs/drape.md)
     self_contact_distance: float = 0.002  # cloth-cloth interaction distance, m
     # self-contact ignores the triangles and edges around a vertex's seam partner: sewn
@@ -860,11 +868,17 @@ class _Stepper:
         """The context in which this garment's work is launched: its stream (CUDA), or its device."""
         return self.wp.ScopedStream(self.stream) if self.stream is not None else self.wp.ScopedDevice(self.opts.device)
 
-    def _substeps(self, holding: bool, count: int, active: tuple[bool, ...]) -> None:
+    def damping_at(self, number: int) -> float:
+        """The share of velocity frame ``number`` removes (settle_damping once it has come)."""
+        opts = self.opts
+        late = opts.settle_damping_frame and number >= opts.settle_damping_frame
+        return opts.settle_damping if late and opts.settle_damping else opts.damping
+
+    def _substeps(self, holding: bool, count: int, active: tuple[bool, ...], damping: float) -> None:
         wp = self.wp
         hold_height, damp = _kernels(wp)
         dt = 1.0 / self.opts.fps / count
-        keep = float((1.0 - self.opts.damping) ** (1.0 / count))
+        keep = float((1.0 - damping) ** (1.0 / count))
         for _ in range(count):
             self.s0.clear_forces()
             self.pipeline.collide(self.s0, self.contacts)
@@ -878,13 +892,13 @@ class _Stepper:
                           inputs=[self.s0.particle_q, self.s0.particle_qd, self.held, self.held_y])
             wp.launch(damp, dim=self.model.particle_count, inputs=[self.s0.particle_qd, keep])
 
-    def _graph(self, holding: bool, count: int, active: tuple[bool, ...]):
-        key = (holding, count, active)
+    def _graph(self, holding: bool, count: int, active: tuple[bool, ...], damping: float):
+        key = (holding, count, active, damping)
         if key not in self.graphs:
             states = (self.s0, self.s1)
             try:
                 with DEVICE_WORK, self.on_stream(), self.wp.ScopedCapture() as capture:
-                    self._substeps(holding, count, active)
+                    self._substeps(holding, count, active, damping)
                 self.graphs[key] = capture.graph
             except Exception:  # a host call inside the solver cannot be captured: run eagerly
                 self.graphs[key] = None
@@ -896,10 +910,11 @@ class _Stepper:
         A limit (strain limit, line stay) runs from its first frame on."""
         active = tuple(number >= limit.first_frame for limit in self.limits)
         # graphs replay fixed buffers: an even substep count brings s0 back to where it started
-        graph = self._graph(holding, count, active) if self.on_cuda and count % 2 == 0 else None
+        damping = self.damping_at(number)
+        graph = self._graph(holding, count, active, damping) if self.on_cuda and count % 2 == 0 else None
         with self.on_stream():
             if graph is None:
-                self._substeps(holding, count, active)
+                self._substeps(holding, count, active, damping)
             else:
                 self.wp.capture_launch(graph)
 

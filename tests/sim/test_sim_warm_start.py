@@ -1,5 +1,6 @@
-"""Where VBD's iterations start (``SimOptions.vbd_start``) and where the labelled edges are
-held (``SimOptions.hold_sewn``)."""
+"""How one frame runs: where VBD's iterations start (``SimOptions.vbd_start``), where the labelled
+edges are held (``SimOptions.hold_sewn``) and how much velocity a frame removes
+(``SimOptions.settle_damping``)."""
 
 from __future__ import annotations
 
@@ -125,3 +126,19 @@ def test_the_velocity_start_leaves_the_acceleration_out(wp):
 def test_an_unknown_start_is_refused(wp, skirt_pattern, body_obj_path):
     with pytest.raises(ValueError, match="vbd_start must be one of inertia, adaptive, velocity"):
         skirt_run(wp, skirt_pattern, body_obj_path, vbd_start="guess")
+
+
+def test_the_settle_damping_comes_at_its_frame_and_changes_nothing_before(wp, skirt_pattern, body_obj_path):
+    common = dict(sew_frames=1, hold_frames=2, max_frames=10, damping=0.05, settle_damping_frame=3)
+    light = skirt_run(wp, skirt_pattern, body_obj_path, settle_damping=0.0, **common)
+    heavy = skirt_run(wp, skirt_pattern, body_obj_path, settle_damping=0.9, **common)
+    assert [heavy.stepper.damping_at(n) for n in (0, 2, 3, 9)] == [0.05, 0.05, 0.9, 0.9]
+    assert [light.stepper.damping_at(n) for n in (0, 3, 9)] == [0.05, 0.05, 0.05]  # 0: off
+    before = [(a, b) for a, b in zip(frames(light, 3), frames(heavy, 3))]
+    assert all(np.array_equal(a, b) for a, b in before)  # frames 0-2 run alike, to the bit
+    light_3, light_4 = frames(light, 2)
+    heavy_3, heavy_4 = frames(heavy, 2)
+    assert not np.array_equal(light_3, heavy_3)  # frame 3 is damped
+    moved_light = np.linalg.norm(light_4 - light_3, axis=1).mean()
+    moved_heavy = np.linalg.norm(heavy_4 - heavy_3, axis=1).mean()
+    assert moved_heavy < 0.5 * moved_light  # nine tenths of the velocity gone each frame
