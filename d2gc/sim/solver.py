@@ -90,7 +90,10 @@ class SimOptions:
     # left after 5 s of simulated time is a slow swing that the light damping lets go on for
     # hundreds of frames; velocity damping does not move where the cloth comes to rest. Measured
     # (H100, session 14): damping 0.15 from the start settled 3 of session 13's 6 unsettled
-    # garments by frame 160; 0 (or settle_damping = damping): off
+    # garments by frame 160; from frame 300 on, 5 of the 6 by frame 357 (the sixth slid off), and
+    # the 16 of the 274 settled ones that had needed 301-707 frames all settle (docs/drape.md).
+    # From frame 300 so that a garment static by then drapes exactly as without it. 0 (or
+    # settle_damping = damping): off
     settle_damping: float = 0.15
     settle_damping_frame: int = 300
     self_contact: bool = True  # measured: needed for layered garments (docs/drape.md)
