@@ -19,10 +19,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-sys.path.insert(0, str(ROOT / "bench"))
-
-from drape_gpu import body_name  # noqa: E402
-
+from drape_gpu import body_name  # noqa: E402 - bench/ is on sys.path when this script runs
 from d2gc.sim.bodymesh import read_body_mesh  # noqa: E402
 from d2gc.sim.render import GARMENT_RGB, render_views  # noqa: E402
 

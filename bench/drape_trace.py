@@ -1,7 +1,7 @@
 """One corpus case draped frame by frame, printing how the lines it hangs from behave.
 
-    python bench/drape_trace.py CASE [--body OBJ] [--resolution CM] [--device cpu] [--every N]
-                                     [--set FIELD=VALUE]...
+    python bench/drape_trace.py CASE [--body OBJ | --bodies DIR] [--resolution CM] [--device cpu]
+                                     [--every N] [--panels K] [--set FIELD=VALUE]...
 
 CASE is a folder under ../shared/corpus (``random/dev_1125``). Each printed frame gives, for every
 closed line of the garment's waist or strapless top (``drape.stayed_segments`` joined through their
@@ -79,9 +79,11 @@ def panels_moving(garment, history: list[np.ndarray], settle_cm: float, top: int
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("case")
-    ap.add_argument("--body", default=None, help="body OBJ (default: GarmentCode's mean_all.obj)")
-    ap.add_argument("--bodies", default=None, metavar="DIR",
-                    help="the body the case was drafted for: DIR/<its meta.json's body>.obj (drape_gpu's --bodies)")
+    which_body = ap.add_mutually_exclusive_group()
+    which_body.add_argument("--body", default=None, help="body OBJ (default: GarmentCode's mean_all.obj)")
+    which_body.add_argument("--bodies", default=None, metavar="DIR",
+                            help="the body the case was drafted for: DIR/<its meta.json's body>.obj "
+                                 "(drape_gpu's --bodies)")
     ap.add_argument("--resolution", type=float, default=1.0)
     ap.add_argument("--device", default="cpu")
     ap.add_argument("--every", type=int, default=10, help="print every N-th frame")
@@ -91,9 +93,10 @@ def main() -> int:
     args = ap.parse_args()
     case = SHARED / "corpus" / args.case
     pattern = read_pattern_file(case / "specification.json")[0]
-    body_file = Path(args.body) if args.body else SHARED / "garmentcode" / "bodies" / "mean_all.obj"
     if args.bodies:
         body_file = Path(args.bodies) / f"{body_name(case)}.obj"
+    else:
+        body_file = Path(args.body) if args.body else SHARED / "garmentcode" / "bodies" / "mean_all.obj"
     body = read_body_mesh(body_file)
     meshed = mesh_for_drape(pattern, args.resolution)
     if meshed.garment is None:

@@ -177,6 +177,12 @@ class SimOptions:
     # than its middle; docs/drape.md)
     hold_sewn: bool = False
 
+    def damping_at(self, frame: int) -> float:
+        """The share of velocity frame ``frame`` removes: settle_damping from settle_damping_frame on
+        (where both are set), damping before."""
+        late = self.settle_damping and self.settle_damping_frame and frame >= self.settle_damping_frame
+        return self.settle_damping if late else self.damping
+
 
 def parse_sim_overrides(items: list[str]) -> dict:
     """``FIELD=VALUE`` texts (the benchmarks' ``--set``) as SimOptions keyword arguments, each value
@@ -871,12 +877,6 @@ class _Stepper:
         """The context in which this garment's work is launched: its stream (CUDA), or its device."""
         return self.wp.ScopedStream(self.stream) if self.stream is not None else self.wp.ScopedDevice(self.opts.device)
 
-    def damping_at(self, number: int) -> float:
-        """The share of velocity frame ``number`` removes (settle_damping once it has come)."""
-        opts = self.opts
-        late = opts.settle_damping_frame and number >= opts.settle_damping_frame
-        return opts.settle_damping if late and opts.settle_damping else opts.damping
-
     def _substeps(self, holding: bool, count: int, active: tuple[bool, ...], damping: float) -> None:
         wp = self.wp
         hold_height, damp = _kernels(wp)
@@ -913,7 +913,7 @@ class _Stepper:
         A limit (strain limit, line stay) runs from its first frame on."""
         active = tuple(number >= limit.first_frame for limit in self.limits)
         # graphs replay fixed buffers: an even substep count brings s0 back to where it started
-        damping = self.damping_at(number)
+        damping = self.opts.damping_at(number)
         graph = self._graph(holding, count, active, damping) if self.on_cuda and count % 2 == 0 else None
         with self.on_stream():
             if graph is None:

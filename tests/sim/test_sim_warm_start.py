@@ -132,9 +132,9 @@ def test_the_settle_damping_comes_at_its_frame_and_changes_nothing_before(wp, sk
     common = dict(sew_frames=1, hold_frames=2, max_frames=10, damping=0.05, settle_damping_frame=3)
     light = skirt_run(wp, skirt_pattern, body_obj_path, settle_damping=0.0, **common)
     heavy = skirt_run(wp, skirt_pattern, body_obj_path, settle_damping=0.9, **common)
-    assert [heavy.stepper.damping_at(n) for n in (0, 2, 3, 9)] == [0.05, 0.05, 0.9, 0.9]
-    assert [light.stepper.damping_at(n) for n in (0, 3, 9)] == [0.05, 0.05, 0.05]  # 0: off
-    before = [(a, b) for a, b in zip(frames(light, 3), frames(heavy, 3))]
+    assert [heavy.opts.damping_at(n) for n in (0, 2, 3, 9)] == [0.05, 0.05, 0.9, 0.9]
+    assert [light.opts.damping_at(n) for n in (0, 3, 9)] == [0.05, 0.05, 0.05]  # 0: off
+    before = zip(frames(light, 3), frames(heavy, 3))
     assert all(np.array_equal(a, b) for a, b in before)  # frames 0-2 run alike, to the bit
     light_3, light_4 = frames(light, 2)
     heavy_3, heavy_4 = frames(heavy, 2)
