@@ -134,18 +134,20 @@ def rel_point(start: Point2, end: Point2, p: Point2) -> tuple[float, float]:
 
 def rel_vector(start: Point2, end: Point2, v: Point2) -> tuple[float, float]:
     """Relative coordinates of a *free* vector v in the frame of start→end, with GarmentCode's
-    ``abs_to_rel_2d`` operations (numpy dot/norm, two divisions by the chord length) so that
-    re-expressed control points agree to the last bit."""
-    d = np.array(end, dtype=float) - np.array(start, dtype=float)
-    vec = np.array(v, dtype=float)
-    chord = np.linalg.norm(d)
+    ``abs_to_rel_2d`` operations (dot, norm, two divisions by the chord length). The dot
+    products are written out (x·x' + y·y', in that order) rather than left to BLAS, whose
+    kernel may fuse or reorder them depending on the machine."""
+    dx, dy = float(end[0]) - float(start[0]), float(end[1]) - float(start[1])
+    vx, vy = float(v[0]), float(v[1])
+    chord = math.sqrt(dx * dx + dy * dy)
     if chord == 0:
         raise GeometryError("edge-frame-degenerate", x=float(start[0]), y=float(start[1]))
-    u = d.dot(vec) / chord / chord
-    w = np.linalg.norm(vec - d * u) / chord
-    c = d[0] * vec[1] - d[1] * vec[0]
-    w *= np.sign(c)
-    return (float(u), float(w))
+    u = (dx * vx + dy * vy) / chord / chord
+    ox, oy = vx - dx * u, vy - dy * u
+    w = math.sqrt(ox * ox + oy * oy) / chord
+    c = dx * vy - dy * vx
+    w *= float(np.sign(c))
+    return (u, w)
 
 
 def abs_vector(start: Point2, end: Point2, rel: Point2) -> Point2:

@@ -29,8 +29,6 @@ from dataclasses import dataclass, replace
 from functools import cached_property
 from typing import Literal, Sequence
 
-import numpy as np
-
 from d2gc.compiler.geometry import (
     GeometryError,
     Point2,
@@ -708,15 +706,15 @@ def curve_from_tangents(start: Point2, end: Point2, target_tan0: Point2 | None =
 
 
 def _unit_rel(start: Point2, end: Point2, v: Point2 | None) -> Point2 | None:
-    """Target tangent in the edge frame, normalised with numpy's norm as GarmentCode does."""
+    """Target tangent in the edge frame, normalised by its Euclidean norm as GarmentCode does
+    (sqrt of x·x + y·y, written out so that no BLAS kernel decides the rounding)."""
     if v is None:
         return None
-    r = np.array(rel_vector(start, end, v))
-    n = np.linalg.norm(r)
+    rx, ry = rel_vector(start, end, v)
+    n = math.sqrt(rx * rx + ry * ry)
     if n == 0:
         raise GeometryError("curve-fit-zero-tangent")
-    r /= n
-    return (float(r[0]), float(r[1]))
+    return (rx / n, ry / n)
 
 
 def tangent_ray_intersection(start: Point2, end: Point2, tan0: Point2, tan1: Point2) -> Point2 | None:

@@ -2,10 +2,17 @@
 
 Why: GarmentCode fits some curves with scipy's default minimiser, and for ill-posed fits (a
 single target tangent, bottoms_assembly.md §2.9) the answer *is* the BFGS iterate sequence.
-Following the same algorithm and the same floating-point operations (numpy arrays, forward
-differences with the exactly representable step, the MINPACK-2 strong-Wolfe line search
-``dcsrch``, the inverse-Hessian update, the stopping rules) reproduces GarmentCode's control
-points (Appendix A test vectors) without depending on scipy at run time.
+Following the same algorithm (forward differences with the exactly representable step, the
+MINPACK-2 strong-Wolfe line search ``dcsrch``, the inverse-Hessian update, the stopping
+rules) reproduces GarmentCode's control points (Appendix A test vectors) without depending
+on scipy at run time.
+
+Determinism: scipy does its dot products and matrix products with BLAS, whose kernels sum in
+an order (and with or without fused multiply-adds) that depends on the numpy build and the
+CPU (OPENBLAS_CORETYPE), so its iterates differ in the last bits from machine to machine and
+the final point by up to the solver's tolerance. Here every vector operation is plain Python
+floats, each sum taken left to right in index order (the reference BLAS order): the iterates
+are the same on every machine, and equal scipy's wherever its BLAS sums that way.
 
 Scope: unconstrained, forward-difference gradient, ``gtol`` on the ∞-norm, ``maxiter =
 200·n``. scipy falls back to a second line search (Nocedal-Wright zoom) when ``dcsrch`` fails;
@@ -19,9 +26,10 @@ import math
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
-import numpy as np
-
 SQRT_EPS = 1.4901161193847656e-08  # scipy's default finite-difference step for BFGS
+
+Vector = tuple[float, ...]
+Matrix = tuple[Vector, ...]
 
 
 @dataclass(frozen=True)
@@ -34,90 +42,121 @@ class MinimizeResult:
 
 
 class _Counted:
-    def __init__(self, fun: Callable[[np.ndarray], float]):
+    def __init__(self, fun: Callable[[Vector], float]):
         self.fun, self.calls = fun, 0
 
-    def __call__(self, x: np.ndarray) -> float:
+    def __call__(self, x: Vector) -> float:
         self.calls += 1
         return float(self.fun(x))
 
 
-_SQRT_MACHINE_EPS = np.finfo(float).eps ** 0.5
+_SQRT_MACHINE_EPS = 2.0 ** -26  # sqrt(float64 epsilon), exactly
 
 
-def _gradient(fun: _Counted, x0: np.ndarray, f0: float, step: float) -> np.ndarray:
-    """Forward differences with absolute step h, divided by the representable (x + h) − x.
-    (Coordinate by coordinate in Python floats: the same double operations as scipy's
-    array expressions, without a dozen numpy calls on a 2-vector per gradient.)"""
-    grad = np.empty(x0.shape)
-    for i in range(x0.size):
-        xi = float(x0[i])
+# ---- vector algebra in a fixed operation order (see the module docstring)
+
+def _dot(a: Sequence[float], b: Sequence[float]) -> float:
+    total = 0.0
+    for x, y in zip(a, b):
+        total += x * y
+    return total
+
+
+def _axpy(x: Vector, alpha: float, p: Vector) -> Vector:
+    """x + alpha·p, element by element."""
+    return tuple(xi + alpha * pi for xi, pi in zip(x, p))
+
+
+def _matvec(m: Matrix, v: Vector) -> Vector:
+    return tuple(_dot(row, v) for row in m)
+
+
+def _matmul(a: Matrix, b: Matrix) -> Matrix:
+    columns = tuple(zip(*b))
+    return tuple(tuple(_dot(row, col) for col in columns) for row in a)
+
+
+def _identity(n: int) -> Matrix:
+    return tuple(tuple(1.0 if i == j else 0.0 for j in range(n)) for i in range(n))
+
+
+def _inverse_hessian_update(hk: Matrix, sk: Vector, yk: Vector, rho: float) -> Matrix:
+    """scipy's BFGS update H ← (I − ρ s yᵀ) H (I − ρ y sᵀ) + ρ s sᵀ, its products in its order."""
+    n = len(sk)
+    a1 = tuple(tuple((i == j) - sk[i] * yk[j] * rho for j in range(n)) for i in range(n))
+    a2 = tuple(tuple((i == j) - yk[i] * sk[j] * rho for j in range(n)) for i in range(n))
+    product = _matmul(a1, _matmul(hk, a2))
+    return tuple(tuple(product[i][j] + rho * sk[i] * sk[j] for j in range(n)) for i in range(n))
+
+
+def _gradient(fun: _Counted, x0: Vector, f0: float, step: float) -> Vector:
+    """Forward differences with absolute step h, divided by the representable (x + h) − x
+    (scipy's rule, coordinate by coordinate)."""
+    grad = []
+    for i, xi in enumerate(x0):
         h = step
         if (xi + h) - xi == 0:  # |x| so large that h vanishes: scipy's relative step
             h = _SQRT_MACHINE_EPS * (1.0 if xi >= 0 else -1.0) * max(1.0, abs(xi))
-        x = x0.copy()
-        x[i] = xi + h
-        grad[i] = (fun(x) - f0) / (x[i] - x0[i])
-    return grad
+        moved = xi + h
+        x = x0[:i] + (moved,) + x0[i + 1:]
+        grad.append((fun(x) - f0) / (moved - xi))
+    return tuple(grad)
 
 
-def bfgs(fun: Callable[[np.ndarray], float], x0: Sequence[float], *, gtol: float = 1e-5,
+def bfgs(fun: Callable[[Vector], float], x0: Sequence[float], *, gtol: float = 1e-5,
          step: float = SQRT_EPS, maxiter: int | None = None) -> MinimizeResult:
-    """Minimise ``fun`` from ``x0`` the way scipy 1.17's BFGS does (see module docstring)."""
+    """Minimise ``fun`` (called with a tuple of floats) from ``x0`` the way scipy 1.17's BFGS
+    does (see the module docstring)."""
     f = _Counted(fun)
-    xk = np.asarray(x0, dtype=float).flatten()
-    n = xk.size
+    xk = tuple(float(v) for v in x0)
+    n = len(xk)
     maxiter = 200 * n if maxiter is None else maxiter
     fk = f(xk)
     gk = _gradient(f, xk, fk, step)
-    identity = np.eye(n, dtype=int)
-    hk = identity
-    f_prev = fk + np.linalg.norm(gk) / 2  # scipy: initial step guess dx ~ 1
+    hk = _identity(n)
+    f_prev = fk + math.sqrt(_dot(gk, gk)) / 2  # scipy: initial step guess dx ~ 1
     k, success = 0, True
-    gnorm = np.amax(np.abs(gk))
+    gnorm = max(abs(g) for g in gk)
     while gnorm > gtol and k < maxiter:
-        pk = -np.dot(hk, gk)
+        pk = tuple(-v for v in _matvec(hk, gk))
         search = _line_search(f, xk, pk, gk, fk, f_prev, step)
         if search is None:
             success = False
             break
         alpha, f_new, g_new = search
-        sk = alpha * pk
-        xk = xk + sk
-        yk = g_new - gk
+        sk = tuple(alpha * p for p in pk)
+        xk = tuple(x + s for x, s in zip(xk, sk))
+        yk = tuple(a - b for a, b in zip(g_new, gk))
         gk = g_new
         f_prev, fk = fk, f_new
         k += 1
-        gnorm = np.amax(np.abs(gk))
+        gnorm = max(abs(g) for g in gk)
         if gnorm <= gtol:
             break
-        if not np.isfinite(fk):
+        if not math.isfinite(fk):
             success = False
             break
-        rho_inv = np.dot(yk, sk)
+        rho_inv = _dot(yk, sk)
         rho = 1000.0 if rho_inv == 0.0 else 1.0 / rho_inv
-        a1 = identity - sk[:, np.newaxis] * yk[np.newaxis, :] * rho
-        a2 = identity - yk[:, np.newaxis] * sk[np.newaxis, :] * rho
-        hk = np.dot(a1, np.dot(hk, a2)) + (rho * sk[:, np.newaxis] * sk[np.newaxis, :])
+        hk = _inverse_hessian_update(hk, sk, yk, rho)
     if k >= maxiter:
         success = False
-    return MinimizeResult(tuple(float(v) for v in xk), float(fk), k, f.calls, success)
+    return MinimizeResult(xk, float(fk), k, f.calls, success)
 
 
-def _line_search(f: _Counted, xk: np.ndarray, pk: np.ndarray, gk: np.ndarray, f0: float,
-                 f_prev: float, step: float):
+def _line_search(f: _Counted, xk: Vector, pk: Vector, gk: Vector, f0: float, f_prev: float, step: float):
     """scipy's ``line_search_wolfe1``: strong Wolfe (c1 = 1e-4, c2 = 0.9) by MINPACK-2 dcsrch.
     Returns (alpha, f(x + alpha·p), grad(x + alpha·p)) or None on failure."""
     last_grad = [gk]
 
     def phi(s: float) -> float:
-        return f(xk + s * pk)
+        return f(_axpy(xk, s, pk))
 
     def derphi(s: float, fval: float) -> float:
-        last_grad[0] = _gradient(f, xk + s * pk, fval, step)
-        return float(np.dot(last_grad[0], pk))
+        last_grad[0] = _gradient(f, _axpy(xk, s, pk), fval, step)
+        return _dot(last_grad[0], pk)
 
-    d0 = float(np.dot(gk, pk))
+    d0 = _dot(gk, pk)
     alpha1 = 1.0
     if d0 != 0:
         alpha1 = min(1.0, 1.01 * 2 * (f0 - f_prev) / d0)

@@ -21,6 +21,7 @@ from d2gc.compiler import library
 from d2gc.compiler.evaluate import Limits, evaluate
 from d2gc.compiler.ir import Pattern
 from d2gc.compiler.lower import lower
+from d2gc.compiler.precision import emitted_pattern
 from d2gc.diagnostics import Diagnostic, Location, has_errors, make, sorted_diagnostics
 from d2gc.spec.body import Body
 from d2gc.spec.design import Design
@@ -108,7 +109,8 @@ def _compile(design: Design, body: Body, library_dirs, program, name: str, limit
     if pattern is not None and validate:
         from d2gc.compiler.validate import validate_pattern
 
-        diagnostics += validate_pattern(pattern)
+        # at the written precision: the verdict is on what every emitter writes, the same on any machine
+        diagnostics += validate_pattern(emitted_pattern(pattern))
     return CompileResult(pattern, sorted_diagnostics(diagnostics))
 
 

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import math
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -65,3 +67,20 @@ def two_squares(**stitch_kwargs) -> Pattern:
     # back runs clockwise in its frame: seen from behind (outside) it is counter-clockwise
     stitches = (Stitch(EdgeRef("front", 1), EdgeRef("back", 2), **stitch_kwargs),)
     return Pattern("two", (front, back), stitches)
+
+
+def next_float_up(pattern: Pattern) -> Pattern:
+    """Every vertex, translation and Bézier control one float higher: the pattern another
+    machine's libm or BLAS might have built."""
+    def up(v: float) -> float:
+        return math.nextafter(v, math.inf)
+
+    def curvature(c):
+        if c is None or c.kind == "circle":
+            return c
+        return Curvature(c.kind, tuple((up(u), up(w)) for u, w in c.params))
+
+    panels = tuple(replace(
+        p, vertices=tuple((up(x), up(y)) for x, y in p.vertices), translation=tuple(up(v) for v in p.translation),
+        edges=tuple(replace(e, curvature=curvature(e.curvature)) for e in p.edges)) for p in pattern.panels)
+    return replace(pattern, panels=panels)

@@ -20,8 +20,10 @@ from d2gc.compiler import geometry
 from d2gc.compiler.emit import EMITTERS
 from d2gc.compiler.emit.dxf import build_document
 from d2gc.compiler.emit.layout import layout
+from d2gc.compiler.precision import CM_PLACES, emitted_pattern, rounded
+from d2gc.compiler.gcjson import read_pattern
 from d2gc.compiler.ir import Pattern
-from pattern_io_support import GOLDEN, REPO, load, two_squares
+from pattern_io_support import GOLDEN, REPO, load, next_float_up, square, two_squares
 
 CASES = ("dev_1112", "dev_1272", "dev_1219")  # arcs; quadratic Béziers; shirt with cubics and right_wrong
 UPDATE = os.environ.get("D2GC_UPDATE_GOLDEN") == "1"
@@ -109,9 +111,10 @@ def test_dxf_curves_are_exact():
                 degree = len(controls) - 1
                 assert entity.dxf.degree == degree and list(entity.knots) == [0.0] * (degree + 1) + [1.0] * (degree + 1)
             if entity.dxftype() == "ARC":
-                ends = {(round(entity.start_point.x, 6), round(entity.start_point.y, 6)),
-                        (round(entity.end_point.x, 6), round(entity.end_point.y, 6))}
-                assert ends == {tuple(round(c, 6) for c in start), tuple(round(c, 6) for c in end)}
+                # centre and radius are written to 1e-6 cm, the angles to 1e-9 degree
+                ends = [tuple(entity.start_point)[:2], tuple(entity.end_point)[:2]]
+                assert all(min(math.dist(p, q) for q in (start, end)) <= 1e-5 for p in ends)
+                assert math.dist(*ends) == pytest.approx(math.dist(start, end), abs=2e-5)
                 mid = geometry.edge_point(start, end, edge.curvature, 0.5)
                 angle = math.degrees(math.atan2(mid[1] - entity.dxf.center.y, mid[0] - entity.dxf.center.x)) % 360
                 a0, a1 = entity.dxf.start_angle, entity.dxf.end_angle
@@ -120,6 +123,43 @@ def test_dxf_curves_are_exact():
 
 def _svg_root(pattern: Pattern) -> ET.Element:
     return ET.fromstring(EMITTERS["svg"].emit(pattern).data)
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_emitted_bytes_do_not_see_last_bit_differences(case):
+    pattern = _case(case)
+    nudged = next_float_up(pattern)
+    assert nudged.panels != pattern.panels
+    for fmt, emitter in EMITTERS.items():
+        assert emitter.emit(nudged).data == emitter.emit(pattern).data, fmt
+
+
+def test_layout_ties_panels_equal_up_to_round_off():
+    """A front and a back sleeve, equal in exact arithmetic, are placed by name whichever of
+    them round-off made a hair taller (they swapped places between machines)."""
+    placed = {}
+    for bump in (0.0, 1e-12, -1e-12):
+        sheet = layout(Pattern("sleeves", (square("b_sleeve", 10.0 + bump), square("a_sleeve", 10.0)), ()))
+        first = max(sheet.placements, key=lambda p: p.centre[1])  # the top shelf is filled first
+        assert first.panel.name == "a_sleeve", bump
+        placed[bump] = [(p.panel.name, p.offset) for p in sheet.placements]
+    assert placed[1e-12] == placed[0.0] == placed[-1e-12]
+
+
+def test_emitted_json_reads_back_to_the_same_bytes():
+    emitted = EMITTERS["json"].emit(_case("dev_1219")).data
+    again, problems = read_pattern(emitted.decode(), "again_specification.json")
+    assert problems == []
+    assert again.panels == emitted_pattern(again).panels  # already at the emitted precision
+    assert EMITTERS["json"].emit(again).data == emitted
+
+
+def test_emitted_precision_is_documented_rounding():
+    pattern = emitted_pattern(_case("dev_1219"))
+    coords = [c for p in pattern.panels for v in p.vertices for c in v]
+    assert all(c == round(c, CM_PLACES) for c in coords)
+    assert math.copysign(1.0, rounded(-1e-9, CM_PLACES)) == 1.0  # never "-0.0"
+    assert rounded(math.inf, CM_PLACES) == math.inf and math.isnan(rounded(math.nan, CM_PLACES))
 
 
 def test_svg_true_scale_and_no_overlap():

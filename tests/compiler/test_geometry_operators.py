@@ -3,6 +3,10 @@
 from __future__ import annotations
 
 import math
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 from hypothesis import example, given, settings
@@ -247,10 +251,45 @@ CURVE_VECTORS = [
 
 
 @pytest.mark.parametrize("start,end,tan0,tan1,guess,expected", CURVE_VECTORS)
-def test_curve_from_tangents_bit_exact(start, end, tan0, tan1, guess, expected):
+def test_curve_from_tangents_reproduces_garmentcode(start, end, tan0, tan1, guess, expected):
     seg = curve_from_tangents(start, end, tan0, tan1, guess)
     assert seg.kind == "quadratic"
-    assert seg.curvature.params[0] == expected  # GarmentCode's BFGS iterates, bit for bit
+    # GarmentCode's BFGS iterates; its numpy/BLAS decides their last bits by machine, hence 1e-9
+    assert seg.curvature.params[0] == pytest.approx(expected, abs=1e-9)
+
+
+_FITS_SCRIPT = """
+from d2gc.compiler.operators import Seg, curve_from_tangents, curve_match_tangents
+for start, end, tan0, tan1, guess in {vectors!r}:
+    print(repr(curve_from_tangents(start, end, tan0, tan1, guess).curvature.params))
+curve = Seg.cubic((0, 0), (20, 4), (0.3, 0.25), (0.7, 0.1))
+print(repr(curve_match_tangents(curve, (1, 1), (1, -0.4), 23.0).controls()))
+"""
+
+
+def _openblas_core_types() -> list[str | None]:
+    """OpenBLAS kernels this CPU can run (None: OpenBLAS's own choice); others are ignored
+    by builds without dynamic dispatch, which is harmless here."""
+    cpuinfo = Path("/proc/cpuinfo")
+    flags = set(cpuinfo.read_text().split()) if cpuinfo.is_file() else set()
+    kernels = {"Prescott": "sse3", "Haswell": "avx2", "SkylakeX": "avx512f"}
+    return [None] + [core for core, flag in kernels.items() if flag in flags or core == "Prescott"]
+
+
+def test_curve_fits_have_the_same_bits_under_every_blas_kernel():
+    """The fits are plain-float arithmetic in a fixed order, so the machine's BLAS cannot
+    change a bit of them (it did: the two-tangent vector differed with OPENBLAS_CORETYPE)."""
+    script = _FITS_SCRIPT.format(vectors=[v[:5] for v in CURVE_VECTORS])
+    outputs = {}
+    for core in _openblas_core_types():
+        env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_CORETYPE"}
+        if core is not None:
+            env["OPENBLAS_CORETYPE"] = core
+        done = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True,
+                              timeout=120)
+        assert done.returncode == 0, done.stderr
+        outputs[core] = done.stdout
+    assert len(set(outputs.values())) == 1, outputs
 
 
 def test_tangent_ray_intersection_is_the_two_tangent_optimum():

@@ -10,7 +10,7 @@ from d2gc.compiler import emit
 from d2gc.compiler.emit import EMITTERS, write_outputs
 from d2gc.compiler.gcjson import dumps, read_pattern
 from d2gc.compiler.ir import Edge
-from pattern_io_support import two_squares
+from pattern_io_support import CORPUS, load, need_shared, next_float_up, two_squares
 
 
 def _broken():
@@ -85,3 +85,18 @@ def test_existing_output_is_replaced_atomically(tmp_path):
     target.write_text("stale")
     result = write_outputs(two_squares(), tmp_path, ["svg"])
     assert result.ok and target.read_bytes() == EMITTERS["svg"].emit(two_squares()).data
+
+
+def test_the_verdict_and_bytes_do_not_see_last_bit_differences(tmp_path):
+    """A self-intersecting pattern (GarmentCode's dev_1085) and the same one float higher, as
+    another machine's libm or BLAS may build it: word-for-word the same diagnostics (the
+    crossing reported moved by centimetres before) and the same bytes."""
+    need_shared()
+    pattern = load(CORPUS / "random" / "dev_1085" / "specification.json")
+    first = write_outputs(pattern, tmp_path / "a", ["json", "svg", "dxf"], allow_invalid=True)
+    second = write_outputs(next_float_up(pattern), tmp_path / "b", ["json", "svg", "dxf"], allow_invalid=True)
+    assert "pattern-self-intersection" in {d.code for d in first.diagnostics}
+    assert [d.message for d in second.diagnostics] == [d.message for d in first.diagnostics]
+    assert len(first.written) == 3
+    for a, b in zip(first.written, second.written):
+        assert a.read_bytes() == b.read_bytes(), a.name

@@ -9,7 +9,9 @@ panel's name and stitch numbers are TEXT. The blocks are inserted in model space
 same shelf layout as the SVG.
 
 Output is byte-stable: ezdxf's handles are allocated in a fixed order, and its header
-timestamps and GUIDs are replaced by fixed values while writing.
+timestamps and GUIDs are replaced by fixed values while writing. ezdxf writes every float in
+full (``repr``), so each number handed to it is first rounded (:mod:`precision`: 1e-6 cm,
+arc angles 1e-9°), arc centres and angles included, which the geometry kernel derives with libm.
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ from d2gc.compiler import geometry
 from d2gc.compiler.emit.layout import (Placement, drawable, edge_ends, inward_normal, layout, signed_area,
                                        stitch_numbers)
 from d2gc.compiler.ir import Edge, Panel, Pattern
+from d2gc.compiler.precision import ARC_DEGREE_PLACES, CM_PLACES, rounded
 
 DXF_VERSION = "R2010"
 _LAYER_FORBIDDEN = re.compile(r"[<>/\\\":;?*|=`,\s]")
@@ -59,7 +62,7 @@ def build_document(pattern: Pattern, *, stitch_marks: bool = True) -> ezdxf.docu
         doc.layers.add(name, color=colour % 254 + 1)
         block = doc.blocks.new(name=name)
         _draw_panel(block, placement, name, marks)
-        msp.add_blockref(name, placement.offset, dxfattribs={"layer": name})
+        msp.add_blockref(name, _pt(placement.offset), dxfattribs={"layer": name})
     return doc
 
 
@@ -96,6 +99,14 @@ def _layer_names(panels: tuple[Panel, ...]) -> dict[int, str]:
     return names
 
 
+def _pt(point) -> tuple[float, ...]:
+    return tuple(rounded(c, CM_PLACES) for c in point)
+
+
+def _cm(value: float) -> float:
+    return rounded(value, CM_PLACES)
+
+
 def _draw_panel(block, placement: Placement, layer: str, marks: dict[tuple[str, int], list[int]]) -> None:
     panel = placement.panel
     if not drawable(panel):
@@ -106,12 +117,12 @@ def _draw_panel(block, placement: Placement, layer: str, marks: dict[tuple[str, 
             _EDGE_WRITERS[edge.curvature.kind if edge.curvature else "line"](block, panel, edge, attribs)
         except (geometry.GeometryError, ValueError, ZeroDivisionError):
             start, end = edge_ends(panel, edge)  # unusable curve (allow_invalid): its chord
-            block.add_line(start, end, dxfattribs=attribs)
+            block.add_line(_pt(start), _pt(end), dxfattribs=attribs)
     local = Placement(panel, (0.0, 0.0), placement.bbox)  # the block is drawn in the panel frame
     w, h = local.size
-    height = min(5.0, max(1.0, 0.1 * min(w, h)))
+    height = _cm(min(5.0, max(1.0, 0.1 * min(w, h))))
     block.add_text(panel.name, height=height, dxfattribs=attribs).set_placement(
-        local.centre, align=TextEntityAlignment.MIDDLE_CENTER)
+        _pt(local.centre), align=TextEntityAlignment.MIDDLE_CENTER)
     _draw_stitch_numbers(block, panel, attribs, marks)
 
 
@@ -128,12 +139,12 @@ def _draw_stitch_numbers(block, panel: Panel, attribs: dict, marks: dict[tuple[s
         at = (mid[0] + inward[0] * STITCH_TEXT_INSET_CM, mid[1] + inward[1] * STITCH_TEXT_INSET_CM)
         text = ",".join(f"S{n}" for n in numbers)
         block.add_text(text, height=STITCH_TEXT_CM, dxfattribs=attribs).set_placement(
-            at, align=TextEntityAlignment.MIDDLE_CENTER)
+            _pt(at), align=TextEntityAlignment.MIDDLE_CENTER)
 
 
 def _line(block, panel: Panel, edge: Edge, attribs: dict) -> None:
     start, end = edge_ends(panel, edge)
-    block.add_line(start, end, dxfattribs=attribs)
+    block.add_line(_pt(start), _pt(end), dxfattribs=attribs)
 
 
 def _arc(block, panel: Panel, edge: Edge, attribs: dict) -> None:
@@ -141,11 +152,13 @@ def _arc(block, panel: Panel, edge: Edge, attribs: dict) -> None:
     centre, radius, start_angle, sweep = geometry.circle_geometry(start, end, *edge.curvature.params)
     # DXF arcs run counter-clockwise from start_angle to end_angle
     first = start_angle if sweep >= 0 else start_angle + sweep
-    block.add_arc(centre, radius, _degrees(first), _degrees(first + abs(sweep)), dxfattribs=attribs)
+    block.add_arc(_pt(centre), _cm(radius), _degrees(first), _degrees(first + abs(sweep)), dxfattribs=attribs)
 
 
 def _degrees(angle_rad: float) -> float:
-    return math.degrees(angle_rad) % 360.0
+    """Radians to degrees in [0, 360), rounded (before and after the wrap, which may round)."""
+    angle = rounded(rounded(math.degrees(angle_rad), ARC_DEGREE_PLACES) % 360.0, ARC_DEGREE_PLACES)
+    return 0.0 if angle == 360.0 else angle
 
 
 def _bezier(block, panel: Panel, edge: Edge, attribs: dict) -> None:
@@ -153,7 +166,7 @@ def _bezier(block, panel: Panel, edge: Edge, attribs: dict) -> None:
     controls = geometry.bezier_controls(start, end, edge.curvature)
     degree = len(controls) - 1
     knots = [0.0] * (degree + 1) + [1.0] * (degree + 1)
-    block.add_open_spline(controls, degree=degree, knots=knots, dxfattribs=attribs)
+    block.add_open_spline([_pt(c) for c in controls], degree=degree, knots=knots, dxfattribs=attribs)
 
 
 _EDGE_WRITERS = {"line": _line, "circle": _arc, "quadratic": _bezier, "cubic": _bezier}

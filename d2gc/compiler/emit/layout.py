@@ -3,8 +3,13 @@
 Panels are drawn in their own frame (x right, y up, cm), unrotated, packed into shelves:
 tallest first (ties by name), left to right until the shelf is full, then the next shelf
 below. The shelf width is the larger of the widest panel and 1.6 x the square root of
-the panels' total bounding-box area, so that sheets come out roughly landscape. The
-result depends only on the geometry, so the drawings are deterministic.
+the panels' total bounding-box area, so that sheets come out roughly landscape.
+
+The packing is decided on the bounding boxes rounded to a grid (1/``GRID_STEPS_PER_CM``
+cm) and done in whole grid steps (integers), so that panels equal in exact arithmetic (a
+front and a back sleeve) tie exactly and are ordered by name: a last-bit difference in the
+geometry (another numpy, BLAS or libm) can neither reorder them nor start a shelf earlier.
+Offsets are whole grid steps too.
 
 Sheet coordinates are y-up with the sheet's top-left corner at (0, 0) (shelves go to
 negative y); the SVG emitter negates y, the DXF emitter uses them as they are.
@@ -20,6 +25,8 @@ from d2gc.compiler.ir import Edge, Panel, Pattern
 
 MARGIN_CM = 2.0
 GAP_CM = 4.0
+#: The layout's grid (steps per cm): bounding boxes are rounded to it before any packing decision.
+GRID_STEPS_PER_CM = 1000
 #: Points per curved edge when measuring a panel's extent.
 EXTENT_SAMPLES = 32
 
@@ -82,31 +89,45 @@ def outline_points(panel: Panel, samples: int = EXTENT_SAMPLES) -> list[Point2]:
 
 
 def _bbox(panel: Panel) -> tuple[float, float, float, float]:
-    points = outline_points(panel) or [(0.0, 0.0)]
+    points = [p for p in outline_points(panel) if math.isfinite(p[0]) and math.isfinite(p[1])] or [(0.0, 0.0)]
     xs, ys = [p[0] for p in points], [p[1] for p in points]
     return (min(xs), min(ys), max(xs), max(ys))
 
 
+def _grid_steps(value: float) -> int:
+    return round(value * GRID_STEPS_PER_CM)
+
+
+def _grid_box(box: tuple[float, float, float, float]) -> tuple[int, int, int, int]:
+    return tuple(_grid_steps(v) for v in box)
+
+
 def layout(pattern: Pattern) -> Sheet:
     boxes = {id(p): _bbox(p) for p in pattern.panels}
-    order = sorted(pattern.panels, key=lambda p: (-(boxes[id(p)][3] - boxes[id(p)][1]), p.name))
-    widths = [boxes[id(p)][2] - boxes[id(p)][0] for p in order]
-    area = sum(w * (boxes[id(p)][3] - boxes[id(p)][1]) for w, p in zip(widths, order))
-    shelf_width = max([1.6 * math.sqrt(area)] + widths)
-    offsets: dict[int, Point2] = {}
-    x, top, shelf_height, used_width = 0.0, 0.0, 0.0, 0.0
+    grid = {key: _grid_box(box) for key, box in boxes.items()}
+    order = sorted(pattern.panels, key=lambda p: (-(grid[id(p)][3] - grid[id(p)][1]), p.name))
+    widths = [grid[id(p)][2] - grid[id(p)][0] for p in order]
+    area = sum(w * (grid[id(p)][3] - grid[id(p)][1]) for w, p in zip(widths, order))
+    shelf_width = max([math.ceil(1.6 * math.sqrt(area))] + widths)
+    margin, gap = _grid_steps(MARGIN_CM), _grid_steps(GAP_CM)
+    offsets: dict[int, tuple[int, int]] = {}
+    x, top, shelf_height, used_width = 0, 0, 0, 0
     for panel, width in zip(order, widths):
-        x0, y0, x1, y1 = boxes[id(panel)]
+        x0, y0, x1, y1 = grid[id(panel)]
         if x > 0 and x + width > shelf_width:
-            top -= shelf_height + GAP_CM
-            x, shelf_height = 0.0, 0.0
-        offsets[id(panel)] = (MARGIN_CM + x - x0, -MARGIN_CM + top - y1)
+            top -= shelf_height + gap
+            x, shelf_height = 0, 0
+        offsets[id(panel)] = (margin + x - x0, -margin + top - y1)
         used_width = max(used_width, x + width)
-        x += width + GAP_CM
+        x += width + gap
         shelf_height = max(shelf_height, y1 - y0)
-    placements = tuple(Placement(p, offsets[id(p)], boxes[id(p)]) for p in pattern.panels)
-    height = -top + shelf_height + 2 * MARGIN_CM if pattern.panels else 2 * MARGIN_CM
-    return Sheet(placements, used_width + 2 * MARGIN_CM, height)
+    placements = tuple(Placement(p, _to_cm(offsets[id(p)]), boxes[id(p)]) for p in pattern.panels)
+    height = -top + shelf_height + 2 * margin if pattern.panels else 2 * margin
+    return Sheet(placements, (used_width + 2 * margin) / GRID_STEPS_PER_CM, height / GRID_STEPS_PER_CM)
+
+
+def _to_cm(steps: tuple[int, int]) -> Point2:
+    return (steps[0] / GRID_STEPS_PER_CM, steps[1] / GRID_STEPS_PER_CM)
 
 
 def edge_midpoint_frame(panel: Panel, edge: Edge) -> tuple[Point2, Point2]:

@@ -4,7 +4,9 @@ Panels are laid out without overlap by :mod:`layout`, drawn in GarmentCode's col
 (bottoms_assembly.md §10.5) with their names, optional edge labels, and stitch marks:
 stitch k puts a tick across the middle of each of its two edges and the number k inside
 the panel next to it, in the same colour, so matching edges are easy to find. SVG's y axis
-points down, so y is negated and an arc's sweep flag is ``not right``.
+points down, so y is negated and an arc's sweep flag is ``not right``. Every number is
+written to 1e-4 cm (:func:`num`), from the pattern at the emitters' precision
+(:mod:`precision`) placed on the layout's grid, so the bytes do not depend on the machine.
 """
 
 from __future__ import annotations
