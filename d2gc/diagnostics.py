@@ -83,7 +83,10 @@ class Diagnostic:
 
     ``ctx`` carries the values the message was made from (``value``, ``min``, ``max``,
     ``unit``, ``allowed``, ``effective`` ...) so a program can act on them without parsing
-    the message.
+    the message; ``ctx.params`` names the design parameters involved, as dotted paths.
+    ``related`` are the places in the design of those parameters (file, line and JSON pointer)
+    when the diagnostic itself points elsewhere: an error the garment program reports points at
+    the program's line, and ``related`` at the design values that led there.
     """
 
     code: str
@@ -92,14 +95,18 @@ class Diagnostic:
     location: Location = field(default_factory=Location)
     hint: str | None = None
     ctx: Mapping[str, Any] = field(default_factory=dict)
+    related: tuple[Location, ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "ctx", _freeze(dict(self.ctx)))
+        object.__setattr__(self, "related", tuple(self.related))
+        _check_severity(self.code, self.severity)
 
     def __reduce__(self):
         # the frozen ctx (mapping proxies) cannot be pickled; rebuild from its plain copy, so
         # that diagnostics can come back from worker processes
-        return (type(self), (self.code, self.severity, self.message, self.location, self.hint, _thaw(self.ctx)))
+        return (type(self), (self.code, self.severity, self.message, self.location, self.hint, _thaw(self.ctx),
+                             self.related))
 
     @property
     def is_error(self) -> bool:
@@ -116,6 +123,7 @@ class Diagnostic:
             "location": self.location.to_json(),
             "hint": self.hint,
             "ctx": _thaw(self.ctx),
+            "related": [loc.to_json() for loc in self.related],
         }
 
     def sort_key(self) -> tuple:
@@ -130,22 +138,32 @@ class Diagnostic:
         )
 
 
+def _check_severity(code: str, severity: Severity) -> None:
+    """A registered code has one severity, the registry's, wherever it is emitted: a tool or an
+    agent that reads ``d2gc explain`` or docs/codes.md must be able to rely on it."""
+    from d2gc.codes import registry
+
+    entry = registry().get(code)
+    if entry is not None and entry.severity is not severity:
+        raise ValueError(f"diagnostic code {code!r} is registered as {entry.severity.value}, "
+                         f"not {severity.value}")
+
+
 def make(
     code: str,
     message: str,
     location: Location | None = None,
     *,
     hint: str | None = None,
-    severity: Severity | None = None,
     **ctx: Any,
 ) -> Diagnostic:
-    """Build a diagnostic for a registered code; the severity defaults to the code's own."""
+    """Build a diagnostic for a registered code, with the code's severity and default hint."""
     from d2gc.codes import lookup
 
     entry = lookup(code)
     return Diagnostic(
         code=code,
-        severity=severity or entry.severity,
+        severity=entry.severity,
         message=message,
         location=location or Location(),
         hint=hint if hint is not None else entry.default_hint,

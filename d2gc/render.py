@@ -5,7 +5,8 @@ from __future__ import annotations
 import json
 from typing import Iterable, Mapping, Sequence
 
-from d2gc.diagnostics import Diagnostic, Severity
+from d2gc.diagnostics import Diagnostic, Location, Severity
+from d2gc.spec.source import pointer_to_path
 
 JSON_FORMAT_VERSION = 1
 
@@ -43,9 +44,26 @@ def format_text(diag: Diagnostic, source: str | None = None) -> str:
         gutter = " " * len(str(number))
         same = loc.end_line in (None, loc.line)
         out += [f"{gutter} |", f"{number} | {text}", f"{gutter} | {_caret(text, loc.column, loc.end_column, same)}"]
+    if diag.related:
+        out.append(f"  = design: {_related_text(diag.related)}")
     if diag.hint:
         out.append(f"  = hint: {diag.hint}")
     return "\n".join(out)
+
+
+RELATED_SHOWN = 4  # design places a text diagnostic lists; the JSON output has them all
+
+
+def _related_text(related: Sequence[Location]) -> str:
+    """``collar.bc_depth (d.yaml:10:15), skirt.length (d.yaml, default) and 3 more``."""
+    shown = [_related_one(loc) for loc in related[:RELATED_SHOWN]]
+    more = len(related) - RELATED_SHOWN
+    return ", ".join(shown) + (f" and {more} more" if more > 0 else "")
+
+
+def _related_one(loc: Location) -> str:
+    name = pointer_to_path(loc.pointer or "", skip=1).removesuffix(".v") or "the design"
+    return f"{name} ({loc.short()})" if loc.line is not None else f"{name} ({loc.file or '<input>'}, default)"
 
 
 def summary_counts(diagnostics: Iterable[Diagnostic]) -> dict[str, int]:
@@ -62,11 +80,13 @@ def format_summary(counts: Mapping[str, int], files: int) -> str:
 
 
 def json_report(files: Sequence[Mapping]) -> str:
-    """``{"version", "files": [{"path", "kind", "diagnostics"}], "summary"}`` as stable JSON."""
+    """``{"version", "files": [{"path", "kind", "diagnostics"[, "written"]}], "summary"}`` as stable
+    JSON; ``written`` (the output files made from that input) where the command writes files."""
     all_diags = [d for f in files for d in f["diagnostics"]]
     payload = {
         "version": JSON_FORMAT_VERSION,
-        "files": [{"path": f["path"], "kind": f["kind"], "diagnostics": [d.to_json() for d in f["diagnostics"]]}
+        "files": [{"path": f["path"], "kind": f["kind"], "diagnostics": [d.to_json() for d in f["diagnostics"]],
+                   **({"written": list(f["written"])} if "written" in f else {})}
                   for f in files],
         "summary": summary_counts(all_diags),
     }

@@ -85,7 +85,12 @@ def explain(name: str) -> str | None:
 def reference_markdown() -> str:
     """docs/codes.md: every code with its severity, title, explanation and usual fix."""
     out = ["# Diagnostic codes", "",
-           "Generated from the registry (`python -m d2gc.codes docs/codes.md`); `d2gc explain CODE` prints one.", ""]
+           "Generated from the registry (`python -m d2gc.codes docs/codes.md`); `d2gc explain CODE` prints one.", "",
+           "A code has one severity, the one given here, wherever it is emitted (validate, compile, drape, "
+           "lint). Every diagnostic that names design parameters lists them in `ctx.params` (dotted paths); "
+           "when `d2gc compile` reports one that points into a garment program (`library/*.d2g`), its `related` "
+           "locations are the places of those parameters in the design file (line and column where the file gives the value, the "
+           "JSON pointer always).", ""]
     for module_name in TABLE_MODULES:
         module = importlib.import_module(module_name)
         out += [f"## {(module.__doc__ or module_name).strip().splitlines()[0]}", ""]

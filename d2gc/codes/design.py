@@ -8,21 +8,22 @@ CODES = (
          in a body, not one of the 26 measurements). A misspelt key would otherwise be
          ignored and the parameter would silently keep its default. ctx.suggestions lists the
          closest known names.""",
-         "Use one of the names in ctx.suggestions; `d2gc schema design` lists them all."),
+         "Check the spelling; `d2gc schema design` (or `d2gc schema body`) lists every name."),
     code("wrong-type", "error", "Value of the wrong type",
          """The value's type does not match the parameter: bools take true/false, int
          parameters take whole numbers, float parameters take numbers, selects take one of
          their options. Quoted numbers and quoted booleans are strings.""",
-         "Write the value as ctx.expected, without quotes."),
+         "Write a value of the parameter's type (true/false, a number, or one of its options), without quotes."),
     code("out-of-range", "error", "Value outside the parameter's range",
-         """The number lies outside the range GarmentCode defines for the parameter
-         (ctx.min..ctx.max, in ctx.unit). GarmentCode itself does not check ranges and may
+         """The number lies outside the range GarmentCode defines for the parameter (the
+         JSON output gives it as ctx.min, ctx.max and ctx.unit). GarmentCode itself does not check ranges and may
          produce broken geometry or crash outside them; d2gc refuses the value.""",
-         "Use a value between ctx.min and ctx.max."),
+         "Use a value inside the parameter's range; `d2gc schema design` lists the ranges."),
     code("option-not-allowed", "error", "Option not allowed",
-         """A select parameter got a value that is not one of its options (ctx.allowed).
+         """A select parameter got a value that is not one of its options (listed in the message;
+         ctx.allowed in the JSON output).
          Options are case-sensitive; for a nullable select, null means none.""",
-         "Use one of ctx.allowed."),
+         "Use one of the options the message lists (they are case-sensitive)."),
     code("number-not-finite", "error", "Number is NaN or infinite",
          """NaN, infinity, or a literal too large to be a float (such as 1e999) cannot be a
          measurement or a design value.""",
@@ -32,16 +33,17 @@ CODES = (
          (and `range`, `type`, `default_prob` for the sampler). This entry is a mapping but
          has no `v`, or has keys GarmentCode does not write.""",
          "Write the value as `v: VALUE`, or use the plain format `name: VALUE`."),
-    code("design-empty", "warning", "The design has no garment",
+    code("design-empty", "error", "The design has no garment",
          """meta.upper, meta.wb and meta.bottom are all null, so there is nothing to build.
-         GarmentCode's own default.yaml is such a design (it is a template for its sampler), so
-         validation only warns; compiling it is an error.""",
+         GarmentCode's own default.yaml is such a design (a template for its sampler, not a
+         garment). d2gc refuses it everywhere (validate, compile, drape, lint), so that a design
+         that validates also compiles.""",
          "Set meta.upper (Shirt, FittedShirt) or meta.bottom (e.g. Skirt2, Pants)."),
     code("param-inactive", "info", "Parameter has no effect in this design",
          """The parameter was given, but the garment the design selects does not read it
          (for example skirt.* without a Skirt2, or left.* without left.enable_asym). The
          value is kept in the file but changes nothing.""",
-         "Remove it, or select the garment that uses it (ctx.needs)."),
+         "Remove it, or select the garment that uses it."),
     code("rule-strapless-needs-fitted-shirt", "warning", "Strapless is only built for FittedShirt",
          """GarmentCode honours shirt.strapless only when meta.upper is FittedShirt; for a
          loose Shirt the flag is ignored and shoulders, sleeves and collar are built.""",
@@ -54,7 +56,9 @@ CODES = (
     code("rule-waistband-lowers-rise", "warning", "Waistband would rise above the waist",
          """The waistband's top sits at rise + waistband.width (in fractions of the
          waist-to-hip distance). When that exceeds 1 GarmentCode lowers the band's rise to
-         1 - waistband.width so the band ends at the waist; ctx.effective is the rise used.""",
+         1 - waistband.width so the band ends at the waist, and the lower rise the design asks
+         for does not hold; ctx.effective is the rise used. A bottom at rise 1 (the default)
+         with a band is not reported: the band then simply sits from the waist down.""",
          "Lower waistband.width or the bottom's rise so their sum is at most 1."),
     code("rule-cuff-length-capped", "warning", "Cuff longer than 70% of the sleeve",
          """A cuff takes its length off the sleeve; GarmentCode caps it at 70% of the sleeve
@@ -88,5 +92,6 @@ CODES = (
     code("rule-standing-shoulder-ignored", "warning", "Standing shoulder needs a steeper sleeve",
          """A standing shoulder is built only when the sleeve angle exceeds the shoulder slope
          by more than 5 degrees; otherwise GarmentCode ignores sleeve.standing_shoulder.""",
-         "Raise sleeve.sleeve_angle above ctx.needed degrees, or turn the standing shoulder off."),
+         "Raise sleeve.sleeve_angle more than 5 degrees above the body's shoulder slope, or turn the standing "
+         "shoulder off."),
 )

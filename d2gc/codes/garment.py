@@ -10,13 +10,14 @@ CODES = (
          GarmentCode's length() measures it) is more than 1 cm longer than the body below the
          head (body.height - body.head_l). No pattern is written. ctx.length is the total,
          ctx.limit the allowed length, ctx.excess the difference, ctx.parts the length of
-         each part, ctx.parameters the design parameters that set those lengths with their
-         values, and ctx.suggestions, for each of them, the largest value (rounded down to
+         each part, ctx.params the design parameters that set those lengths (the field every
+         diagnostic that names design parameters has) and ctx.parameters their values, and
+         ctx.suggestions, for each of them, the largest value (rounded down to
          two decimals, inside the parameter's range) that would make the garment fit on its
          own. A part's length is GarmentCode's, quirks included: an AsymmSkirtCircle counts
          only its side seam, a loose Shirt its back panel's height, a FittedShirt ends at
          the waist.""",
-         "Shorten one of the parameters in ctx.suggestions to the value given there (or less)."),
+         "Shorten the upper garment, the waistband or the lower garment (the parameters the message names)."),
     code("garment-hem-curve-clamped", "warning", "A gore's hem curve is limited so it cannot cross the side seams",
          """SkirtManyPanels curves each gore's hem as a circular arc whose sag is
          flare-skirt.skirt-many-panels.panel_curve times the hem's chord. A negative value
@@ -31,6 +32,6 @@ CODES = (
          ctx.value the design's value, ctx.effective the value used, ctx.hem_angle the angle
          the design's value would give and ctx.side_angle the side seam's angle (degrees).
          Values at or above ctx.effective build exactly as in GarmentCode.""",
-         "Use ctx.effective or a less negative panel_curve; more flare (flare-skirt.suns) or a longer "
+         "Use a less negative panel_curve (at least the value used); more flare (flare-skirt.suns) or a longer "
          "skirt steepens the side seams and allows a deeper curve."),
 )

@@ -14,7 +14,8 @@ CODES = (
     code("file-too-large", "error", "The file is larger than d2gc reads",
          """Design, body and program files are small (a full GarmentCode design is about
          20 kB). Larger inputs are refused before parsing so that a runaway generator or a
-         wrong path cannot exhaust memory. The limit is in ctx.max (bytes).""",
+         wrong path cannot exhaust memory. The message gives the limit (ctx.max, in bytes, in the JSON
+         output).""",
          "Split the file, or check that the path names a design, body or program file."),
     code("file-not-text", "error", "The file is not UTF-8 text",
          """The file contains bytes that are not valid UTF-8, or NUL bytes: it is binary data,
@@ -34,13 +35,14 @@ CODES = (
          comma, a comment).""",
          "Fix the JSON at the location shown."),
     code("input-too-deep", "error", "The document nests too deeply",
-         """Mappings and lists are nested deeper than the loader allows (ctx.max levels).
+         """Mappings and lists are nested deeper than the loader allows (the message gives the
+         limit; ctx.max in the JSON output).
          Real designs nest at most five levels; deeper input is refused before it can exhaust
          the stack.""",
          "Flatten the document; a design nests as design > group > parameter."),
     code("input-too-many-nodes", "error", "The document expands to too many values",
          """After expanding YAML aliases the document has more values than the loader allows
-         (ctx.max). This is how "billion laughs" alias bombs are stopped: each alias counts as
+         (the message gives the limit; ctx.max in the JSON output). This is how "billion laughs" alias bombs are stopped: each alias counts as
          a full copy of what it refers to.""",
          "Remove the aliases (`*name`) and write values out."),
     code("yaml-unsupported-tag", "error", "YAML tag not allowed",
@@ -49,7 +51,9 @@ CODES = (
          "Remove the tag and write a plain value."),
     code("duplicate-key", "error", "Key given twice",
          """The same key appears twice in one mapping. YAML and JSON parsers silently keep the
-         last one, which hides a mistake; d2gc reports it and keeps the last value.""",
+         last one, which hides a mistake: whoever wrote the file (often an LLM agent) meant one
+         value, and which one is a guess. d2gc refuses the document, as a strict output contract
+         should, rather than keep either value; ctx.first_line is the line of the first one.""",
          "Delete one of the two entries."),
     code("key-not-string", "error", "Mapping key is not a string",
          """A mapping key is a number, a boolean, null or a collection; design and body keys

@@ -22,7 +22,7 @@ CODES = (
     code("import-not-found", "error", "Imported file not found",
          """No library root holds the imported path. ctx.suggestions lists library files
          with similar names.""",
-         "Check the path against the library's files (ctx.suggestions)."),
+         "Check the path against the library's files."),
     code("import-cycle", "error", "Files import each other in a cycle",
          """A file imports itself, directly or through other files. Imports must form a
          tree so that every name has one definition.""",
@@ -35,24 +35,24 @@ CODES = (
     code("unknown-name", "error", "Unknown name",
          """The name is not a parameter, a `let`, a constant, a function, a panel or component
          builder, an import alias or a built-in. ctx.suggestions lists close names.""",
-         "Use one of ctx.suggestions, or define the name before using it."),
+         "Check the spelling, or define the name before using it."),
     code("unknown-design-parameter", "error", "Unknown design parameter",
          """`design.a.b` must name one of the 122 design parameters (or one of its groups).
          Groups with a hyphen in GarmentCode (flare-skirt) are written with an underscore
          (design.flare_skirt.suns).""",
-         "Use one of ctx.suggestions; `d2gc schema design` lists every parameter."),
+         "Check the spelling; `d2gc schema design` lists every parameter."),
     code("unknown-measurement", "error", "Unknown body measurement",
          """`body.x` must name one of the 26 body measurements or the 7 derived values
          (those start with an underscore: body._waist_level).""",
-         "Use one of ctx.suggestions."),
+         "Check the spelling; `d2gc schema body` lists every measurement."),
     code("unknown-member", "error", "Unknown member",
          """The value has no member of that name: a point has x and y, a component has the
          `let` bindings and interfaces of its body, a panel its interfaces and edges.""",
-         "Use one of ctx.suggestions."),
+         "Check the spelling against the members the component or panel defines."),
     code("unknown-type", "error", "Unknown type name",
          """Types are length, angle, ratio, count, bool, text, point, vec3, edge, panel,
          interface, component, list types [T] and optional types T?.""",
-         "Use one of the type names listed in ctx.suggestions."),
+         "Use one of the language's type names (docs/language.md lists them)."),
     code("unit-mismatch", "error", "Quantities of different units combined",
          """Lengths (cm), angles (deg), ratios and counts are different quantities: a length
          plus an angle, or a length compared with a ratio, has no meaning. Multiplying a
@@ -63,16 +63,16 @@ CODES = (
          """The value's type does not fit where it is used: an argument of the wrong kind, a
          condition that is not a bool, a return value that does not match the declared type.
          ctx.expected and ctx.found are the types.""",
-         "Pass a value of type ctx.expected."),
+         "Pass a value of the type the message names."),
     code("wrong-arity", "error", "Wrong number of arguments",
          """A function, builder or built-in was called with too few or too many positional
          arguments (ctx.min..ctx.max), or with a keyword it does not take.""",
-         "Call it with the parameters its definition lists (ctx.params)."),
+         "Call it with the parameters its definition lists."),
     code("match-not-exhaustive", "error", "A match does not cover every option",
          """A `match` over a select parameter must have an arm for every option (ctx.missing),
          including `none` for selects that may be null, or a final `_` arm. A match over a
          value whose options are not known needs a `_` arm.""",
-         "Add arms for ctx.missing, or a `_ => ...` arm."),
+         "Add an arm for each option the message lists, or a `_ => ...` arm."),
     code("match-unreachable-arm", "warning", "A match arm can never be taken",
          """The arm's pattern is not one of the select's options (ctx.allowed), or an earlier
          arm already covers it.""",

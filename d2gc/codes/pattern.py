@@ -13,13 +13,13 @@ _READ = (
          location shown: panels need `translation`, `rotation`, `vertices` and `edges`, edges
          need `endpoints`, stitch sides need `panel` and `edge`, curvatures need `type` and
          `params`.""",
-         "Add the key named in ctx.key."),
+         "Add the key the message names."),
     code("pattern-wrong-type", "error", "A value of the pattern file has the wrong type or shape",
          """The value at the location shown is not what the GarmentCode format puts there
          (ctx.expected): for example a 3D translation that does not have three numbers, a
          vertex that is not [x, y], an edge endpoint that is not a whole number, or a label
          that is not a string.""",
-         "Write the value as ctx.expected."),
+         "Write the value in the form the message names."),
     code("pattern-not-finite", "error", "A number in the pattern is NaN or infinite",
          """Coordinates, angles and curvature parameters must be finite numbers. NaN or
          infinity usually comes from a division by zero while the pattern was constructed
@@ -32,7 +32,7 @@ _READ = (
     code("pattern-curvature-unknown", "error", "Unknown edge curvature type",
          """An edge's curvature `type` must be `quadratic`, `cubic` or `circle` (GarmentCode's
          relative encodings); a straight edge has no `curvature` key. ctx.allowed lists them.""",
-         "Use one of ctx.allowed, or remove `curvature` for a straight edge."),
+         "Use `quadratic`, `cubic` or `circle`, or remove `curvature` for a straight edge."),
     code("pattern-properties-unsupported", "error", "Pattern properties d2gc cannot read",
          """d2gc reads patterns in GarmentCode v2's encoding: curvature_coords `relative`,
          normalize_panel_translation false, units_in_meter 100 (centimetres). The file declares
@@ -131,7 +131,7 @@ _STITCH = (
     code("pattern-stitch-edge-index", "error", "A stitch names an edge the panel does not have",
          """A stitch side refers to edge ctx.edge of panel ctx.panel, which has only ctx.edges
          edges.""",
-         "Use an edge index between 0 and ctx.edges-1."),
+         "Use an edge index the panel has: from 0 to its number of edges minus one."),
     code("pattern-stitch-same-edge", "error", "A stitch sews an edge to itself",
          """Both sides of the stitch name the same edge (ctx.panel, ctx.edge).""",
          "Stitch the edge to an edge of another panel, or to another edge of the same panel."),
@@ -172,7 +172,7 @@ _WRITE = (
     code("output-format-unknown", "error", "Unknown output format",
          """The requested output format (ctx.value) is not one d2gc can write; ctx.allowed lists
          them.""",
-         "Use one of ctx.allowed."),
+         "Use one of the formats the message lists."),
     code("output-write-failed", "error", "An output file could not be written",
          """The operating system refused to create or replace the file (ctx.path): permissions,
          a full disk, or a file where a folder was expected. Nothing was left half-written.""",

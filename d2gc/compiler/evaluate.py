@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Callable
 
 from d2gc.compiler import builtins as bi
@@ -173,6 +173,17 @@ class CallContext:
 
 # the evaluator --------------------------------------------------------------------------------
 
+def _naming_params(diagnostic: Diagnostic) -> Diagnostic:
+    """A program's diagnostic with ``ctx.params``, the design parameters it names (in its facts or
+    its message), as every stage gives them: a reader finds them under one name."""
+    from d2gc.space import named_parameters
+
+    if "params" in diagnostic.ctx:
+        return diagnostic
+    params = named_parameters(diagnostic)
+    return replace(diagnostic, ctx={**diagnostic.ctx, "params": list(params)}) if params else diagnostic
+
+
 class Evaluator:
     def __init__(self, design: Design, body: Body, limits: Limits | None = None):
         self.design, self.body = design, body
@@ -212,10 +223,10 @@ class Evaluator:
 
     # errors
     def abort(self, code: str, message: str, location: Location, **ctx) -> EvalAbort:
-        return EvalAbort(make(code, message, location, **ctx))
+        return EvalAbort(_naming_params(make(code, message, location, **ctx)))
 
     def report(self, code: str, message: str, location: Location, **ctx) -> None:
-        diagnostic = make(code, message, location, **ctx)
+        diagnostic = _naming_params(make(code, message, location, **ctx))
         self.reported.setdefault((code, message, location), diagnostic)
 
     def loc(self, node, frame: Frame) -> Location:

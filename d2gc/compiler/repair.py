@@ -335,10 +335,10 @@ def repair_hint(suggestions: list[dict]) -> str:
 
 
 def _params_read(params: list[str], where: list[Scope]) -> str:
-    """``the parameters read while building Skirt are a, b and 3 more (ctx.params)``."""
+    """``the parameters read while building Skirt are a, b and 3 more`` (ctx.params has them all)."""
     largest = sorted(where, key=lambda s: (s.line - s.end_line, s))[:2]  # the components, not helpers
     place = f" while building {', '.join(s.name for s in largest)}" if largest else ""
-    shown = ", ".join(params[:HINT_PARAMS]) + (f" and {len(params) - HINT_PARAMS} more (ctx.params)"
+    shown = ", ".join(params[:HINT_PARAMS]) + (f" and {len(params) - HINT_PARAMS} more"
                                                if len(params) > HINT_PARAMS else "")
     return f"the parameters read{place} are {shown}"
 

@@ -7,7 +7,7 @@ body. This is the pure core of ``d2gc validate``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Iterable, Iterator
 
@@ -15,8 +15,9 @@ from d2gc.diagnostics import Diagnostic, Location, make, sorted_diagnostics
 from d2gc.spec.body import Body, read_body
 from d2gc.spec.body import default_body as mean_body
 from d2gc.spec.design import Design, read_design
+from d2gc.spec.params import BY_PATH
 from d2gc.spec.rules import apply_rules
-from d2gc.spec.source import Document, load_path, pointer_to_path
+from d2gc.spec.source import Document, decode, load_text, pointer_to_path, read_text
 
 DOCUMENT_SUFFIXES = (".yaml", ".yml", ".json")
 
@@ -45,6 +46,7 @@ class Checked:
     design: Design | None = None
     body: Body | None = None
     io_failure: bool = False
+    document: Document | None = None
 
     @property
     def ok(self) -> bool:
@@ -72,7 +74,43 @@ def check_document(doc: Document, load_problems: Iterable[Diagnostic] = (), defa
             rules = apply_rules(design, body or default_body or mean_body(), doc)
             problems += _about_valid_values(rules, problems)
     problems = _without_tag_followups(problems)
-    return Checked(doc.path, kind, tuple(sorted_diagnostics(problems)), doc.text, design, body)
+    return Checked(doc.path, kind, tuple(sorted_diagnostics(problems)), doc.text, design, body, document=doc)
+
+
+def point_at_design(diagnostics: Iterable[Diagnostic], checked: Checked) -> list[Diagnostic]:
+    """The diagnostics of compiling a checked design, each tied to the design: one without a file
+    (about the pattern as a whole) gets the design's file; one that points into the garment
+    program and names design parameters gets ``ctx.params`` (their dotted paths) and, in
+    ``related``, where each is in the design (its line when given, its JSON pointer always)."""
+    return [_tied_to_design(d, checked) for d in diagnostics]
+
+
+def _tied_to_design(d: Diagnostic, checked: Checked) -> Diagnostic:
+    if d.location.file is None:
+        return d.with_file(checked.path)
+    if d.location.file == checked.path or checked.design is None or d.related:
+        return d
+    params = design_parameters(d)
+    if not params:
+        return d
+    related = tuple(_parameter_location(path, checked) for path in params)
+    return replace(d, ctx={**d.ctx, "params": list(params)}, related=related)
+
+
+def design_parameters(d: Diagnostic) -> tuple[str, ...]:
+    """The design parameters a diagnostic involves: ``ctx.params`` where a stage gave them, else
+    those its ctx or message names."""
+    from d2gc.space import named_parameters  # the one reader of parameter names in diagnostics
+
+    given = [p for p in d.ctx.get("params", ()) if isinstance(p, str) and p in BY_PATH]
+    return tuple(dict.fromkeys(given + list(named_parameters(d))))
+
+
+def _parameter_location(path: str, checked: Checked) -> Location:
+    pointer = checked.design.pointer(path)
+    if path in checked.design.given and checked.document is not None:
+        return checked.document.location(pointer)
+    return Location(file=checked.path, pointer=pointer)
 
 
 def _errored_params(problems: Iterable[Diagnostic]) -> set[str]:
@@ -106,10 +144,25 @@ def _without_tag_followups(problems: list[Diagnostic]) -> list[Diagnostic]:
 
 
 def check_path(path: str, default_body: Body | None = None) -> Checked:
-    doc, problems = load_path(path)
-    if doc is None:
+    text, problems = read_text(path)
+    if text is None:
         io = any(p.code in ("file-not-found", "file-unreadable") for p in problems)
         return Checked(path, None, tuple(problems), None, io_failure=io)
+    return check_text(text, path, default_body)
+
+
+def check_bytes(raw: bytes, path: str, default_body: Body | None = None) -> Checked:
+    """:func:`check_path` for bytes read elsewhere (standard input), under the name ``path``."""
+    text, problems = decode(raw, path)
+    if text is None:
+        return Checked(path, None, tuple(problems))
+    return check_text(text, path, default_body)
+
+
+def check_text(text: str, path: str | None, default_body: Body | None = None) -> Checked:
+    doc, problems = load_text(text, path)
+    if doc is None:  # a syntax error: its text is kept so that the error is shown in its line
+        return Checked(path, None, tuple(problems), text)
     return check_document(doc, problems, default_body)
 
 

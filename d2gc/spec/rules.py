@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Callable, Iterable, Iterator
 
-from d2gc.diagnostics import Diagnostic, Location, Severity, make
+from d2gc.diagnostics import Diagnostic, Location, make
 from d2gc.spec.body import Body
 from d2gc.spec.design import Design
 from d2gc.spec.source import Document
@@ -53,7 +53,8 @@ def _strapless(design: Design, body: Body | None, doc: Document | None) -> Itera
         if prefix and not design["left.enable_asym"]:
             continue
         path = prefix + "shirt.strapless"
-        if design[path] and design["meta.upper"] != "FittedShirt":
+        # without an upper garment the flag is simply unused (param-inactive says so)
+        if design[path] and design["meta.upper"] not in (None, "FittedShirt"):
             yield make("rule-strapless-needs-fitted-shirt",
                        f"{path} is true but meta.upper is {design['meta.upper']}; it takes effect as false",
                        _loc(design, doc, path), params=[path, "meta.upper"], value=True, effective=False)
@@ -73,16 +74,14 @@ def _waistband_rise(design: Design, body: Body | None, doc: Document | None) -> 
         return
     rise = effective_bottom_rise(design) if design["meta.bottom"] else 1.0
     width = float(design["waistband.width"])
-    if rise + width > 1 + 1e-12:
-        params = ["waistband.width"] + ([bottom_rise_path(design)] if design["meta.bottom"] else [])
-        # At rise 1 this is simply how a band sits (its top at the waist): say so quietly.
-        # Below 1 a rise the designer asked for is overridden: that deserves a warning.
-        severity = Severity.INFO if rise >= 1 else Severity.WARNING
+    # At rise 1 the band simply sits from the waist down (its rise is 1 - width): that is how a
+    # band is worn and nothing the designer asked for is overridden, so nothing is reported.
+    if rise < 1 and rise + width > 1 + 1e-12:
         yield make("rule-waistband-lowers-rise",
                    f"rise {rise:g} + waistband.width {width:g} = {rise + width:g} > 1: the band's rise "
                    f"takes effect as {1 - width:g} so it ends at the waist",
-                   _loc(design, doc, "waistband.width"), params=params, value=rise, effective=1 - width,
-                   severity=severity)
+                   _loc(design, doc, "waistband.width"), params=["waistband.width", bottom_rise_path(design)],
+                   value=rise, effective=1 - width)
 
 
 def _cuff_length(design: Design, body: Body | None, doc: Document | None) -> Iterator[Diagnostic]:
@@ -336,4 +335,5 @@ def _inactive(design: Design, doc: Document | None) -> Iterator[Diagnostic]:
         reads, needs = _reads(design, path)
         if not reads:
             yield make("param-inactive", f"{path} has no effect in this design (it needs {needs})",
-                       _loc(design, doc, path), param=path, needs=needs)
+                       _loc(design, doc, path), hint=f"remove it, or give the design {needs}",
+                       param=path, needs=needs)

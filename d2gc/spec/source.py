@@ -153,9 +153,10 @@ class _Builder:
                 continue
             child = pointer_join(pointer, key)
             if key in out:
+                first = self.key_spans[child]
                 self.diagnostics.append(make(
-                    "duplicate-key", f"key {key!r} is given twice; the last value is kept",
-                    self._loc(key_node, child), key=key))
+                    "duplicate-key", f"key {key!r} is given twice (first on line {first.line})",
+                    self._loc(key_node, child), key=key, first_line=first.line))
             self.key_spans[child] = _span(key_node)
             self.value_spans.pop(child, None)
             out[key] = self.build(value_node, child, depth + 1)
@@ -265,6 +266,19 @@ def read_bytes(path: str) -> tuple[bytes | None, list[Diagnostic]]:
         return None, [make("file-unreadable", f"cannot read {path}: {exc.strerror or exc}", Location(file=path))]
 
 
+def read_text(path: str) -> tuple[str | None, list[Diagnostic]]:
+    """A file's text (size-limited, UTF-8), or None and the diagnostics that say why not."""
+    raw, problems = read_bytes(path)
+    if raw is None:
+        return None, problems
+    return decode(raw, path)
+
+
+def decode(raw: bytes, path: str | None = None) -> tuple[str | None, list[Diagnostic]]:
+    """Bytes (of a file or standard input) as text, within the size limit, or None and why not."""
+    return _decode(raw, path)
+
+
 def load_path(path: str) -> tuple[Document | None, list[Diagnostic]]:
     raw, problems = read_bytes(path)
     if raw is None:
@@ -358,7 +372,7 @@ def _yaml_syntax(exc: yaml.MarkedYAMLError, text: str, path: str | None) -> Diag
     if at == "\t" or (mark is not None and "\t" in indent and mark.column <= len(indent)):
         message = "a tab character where YAML expects spaces (" + message + ")"
         hint = "indent with spaces only; YAML does not allow tabs for indentation"
-    elif "end of stream" in (exc.problem or "") and exc.context_mark is not None:
+    elif _at_end(exc, lines) and exc.context_mark is not None:
         mark = exc.context_mark  # the unclosed quote or bracket, not the end of the file
         message += f" (opened at line {mark.line + 1}, column {mark.column + 1})"
         hint = "close the quote or bracket that starts here"
@@ -369,6 +383,14 @@ def _yaml_syntax(exc: yaml.MarkedYAMLError, text: str, path: str | None) -> Diag
 
 
 _YAML_KEY_LIMIT = 1024
+
+
+def _at_end(exc: yaml.MarkedYAMLError, lines: list[str]) -> bool:
+    """The parser ran out of text (an unclosed quote, bracket or brace): its mark is past the
+    last line, where no excerpt can show the problem."""
+    mark = exc.problem_mark
+    return "end of stream" in (exc.problem or "") or "<stream end>" in (exc.problem or "") or \
+        (mark is not None and mark.line >= len(lines))
 
 def _children(node: yaml.Node) -> list[yaml.Node]:
     if isinstance(node, yaml.MappingNode):

@@ -94,9 +94,19 @@ def design_values() -> "SearchStrategy[dict[str, Value]]":
     return st.fixed_dictionaries({p.path: param_values(p) for p in PARAMS})
 
 
+def _builds_something(values: Mapping[str, Value]) -> bool:
+    """Not all three garment switches null: such a design is the ``design-empty`` error."""
+    return any(values[path] for path in ("meta.upper", "meta.wb", "meta.bottom"))
+
+
+def valid_design_values() -> "SearchStrategy[dict[str, Value]]":
+    """:func:`design_values` of valid designs: each value valid and something to build."""
+    return design_values().filter(_builds_something)
+
+
 def design_objects() -> "SearchStrategy[Design]":
     """Valid :class:`Design` objects (every parameter marked as given)."""
-    return design_values().map(lambda values: Design(values, frozenset(values)))
+    return valid_design_values().map(lambda values: Design(values, frozenset(values)))
 
 
 def to_document(values: Mapping[str, Value], fmt: str) -> dict:
@@ -113,7 +123,7 @@ def designs(fmt: str | None = None) -> "SearchStrategy[dict]":
     if fmt is not None and fmt not in FORMATS:
         raise ValueError(f"unknown format {fmt!r}; use one of {FORMATS}")
     formats = st.just(fmt) if fmt else st.sampled_from(FORMATS)
-    return st.tuples(design_values(), formats).map(lambda pair: to_document(*pair))
+    return st.tuples(valid_design_values(), formats).map(lambda pair: to_document(*pair))
 
 
 def _scaled(base: Mapping[str, float], lengths: float, girths: float, jitter: Mapping[str, float]) -> dict[str, float]:

@@ -8,6 +8,7 @@ from __future__ import annotations
 import difflib
 import math
 import re
+from dataclasses import dataclass
 from typing import Any, Iterable
 
 from d2gc.diagnostics import Diagnostic, Location, make
@@ -53,39 +54,152 @@ def check_number(
 ) -> tuple[float | int | None, list[Diagnostic]]:
     """A number within [low, high]; returns the value (int for integer kinds) or None."""
     expected = "a whole number" if integer else "a number"
+    bounds = Bounds(low, high, unit, integer)
     if not is_number(value):
         return None, [make("wrong-type", f"{name} expects {expected}, got {describe(value)}", loc,
-                           hint=_number_hint(value, expected, low, high, unit),
+                           hint=number_hint(value, bounds),
                            value=_json_value(value), expected=expected, unit=unit)]
     if not math.isfinite(value):
         return None, [make("number-not-finite", f"{name} is {value}, not a finite number", loc,
                            value=_json_value(value), min=low, max=high, unit=unit)]
     if integer and value != int(value):
         return None, [make("wrong-type", f"{name} expects a whole number, got {value!r}", loc,
-                           hint=f"use {round(value)}", value=value, expected=expected, unit=unit)]
+                           hint=bounds.offer(round(value), "a whole number"),
+                           value=value, expected=expected, unit=unit)]
     number = int(value) if integer else value
     if (low is not None and number < low - _TOL) or (high is not None and number > high + _TOL):
         nearest = min(max(number, low), high) if low is not None and high is not None else None
-        return None, [make(range_code, f"{name} = {number!r} is outside [{low}, {high}] {unit}", loc,
+        return None, [make(range_code, f"{name} = {number!r} is outside [{low}, {high}] {unit_text(unit)}", loc,
                            hint=f"use a value between {low} and {high} (nearest: {nearest})",
                            value=number, min=low, max=high, unit=unit, nearest=nearest)]
     return number, []
 
 
-_LEADING_NUMBER = re.compile(r"^\s*([-+]?(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?)\s*[^\d\s.].*$")
+# --- how to write a value that is not a number --------------------------------------------------
+
+#: GarmentCode's derived body values (``body._leg_length``) in the words a pattern maker uses
+_DERIVED_WORDS = {
+    "_leg_length": "the leg length (height - head_l - waist_line - hips_line)",
+    "_waist_level": "the waist height (height - head_l - waist_line)",
+    "_bust_line": "the shoulder-to-bust depth (from bust_line and vert_bust_line)",
+    "_armscye_depth": "the armhole depth (armscye_depth + 2.5 cm)",
+    "_shoulder_incl": "the shoulder slope",
+    "_base_sleeve_balance": "the sleeve balance (shoulder_w - 2 cm)",
+}
+_DERIVED_REFERENCE = re.compile(r"body\.(_[a-z_]+)")
 
 
-def _number_hint(value: Any, expected: str, low: float | None, high: float | None, unit: str) -> str:
-    """How to write the value: the usual mistakes (quotes, a unit, true/false) named."""
-    span = f" from {low} to {high}" if low is not None and high is not None else ""
-    if isinstance(value, str) and _looks_numeric(value):
-        return f"write {value.strip()} without quotes"
-    if isinstance(value, str) and _LEADING_NUMBER.match(value):
-        number = _LEADING_NUMBER.match(value).group(1)
-        return f"write {number} without the unit or quotes (the unit is {unit})"
+def unit_text(unit: str) -> str:
+    """A parameter's unit as a person reads it: derived body values in words, not by internal name."""
+    return _DERIVED_REFERENCE.sub(lambda m: _DERIVED_WORDS.get(m.group(1), m.group(1).lstrip("_").replace("_", " ")),
+                                  unit)
+
+
+#: lengths and angles a value may be written in, as factors to the unit d2gc reads
+_LENGTH_FACTORS = {"mm": 0.1, "cm": 1.0, "m": 100.0, "in": 2.54, "inch": 2.54, "inches": 2.54, '"': 2.54}
+_ANGLE_FACTORS = {"deg": 1.0, "degree": 1.0, "degrees": 1.0, "°": 1.0}
+_ABSOLUTE_UNITS = {"cm": _LENGTH_FACTORS, "deg": _ANGLE_FACTORS}
+_NUMBER = r"[-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?"
+_WITH_UNIT = re.compile(rf"^\s*({_NUMBER})\s*([a-zA-Z°\"%]+)\s*$")
+_DECIMAL_COMMA = re.compile(r"^\s*([-+]?\d+),(\d+)\s*$")
+
+
+@dataclass(frozen=True, slots=True)
+class Bounds:
+    """What a value must be: its range, its unit, whole or not; checks a suggestion against them."""
+
+    low: float | None
+    high: float | None
+    unit: str
+    integer: bool
+
+    @property
+    def span(self) -> str:
+        return f"from {self.low:g} to {self.high:g}" if self.low is not None and self.high is not None else ""
+
+    def admits(self, number: float) -> bool:
+        if self.integer and number != int(number):
+            return False
+        return (self.low is None or number >= self.low - _TOL) and (self.high is None or number <= self.high + _TOL)
+
+    def offer(self, number: float, why: str, read_as: str = "") -> str:
+        """``write N (why)`` when N is a value this parameter takes; otherwise what it must be.
+        ``read_as`` says how N was read from what was written (``5 mm is 0.5 cm``)."""
+        shown = _plain_number(number)
+        if self.admits(number):
+            return f"write {shown} ({why})"
+        return f"{read_as or shown}, which is outside the range: {self.describe()}"
+
+    def describe(self, *, with_unit: bool = True) -> str:
+        """``write a number from 0.1 to 1.15 (fraction of ...)``."""
+        kind = "a whole number" if self.integer else "a number"
+        span = f" {self.span}" if self.span else ""
+        unit = f" ({unit_text(self.unit)})" if with_unit else ""
+        return f"write {kind}{span}{unit}"
+
+
+def _plain_number(number: float) -> str:
+    rounded = round(number, 6)
+    return str(int(rounded)) if rounded == int(rounded) else f"{rounded:g}"
+
+
+def number_hint(value: Any, bounds: Bounds) -> str:
+    """How to write a value that is not a number: the usual mistakes (quotes, a decimal comma, a
+    percentage, a unit, true/false) named, with a value to write only when it is one the parameter takes."""
+    if isinstance(value, str):
+        for reader in _STRING_READERS:
+            hint = reader(value.strip(), bounds)
+            if hint is not None:
+                return hint
     if isinstance(value, bool):
-        return f"write {expected}{span}, not true/false"
-    return f"write {expected}{span} ({unit})"
+        return f"{bounds.describe()}, not true/false"
+    return bounds.describe()
+
+
+def _quoted_number(text: str, bounds: Bounds) -> str | None:
+    if not _looks_numeric(text):
+        return None
+    return bounds.offer(float(text), "without quotes", text)
+
+
+def _decimal_comma(text: str, bounds: Bounds) -> str | None:
+    match = _DECIMAL_COMMA.match(text)
+    if match is None:
+        return None
+    number = float(f"{match.group(1)}.{match.group(2)}")
+    return bounds.offer(number, "a decimal point, not a comma", f"{text} read as {_plain_number(number)}")
+
+
+def _with_unit(text: str, bounds: Bounds) -> str | None:
+    match = _WITH_UNIT.match(text)
+    if match is None:
+        return None
+    number, written = float(match.group(1)), match.group(2)
+    if written == "%":
+        return _percentage(number, bounds)
+    factors = _ABSOLUTE_UNITS.get(bounds.unit)
+    if factors is not None and written.lower() in factors:
+        converted = number * factors[written.lower()]
+        read_as = f"{match.group(1)} {written} is {_plain_number(converted)} {bounds.unit}"
+        why = "without the unit" if converted == number else f"{read_as}, without the unit"
+        return bounds.offer(converted, why, read_as)
+    if bounds.unit in _ABSOLUTE_UNITS:
+        return f"the value is in {bounds.unit}, not {written}: {bounds.describe()}"
+    if written.lower() in _LENGTH_FACTORS:
+        return (f"the value is not in {written} but a {unit_text(bounds.unit)}: divide the {match.group(1)} "
+                f"{written} by that length and {bounds.describe(with_unit=False)}")
+    return f"{bounds.describe()}, without {written!r}"
+
+
+def _percentage(number: float, bounds: Bounds) -> str:
+    if bounds.unit in _ABSOLUTE_UNITS or bounds.unit == "count":
+        return f"a percentage is not a value in {bounds.unit}: {bounds.describe()}"
+    kind = unit_text(bounds.unit).split(" of ")[0]
+    read_as = f"{_plain_number(number)}% as a {kind} is {_plain_number(number / 100)}"
+    return bounds.offer(number / 100, f"{_plain_number(number)}% as a {kind}", read_as)
+
+
+_STRING_READERS = (_quoted_number, _decimal_comma, _with_unit)
 
 
 def _looks_numeric(text: str) -> bool:

@@ -19,9 +19,9 @@ REPO = Path(__file__).resolve().parents[2]
 EXAMPLES = REPO / "examples"
 #: what issue 4 asks examples/ to show
 REQUIRED = {"t-shirt", "hoodie", "fitted-dress", "jumpsuit", "pencil-skirt", "pants", "tiered-skirt"}
-#: the only notes the examples may give: this one keeps the defaults (rise 1 under a 0.2 band) on
-#: purpose, since tests/golden/compile is made from it
-EXPECTED_INFOS = {"skirt-with-waistband": ["rule-waistband-lowers-rise"]}
+#: the only notes the examples may give: none (a band on a bottom at rise 1 is how a band sits,
+#: not a note; skirt-with-waistband, of which tests/golden/compile is made, keeps those defaults)
+EXPECTED_INFOS: dict[str, list[str]] = {}
 
 
 @pytest.fixture(scope="module")
@@ -33,7 +33,8 @@ def compiled(tmp_path_factory):
 
 
 def _names():
-    return sorted(p.stem for p in EXAMPLES.glob("*.yaml"))
+    # mean-body.yaml is the default body, as `d2gc body --example` prints it, not a design
+    return sorted(p.stem for p in EXAMPLES.glob("*.yaml") if p.name != "mean-body.yaml")
 
 
 def test_the_examples_cover_the_first_designs():

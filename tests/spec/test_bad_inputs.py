@@ -56,7 +56,7 @@ def assert_well_formed(result) -> None:
     for d in result.diagnostics:
         assert d["code"] in table, f"unregistered code {d['code']}"
         assert table[d["code"]].explanation.strip(), f"code {d['code']} has no explanation"
-        assert d["severity"] == table[d["code"]].severity.value or d["severity"] in ("error", "warning", "info")
+        assert d["severity"] == table[d["code"]].severity.value, f"{d['code']} emitted as {d['severity']}"
         assert d["message"].strip()
 
 

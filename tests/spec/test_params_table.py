@@ -7,6 +7,7 @@ present. The corpus checks run on a fixed sample by default and in full with ``-
 
 from __future__ import annotations
 
+import json
 import math
 import random
 from functools import lru_cache
@@ -119,11 +120,21 @@ def _sample() -> list[Path]:
     return templates + random.Random(20240611).sample(rest, min(SAMPLE_SIZE - len(templates), len(rest)))
 
 
+def _garmentcode_finds_it_empty(path: Path) -> bool:
+    if "design_params" in path.parts:
+        return True
+    meta = path.parent / "meta.json"
+    return meta.is_file() and "Empty pattern" in json.loads(meta.read_text()).get("reason", "")
+
+
 def _assert_reads_cleanly(path: Path):
     doc, problems = load_path(str(path))
     assert doc is not None, [(d.code, d.message) for d in problems]
     checked = check_document(doc, problems)
-    errors = [(d.code, d.location.pointer, d.message) for d in checked.diagnostics if d.is_error]
+    # design-empty is an error, as GarmentCode finds it too for its template (default.yaml, for
+    # its sampler) and the sampler's designs it rejected as "Empty pattern"; all else reads cleanly
+    errors = [(d.code, d.location.pointer, d.message) for d in checked.diagnostics
+              if d.is_error and not (d.code == "design-empty" and _garmentcode_finds_it_empty(path))]
     assert not errors, f"{path}: {errors}"
     assert checked.kind == "design" and checked.design is not None
     assert checked.design.source_format == "garmentcode"

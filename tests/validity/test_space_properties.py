@@ -252,7 +252,10 @@ def _replayed(path: Path):
     from d2gc.spec.documents import check_path
 
     checked = check_path(str(path))
-    assert checked.design is not None and checked.ok, checked.diagnostics
+    # its values read cleanly; design-empty (an error of the design rules, which compile_checked
+    # applies again) is what empty-design.yaml is there to show
+    refused = [d for d in checked.diagnostics if d.is_error and d.code != "design-empty"]
+    assert checked.design is not None and not refused, checked.diagnostics
     return checked.design, checked.body or default_body()
 
 

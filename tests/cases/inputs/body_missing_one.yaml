@@ -9,7 +9,6 @@ body:
   bust_points: 16.9463
   crotch_hip_diff: 8.81363
   head_l: 26.3262
-  height: 171.99
   hip_back_width: 54.8237
   hip_inclination: 9.86489
   hips: 103.478
@@ -20,6 +19,7 @@ body:
   shoulder_w: 36.4568
   underbust: 86.2455
   vert_bust_line: 21.1388
+  waist: 84.3338
   waist_back_width: 39.1358
   waist_line: 36.8913
   waist_over_bust_line: 40.5603
