@@ -4,6 +4,9 @@ GarmentCode drafts every garment from these numbers (centimetres and degrees). T
 gives each measurement a plausible human range: values outside it are reported, because a
 pattern drafted on them is not meaningful (a negative waist, a 5 m height). The ranges
 are wide on purpose: they admit small and large bodies, teenagers to very tall adults.
+
+A body document needs only ``height``: the measurements it leaves out are estimated from
+the ones it gives (``d2gc.spec.body_estimate``) and reported as such (``body-estimated``).
 """
 
 from __future__ import annotations
@@ -113,9 +116,11 @@ class Body:
 
     measurements: Mapping[str, float]
     name: str = "mean_all"
+    estimated: frozenset[str] = frozenset()  # the measurements estimated, not measured
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "measurements", MappingProxyType(dict(self.measurements)))
+        object.__setattr__(self, "estimated", frozenset(self.estimated))
 
     def derived(self) -> dict[str, float]:
         return {d.name: d.compute(self.measurements) for d in DERIVED}
@@ -158,8 +163,13 @@ _CONSISTENCY: tuple[tuple[tuple[str, ...], Callable[[Mapping[str, float]], bool]
 )
 
 
+#: the one measurement a body document must give: the others can be estimated from it
+ANCHOR = "height"
+
+
 def read_body(doc: Document, section: str = "body") -> tuple[Body | None, list[Diagnostic]]:
-    """Read the ``body:`` section of a document: every measurement checked, all problems at once."""
+    """Read the ``body:`` section of a document: every measurement checked, all problems at once;
+    the measurements left out are estimated from the ones given."""
     data = doc.data
     pointer = pointer_join("", section)
     if not isinstance(data, dict) or section not in data:
@@ -169,15 +179,44 @@ def read_body(doc: Document, section: str = "body") -> tuple[Body | None, list[D
     if not isinstance(node, dict):
         return None, [make("expected-mapping", f"`{section}:` should map measurement names to numbers, "
                            f"got {describe(node)}", doc.location(pointer))]
-    values, problems = _read_measurements(doc, node, pointer)
+    given, problems = _read_measurements(doc, node, pointer)
     problems += _extra_top_keys(doc, section)
-    problems += _missing(doc, values, node, pointer)
+    problems += _missing(doc, node, pointer)
+    if any(p.is_error for p in problems):
+        return None, problems + _derived_given(doc, node, pointer, given)
+    values, estimated, found = _completed(doc, given, pointer)
+    problems += found
+    problems += _derived_given(doc, node, pointer, values)
+    problems += _inconsistent(doc, values, pointer, estimated)
     if any(p.is_error for p in problems):
         return None, problems
-    problems += _inconsistent(doc, values, pointer)
-    if any(p.is_error for p in problems):
-        return None, problems
-    return Body(values, name=_body_name(doc)), problems
+    return Body(values, name=_body_name(doc), estimated=estimated), problems
+
+
+def _completed(doc: Document, given: dict[str, float], pointer: str
+               ) -> tuple[dict[str, float], frozenset[str], list[Diagnostic]]:
+    """All measurements: the given ones, and estimates for the rest when any required one is left out."""
+    if all(m.name in given for m in MEASUREMENTS if m.required):
+        return given, frozenset(), []  # GarmentCode's own bodies may leave out vert_bust_line
+    from d2gc.spec.body_estimate import complete  # it builds on this module's tables
+
+    completion = complete(given)
+    names = list(completion.estimated)
+    template = _template_text(completion.template)
+    source = ", ".join(sorted(given)) if len(given) <= 6 else f"the {len(given)} given"
+    info = make("body-estimated", f"{len(names)} body measurement{'s' * (len(names) > 1)} estimated from "
+                f"{source}: {', '.join(names)}", doc.location(pointer, key=True),
+                hint=f"the estimates scale GarmentCode's {template} body to the measurements given; "
+                     "`d2gc body FILE --complete` prints them all: measure and add those the garment depends on",
+                estimated=names, given=sorted(given), values={n: completion.values[n] for n in names},
+                template=dict(completion.template))
+    return dict(completion.values), frozenset(names), [info]
+
+
+def _template_text(weights: Mapping[str, float]) -> str:
+    if len(weights) == 1:
+        return next(iter(weights))
+    return "-".join(weights) + " blend (" + ", ".join(f"{round(w * 100)} %" for w in weights.values()) + ")"
 
 
 def _extra_top_keys(doc: Document, section: str) -> list[Diagnostic]:
@@ -215,7 +254,6 @@ def _read_measurements(doc: Document, node: dict, pointer: str) -> tuple[dict[st
         problems += [_plausibility_hint(d, spec) for d in found]
         if number is not None:
             values[key] = float(number)
-    problems += _derived_given(doc, node, pointer, values)
     return values, problems
 
 
@@ -231,7 +269,8 @@ def _plausibility_hint(diag: Diagnostic, spec: Measurement) -> Diagnostic:
     return replace(diag, hint=hint)
 
 
-def _derived_given(doc: Document, node: dict, pointer: str, values: dict[str, float]) -> list[Diagnostic]:
+def _derived_given(doc: Document, node: dict, pointer: str, values: Mapping[str, float]) -> list[Diagnostic]:
+    """Derived values in the file; ``effective`` (the recomputed value) when ``values`` is complete."""
     complete = all(m.name in values for m in MEASUREMENTS if m.required)
     out = []
     for key in node:
@@ -244,26 +283,26 @@ def _derived_given(doc: Document, node: dict, pointer: str, values: dict[str, fl
     return out
 
 
-def _missing(doc: Document, values: dict[str, float], node: dict, pointer: str) -> list[Diagnostic]:
-    missing = [m for m in MEASUREMENTS if m.required and m.name not in node]
-    if not missing:
+def _missing(doc: Document, node: dict, pointer: str) -> list[Diagnostic]:
+    if ANCHOR in node:
         return []
-    names = [m.name for m in missing]
-    if len(missing) == 1:
-        m = missing[0]
-        hint = f"add `{m.name}: <{m.unit}>` ({m.description} The mean body has {MEAN_ALL[m.name]}.)"
-    else:
-        hint = "add them (cm or degrees), or leave the body out to use the default mean body"
-    return [make("body-missing-measurement",
-                 f"body measurement{'s' * (len(names) > 1)} missing: {', '.join(names)}",
-                 doc.location(pointer, key=True), missing=names,
-                 defaults={n: MEAN_ALL[n] for n in names}, hint=hint)]
+    spec = BY_NAME[ANCHOR]
+    return [make("body-missing-measurement", f"body measurement missing: {ANCHOR} (the other measurements "
+                 "can be estimated, not this one)", doc.location(pointer, key=True), missing=[ANCHOR],
+                 defaults={ANCHOR: MEAN_ALL[ANCHOR]},
+                 hint=f"add `{ANCHOR}: <{spec.unit}>` ({spec.description} The mean body has {MEAN_ALL[ANCHOR]}.); "
+                      "the measurements left out are estimated from it and the ones given")]
 
 
-def _inconsistent(doc: Document, values: dict[str, float], pointer: str) -> list[Diagnostic]:
+def _inconsistent(doc: Document, values: Mapping[str, float], pointer: str,
+                  estimated: frozenset[str] = frozenset()) -> list[Diagnostic]:
     out = []
     for names, holds, message in _CONSISTENCY:
         if all(n in values for n in names) and not holds(values):
-            out.append(make("body-inconsistent", message, doc.location(pointer_join(pointer, names[0])),
-                            measurements=list(names), values={n: values[n] for n in names}))
+            guessed = [n for n in names if n in estimated]
+            where = next((n for n in names if n not in estimated), names[0])
+            text = message + (f" ({', '.join(guessed)} estimated from the measurements given)" if guessed else "")
+            out.append(make("body-inconsistent", text, doc.location(pointer_join(pointer, where)),
+                            hint=f"give {', '.join(guessed)} too" if guessed else None,
+                            measurements=list(names), values={n: values[n] for n in names}, estimated=guessed))
     return out

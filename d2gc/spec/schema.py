@@ -14,7 +14,7 @@ from __future__ import annotations
 import json
 from typing import Any
 
-from d2gc.spec.body import DERIVED, MEASUREMENTS
+from d2gc.spec.body import ANCHOR, DERIVED, MEASUREMENTS
 from d2gc.spec.params import PARAMS, Kind, Param
 
 DIALECT = "https://json-schema.org/draft/2020-12/schema"
@@ -96,9 +96,11 @@ def body_schema_object(profile: str = "standard") -> dict[str, Any]:
                          "description": f"{m.description} In {m.unit}, plausible {m.low} to {m.high}."}
     schema: dict[str, Any] = {
         "type": "object",
-        "description": "Body measurements in centimetres and degrees (GarmentCode's 26).",
+        "description": "Body measurements in centimetres and degrees (GarmentCode's 26)."
+                       + ("" if profile == "llm" else
+                          f" Only {ANCHOR} is required: the measurements left out are estimated from those given."),
         "properties": props,
-        "required": [m.name for m in MEASUREMENTS if m.required or profile == "llm"],
+        "required": [m.name for m in MEASUREMENTS] if profile == "llm" else [ANCHOR],
         "additionalProperties": False,
     }
     if profile == "standard":

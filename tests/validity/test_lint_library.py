@@ -68,8 +68,9 @@ def test_library_lint_is_clean(cli):
 def test_examples_lint_is_clean(cli):
     report = _lint(cli, str(EXAMPLES))
     examples = sorted(EXAMPLES.glob("*.yaml"))
-    assert examples and report["summary"]["documents"] == len(examples)
-    assert report["summary"]["compiles"] == len(examples)
+    designs = [p for p in examples if p.name != "mean-body.yaml"]  # a body file, not a design
+    assert designs and report["summary"]["documents"] == len(examples)
+    assert report["summary"]["compiles"] == len(designs)
 
 
 def test_panel_curve_corner_is_clamped_not_declared(cli):
