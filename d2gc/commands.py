@@ -11,13 +11,14 @@ from pathlib import Path
 
 import yaml
 
-from d2gc import compile_command, lint_command, stats_command
-from d2gc.cli import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, Command, Streams, UsageError, write_atomic
-from d2gc.codes import explain, registry
+from d2gc import body_command, compile_command, lint_command, stats_command
+from d2gc.cli import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, STDIN_ARG, Command, Streams, UsageError, check_input, \
+    stdin_once, write_atomic
+from d2gc.codes import Code, explain, registry
 from d2gc.diagnostics import Diagnostic, has_errors
-from d2gc.render import format_summary, format_text, json_report, summary_counts
+from d2gc.render import JSON_FORMAT_VERSION, format_summary, format_text, json_report, summary_counts
 from d2gc.spec.body import Body, read_body
-from d2gc.spec.documents import check_path, expand_paths, iter_checked
+from d2gc.spec.documents import expand_paths, iter_checked
 from d2gc.spec.schema import PROFILES, body_schema, design_schema, dumps
 from d2gc.spec.source import load_path
 from d2gc.spec.values import suggest
@@ -62,25 +63,32 @@ def _drape(args: argparse.Namespace, streams: Streams) -> int:
 # --- validate ----------------------------------------------------------------------------
 
 def _configure_validate(p: argparse.ArgumentParser) -> None:
-    p.add_argument("paths", nargs="+", metavar="PATH", help="design or body files, folders, or glob patterns")
+    p.add_argument("paths", nargs="+", metavar="PATH",
+                   help="design or body files, folders, or glob patterns; - reads one document from standard input")
     p.add_argument("--body", help="body file for the rules that depend on measurements (default: mean body)")
     p.add_argument("--format", choices=("text", "json"), default="text", help="output format (default text)")
 
 
 def _validate(args: argparse.Namespace, streams: Streams) -> int:
-    expansion = expand_paths(args.paths)
-    for missing in expansion.missing:
-        streams.stderr.write(f"d2gc: no such file or folder: {missing}\n")
+    stdin_once(args.paths)
     body, body_problems = load_body_option(args.body)
     if has_errors(body_problems):
         _print_diagnostics(streams, [(args.body, tuple(body_problems), None)], args.format, ["body"])
         return EXIT_USAGE
-    explicit = {a for a in args.paths if Path(a).is_file()}
-    from_folder = set(expansion.files) - explicit
-    checked = list(iter_checked(expansion.files, from_folder=from_folder, default_body=body))
+    checked, missing = [], []
+    for arg in args.paths:  # in the order given, standard input where its `-` stands
+        if arg == STDIN_ARG:
+            checked.append(check_input(arg, streams, body))
+            continue
+        expansion = expand_paths([arg])
+        missing += expansion.missing
+        from_folder = set() if Path(arg).is_file() else set(expansion.files)
+        checked += iter_checked(expansion.files, from_folder=from_folder, default_body=body)
+    for path in missing:
+        streams.stderr.write(f"d2gc: no such file or folder: {path}\n")
     _print_diagnostics(streams, [(c.path, c.diagnostics, c.source) for c in checked], args.format,
                        [c.kind for c in checked])
-    if expansion.missing or any(c.io_failure for c in checked):
+    if missing or any(c.io_failure for c in checked):
         return EXIT_USAGE
     return EXIT_ERRORS if any(not c.ok for c in checked) else EXIT_OK
 
@@ -88,10 +96,13 @@ def _validate(args: argparse.Namespace, streams: Streams) -> int:
 # --- normalize ---------------------------------------------------------------------------
 
 def _configure_normalize(p: argparse.ArgumentParser) -> None:
-    p.add_argument("file", metavar="FILE", help="a design file (GarmentCode's format or the plain one)")
+    p.add_argument("file", metavar="FILE",
+                   help="a design file (GarmentCode's format or the plain one); - reads standard input")
     p.add_argument("--to", choices=("plain", "garmentcode"), default="plain",
                    help="output format: plain values (default) or GarmentCode's {v, range, type} leaves")
-    p.add_argument("--sparse", action="store_true", help="plain format: only the values that differ from defaults")
+    p.add_argument("--sparse", action="store_true",
+                   help="plain format only: just the values that differ from the defaults (GarmentCode's loader "
+                        "needs every parameter, so --to garmentcode always writes them all)")
     p.add_argument("--json", action="store_true", help="write JSON instead of YAML")
     p.add_argument("-o", "--output", help="output file (default: standard output); never the input file")
     p.add_argument("--format", choices=("text", "json"), default="text", help="diagnostics format")
@@ -104,7 +115,10 @@ def _dump_document(data: dict, as_json: bool) -> str:
 
 
 def _normalize(args: argparse.Namespace, streams: Streams) -> int:
-    checked = check_path(args.file)
+    if args.sparse and args.to == "garmentcode":
+        raise UsageError("--sparse applies to --to plain only: GarmentCode's loader reads every parameter "
+                         "of a design, so its format is always written in full")
+    checked = check_input(args.file, streams)
     if not checked.ok or checked.design is None:
         if checked.ok and checked.kind != "design":
             streams.stderr.write(f"d2gc: {args.file} is not a design (kind: {checked.kind})\n")
@@ -120,7 +134,8 @@ def _normalize(args: argparse.Namespace, streams: Streams) -> int:
     for d in checked.diagnostics:
         streams.stderr.write(format_text(d, checked.source) + "\n")
     if args.output:
-        write_atomic(Path(args.output), text.encode("utf-8"), protect=[Path(args.file)])
+        inputs = [] if args.file == STDIN_ARG else [Path(args.file)]
+        write_atomic(Path(args.output), text.encode("utf-8"), protect=inputs)
     else:
         streams.stdout.write(text)
     return EXIT_OK
@@ -149,21 +164,39 @@ def _schema(args: argparse.Namespace, streams: Streams) -> int:
 
 def _configure_explain(p: argparse.ArgumentParser) -> None:
     p.add_argument("code", nargs="?", metavar="CODE", help="a diagnostic code, e.g. out-of-range")
-    p.add_argument("--list", action="store_true", help="list every code with its title")
+    p.add_argument("--list", action="store_true", help="list every code with its severity and title")
+    p.add_argument("--format", choices=("text", "json"), default="text",
+                   help="text (default) or json: the code's entry, or with --list every entry")
+
+
+def _code_json(entry: Code) -> dict:
+    return {"code": entry.code, "severity": entry.severity.value, "title": entry.title,
+            "explanation": entry.explanation, "hint": entry.default_hint}
 
 
 def _explain(args: argparse.Namespace, streams: Streams) -> int:
     if args.list or not args.code:
-        for entry in registry().values():
-            streams.stdout.write(f"{entry.code:40} {entry.severity.value:8} {entry.title}\n")
+        entries = list(registry().values())
+        if args.format == "json":
+            streams.stdout.write(_json_text({"version": JSON_FORMAT_VERSION, "codes": [_code_json(e) for e in entries]}))
+        else:
+            for entry in entries:
+                streams.stdout.write(f"{entry.code:40} {entry.severity.value:8} {entry.title}\n")
         return EXIT_OK
-    text = explain(args.code)
-    if text is None:
+    entry = registry().get(args.code)
+    if entry is None:
         close = suggest(args.code, registry())
         extra = f"; did you mean {' or '.join(close)}?" if close else "; `d2gc explain --list` lists them"
         raise UsageError(f"unknown diagnostic code {args.code!r}{extra}")
-    streams.stdout.write(text + "\n")
+    if args.format == "json":
+        streams.stdout.write(_json_text({"version": JSON_FORMAT_VERSION, **_code_json(entry)}))
+    else:
+        streams.stdout.write(explain(args.code) + "\n")
     return EXIT_OK
+
+
+def _json_text(payload: dict) -> str:
+    return json.dumps(payload, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
 
 
 COMMANDS: tuple[Command, ...] = (
@@ -178,6 +211,8 @@ COMMANDS: tuple[Command, ...] = (
     Command("normalize", "write the effective full design (plain or GarmentCode format)",
             _configure_normalize, _normalize),
     Command("schema", "print the JSON Schema of designs or bodies", _configure_schema, _schema),
+    Command("body", "print a full body file: the default body (--example) or FILE's body completed from the "
+            "measurements it gives (--complete)", body_command.configure_body, body_command.run_body),
     Command("explain", "explain a diagnostic code", _configure_explain, _explain),
     Command("lint", "lint garment library folders for CI: programs, parameter corners, designs "
             "(text, JSON, SARIF, GitHub annotations)", lint_command.configure_lint, lint_command.run_lint),

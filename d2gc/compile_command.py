@@ -3,26 +3,45 @@
 The body of each design is, in this order: the design file's own ``body:`` section, the
 ``--body`` file, a ``body.yaml`` beside the design (GarmentCode's corpus layout), and
 otherwise the embedded mean body.
+
+Each design gets its own subfolder of the output folder, named after the design file (a
+corpus ``design.yaml`` after its folder; ``-``, standard input, is ``stdin``). When two
+designs would share a subfolder, the later ones on the command line get ``-2``, ``-3`` ...,
+so no output replaces another; a design file named twice is compiled once. No output is
+ever written over an input of the same run (design, body and program files).
 """
 
 from __future__ import annotations
 
 import argparse
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterator, TextIO
+from typing import TYPE_CHECKING, Iterator, Sequence, TextIO
 
-from d2gc.cli import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, Streams
-from d2gc.diagnostics import Diagnostic, Location, Severity, has_errors, make, sorted_diagnostics
+import yaml
+
+from d2gc import __version__
+from d2gc.cli import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, STDIN_ARG, STDIN_NAME, Streams, check_input, stdin_once
+from d2gc.diagnostics import Diagnostic, Location, has_errors, make, sorted_diagnostics
 from d2gc.render import format_summary, format_text, json_report, summary_counts
 from d2gc.spec.body import Body, default_body
-from d2gc.spec.documents import DOCUMENT_SUFFIXES, check_path, document_kind
+from d2gc.spec.design import Design
+from d2gc.spec.documents import DOCUMENT_SUFFIXES, check_path, document_kind, point_at_design
 from d2gc.spec.source import load_path
+
+if TYPE_CHECKING:
+    from d2gc.compiler.emit import Emitted
 
 SIBLING_BODY = "body.yaml"
 DEFAULT_FORMATS = ("json", "svg")
 KNOWN_FORMATS = ("json", "svg", "dxf")  # the emitter registry's keys; kept here so --help needs no emitters
+STDIN_PATTERN = "stdin"  # the subfolder and pattern name of a design read from standard input
+OUTPUT_CODES = "output-"
+# Codes about the file system, not the design: exit code 2, like any other I/O or usage error.
+IO_CODES = frozenset({"output-write-failed", "output-overwrites-input"})
+# Measurements are recorded to a micrometre: a body file's own values unchanged, estimated ones stable.
+RECORD_DIGITS = 6
 
 
 @dataclass(frozen=True)
@@ -31,6 +50,19 @@ class Job:
 
     path: Path
     subfolder: Path
+
+    @property
+    def name(self) -> str:
+        """The pattern's name, which its files are named after: its subfolder's."""
+        return self.subfolder.name
+
+    @property
+    def from_stdin(self) -> bool:
+        return str(self.path) == STDIN_ARG
+
+    @property
+    def display(self) -> str:
+        return STDIN_NAME if self.from_stdin else str(self.path)
 
 
 def pattern_name(path: Path) -> str:
@@ -50,7 +82,9 @@ def collect_jobs(args: list[str]) -> tuple[list[Job], list[str]]:
     jobs, missing = [], []
     for arg in args:
         p = Path(arg)
-        if p.is_dir():
+        if arg == STDIN_ARG:
+            jobs.append(Job(p, Path(STDIN_PATTERN)))
+        elif p.is_dir():
             for f in _design_files(p):
                 rel = f.parent.relative_to(p)
                 name = pattern_name(f)
@@ -59,25 +93,74 @@ def collect_jobs(args: list[str]) -> tuple[list[Job], list[str]]:
             jobs.append(Job(p, Path(pattern_name(p))))
         else:
             missing.append(arg)
-    return jobs, missing
+    return distinct_jobs(jobs), missing
 
 
-def _body_for(design_path: Path, checked_body: Body | None, option_body: Body | None) -> tuple[Body, list[Diagnostic]]:
+def distinct_jobs(jobs: Sequence[Job]) -> list[Job]:
+    """One job per design file, and no two jobs writing to the same subfolder: a later one
+    gets ``NAME-2``, ``NAME-3`` ... in command-line order (compared case-insensitively, for
+    the file systems that do)."""
+    seen_files: set[Path] = set()
+    taken: set[str] = set()
+    out = []
+    for job in jobs:
+        identity = job.path if job.from_stdin else job.path.resolve()
+        if identity in seen_files:
+            continue
+        seen_files.add(identity)
+        subfolder, n = job.subfolder, 2
+        while subfolder.as_posix().casefold() in taken:
+            subfolder, n = job.subfolder.with_name(f"{job.subfolder.name}-{n}"), n + 1
+        taken.add(subfolder.as_posix().casefold())
+        out.append(Job(job.path, subfolder))
+    return out
+
+
+def sibling_body(design_path: Path) -> Path | None:
+    """The ``body.yaml`` beside a design file, if there is one (none for standard input)."""
+    sibling = design_path.parent / SIBLING_BODY
+    if str(design_path) == STDIN_ARG or not sibling.is_file() or sibling == design_path:
+        return None
+    return sibling
+
+
+def run_inputs(jobs: Sequence[Job], args: argparse.Namespace) -> list[Path]:
+    """Every file the run reads: the design files, the bodies beside them, --body and --program."""
+    files = [job.path for job in jobs if not job.from_stdin]
+    files += [body for body in (sibling_body(job.path) for job in jobs) if body is not None]
+    return files + [Path(f) for f in (args.body, args.program) if f]
+
+
+def _body_for(design_path: Path, checked_body: Body | None, option_body: Body | None
+              ) -> tuple[Body, list[Diagnostic]]:
     if checked_body is not None:
         return checked_body, []
     if option_body is not None:
         return option_body, []
-    sibling = design_path.parent / SIBLING_BODY
-    if sibling.is_file() and sibling != design_path:
+    sibling = sibling_body(design_path)
+    if sibling is not None:
         checked = check_path(str(sibling))
         if checked.body is not None or has_errors(checked.diagnostics):
             return checked.body or default_body(), list(checked.diagnostics)
     return default_body(), []
 
 
-def promote_empty_design(problems: list[Diagnostic]) -> list[Diagnostic]:
-    """An empty design is a warning for `validate` (GarmentCode's template is one) but fatal to build."""
-    return [replace(d, severity=Severity.ERROR) if d.code == "design-empty" else d for d in problems]
+def design_record(name: str, design: Design, body: Body) -> Emitted:
+    """``<name>_design.yaml`` beside the pattern: every design parameter (the plain format) and
+    the body measurements it was compiled with, headed by the d2gc version. It is itself a
+    design file: ``d2gc compile`` on it rebuilds the same pattern. The specification JSON
+    stays GarmentCode's four keys (its schema admits no others), as GarmentCodeData keeps a
+    sample's design and body in YAML files beside it. No time and no path in it: the same
+    design gives the same bytes."""
+    from d2gc.compiler.emit import RECORD_SUFFIX, Emitted, safe_file_stem
+
+    measurements = body.to_gc()["body"]
+    data = {**design.to_plain(),
+            "body": {key: round(float(value), RECORD_DIGITS) for key, value in measurements.items()}}
+    header = (f"# d2gc {__version__}: the design and body the pattern beside this file was compiled from;\n"
+              "# `d2gc compile` on this file rebuilds it.\n")
+    text = header + yaml.safe_dump(data, sort_keys=False, allow_unicode=True, default_flow_style=False)
+    return Emitted(file_name=safe_file_stem(name) + RECORD_SUFFIX, data=text.encode("utf-8"))
 
 
 @dataclass
@@ -90,43 +173,41 @@ class Outcome:
     seconds: float = 0.0
 
 
-def compile_job(job: Job, args: argparse.Namespace, option_body: Body | None) -> Outcome:
+def compile_job(job: Job, args: argparse.Namespace, option_body: Body | None, streams: Streams,
+                inputs: Sequence[Path] = ()) -> Outcome:
+    """Compile one design and write its files; ``inputs`` (the run's) are never overwritten."""
     from d2gc.compiler.emit import write_outputs
     from d2gc.compiler.pipeline import compile_design
 
     started = time.perf_counter()
-    checked = check_path(str(job.path))
+    checked = check_input(str(job.path), streams)
     problems = list(checked.diagnostics)
     if checked.design is None or has_errors(problems):
         if checked.kind not in (None, "design") and not has_errors(problems):
-            problems.append(make("document-kind-unknown", f"{job.path} is a {checked.kind} file, not a design",
-                                 Location(file=str(job.path), line=1, column=1, pointer="")))
-        return Outcome(str(job.path), problems, checked.source, io_failure=checked.io_failure)
-    if any(d.code == "design-empty" for d in problems):
-        return Outcome(str(job.path), promote_empty_design(problems), checked.source)
+            problems.append(make("document-kind-unknown", f"{job.display} is a {checked.kind} file, not a design",
+                                 Location(file=job.display, line=1, column=1, pointer="")))
+        return Outcome(job.display, problems, checked.source, io_failure=checked.io_failure)
     body, body_problems = _body_for(job.path, checked.body, option_body)
     problems += body_problems
     if has_errors(body_problems):
-        return Outcome(str(job.path), problems, checked.source)
+        return Outcome(job.display, problems, checked.source)
     result = compile_design(checked.design, body, library_dirs=args.library or (),
-                            program=args.program, name=pattern_name(job.path), validate=False)
+                            program=args.program, name=job.name, validate=False)
     compiled, writing = list(result.diagnostics), []
     written: tuple[Path, ...] = ()
     if result.pattern is not None and not has_errors(result.diagnostics):
         outcome = write_outputs(result.pattern, Path(args.output) / job.subfolder, args.formats,
-                                allow_invalid=args.allow_invalid, inputs=[job.path])
+                                allow_invalid=args.allow_invalid, inputs=[job.path, *inputs],
+                                records=[design_record(job.name, checked.design, body)])
         # validation's findings are the compile's; output-* codes are about writing files
         compiled += [d for d in outcome.diagnostics if not d.code.startswith(OUTPUT_CODES)]
         writing = [d for d in outcome.diagnostics if d.code.startswith(OUTPUT_CODES)]
         written = outcome.written
     if args.repair:
-        compiled = _attributed(checked.design, body, result.pattern, compiled, args, pattern_name(job.path))
-    problems += compiled + writing
-    return Outcome(str(job.path), sorted_diagnostics(problems), checked.source, written,
-                   seconds=time.perf_counter() - started)
-
-
-OUTPUT_CODES = "output-"
+        compiled = _attributed(checked.design, body, result.pattern, compiled, args, job.name)
+    problems += point_at_design(compiled + writing, checked)
+    return Outcome(job.display, sorted_diagnostics(problems), checked.source, written,
+                   io_failure=any(d.code in IO_CODES for d in writing), seconds=time.perf_counter() - started)
 
 
 def _attributed(design, body: Body, pattern, diagnostics: list[Diagnostic], args: argparse.Namespace,
@@ -171,7 +252,8 @@ def _formats(value: str) -> list[str]:
 
 
 def configure_compile(p: argparse.ArgumentParser) -> None:
-    p.add_argument("designs", nargs="+", metavar="DESIGN", help="design files or folders of designs")
+    p.add_argument("designs", nargs="+", metavar="DESIGN",
+                   help="design files or folders of designs; - reads one design from standard input")
     p.add_argument("--body", help="body file for designs without their own body (default: body.yaml beside the "
                                   "design, else the embedded mean body)")
     p.add_argument("-o", "--output", default="out", help="output folder (default: out); one subfolder per design")
@@ -191,19 +273,21 @@ def configure_compile(p: argparse.ArgumentParser) -> None:
 def run_compile(args: argparse.Namespace, streams: Streams) -> int:
     from d2gc.commands import load_body_option
 
+    stdin_once(args.designs)
     jobs, missing = collect_jobs(args.designs)
     for m in missing:
         streams.stderr.write(f"d2gc: no such file or folder: {m}\n")
     option_body, body_problems = load_body_option(args.body)
+    for d in body_problems:  # the --body file's own findings: its errors, or the measurements estimated
+        streams.stderr.write(format_text(d) + "\n")
     if has_errors(body_problems):
-        for d in body_problems:
-            streams.stderr.write(format_text(d) + "\n")
         return EXIT_USAGE
     progress = Progress(streams.stderr, len(jobs))
+    inputs = run_inputs(jobs, args)
     outcomes = []
     for job in jobs:
-        outcomes.append(compile_job(job, args, option_body))
-        progress.step(str(job.path))
+        outcomes.append(compile_job(job, args, option_body, streams, inputs))
+        progress.step(job.display)
     progress.close()
     _report(streams, outcomes, args.diagnostics)
     if missing or any(o.io_failure for o in outcomes):
@@ -213,8 +297,8 @@ def run_compile(args: argparse.Namespace, streams: Streams) -> int:
 
 def _report(streams: Streams, outcomes: list[Outcome], fmt: str) -> None:
     if fmt == "json":
-        streams.stdout.write(json_report([{"path": o.path, "kind": "design", "diagnostics": o.diagnostics}
-                                          for o in outcomes]))
+        streams.stdout.write(json_report([{"path": o.path, "kind": "design", "diagnostics": o.diagnostics,
+                                           "written": [str(p) for p in o.written]} for o in outcomes]))
         return
     for o in outcomes:
         for d in o.diagnostics:

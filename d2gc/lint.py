@@ -19,7 +19,8 @@ For a folder, in one pass:
    each ratio/count parameter whose default is a design parameter at that parameter's
    corners, one at a time on the default design.
 4. **Documents**: every design document under the folder compiles (with the folder's entry
-   program, else the built-in one), and every design and body document validates.
+   program, else the built-in one), and every design and body document validates. The
+   summary's built garment types are those a corner sweep or a design document built.
 
 A library may declare, in ``lint.yaml`` at the top of its folder, the entry corners that cannot
 give a valid pattern (``known_infeasible``: parameter, corner value, the error codes and panels
@@ -50,7 +51,7 @@ from d2gc.spec.params import BY_PATH, Value
 from d2gc.spec.source import Document, load_path
 from d2gc.spec.rules import apply_rules
 from d2gc.space import GARMENT_TYPE_PARAMS, RecordingDesign, corner_values, garment_type_label, \
-    garment_types, named_parameters, parameter_path
+    garment_type_of, garment_types, named_parameters, parameter_path
 
 REFUSAL_CODE = "eval-failed"  # fail(...) in a program: a refusal on purpose, not a bug
 
@@ -211,8 +212,7 @@ def _entry_corners(entry: Path, folder: Path, body: Body, result: LintResult, co
         if errors:
             result.diagnostics.append(_corner_failure(label, None, None, body, errors))
             continue
-        if label not in result.built_types:
-            result.built_types.append(label)
+        _built(result, label)
         _sweep_corners(sweep, base, label, reads)
 
 
@@ -509,6 +509,14 @@ def _documents(folder: Path, files: Iterable[Path], entry: Path | None, result: 
         errors = [d for d in compiled.diagnostics if d.is_error]
         if errors:
             result.diagnostics.append(_design_failure(checked, errors))
+        else:
+            _built(result, garment_type_label(garment_type_of(checked.design.values)))
+
+
+def _built(result: LintResult, label: str) -> None:
+    """Count a garment type as built (once), whether by its corner sweep or by a design document."""
+    if label not in result.built_types:
+        result.built_types.append(label)
 
 
 def _design_failure(checked, errors: list[Diagnostic]) -> Diagnostic:

@@ -63,8 +63,9 @@ def run_lint(args: argparse.Namespace, streams: Streams) -> int:
     least = RANKS[args.min_severity or DEFAULT_MIN_SEVERITY[args.format]]
     shown = [d for d in result.diagnostics if d.severity.rank <= least]
     text = FORMATTERS[args.format](result, shown)
-    if args.output:
-        write_atomic(Path(args.output), text.encode("utf-8"))
+    if args.output:  # never over a program or document of the linted folders
+        write_atomic(Path(args.output), text.encode("utf-8"),
+                     protect=[Path(f) for f in (*result.programs, *result.documents)])
     else:
         streams.stdout.write(text)
     if result.io_failure:

@@ -4,7 +4,8 @@ panel and stitches per pattern, over all patterns and per garment type.
 
 Inputs are design documents (compiled with the built-in library or ``--library``) or, with
 ``patterns=True``, GarmentCode specification JSON files; a pattern file's garment type comes
-from a ``design.yaml`` beside it (GarmentCode's corpus layout), else it is ``unknown``.
+from the design beside it: the ``<name>_design.yaml`` d2gc writes with every pattern, else a
+``design.yaml`` (GarmentCode's corpus layout), else it is ``unknown``.
 Standard deviations are population ones (over the patterns or panels given, ddof 0).
 """
 
@@ -129,13 +130,17 @@ def _read_pattern(path: Path, result: StatsResult) -> None:
 
 
 def _sibling_type(path: Path) -> str:
-    sibling = path.parent / SIBLING_DESIGN
-    if not sibling.is_file():
-        return UNKNOWN_TYPE
-    checked = check_path(str(sibling))
-    if checked.design is None:
-        return UNKNOWN_TYPE
-    return garment_type_label(garment_type_of(checked.design.values))
+    """The garment type of the design beside a pattern file: the ``<name>_design.yaml`` d2gc
+    writes with it, else a corpus folder's ``design.yaml``."""
+    from d2gc.compiler.emit import RECORD_SUFFIX, SPECIFICATION_SUFFIX
+
+    name = path.stem.removesuffix(SPECIFICATION_SUFFIX)
+    for sibling in (path.parent / f"{name}{RECORD_SUFFIX}", path.parent / SIBLING_DESIGN):
+        if sibling.is_file():
+            checked = check_path(str(sibling))
+            if checked.design is not None and checked.ok:
+                return garment_type_label(garment_type_of(checked.design.values))
+    return UNKNOWN_TYPE
 
 
 def _compile_design(path: Path, result: StatsResult, library_dirs, program, *, explicit: bool) -> None:

@@ -9,7 +9,7 @@ import jsonschema
 REPO = Path(__file__).resolve().parents[2]
 GOLDEN = REPO / "tests" / "golden" / "compile"
 EXAMPLE = REPO / "examples" / "skirt-with-waistband.yaml"
-SUFFIXES = ("_specification.json", "_pattern.svg", "_pattern.dxf")
+SUFFIXES = ("_specification.json", "_pattern.svg", "_pattern.dxf", "_design.yaml")
 
 
 def _compile(cli, out: Path, *designs: str):

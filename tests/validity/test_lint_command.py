@@ -273,3 +273,31 @@ def test_coverage_each_compiles_a_corner_once_and_all_on_every_type(tube_library
     assert each.ok and every.ok
     # the second type repeats the first one's corners (skirt.length and skirt.ruffle, 2 each)
     assert every.compiles - each.compiles == 4
+
+
+def test_designs_that_compile_count_their_garment_types(cli, tmp_path):
+    # a folder of designs and no garment program (as examples/): the built-in library builds them
+    designs = tmp_path / "designs"
+    designs.mkdir()
+    (designs / "skirt.yaml").write_text("design:\n  meta: {bottom: Skirt2}\n", encoding="utf-8")
+    (designs / "long.yaml").write_text("design:\n  meta: {bottom: Skirt2}\n  skirt: {length: 0.6}\n",
+                                       encoding="utf-8")
+    (designs / "pants.yaml").write_text("design:\n  meta: {bottom: Pants, wb: StraightWB}\n", encoding="utf-8")
+    (designs / "broken.yaml").write_text("design:\n  meta: {bottom: Skirt2}\n  skirt: {length: 9}\n",
+                                         encoding="utf-8")
+    result = _lint(cli, str(designs), "--format", "json")
+    summary = json.loads(result.out)["summary"]
+    assert summary["compiles"] == 3  # broken.yaml is refused by validation before compiling
+    assert summary["built_garment_types"] == ["-+-+Skirt2", "-+StraightWB+Pants"]  # in file order, once each
+    text = _lint(cli, str(designs))
+    assert "2 garment type(s) built: -+-+Skirt2, -+StraightWB+Pants" in text.out
+
+
+def test_the_report_is_never_written_over_a_linted_file(cli, tmp_path):
+    designs = tmp_path / "designs"
+    designs.mkdir()
+    design = designs / "skirt.yaml"
+    design.write_text("design:\n  meta: {bottom: Skirt2}\n", encoding="utf-8")
+    before = design.read_bytes()
+    result = _lint(cli, str(designs), "-o", str(design))
+    assert result.code == 2 and "refusing to overwrite" in result.err and design.read_bytes() == before

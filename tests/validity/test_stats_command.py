@@ -85,3 +85,19 @@ def test_stats_exit_codes(cli, tmp_path):
     empty.mkdir()
     result = cli("stats", str(empty), "--format", "json")
     assert result.code == 0 and json.loads(result.out)["groups"][0]["patterns"] == 0
+
+
+def test_stats_reads_the_garment_type_d2gc_records_in_its_patterns(cli, tmp_path):
+    designs = tmp_path / "designs"
+    designs.mkdir()
+    (designs / "skirt.yaml").write_text("design:\n  meta:\n    bottom: Skirt2\n", encoding="utf-8")
+    (designs / "pants.yaml").write_text("design:\n  meta:\n    bottom: Pants\n    wb: StraightWB\n",
+                                        encoding="utf-8")
+    out = tmp_path / "out"
+    assert cli("compile", str(designs), "-o", str(out)).code == 0
+    result = cli("stats", "--patterns", str(out), "--format", "json")
+    assert result.code == 0, result.out + result.err
+    groups = {g["garment_type"]: g["patterns"] for g in json.loads(result.out)["groups"]}
+    assert groups == {"all": 2, "-+StraightWB+Pants": 1, "-+-+Skirt2": 1}
+    one = cli("stats", str(out / "skirt" / "skirt_specification.json"), "--format", "json")
+    assert [g["garment_type"] for g in json.loads(one.out)["groups"]] == ["all", "-+-+Skirt2"]

@@ -2,7 +2,9 @@
 
 ``EMITTERS`` maps a format name to an :class:`Emitter`; each renders a Pattern (never
 mutating it) into bytes and names the file after the pattern, as GarmentCode does:
-``<name>_specification.json``, ``<name>_pattern.svg``, ``<name>_pattern.dxf``.
+``<name>_specification.json``, ``<name>_pattern.svg``, ``<name>_pattern.dxf``. Every
+emitter writes the pattern at the precision of :mod:`precision` (1e-6 cm), so that the same
+design gives the same bytes on any machine.
 
 :func:`write_outputs` validates the pattern, renders every requested format, and only then
 writes, each file atomically (a temporary file in the target folder, then ``os.replace``),
@@ -24,6 +26,7 @@ from d2gc.compiler import gcjson
 from d2gc.compiler.emit.dxf import render_dxf
 from d2gc.compiler.emit.svg import render_svg
 from d2gc.compiler.ir import Pattern
+from d2gc.compiler.precision import emitted_pattern
 from d2gc.compiler.validate import validate_pattern
 from d2gc.diagnostics import Diagnostic, Location, has_errors, make
 
@@ -44,15 +47,19 @@ class Emitter:
     description: str
 
     def emit(self, pattern: Pattern, **options: Any) -> Emitted:
-        return Emitted(file_name=safe_file_stem(pattern.name) + self.suffix, data=self.render(pattern, **options))
+        data = self.render(emitted_pattern(pattern), **options)
+        return Emitted(file_name=safe_file_stem(pattern.name) + self.suffix, data=data)
 
 
 def _render_json(pattern: Pattern, *, marker: dict | None = None) -> bytes:
     return gcjson.dumps(pattern, marker=marker).encode("utf-8")
 
 
+SPECIFICATION_SUFFIX = "_specification"
+RECORD_SUFFIX = "_design.yaml"  # the design and body a pattern was compiled from, beside its files
+
 EMITTERS: dict[str, Emitter] = {
-    "json": Emitter("json", "_specification.json", _render_json, "GarmentCode specification JSON"),
+    "json": Emitter("json", SPECIFICATION_SUFFIX + ".json", _render_json, "GarmentCode specification JSON"),
     "svg": Emitter("svg", "_pattern.svg", render_svg, "flat drawing at 1:1 scale (cm), with stitch marks"),
     "dxf": Emitter("dxf", "_pattern.dxf", render_dxf, "DXF R2010 in cm: one layer and block per panel"),
 }
@@ -77,11 +84,14 @@ class WriteResult:
 
 
 def write_outputs(pattern: Pattern, out_dir: str | os.PathLike, formats: Iterable[str], *,
-                  allow_invalid: bool = False, inputs: Iterable[str | os.PathLike] = ()) -> WriteResult:
+                  allow_invalid: bool = False, inputs: Iterable[str | os.PathLike] = (),
+                  records: Iterable[Emitted] = ()) -> WriteResult:
     """Validate, render and atomically write ``formats`` of ``pattern`` into ``out_dir``.
 
     An invalid pattern is refused (nothing written) unless ``allow_invalid``; then it is written
     and its JSON carries the top-level marker ``"d2gc": {"valid": false, "errors": [codes]}``.
+    ``records`` are files written beside the pattern's, under the same checks (what the
+    pattern was made from).
     ``inputs`` (plus every file named in the pattern's provenance) are never overwritten.
     """
     formats = list(dict.fromkeys(formats))
@@ -89,14 +99,14 @@ def write_outputs(pattern: Pattern, out_dir: str | os.PathLike, formats: Iterabl
     if unknown:
         return WriteResult(diagnostics=[make("output-format-unknown", f"unknown output format {f!r}",
                                              value=f, allowed=sorted(EMITTERS)) for f in unknown])
-    diagnostics = validate_pattern(pattern)
+    diagnostics = validate_pattern(emitted_pattern(pattern))  # what is written, as written
     invalid = has_errors(diagnostics)
     if invalid and not allow_invalid:
         return WriteResult(diagnostics=diagnostics + [make(
             "output-invalid-pattern", f"pattern {pattern.name!r} has errors; nothing was written",
             errors=sorted({d.code for d in diagnostics if d.is_error}))])
     options = {"json": {"marker": _invalid_marker(diagnostics)}} if invalid else {}
-    files = [EMITTERS[f].emit(pattern, **options.get(f, {})) for f in formats]
+    files = [EMITTERS[f].emit(pattern, **options.get(f, {})) for f in formats] + list(records)
     targets = [Path(out_dir) / f.file_name for f in files]
     clashes = _input_clashes(targets, list(inputs) + _provenance_files(pattern))
     if clashes:
