@@ -19,7 +19,7 @@ import numpy as np
 from d2gc.compiler.ir import Pattern
 from d2gc.diagnostics import Diagnostic, Location, make
 from d2gc.sim.bodymesh import BodyMesh
-from d2gc.sim.checks import CheckResult, decide, measure
+from d2gc.sim.checks import CheckResult, decide, measure, where_it_failed
 from d2gc.sim.layers import separate_layers
 from d2gc.sim.maps import Maps, compute_maps
 from d2gc.sim.mesh import GarmentMesh, MeshingError, mesh_pattern
@@ -128,8 +128,10 @@ def _mesh_failure(pattern: Pattern, exc: MeshingError) -> Diagnostic:
 def _failure_diagnostic(checks: CheckResult) -> Diagnostic:
     m = checks.measures
     message = f"the drape failed: {checks.reason} (all failed checks: {', '.join(checks.reasons)})"
+    message += "".join(f"; {place}" for place in where_it_failed(m))
     return make(FAILURE_CODES[checks.reason], message, Location(), reasons=list(checks.reasons),
-                **{k: v for k, v in m.items() if isinstance(v, (int, float))})
+                **{k: v for k, v in m.items() if isinstance(v, (int, float))},
+                **{k: m[k] for k in ("body_poke_panel", "seam_slit_panels") if m.get(k)})
 
 
 @dataclass(frozen=True)
@@ -162,20 +164,27 @@ def mesh_for_drape(pattern: Pattern, resolution_cm: float) -> Meshed:
     return Meshed(garment, (), time.perf_counter() - t0)
 
 
+#: ``progress(frames, frame_cap, moving_fraction)`` after every frame (moving_fraction: the
+#: largest share of a garment's vertices still moving, what ends a drape once it is small)
+Progress = Callable[[int, int, float], None]
+#: ``phase(name)`` as each setup step or the checks begin (meshing, building, checking)
+Phase = Callable[[str], None]
+
+
 def drape(pattern: Pattern, body: BodyMesh, options: DrapeOptions = DrapeOptions(),
-          progress: Callable[[int, int], None] | None = None) -> DrapeResult:
-    return drape_batch([pattern], body, options, progress)[0]
+          progress: Progress | None = None, phase: Phase | None = None) -> DrapeResult:
+    return drape_batch([pattern], body, options, progress, phase=phase)[0]
 
 
 def drape_batch(patterns: Sequence[Pattern], body: BodyMesh, options: DrapeOptions = DrapeOptions(),
-                progress: Callable[[int, int], None] | None = None,
-                meshed: Sequence[Meshed] | None = None) -> list[DrapeResult]:
+                progress: Progress | None = None,
+                meshed: Sequence[Meshed] | None = None, phase: Phase | None = None) -> list[DrapeResult]:
     """:func:`drape` for several patterns on one body, all simulated side by side
     (:func:`drape_side_by_side` with a slot for each). ``meshed``: the patterns'
     :func:`mesh_for_drape` outcomes when the caller meshed them already (e.g. in other processes)."""
     jobs = [DrapeJob(pattern, body, meshed[k] if meshed is not None else None) for k, pattern in enumerate(patterns)]
     t0 = time.perf_counter()
-    results = dict(drape_side_by_side(jobs, options, max(1, len(jobs)), progress))
+    results = dict(drape_side_by_side(jobs, options, max(1, len(jobs)), progress, phase))
     if len(jobs) > 1:
         wall = time.perf_counter() - t0
         for result in results.values():
@@ -212,7 +221,8 @@ class _Draping:
 
 
 def drape_side_by_side(jobs: Iterable[DrapeJob], options: DrapeOptions = DrapeOptions(), slots: int = 1,
-                       progress: Callable[[int, int], None] | None = None) -> Iterator[tuple[int, DrapeResult]]:
+                       progress: Progress | None = None,
+                       phase: Phase | None = None) -> Iterator[tuple[int, DrapeResult]]:
     """:func:`drape` for every job, ``slots`` garments simulating at a time
     (:func:`d2gc.sim.solver.run_side_by_side`: the next job is meshed, if it was not, and built
     as a slot frees up); yields (the job's index, its result) as each ends, in no fixed order. A
@@ -221,18 +231,21 @@ def drape_side_by_side(jobs: Iterable[DrapeJob], options: DrapeOptions = DrapeOp
     from d2gc.sim.solver import for_resolution, prepare_garment, run_side_by_side
 
     sim = options.sim
+    phase = phase or (lambda name: None)
     done_early: list[tuple[int, DrapeResult]] = []  # jobs that ended before simulating
     draping: list[_Draping] = []  # by run index
     queries_of: dict[int, object] = {}  # id(body) -> its BodyQueries
 
     def garment_runs():
         for k, job in enumerate(jobs):
+            phase("meshing")
             outcome = job.meshing(options.resolution_cm)
             if outcome.garment is None:
                 done_early.append((k, DrapeResult(False, outcome.reason, list(outcome.failures),
                                                   timings={"meshing_s": outcome.seconds})))
                 continue
             garment = outcome.garment
+            phase("building the simulation")
             try:
                 with DEVICE_WORK:  # no launch of these may fall into another thread's graph capture
                     queries = queries_of.get(id(job.body))
@@ -257,6 +270,7 @@ def drape_side_by_side(jobs: Iterable[DrapeJob], options: DrapeOptions = DrapeOp
     for index, run in run_side_by_side(garment_runs(), slots, progress):
         yield from _drain(done_early)
         d = draping[index]
+        phase("checking the drape")
         timings = {"meshing_s": d.meshing_s, **run.timings}
         result = _judge(d, run, options, timings)
         timings["total_s"] = d.meshing_s + sum(run.timings.values()) + timings["checks_s"]

@@ -68,6 +68,9 @@ class GarmentMesh:
     resolution_cm: float
     # (panel, cm) for panels moved along their normal off a coplanar overlap (d2gc.sim.layers)
     layer_shifts_cm: tuple[tuple[str, float], ...] = ()
+    # the first row of seam_pairs of each stitch (its pairs follow in order along the stitch);
+    # () reads as one stitch, for meshes built without it
+    stitch_starts: tuple[int, ...] = ()
 
     @property
     def vertex_count(self) -> int:
@@ -88,6 +91,15 @@ class GarmentMesh:
     def triangle_panel(self) -> np.ndarray:
         """Panel index of every triangle of :meth:`triangles`."""
         return np.concatenate([np.full(len(p.triangles), i) for i, p in enumerate(self.panels)])
+
+    def vertex_panel(self) -> np.ndarray:
+        """Panel index of every vertex."""
+        return np.concatenate([np.full(len(p.uv), i) for i, p in enumerate(self.panels)])
+
+    def stitch_runs(self) -> list[np.ndarray]:
+        """The seam pairs of each stitch, in order along it ((k, 2) global vertex ids each)."""
+        ends = [*self.stitch_starts, len(self.seam_pairs)] if self.stitch_starts else [0, len(self.seam_pairs)]
+        return [self.seam_pairs[a:b] for a, b in zip(ends[:-1], ends[1:]) if b > a]
 
 
 def triangle_angles_deg(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
@@ -309,7 +321,8 @@ def _mesh_panel(panel: Panel, polylines, counts, h: float, partners) -> PanelMes
     raise MeshingError(panel.name, "the outline's segments could not be recovered by refinement")
 
 
-def _seam_pairs(pattern: Pattern, panels, offsets) -> np.ndarray:
+def _seam_pairs(pattern: Pattern, panels, offsets) -> tuple[np.ndarray, tuple[int, ...]]:
+    """All stitches' vertex pairs, stitch after stitch, and the first row of each stitch."""
     index = {p.name: i for i, p in enumerate(panels)}
     pairs = []
     for s in pattern.stitches:
@@ -318,7 +331,8 @@ def _seam_pairs(pattern: Pattern, panels, offsets) -> np.ndarray:
         vb = panels[ib].edge_vertices[s.b.edge] + offsets[ib]
         vb = vb if s.right_wrong else vb[::-1]  # default: start of one meets end of the other
         pairs.append(np.stack([va, vb], axis=1))
-    return np.concatenate(pairs) if pairs else np.zeros((0, 2), dtype=int)
+    starts = tuple(int(k) for k in np.cumsum([0] + [len(p) for p in pairs[:-1]])) if pairs else ()
+    return (np.concatenate(pairs) if pairs else np.zeros((0, 2), dtype=int)), starts
 
 
 def mesh_pattern(pattern: Pattern, resolution_cm: float = 1.0) -> GarmentMesh:
@@ -334,4 +348,5 @@ def mesh_pattern(pattern: Pattern, resolution_cm: float = 1.0) -> GarmentMesh:
         if counts == before:
             break
     offsets = tuple(int(x) for x in np.cumsum([0] + [len(p.uv) for p in panels[:-1]]))
-    return GarmentMesh(tuple(panels), offsets, _seam_pairs(pattern, panels, offsets), resolution_cm)
+    seam_pairs, stitch_starts = _seam_pairs(pattern, panels, offsets)
+    return GarmentMesh(tuple(panels), offsets, seam_pairs, resolution_cm, stitch_starts=stitch_starts)

@@ -94,13 +94,9 @@ def _kernels(wp):
 
 
 def _wp():
-    import warp as wp
+    from d2gc.sim.device import load_warp
 
-    wp.config.quiet = True
-    # warp 1.19 gates its banner and per-module load lines by log level, not quiet
-    wp.config.log_level = getattr(wp, "LOG_ERROR", 40)
-    wp.init()
-    return wp
+    return load_warp()
 
 
 def _mesh(wp, vertices: np.ndarray, triangles: np.ndarray, device: str):

@@ -219,12 +219,10 @@ class SimRun:
 
 def _import_newton():
     import newton  # noqa: F401 - imported here: the sim package must load without it
-    import warp as wp
 
-    wp.config.quiet = True
-    # warp 1.19 gates its banner and per-module load lines by log level, not quiet
-    wp.config.log_level = getattr(wp, "LOG_ERROR", 40)
-    return newton, wp
+    from d2gc.sim.device import load_warp
+
+    return newton, load_warp()
 
 
 def _build(newton, wp, garment: GarmentMesh, body: BodyMesh, opts: SimOptions):
@@ -974,13 +972,13 @@ def for_resolution(opts: SimOptions, resolution_cm: float) -> SimOptions:
 
 
 def simulate(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts: SimOptions,
-             progress: Callable[[int, int], None] | None = None) -> SimRun:
+             progress: Callable[[int, int, float], None] | None = None) -> SimRun:
     """Sew and drape ``garment`` on ``body``; ``held`` are the vertex ids held at their height."""
     return simulate_batch([garment], body, [held], opts, progress)[0]
 
 
 def simulate_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Sequence[np.ndarray], opts: SimOptions,
-                   progress: Callable[[int, int], None] | None = None) -> list[SimRun]:
+                   progress: Callable[[int, int, float], None] | None = None) -> list[SimRun]:
     """Drape several garments side by side: each in a model of its own, on the body where both
     stand, and on CUDA on a stream of its own, so that the GPU runs the garments' frames at the
     same time (one garment at 1 cm is too small to fill it). A garment drapes exactly as it does
@@ -1067,7 +1065,6 @@ def prepare_garment(garment: GarmentMesh, body: BodyMesh, held: np.ndarray, opts
     (m, 2) vertex pairs of the segments along the stayed lines (``opts.line_stay``)."""
     t0 = time.perf_counter()
     newton, wp = _import_newton()
-    wp.init()
     with DEVICE_WORK, wp.ScopedDevice(opts.device):
         model = _build(newton, wp, garment, body, opts)
         solver = SOLVERS[opts.solver](newton, model, opts, garment.seam_pairs)
@@ -1144,7 +1141,7 @@ def prepare_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Sequen
 
 
 def run_side_by_side(runs: Iterable[_GarmentRun], slots: int,
-                     progress: Callable[[int, int], None] | None = None) -> Iterator[tuple[int, SimRun]]:
+                     progress: Callable[[int, int, float], None] | None = None) -> Iterator[tuple[int, SimRun]]:
     """Drapes the garments ``runs`` yields, at most ``slots`` at a time, taking the next one as a
     slot frees up (``runs`` may build each only when it is asked for); yields (its index in
     ``runs``, its SimRun) as each ends. On CUDA each garment runs on its own stream: a round
@@ -1152,7 +1149,8 @@ def run_side_by_side(runs: Iterable[_GarmentRun], slots: int,
     one, so the GPU runs the others' frames meanwhile, and the frames launched last run while
     the caller deals with the garments that ended and this builds the next ones. A garment's
     ``steps_s`` is its share of the rounds it was in (their wall time divided among the
-    garments in them). ``progress(rounds, max_frames)`` after every round."""
+    garments in them). ``progress(rounds, max_frames, moving)`` after every round, ``moving`` the
+    largest share of a garment's vertices still moving (the drape ends when it is small)."""
     source = enumerate(runs)
     live: dict[int, _GarmentRun] = {}
     rounds = 0
@@ -1180,12 +1178,13 @@ def run_side_by_side(runs: Iterable[_GarmentRun], slots: int,
             run.charge(share)
         rounds += 1
         if progress is not None:
-            progress(rounds, max(run.opts.max_frames for run in live.values()))
+            progress(rounds, max(run.opts.max_frames for run in live.values()),
+                     max(run.moving for run in live.values()))
         for k, outcome in ended:
             yield k, live.pop(k).result(outcome)
 
 
-def run_batch(batch: PreparedBatch, progress: Callable[[int, int], None] | None = None) -> list[SimRun]:
+def run_batch(batch: PreparedBatch, progress: Callable[[int, int, float], None] | None = None) -> list[SimRun]:
     """The frames of a prepared batch, all its garments side by side, until every one has ended
     (see :func:`simulate_batch`); each garment's ``opts.timeout_s`` counts its build and frames."""
     _, wp = _import_newton()

@@ -78,11 +78,10 @@ def shirt_drape(shirt_pattern, body):
     return drape(shirt_pattern, body, OPTIONS)
 
 
-def test_shirt_drapes_successfully_with_its_seams_shut(shirt_drape):
+def test_shirt_at_4_cm_closes_around_the_body_and_fails_for_what_its_pictures_show(shirt_drape):
     # a shirt's side, sleeve and shoulder seams start up to 55 cm apart, across the arms and
     # shoulders: they must close around the body, not through it (docs/drape.md, sewing)
     r = shirt_drape
-    assert r.success, r.report()
     m = r.checks.measures
     assert m["seam_crossing_fraction"] == 0.0 and m["inside_fraction"] == 0.0
     assert m["seam_open_fraction"] == 0.0
@@ -94,6 +93,12 @@ def test_shirt_drapes_successfully_with_its_seams_shut(shirt_drape):
     for i in sleeves:
         o, n = r.garment.offsets[i], len(r.garment.panels[i].uv)
         assert np.abs(x[o:o + n, 0]).mean() > 0.2
+    # but at 4 cm its pictures show the left arm through the sleeve (a grey spot) and the centre
+    # front and back seams open by up to 1.7 cm, where less than 1 % of its edges cross the
+    # body and no seam pair is 2 cm apart: the local checks find both (docs/drape.md)
+    assert m["body_crossing_fraction"] < 0.01 and m["body_poke_max_m"] > 0.015
+    assert m["seam_slit_max_m"] > 0.04
+    assert r.checks.reasons == ("penetration", "seam-open")
 
 
 @pytest.mark.slow
@@ -109,12 +114,17 @@ EXPECTED = {  # variant -> (failure reason, code of the first diagnostic)
     "stitch-across-body": ("penetration", "drape-penetration"),
     "panel-inside-body": ("penetration", "drape-penetration"),
     # the side seam sewn start-to-start is a half twist, which can close only by the cloth passing
-    # through itself: self-contact keeps it from doing so, and the seam stays open
-    "twisted-stitch": ("seam-open", "drape-seam-open"),
+    # through itself: self-contact keeps it from doing so, and the seam stays open (seam-open);
+    # the cloth bunched at that side is pulled against the leg, a poke of 1.6 cm at the back hem
+    # (docs/drape.md), which comes first
+    "twisted-stitch": ("penetration", "drape-penetration"),
     # the skirt front's waist is 3 times the waistband's: the pattern checks refuse it (3:1 and
     # more) before anything is simulated, as the compiler refuses to emit it
     "seam-3x-length": ("pattern", "pattern-stitch-length-mismatch"),
 }
+
+
+ALSO_FOUND = {"twisted-stitch": ("seam-open",)}  # variant -> reasons it must list besides the first
 
 
 @pytest.mark.parametrize("variant", ["seam-3x-length"])
@@ -132,6 +142,7 @@ def test_patterns_built_to_fail_fail_for_the_right_reason(variant, skirt_pattern
     assert not r.success
     assert r.reason == EXPECTED[variant][0], r.report()
     assert r.diagnostics and r.diagnostics[0].code == EXPECTED[variant][1]
+    assert set(ALSO_FOUND.get(variant, ())) <= set(r.checks.reasons), r.report()
 
 
 def test_garments_draped_in_one_batch_each_drape_exactly_as_alone(skirt_pattern, shirt_pattern, body,
@@ -146,7 +157,7 @@ def test_garments_draped_in_one_batch_each_drape_exactly_as_alone(skirt_pattern,
     shirt, skirt = drape_batch(pair, body, OPTIONS, meshed=meshed)
     assert skirt.timings["meshing_s"] == meshed[1].seconds
     for batched, alone in ((shirt, shirt_drape), (skirt, skirt_drape)):
-        assert batched.success, batched.report()
+        assert (batched.success, batched.reason) == (alone.success, alone.reason), batched.report()
         assert batched.timings["batch_size"] == 2.0
         # its own frames (the one that settles first stops there), to the very positions of its solo drape
         assert batched.run.frames == alone.run.frames
