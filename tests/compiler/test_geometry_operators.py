@@ -268,8 +268,9 @@ print(repr(curve_match_tangents(curve, (1, 1), (1, -0.4), 23.0).controls()))
 
 
 def _openblas_core_types() -> list[str | None]:
-    """OpenBLAS kernels this CPU can run (None: OpenBLAS's own choice); others are ignored
-    by builds without dynamic dispatch, which is harmless here."""
+    """The machine's setting (None) and the OpenBLAS kernels this CPU can run; builds without
+    dynamic dispatch ignore the setting, which is harmless here. OPENBLAS_CORETYPE is never
+    unset: where a machine sets it, an older OpenBLAS left to choose may pick a broken kernel."""
     cpuinfo = Path("/proc/cpuinfo")
     flags = set(cpuinfo.read_text().split()) if cpuinfo.is_file() else set()
     kernels = {"Prescott": "sse3", "Haswell": "avx2", "SkylakeX": "avx512f"}
@@ -282,7 +283,7 @@ def test_curve_fits_have_the_same_bits_under_every_blas_kernel():
     script = _FITS_SCRIPT.format(vectors=[v[:5] for v in CURVE_VECTORS])
     outputs = {}
     for core in _openblas_core_types():
-        env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_CORETYPE"}
+        env = dict(os.environ)
         if core is not None:
             env["OPENBLAS_CORETYPE"] = core
         done = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True,
