@@ -11,6 +11,7 @@ whose cases disagree on the measurements is refused: one file per name could not
 
 from __future__ import annotations
 
+import argparse
 import shutil
 import sys
 from pathlib import Path
@@ -35,9 +36,9 @@ def measurements_by_body() -> dict[str, str]:
 
 
 def main(argv: list[str]) -> int:
-    if len(argv) != 1:
-        raise SystemExit(__doc__)
-    out = Path(argv[0])
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("out", type=Path, help="folder for the meshes (created)")
+    out = parser.parse_args(argv).out
     out.mkdir(parents=True, exist_ok=True)
     for name, text in measurements_by_body().items():
         own = SHARED / "garmentcode" / "bodies" / f"{name}.obj"

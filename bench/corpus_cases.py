@@ -32,15 +32,36 @@ class Case:
     def subset(self) -> str:
         return self.folder.parent.name
 
+    @property
+    def status(self) -> str:
+        """GarmentCode's outcome for the design (meta.json): ok, self_intersecting, exception, ..."""
+        return self.meta["status"]
+
+
+def case_at(folder: Path) -> Case:
+    """The corpus case in ``folder``."""
+    return Case(folder, json.loads((folder / "meta.json").read_text()))
+
 
 def cases(subsets=("random", "sweep"), statuses=("ok",)) -> list[Case]:
-    out = []
-    for subset in subsets:
-        for folder in sorted((CORPUS / subset).iterdir()):
-            meta = json.loads((folder / "meta.json").read_text())
-            if statuses is None or meta["status"] in statuses:
-                out.append(Case(folder, meta))
-    return out
+    """The corpus cases of ``subsets`` whose GarmentCode status is one of ``statuses`` (None: any)."""
+    found = (case_at(folder) for subset in subsets for folder in sorted((CORPUS / subset).iterdir()))
+    return [case for case in found if statuses is None or case.status in statuses]
+
+
+def read_inputs(case: Case):
+    """(design, body) of one case, as `d2gc compile --body` reads them."""
+    design_doc, _ = load_path(str(case.folder / "design.yaml"))
+    body_doc, _ = load_path(str(case.folder / "body.yaml"))
+    design, _ = read_design(design_doc)
+    body, _ = read_body(body_doc)
+    return design, body
+
+
+def compile_result(case: Case, program: str | Path | None = None):
+    """One case compiled and validated: the pattern (kept when only validation fails) and every diagnostic."""
+    design, body = read_inputs(case)
+    return compile_design(design, body, name=case.name, program=program)
 
 
 @dataclass(frozen=True)
@@ -56,10 +77,7 @@ def compile_case(case: Case) -> Compiled:
     """Compile one case. ``seconds`` is compile + validate + JSON (GarmentCode's build_s also
     starts from a loaded design); ``read_seconds`` is reading the two YAML files."""
     started = time.perf_counter()
-    design_doc, _ = load_path(str(case.folder / "design.yaml"))
-    body_doc, _ = load_path(str(case.folder / "body.yaml"))
-    design, _ = read_design(design_doc)
-    body, _ = read_body(body_doc)
+    design, body = read_inputs(case)
     read_seconds = time.perf_counter() - started
     started = time.perf_counter()
     result = compile_design(design, body, name=case.name, validate=False)

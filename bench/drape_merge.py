@@ -14,6 +14,7 @@ measure a row lacks counts as passing, and the summary says how many rows lacked
 
 from __future__ import annotations
 
+import argparse
 import json
 import sys
 from collections import Counter
@@ -27,12 +28,12 @@ TIMINGS = ("wall_s", "meshing_s", "build_s", "first_frame_s", "steps_s", "checks
 
 
 def main(argv: list[str]) -> int:
-    recheck = "--recheck" in argv
-    argv = [a for a in argv if a != "--recheck"]
-    if len(argv) < 2 or argv[0] in ("-h", "--help"):
-        print(__doc__)
-        return 0 if argv[:1] in (["-h"], ["--help"]) else 2
-    merge(Path(argv[0]), [Path(name) for name in argv[1:]], recheck=recheck)
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--recheck", action="store_true", help="judge every row again by the current checks")
+    parser.add_argument("out", type=Path, help="folder for rows.jsonl and summary.json (created)")
+    parser.add_argument("rows", type=Path, nargs="+", help="rows.jsonl files of drape_gpu.py runs")
+    args = parser.parse_args(argv)
+    merge(args.out, args.rows, recheck=args.recheck)
     return 0
 
 

@@ -16,7 +16,6 @@
 #   "trace TAG FILE [drape_trace.py options]"  bench/drape_trace.py on each case FILE lists, side by
 #                                            side (one process each), into $OUT/trace-TAG.txt
 #                                            (each for at most $SECS seconds where SECS is set)
-#   "rounds [options]"                       bench/drape_rounds.py: a frame alone, 16 side by side
 #   "objs TAG"                               pack the draped meshes (drape.obj) of run TAG's failed
 #                                            cases and of those with cloth on the floor into
 #                                            $OUT/objs-TAG.tar.xz, to be looked at (pictures) here
@@ -69,8 +68,8 @@ step_more() {
   local secs=$1 tag=$2; shift 2
   local skip
   mapfile -t skip < <(excluded)
-  # said at once, so that a run that leaves out fewer cases than meant can be stopped early
-  # (session 11's first "more" ran without EXCLUDE and re-draped 136 cases already measured)
+  # said at once, so that a run that leaves out fewer cases than meant (EXCLUDE forgotten) can be
+  # stopped before it re-drapes cases already measured
   echo "more $tag: leaving out the cases of $(( ${#skip[@]} / 2 )) rows files: ${skip[*]//--exclude-rows/}"
   mkdir -p "/tmp/runs/$tag"
   timeout "$secs" python3 bench/drape_gpu.py "${common[@]}" --batch 16 --spread "${skip[@]}" "$@" \
@@ -86,11 +85,11 @@ step_det() {
   done
   python3 - "/tmp/det1/cases/$case/drape.obj" "/tmp/det2/cases/$case/drape.obj" <<'PY'
 import sys
-from pathlib import Path
 import numpy as np
-sys.path.insert(0, "bench")
-from edge_stretch import obj_vertices
-a, b = (obj_vertices(Path(p)) for p in sys.argv[1:3])
+def obj_vertices(path):
+    with open(path) as lines:
+        return np.array([[float(x) for x in line.split()[1:4]] for line in lines if line.startswith("v ")])
+a, b = (obj_vertices(p) for p in sys.argv[1:3])
 d = np.linalg.norm(a - b, axis=1) if a.shape == b.shape else None
 print("det: vertices", len(a), "max distance", None if d is None else f"{d.max():.5f}",
       "median", None if d is None else f"{np.median(d):.6f}", "(units of the OBJ)")
@@ -101,17 +100,13 @@ step_trace() {
   local tag=$1 file=$2 c; shift 2
   mkdir -p "/tmp/trace-$tag"
   for c in $(cat "$file"); do
-    # capped as the cases steps are: session 14's first call waited 600 s on six uncapped traces
+    # capped as the cases steps are: uncapped traces can hold the call to its 600 s limit
     timeout "${SECS:-0}" python3 bench/drape_trace.py "$c" --device "${DEVICE:-cuda}" --bodies /tmp/bodies "$@" \
       > "/tmp/trace-$tag/${c//\//_}.txt" 2>&1 &
   done
   wait
   for c in $(cat "$file"); do cat "/tmp/trace-$tag/${c//\//_}.txt"; echo; done > "$OUT/trace-$tag.txt"
   grep -h '^{' "/tmp/trace-$tag/"*.txt
-}
-
-step_rounds() {
-  python3 bench/drape_rounds.py --device "${DEVICE:-cuda}" --count 16 --repeat 10 "$@" 2>> "$OUT/rounds.err" | tail -1 | tee -a "$OUT/rounds.jsonl"
 }
 
 step_objs() {
@@ -158,7 +153,7 @@ for spec in "$@"; do
   read -r -a words <<< "$spec"
   name=${words[0]#&}
   case $name in
-    cases|more|det|rounds|kcache|objs|trace)
+    cases|more|det|kcache|objs|trace)
       if [ "$name" != "${words[0]}" ]; then
         ( "step_$name" "${words[@]:1}" > "/tmp/bg-$$-${words[1]}.txt"; echo "== $name ${words[1]} done at $(( $(date +%s) - t0 )) s" >> "/tmp/bg-$$-${words[1]}.txt" ) &
         continue

@@ -6,14 +6,14 @@ names, edge counts, stitch count, area and perimeter within 1 %, translations wi
 By default a small sample (the first cases of each garment type); the full set is ``slow``.
 """
 
-import importlib.util
 from collections import defaultdict
 from pathlib import Path
 
 import pytest
 
-SHARED = Path(__file__).resolve().parents[2] / ".." / "shared"
-BENCH = Path(__file__).resolve().parents[2] / "bench" / "parity_bottoms.py"
+from shared_data import shared_path
+
+SHARED = shared_path()
 
 #: cases GarmentCode built that d2gc knowingly does not reproduce, with the reason
 EXPECTED_DIFFERENCES = {
@@ -33,26 +33,23 @@ MANY_PANELS_ENTRY = Path(__file__).resolve().parent / "bottoms_many_panels_entry
 def _bench():
     if not (SHARED / "corpus").is_dir() or not (SHARED / "tools" / "parity.py").is_file():
         pytest.skip(f"no GarmentCode corpus or parity tool at {SHARED} (a clone without shared/)")
-    spec = importlib.util.spec_from_file_location("parity_bottoms", BENCH)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    import parity  # bench/parity.py, on sys.path through tests/conftest.py
+    return parity
 
 
 def _run(cases, program=None):
     bench = _bench()
-    parity = bench.load_parity()
+    tool = bench.load_tool()
     tally = defaultdict(lambda: [0, 0])
     failures = []
-    for corpus, case, kind in cases:
-        if case.name in EXPECTED_DIFFERENCES:
+    for entry in cases:
+        if entry.case.name in EXPECTED_DIFFERENCES:
             continue
-        result, error, _ = bench.run_case(case, None, parity, program)
-        ok = result is not None and result["match"]
-        tally[(corpus, kind)][0] += ok
-        tally[(corpus, kind)][1] += 1
-        if not ok:
-            failures.append((case.name, error or {k: v for k, v in result.items() if k != "match"}))
+        outcome = bench.check(entry, tool, program)
+        tally[(entry.case.subset, entry.group)][0] += outcome.ok
+        tally[(entry.case.subset, entry.group)][1] += 1
+        if not outcome.ok:
+            failures.append((entry.case.name, f"{outcome.verdict}: {outcome.detail}"))
     for corpus in ("random", "sweep"):
         rows = {k: v for (c, k), v in tally.items() if c == corpus}
         if rows:
@@ -64,17 +61,18 @@ def _run(cases, program=None):
 def _sample(cases):
     seen = defaultdict(int)
     out = []
-    for corpus, case, kind in cases:
-        if seen[(corpus, kind)] < SAMPLE_PER_TYPE and case.name not in EXPECTED_DIFFERENCES:
-            seen[(corpus, kind)] += 1
-            out.append((corpus, case, kind))
+    for entry in cases:
+        key = (entry.case.subset, entry.group)
+        if seen[key] < SAMPLE_PER_TYPE and entry.case.name not in EXPECTED_DIFFERENCES:
+            seen[key] += 1
+            out.append(entry)
     return out
 
 
 def test_bottoms_sample_matches_garmentcode():
     bench = _bench()
-    cases = _sample([c for c in bench.select_cases() if c[2] != "SkirtManyPanels"])
-    kinds = {kind for _, _, kind in cases}
+    cases = _sample([e for e in bench.select("bottoms") if e.group != "SkirtManyPanels"])
+    kinds = {e.group for e in cases}
     assert {"SkirtCircle", "AsymmSkirtCircle", "PencilSkirt", "Pants", "GodetSkirt", "SkirtLevels"} <= kinds
     failures = _run(cases)
     assert not failures, failures
@@ -82,7 +80,7 @@ def test_bottoms_sample_matches_garmentcode():
 
 def test_many_panels_sample_matches_garmentcode():
     bench = _bench()
-    cases = _sample(bench.select_cases(only=("SkirtManyPanels",)))
+    cases = _sample(bench.select("bottoms", only=("SkirtManyPanels",)))
     assert cases
     failures = _run(cases, MANY_PANELS_ENTRY)
     assert not failures, failures
@@ -91,10 +89,10 @@ def test_many_panels_sample_matches_garmentcode():
 @pytest.mark.slow
 def test_all_bottoms_cases_match_garmentcode():
     bench = _bench()
-    cases = bench.select_cases()
+    cases = bench.select("bottoms")
     assert len(cases) > 150
-    failures = _run([c for c in cases if c[2] != "SkirtManyPanels"])
-    failures += _run([c for c in cases if c[2] == "SkirtManyPanels"], MANY_PANELS_ENTRY)
+    failures = _run([e for e in cases if e.group != "SkirtManyPanels"])
+    failures += _run([e for e in cases if e.group == "SkirtManyPanels"], MANY_PANELS_ENTRY)
     assert not failures, failures
 
 

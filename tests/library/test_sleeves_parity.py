@@ -1,7 +1,7 @@
 """Parity of whole sleeved garments with GarmentCode's corpus, by ../shared/tools/parity.py's
 measure (the sleeve allowance: sleeve, cuff and torso panels within 2 edges and 5 %, stitch count
 within 4). A fast sample by default (one case per kind of sleeve), every sleeved corpus case with
-status "ok" under -m slow; `python bench/parity_sleeves.py` prints the same figure."""
+status "ok" under -m slow; `python bench/parity.py --area sleeves` measures every sleeved case."""
 
 import importlib.util
 import json
@@ -14,8 +14,9 @@ from d2gc.compiler.pipeline import compile_design
 from d2gc.spec.body import read_body
 from d2gc.spec.design import read_design
 from d2gc.spec.source import load_path
+from shared_data import shared_path
 
-SHARED = Path(__file__).resolve().parents[2] / ".." / "shared"
+SHARED = shared_path()
 CORPUS = SHARED / "corpus"
 
 # loose shirts (male body, standing shoulder, gathered cap; asymmetric halves; female body with a

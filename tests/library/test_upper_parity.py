@@ -3,35 +3,27 @@
 Default: a sample of sleeveless upper-only designs (asymmetry, strapless, every collar
 component, several necklines and armholes) compared with ../shared/tools/parity.py's measure
 and, more strictly, vertex by vertex, plus two designs GarmentCode crashes on. The whole
-corpus (with lower garments) runs as the slow test through bench/parity_upper.py."""
+corpus (with lower garments) runs as the slow test through bench/parity.py --area upper."""
 
-import importlib.util
 import json
-import sys
 from pathlib import Path
 
 import pytest
 
 from d2gc.compiler import gcjson
+from shared_data import shared_path
 
-ROOT = Path(__file__).resolve().parents[2]
-SHARED = ROOT / ".." / "shared"
+SHARED = shared_path()
 ENTRY = Path(__file__).resolve().parent / "upper_only.d2g"
 
 if not (SHARED / "corpus").is_dir():
     pytest.skip("../shared/corpus (GarmentCode's reference output) is not available", allow_module_level=True)
 
 
-def _load(name, path):
-    spec = importlib.util.spec_from_file_location(name, path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module
-    spec.loader.exec_module(module)
-    return module
+import corpus_cases  # noqa: E402 - bench/, on sys.path through tests/conftest.py
+import parity as bench  # noqa: E402
 
-
-parity = _load("gc_parity", SHARED / "tools" / "parity.py")
-bench = _load("parity_upper", ROOT / "bench" / "parity_upper.py")
+parity = bench.load_tool()
 
 SAMPLE = ["dev_1000", "dev_1006", "dev_1043", "dev_1101", "dev_1192", "dev_1207", "dev_1234", "dev_1255",
           "dev_1279", "dev_1284", "dev_1287"]
@@ -45,11 +37,11 @@ def _stitch_set(spec):
 
 @pytest.mark.parametrize("name", SAMPLE)
 def test_sample_matches_garmentcode(name):
-    case = bench.read_case(SHARED / "corpus" / "random" / name, "random")
-    result = bench.compile_case(case, str(ENTRY))
-    assert result.pattern is not None, bench.error_summary(result.diagnostics)
+    case = corpus_cases.case_at(SHARED / "corpus" / "random" / name)
+    result = corpus_cases.compile_result(case, str(ENTRY))
+    assert result.pattern is not None, bench.error_text(result.diagnostics, (bench.SELF_INTERSECTION,))
     mine = json.loads(gcjson.dumps(result.pattern))
-    ref = json.loads((case.path / "specification.json").read_text())
+    ref = json.loads((case.folder / "specification.json").read_text())
     verdict = parity.compare(ref, mine)
     assert verdict["match"], verdict
     for panel, theirs in ref["pattern"]["panels"].items():
@@ -67,20 +59,19 @@ def test_sample_matches_garmentcode(name):
 
 @pytest.mark.parametrize("name,reason", sorted(CRASHES.items()))
 def test_designs_garmentcode_crashes_on_are_refused(name, reason):
-    case = bench.read_case(SHARED / "corpus" / "random" / name, "random")
+    case = corpus_cases.case_at(SHARED / "corpus" / "random" / name)
     assert case.status == "exception"
-    result = bench.compile_case(case, str(ENTRY))
+    result = corpus_cases.compile_result(case, str(ENTRY))
     assert result.pattern is None
     assert any(d.code == "geometry-error" and reason in d.message for d in result.diagnostics)
 
 
 @pytest.mark.slow
 def test_whole_corpus_sleeveless_uppers(tmp_path):
-    report = bench.run(None, tmp_path, None, True)
-    bench.print_report(report, False)
-    for name, group in report["groups"].items():
-        if "sleeveless" in name:
-            missing_lower = [c for c, why in group["failures"] if "is not in the library yet" in why]
-            assert group["matched"] + len(missing_lower) == group["built"], name
-    assert all(refused for _, _, refused, _ in report["exceptions"])
-    assert all(theirs == ours for _, _, theirs, ours in report["self_intersecting"])
+    outcomes = bench.run("upper", keep=tmp_path)
+    print(bench.format_report(outcomes, verbose=True))
+    for o in outcomes:
+        if "sleeveless" in o.entry.group:
+            assert o.ok or "is not in the library yet" in o.detail, (o.entry.case.name, o.verdict, o.detail)
+    assert all(o.verdict == "refused" for o in outcomes if o.entry.case.status == "exception")
+    assert all(o.flags_agree for o in outcomes)

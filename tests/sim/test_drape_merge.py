@@ -3,13 +3,9 @@
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
 
-BENCH = Path(__file__).resolve().parents[2] / "bench"
-sys.path.insert(0, str(BENCH))
-
-import drape_merge  # noqa: E402
+import drape_merge  # bench/, on sys.path through tests/conftest.py
 
 
 def _rows(path: Path, rows: list[dict]) -> Path:

@@ -1,6 +1,5 @@
 """The fuzz entry points: bench/fuzz.py (the long run's machinery) and bench/fuzz_parsers.py."""
 
-import importlib.util
 import os
 import subprocess
 import sys
@@ -15,21 +14,16 @@ REPO = Path(__file__).resolve().parents[2]
 TUBE_PROGRAM = str(Path(__file__).resolve().parent / "fixtures" / "tube_library" / "garment.d2g")
 
 
-def _load(name: str):
-    spec = importlib.util.spec_from_file_location(f"bench_{name}", REPO / "bench" / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 @pytest.fixture(scope="module")
 def fuzz():
-    return _load("fuzz")
+    import fuzz  # bench/, on sys.path through tests/conftest.py
+    return fuzz
 
 
 @pytest.fixture(scope="module")
 def fuzz_parsers():
-    return _load("fuzz_parsers")
+    import fuzz_parsers
+    return fuzz_parsers
 
 
 def test_generated_designs_are_valid_and_reproducible(fuzz):

@@ -3,9 +3,7 @@
 
 from __future__ import annotations
 
-import importlib.util
 import random
-from pathlib import Path
 
 import pytest
 
@@ -16,15 +14,12 @@ from d2gc.space import CRASH, HANG, INFEASIBLE, INVALID_AS_VALID, UNEXPLAINED, V
 from d2gc.spec.body import default_body
 from d2gc.spec.design import Design, default_design
 
-REPO = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")
 def fuzz():
-    spec = importlib.util.spec_from_file_location("bench_fuzz_profile", REPO / "bench" / "fuzz.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    import fuzz  # bench/, on sys.path through tests/conftest.py
+    return fuzz
 
 
 def test_a_small_fuzz_profile_over_the_library_in_attribute_mode(fuzz):
