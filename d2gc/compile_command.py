@@ -1,4 +1,4 @@
-"""``d2gc compile`` and ``d2gc check``: designs to pattern files, and linting of garment programs.
+"""``d2gc compile`` and ``d2gc check``: designs to pattern files, and the static checks of garment programs.
 
 The body of each design is, in this order: the design file's own ``body:`` section, the
 ``--body`` file, a ``body.yaml`` beside the design (GarmentCode's corpus layout), and

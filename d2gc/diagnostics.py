@@ -10,7 +10,7 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass, field, replace
 from types import MappingProxyType
-from typing import Any, Iterable, Iterator, Mapping
+from typing import Any, Iterable, Mapping
 
 
 class Severity(enum.Enum):
@@ -187,17 +187,10 @@ def headline(diagnostics: Iterable[Diagnostic]) -> Diagnostic | None:
 
 
 class DiagnosticError(Exception):
-    """Raised inside a stage to abandon it; carries the diagnostics found so far.
-
-    This is the project's single exception root for expected failures: the CLI turns it
-    into output and an exit code, never a traceback.
-    """
+    """An exception that carries diagnostics. No stage of d2gc raises it (every stage returns its
+    diagnostics beside its result); ``bench/fuzz_parsers.py`` tolerates it from the parsers."""
 
     def __init__(self, diagnostics: Iterable[Diagnostic]):
         self.diagnostics = list(diagnostics)
         first = headline(self.diagnostics)
         super().__init__(first.message if first else "failed")
-
-
-def iter_errors(diagnostics: Iterable[Diagnostic]) -> Iterator[Diagnostic]:
-    return (d for d in diagnostics if d.is_error)

@@ -26,7 +26,7 @@ A library may declare, in ``lint.yaml`` at the top of its folder, the entry corn
 give a valid pattern (``known_infeasible``: parameter, corner value, the error codes and panels
 of the failure, and why; see :func:`load_config`): such a corner, failing exactly as declared,
 is reported as an info; any other failure there is still an error, and an entry whose corner
-now builds is a warning, so the list cannot hide new failures or go stale.
+builds is a warning, so the list cannot hide new failures or go stale.
 
 Diagnostics locations are rewritten to real file paths (relative to the working folder when
 under it), so SARIF and GitHub annotations point at files in the repository.
@@ -67,8 +67,8 @@ REFUSALS = frozenset({REFUSAL_CODE}) | _design_codes()
 
 def _refused(errors: list[Diagnostic]) -> bool:
     """A refusal on purpose: only fail(...) and design-rule errors, or an error that names the
-    design parameters whose values cannot be built (garment-too-long ...): the contract of
-    issue 5 (:data:`d2gc.space.INFEASIBLE`). Anything else at a corner is a library bug."""
+    design parameters whose values cannot be built (garment-too-long ...), the outcome
+    :data:`d2gc.space.INFEASIBLE`. Anything else at a corner is a library bug."""
     if not errors:
         return False
     return all(d.code in REFUSALS for d in errors) or any(named_parameters(d) for d in errors)

@@ -1,7 +1,9 @@
 """The design space as the validity tools see it: corners, garment types, and named parameters.
 
 Shared by ``d2gc lint`` (corners of the space), ``d2gc stats`` (garment types), the property
-tests and ``bench/fuzz.py`` (which parameters an infeasibility names).
+tests and ``bench/fuzz.py`` (which parameters an infeasibility names). The checked compile that
+the fuzzer and the repair search run (:func:`compile_checked`: design rules, compiler, repair
+hints) and the outcome classes of a compile (:func:`classify`) are here too.
 
 * The *corners* of a parameter are its minimum and maximum (numbers), both values (bools)
   and every option, ``null`` included where allowed (selects).
@@ -146,9 +148,10 @@ def repair_mode(repair: str | bool) -> str:
 
 
 def compile_checked(design: Design, body, *, repair: str | bool = "full", **options):
-    """What ``d2gc compile`` does with a design that reads clean: the design rules first (an
-    error among them, such as design-empty, stops there), then the compiler; the rules'
-    warnings are kept with the compiler's diagnostics. ``options`` go to compile_design.
+    """Compile a design that reads clean, as the fuzzer (``bench/fuzz.py``) and the repair search
+    do: the design rules on ``body`` first (an error among them, such as design-empty, stops
+    there), then :func:`d2gc.compiler.pipeline.compile_design`; the rules' warnings are kept with
+    the compiler's diagnostics. ``options`` go to compile_design.
 
     ``repair`` says what happens to errors that name no parameter
     (:func:`d2gc.compiler.repair.attribute`): ``full`` (or True) attributes them by experiment

@@ -24,7 +24,6 @@ from d2gc.space import garment_type_label, garment_type_of
 ALL = "all"
 UNKNOWN_TYPE = "unknown"
 SIBLING_DESIGN = "design.yaml"
-METRICS = ("panels_per_pattern", "edges_per_panel", "stitches_per_pattern")
 
 
 @dataclass(frozen=True)

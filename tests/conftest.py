@@ -1,10 +1,16 @@
 """Fixtures shared by every test folder."""
 
 import io
+import sys
+from pathlib import Path
 
 import pytest
 
 from d2gc.cli import run
+from shared_data import require_shared  # tests/ is on sys.path: conftest.py's folder
+
+# the benchmarks' modules (bench/*.py import each other by plain name, as when run as scripts)
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
 
 
 class CliResult:
@@ -22,3 +28,10 @@ def cli():
         code = run(list(argv), out, err)
         return CliResult(code, out.getvalue(), err.getvalue())
     return invoke
+
+
+@pytest.fixture(scope="session")
+def shared() -> Path:
+    """GarmentCode's reference material (../shared); the test is skipped, with the reason, without it."""
+    require_shared("garmentcode")
+    return require_shared()

@@ -1,15 +1,15 @@
 """Built-ins the bottoms library needs (skirts, pants, cuffs): thin wrappers over the kernel.
 
 Registered in the one built-in registry (:data:`d2gc.compiler.builtins.REGISTRY`), imported at
-the end of :mod:`d2gc.compiler.builtins`. Section numbers refer to
-construction/bottoms_assembly.md.
+the end of :mod:`d2gc.compiler.builtins`. Section references point into
+docs/construction/bottoms.md.
 
-* ``curve_from_tangents`` (§2.9): a quadratic Bézier fitted to end tangents (the kernel's
+* ``curve_from_tangents`` (bottoms.md §2.9): a quadratic Bézier fitted to end tangents (the kernel's
   BFGS port, bit-identical to GarmentCode even for the ill-posed single-tangent fits);
-* ``cut_into`` (§2.8): cut an open shape into an edge value, e.g. darts and slits while a
+* ``cut_into`` (bottoms.md §2.8): cut an open shape into an edge value, e.g. darts and slits while a
   panel is being built; ``cut_panel``: the same on an edge of an already built panel (the
   panel's loop is updated in place, as GarmentCode does when it cuts a placed panel);
-* ``stitch_inside``: a panel's internal stitching rule (a dart's two sides, §3.4);
+* ``stitch_inside``: a panel's internal stitching rule (a dart's two sides, bottoms.md §3.4);
 * ``iface_of``: an interface over edges of a built panel (component bodies);
 * ``iface_edges``, ``flip_edges``, ``box_low``, ``box_high``, ``origin``, ``sublist``,
   ``as_number``: small accessors the components read GarmentCode's state through.
@@ -52,7 +52,7 @@ def _direction(x, what: str):
                                  "guess: pair = (0.5, 0)"], "edge",
          doc="quadratic Bézier a→b whose ends follow the given directions (either may be none); "
              "guess: the starting control point (u, w), which decides the curve when only one "
-             "direction is given (GarmentCode's BFGS fit, bottoms_assembly.md §2.9)")
+             "direction is given (GarmentCode's BFGS fit, bottoms.md §2.9)")
 def _curve_from_tangents(ctx, a, b, start_tangent=None, end_tangent=None, guess=(0.5, 0.0)):
     tan0 = _direction(start_tangent, "start_tangent")
     tan1 = _direction(end_tangent, "end_tangent")

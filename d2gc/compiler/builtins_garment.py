@@ -1,4 +1,4 @@
-"""Built-ins for whole-garment checks (bottoms_assembly.md §1.3, §11.3).
+"""Built-ins for whole-garment checks (bottoms.md §1.3, §11.3).
 
 A garment program may find that a design it can build is one GarmentCode rejects (the total
 length check). ``reject`` stops the evaluation with a registered diagnostic code of the

@@ -30,7 +30,6 @@ import numpy as np
 from d2gc.compiler import values as v
 from d2gc.compiler.builtins import BuiltinError, _flat_edges, builtin
 from d2gc.compiler.geometry import GeometryError
-from d2gc.compiler.ir import Curvature
 from d2gc.compiler.operators import Seg, extend_chain
 
 #: the curvature norm the cap minimises (even, so that κ⁸ is smooth through inflections)
@@ -263,12 +262,6 @@ def _geometry(fn, *args):
 
 
 # --- built-ins -----------------------------------------------------------------------------------
-
-@builtin("armhole_projection", ["incl: length", "depth: length"], "edge",
-         doc="the armhole cut of a sleeve, (0, 0) → (incl, depth), concave into the torso")
-def _armhole_projection(ctx, incl, depth):
-    return v.Edge((0.0, 0.0), (incl, depth), Curvature.cubic(*PROJECTION_CONTROLS), None, ctx.location)
-
 
 @builtin("sleeve_cap", ["incl: length", "depth: length", "rest: angle", "mix: ratio"], "edge",
          doc="the sleeve cap (opening) from its bottom point to the shoulder point (incl, depth): "

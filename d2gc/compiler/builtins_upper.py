@@ -3,8 +3,8 @@
 The bodice library (``library/bodice.d2g``, ``necklines.d2g``, ``armholes.d2g``,
 ``collars.d2g``) builds every torso panel in one pass and needs a few kernel operators that
 the general registry does not expose: the corner cut (upper.md §2.5), darts cut into a
-possibly curved edge (§2.4), the one-tangent quadratic of the fitted back hem (§2.6), arcs by
-angle (§2.2), moving the ends of a curve, and the hood's bottom curves (§2.6, solved
+possibly curved edge (upper.md §2.4), the one-tangent quadratic of the fitted back hem (§2.6), arcs by
+angle (upper.md §2.2), moving the ends of a curve, and the hood's bottom curves (§2.6, solved
 deterministically, see :func:`_cubic_of_length`). Registered with the same ``builtin(...)``
 mechanism as :mod:`d2gc.compiler.builtins`.
 """

@@ -1,7 +1,7 @@
 """GarmentCode specification JSON <-> pattern IR.
 
-Writing reproduces what GarmentCode v2's ``serialize()`` writes (bottoms_assembly.md
-§10.1, §10.2, §10.4): the same key order, 2-space indentation, ``json.dump``'s number
+Writing reproduces what GarmentCode v2's ``serialize()`` writes
+(bottoms.md §10.1, §10.2, §10.4): the same key order, 2-space indentation, ``json.dump``'s number
 printing (``repr`` of floats), circle flags as 0/1 and a ``panel_order`` computed by
 GarmentCode's rule. Panels and stitches are written in IR order, so the same IR always
 gives the same bytes.
@@ -201,7 +201,7 @@ def _canonical_rotation(rotation: tuple[float, float, float]) -> tuple[float, fl
 
 
 def panel_order(pattern: Pattern) -> list[str]:
-    """GarmentCode's ``define_panel_order`` (§10.4): fuzzy x, then y, then z of each panel's
+    """GarmentCode's ``define_panel_order`` (bottoms.md §10.4): fuzzy x, then y, then z of each panel's
     highest bounding-box side midpoint, ties broken by name."""
     location = {p.name: _universal_translation(p) for p in pattern.panels}
     return _fuzzy_sort([p.name for p in pattern.panels], location, 0)
@@ -238,7 +238,7 @@ def _universal_translation(panel: Panel) -> tuple[float, float, float]:
 
 def reader_rotation(rotation: tuple[float, float, float]):
     """The rotation matrix GarmentCode's *readers* use for an Euler triple: Rz(c) Ry(b) Rx(a)
-    (§10.3 [bug]); panel_order is defined with it, so it is reproduced here."""
+    (bottoms.md §10.3 [bug]); panel_order is defined with it, so it is reproduced here."""
     a, b, c = rotation
     rz = geometry.euler_xyz_to_matrix(0.0, 0.0, c)
     ry = geometry.euler_xyz_to_matrix(0.0, b, 0.0)

@@ -1,7 +1,7 @@
 """The geometry kernel: GarmentCode's 2-D edge geometry and rotation conventions as pure math.
 
 Everything here is a pure function of numbers (no I/O, no state) and follows
-/work/shared/reference/construction/bottoms_assembly.md §2 and §10.3 literally, because the
+docs/construction/bottoms.md §2 and §10.3 literally, because the
 compiler is measured against GarmentCode's own output:
 
 * the **edge frame** ``abs(u, w) = s + u·d + w·perp(d)`` with ``perp(d) = (-d_y, d_x)``
@@ -11,10 +11,10 @@ compiler is measured against GarmentCode's own output:
   the chord when too small, angle-linear parameter); GarmentCode's internal "control y" ``c`` is
   available through :func:`arc_c_from_radius` / :func:`arc_radius_from_c`;
 * **Bézier** edges with control points relative to the chord, Bernstein evaluation with absolute
-  controls, exact arc length (quadratic closed form of §2.1, cubic by adaptive Gauss-Legendre to
+  controls, exact arc length (quadratic closed form of bottoms.md §2.1, cubic by adaptive Gauss-Legendre to
   ~1e-12) and the inverse arc length ("ilength");
 * **rotations**: intrinsic XYZ Euler angles in degrees, composed and extracted exactly like scipy
-  1.17's ``Rotation.from_euler('XYZ')`` / ``as_euler('XYZ')`` (quaternion method, §10.3).
+  1.17's ``Rotation.from_euler('XYZ')`` / ``as_euler('XYZ')`` (quaternion method, bottoms.md §10.3).
 
 Failures raise :class:`GeometryError` (one reason string + the numbers that explain it), which the
 evaluator turns into diagnostics. Higher-level values and operators (``Seg``, subdivision, cuts,
@@ -35,7 +35,7 @@ Matrix3 = tuple[tuple[float, float, float], tuple[float, float, float], tuple[fl
 
 #: GarmentCode: an edge whose ends agree within this in both coordinates is refused.
 SAME_POINT_TOL = 1e-4
-#: GarmentCode's circle-from-radius rule: h = 0 when |r² − ℓ0²/4| is below this (§2.7).
+#: GarmentCode's circle-from-radius rule: h = 0 when |r² − ℓ0²/4| is below this (bottoms.md §2.7).
 ARC_HALF_CIRCLE_TOL = 1e-3
 #: Target accuracy of arc-length integration and inversion (cm).
 LENGTH_TOL = 1e-12
@@ -150,19 +150,13 @@ def rel_vector(start: Point2, end: Point2, v: Point2) -> tuple[float, float]:
     return (u, w)
 
 
-def abs_vector(start: Point2, end: Point2, rel: Point2) -> Point2:
-    """Panel vector of a free relative vector (no translation by start)."""
-    dx, dy = end[0] - start[0], end[1] - start[1]
-    return (rel[0] * dx - rel[1] * dy, rel[0] * dy + rel[1] * dx)
-
-
 # --------------------------------------------------------------------------------------
 # circular arcs
 
 
 def arc_radius_from_c(start: Point2, end: Point2, c: float) -> tuple[float, bool, bool]:
     """GarmentCode's JSON encoding (radius, large_arc, right) of an arc stored by its
-    "control y" c (§2.1): relative radius by Heron's formula on (0,0), (1,0), (0.5, c)."""
+    "control y" c (bottoms.md §2.1): relative radius by Heron's formula on (0,0), (1,0), (0.5, c)."""
     if c == 0:
         raise GeometryError("arc-is-straight", c=c)
     a = 1.0
@@ -174,7 +168,7 @@ def arc_radius_from_c(start: Point2, end: Point2, c: float) -> tuple[float, bool
 
 
 def arc_c_from_radius(start: Point2, end: Point2, radius: float, large_arc: bool, right: bool) -> float:
-    """GarmentCode's "circle from points and radius" (§2.7): the control y ``c`` of the arc.
+    """GarmentCode's "circle from points and radius" (bottoms.md §2.7): the control y ``c`` of the arc.
     ``h = 0`` when |r² − ℓ0²/4| < 1e-3; a radius below half the chord (beyond that tolerance)
     has no arc and is refused here (GarmentCode would produce NaN)."""
     chord = norm(sub(end, start))
@@ -260,7 +254,7 @@ def _svg_sweep(u1: Point2, u2: Point2, large_arc: bool, sweep: bool) -> float:
 
 
 def arc_angle(start: Point2, end: Point2, radius: float, large_arc: bool) -> float:
-    """Unsigned subtended angle θ of the arc (GarmentCode's length formula of §2.1)."""
+    """Unsigned subtended angle θ of the arc (GarmentCode's length formula of bottoms.md §2.1)."""
     chord = norm(sub(end, start))
     r = max(float(radius), chord / 2)
     theta = 2 * math.asin(min(max(chord / (2 * r), -1.0), 1.0))
@@ -268,7 +262,7 @@ def arc_angle(start: Point2, end: Point2, radius: float, large_arc: bool) -> flo
 
 
 def arc_from_three_points(start: Point2, end: Point2, q: Point2) -> Curvature:
-    """GarmentCode's "circle from three points" (§2.7): the arc from start to end through q."""
+    """GarmentCode's "circle from three points" (bottoms.md §2.7): the arc from start to end through q."""
     x, y, z = complex(*start), complex(*q), complex(*end)
     if y == x:
         raise GeometryError("arc-collinear-points", qx=q[0], qy=q[1])
@@ -327,7 +321,7 @@ def bezier_second_derivative(ctrl: Sequence[Point2], t: float) -> Point2:
 
 
 def quadratic_length(ctrl: Sequence[Point2], t0: float = 0.0, t1: float = 1.0) -> float:
-    """svgpathtools' closed-form arc length of a quadratic Bézier over [t0, t1] (§2.1)."""
+    """svgpathtools' closed-form arc length of a quadratic Bézier over [t0, t1] (bottoms.md §2.1)."""
     p0, p1, p2 = ctrl
     a = (p0[0] - 2 * p1[0] + p2[0], p0[1] - 2 * p1[1] + p2[1])
     b = (2 * (p1[0] - p0[0]), 2 * (p1[1] - p0[1]))
@@ -579,7 +573,7 @@ def edge_tangent(start: Point2, end: Point2, curvature: Curvature | None, t: flo
 
 
 def edge_length(start: Point2, end: Point2, curvature: Curvature | None) -> float:
-    """Length of the edge: chord, r·θ for arcs (§2.1), exact arc length for Béziers."""
+    """Length of the edge: chord, r·θ for arcs (bottoms.md §2.1), exact arc length for Béziers."""
     _check_curvature(curvature)
     if curvature is None:
         return norm(sub(end, start))
@@ -828,7 +822,7 @@ def _wrap(angle: float) -> float:
 
 def matrix_to_euler_xyz(m: Sequence[Sequence[float]]) -> tuple[float, float, float]:
     """Intrinsic XYZ Euler angles (degrees) of a rotation matrix, extracted exactly as scipy
-    1.17's ``as_euler('XYZ')`` does for numpy input (§10.3): identity -> (-0.0, 0.0, 0.0)."""
+    1.17's ``as_euler('XYZ')`` does for numpy input (bottoms.md §10.3): identity -> (-0.0, 0.0, 0.0)."""
     x, y, z, w = matrix_to_quat(m)
     alpha, beta, gamma, delta = w - y, z - x, y + w, -x - z
     half_sum = math.atan2(beta, alpha)

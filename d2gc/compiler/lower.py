@@ -1,6 +1,6 @@
 """Runtime component tree -> the frozen pattern IR (:mod:`d2gc.compiler.ir`).
 
-Each panel is serialised as GarmentCode's ``Panel.assembly`` does (bottoms_assembly.md §3.6):
+Each panel is serialised as GarmentCode's ``Panel.assembly`` does (bottoms.md §3.6):
 the origin moves to the loop's first vertex (the translation gets the exact point, the
 vertices are shifted by its integer part only), vertices are listed along the loop, and an
 edge's index in that list is the id stitches refer to. Panels come in construction order

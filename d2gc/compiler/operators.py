@@ -15,11 +15,11 @@ API (all pure; failures raise :class:`~d2gc.compiler.geometry.GeometryError`):
 * chains: ``chain_from_verts, close_loop, reverse_chain, translate_chain, snap_chain,
   rotate_chain, reflect_chain, extend_chain, chain_cells, chain_linearized, chain_length,
   side_with_cut, dart_shape_side, dart_shape_depth``;
-* operators: ``cut_into_edge`` (§2.8) -> :class:`EdgeCut`, ``add_dart`` (§3.4) ->
+* operators: ``cut_into_edge`` (bottoms.md §2.8) -> :class:`EdgeCut`, ``add_dart`` (§3.4) ->
   :class:`Dart`, ``cut_corner`` (upper.md §2.5) -> :class:`CornerCut`, ``curve_from_tangents``
-  (§2.9), ``curve_match_tangents`` (upper.md §2.6 / sleeves.md §4.3).
+  (bottoms.md §2.9), ``curve_match_tangents`` (upper.md §2.6 / sleeves.md §4.3).
 
-Section numbers without a file refer to construction/bottoms_assembly.md.
+Section references (``bottoms.md §2.8``) point into docs/construction/.
 """
 
 from __future__ import annotations
@@ -62,11 +62,11 @@ from d2gc.compiler.optimize import bfgs
 
 SplitMode = Literal["length", "param"]
 
-#: Tolerance of GarmentCode's subdivision check: Σ|f_i| must be within this of 1 (§2.5).
+#: Tolerance of GarmentCode's subdivision check: Σ|f_i| must be within this of 1 (bottoms.md §2.5).
 SPLIT_SUM_TOL = 1e-4
-#: cut_into_edge tolerance: offset range slack, parameter snapping and bound slack (§2.8).
+#: cut_into_edge tolerance: offset range slack, parameter snapping and bound slack (bottoms.md §2.8).
 CUT_TOL = 0.01
-#: cut_into_edge fails when the placement residual reaches this (§2.8 step 5).
+#: cut_into_edge fails when the placement residual reaches this (bottoms.md §2.8 step 5).
 CUT_RESIDUAL_MAX = 0.01
 
 
@@ -126,7 +126,7 @@ class Seg:
     @staticmethod
     def arc(start: Point2, end: Point2, radius: float, large_arc: bool = False, right: bool = True,
             label: str | None = None) -> "Seg":
-        """GarmentCode's "circle from points and radius" (§2.7), stored through its control y
+        """GarmentCode's "circle from points and radius" (bottoms.md §2.7), stored through its control y
         so the written radius is GarmentCode's (Heron) value."""
         return Seg.arc_from_c(start, end, arc_c_from_radius(start, end, radius, large_arc, right), label)
 
@@ -147,7 +147,7 @@ class Seg:
     @staticmethod
     def arc_through(start: Point2, end: Point2, q: Point2, *, relative: bool = False,
                     label: str | None = None) -> "Seg":
-        """GarmentCode's "circle from three points" (§2.7): the arc start→end through q."""
+        """GarmentCode's "circle from three points" (bottoms.md §2.7): the arc start→end through q."""
         if relative:
             q = abs_point(start, end, q)
         r, large, right = arc_from_three_points(start, end, q).params
@@ -183,7 +183,7 @@ class Seg:
         return edge_inverse_length(self.start, self.end, self.curvature, s)
 
     def arc_c(self) -> float:
-        """GarmentCode's control y of an arc edge (§2.7 from its radius and flags)."""
+        """GarmentCode's control y of an arc edge (bottoms.md §2.7 from its radius and flags)."""
         if self.kind != "circle":
             raise GeometryError("not-an-arc", kind=self.kind)
         return arc_c_from_radius(self.start, self.end, *self.curvature.params)
@@ -207,11 +207,11 @@ class Seg:
         return Seg(start, end, self.curvature, self.label)
 
     def reversed(self) -> "Seg":
-        """Swap start and end (§2.2): arc flips ``right``; Bézier controls reversed, (u, w) -> (1-u, -w)."""
+        """Swap start and end (bottoms.md §2.2): arc flips ``right``; Bézier controls reversed, (u, w) -> (1-u, -w)."""
         return Seg(self.end, self.start, _reverse_curvature(self.curvature), self.label)
 
     def reflected(self, a: Point2, b: Point2) -> "Seg":
-        """Mirror about the line through a and b: vertices mirrored and features reflected (§2.2)."""
+        """Mirror about the line through a and b: vertices mirrored and features reflected (bottoms.md §2.2)."""
         return Seg(reflect_point(self.start, a, b), reflect_point(self.end, a, b),
                    _reflect_curvature(self.curvature), self.label)
 
@@ -226,7 +226,7 @@ class Seg:
     # ------------------------------------------------------------------ subdivision
 
     def split(self, fractions: Sequence[float], by: SplitMode = "length") -> tuple["Seg", ...]:
-        """GarmentCode's subdivide (§2.5): len(fractions) chained, *unlabelled* pieces.
+        """GarmentCode's subdivide (bottoms.md §2.5): len(fractions) chained, *unlabelled* pieces.
         ``by="length"``: fractions of arc length; ``"param"``: of the curve parameter
         (identical for lines and arcs)."""
         total = sum(abs(f) for f in fractions)
@@ -285,7 +285,7 @@ class Seg:
     # ------------------------------------------------------------------ linearisation
 
     def linearize(self, n: int | None = None) -> tuple[Point2, ...]:
-        """The ``n`` interior sample points (§2.3): lines default 0, curves 9; lines and arcs at
+        """The ``n`` interior sample points (bottoms.md §2.3): lines default 0, curves 9; lines and arcs at
         t = k/(n+1), Béziers at arc-length-uniform parameters computed on the relative curve."""
         if n is None:
             n = 0 if self.kind == "line" else 9
@@ -360,7 +360,7 @@ Chain = tuple[Seg, ...]
 
 
 def chain_from_verts(points: Sequence[Point2], loop: bool = False) -> Chain:
-    """Straight edges p0→p1→…→pk, plus pk→p0 if ``loop`` (§2.6 from_verts)."""
+    """Straight edges p0→p1→…→pk, plus pk→p0 if ``loop`` (bottoms.md §2.6 from_verts)."""
     pts = [_pt(p) for p in points]
     if loop:
         pts.append(pts[0])
@@ -368,7 +368,7 @@ def chain_from_verts(points: Sequence[Point2], loop: bool = False) -> Chain:
 
 
 def close_loop(chain: Sequence[Seg]) -> Chain:
-    """Append a straight closing edge when the last end is not the first start (§2.6)."""
+    """Append a straight closing edge when the last end is not the first start (bottoms.md §2.6)."""
     chain = tuple(chain)
     if chain[-1].end != chain[0].start:
         chain += (Seg(chain[-1].end, chain[0].start),)
@@ -402,7 +402,7 @@ def reflect_chain(chain: Sequence[Seg], a: Point2, b: Point2) -> Chain:
 
 
 def extend_chain(chain: Sequence[Seg], r: float) -> Chain:
-    """GarmentCode's ``EdgeSequence.extend(r)`` (sleeves.md §7 step 2): every vertex P becomes
+    """GarmentCode's ``EdgeSequence.extend(r)`` (sleeves.md §7.2): every vertex P becomes
     P − (1 − r)·((P − P0)·ĉ)·ĉ (stretch along the unit chord ĉ about the first vertex P0);
     relative curve shapes are kept."""
     p0 = chain[0].start
@@ -416,7 +416,7 @@ def extend_chain(chain: Sequence[Seg], r: float) -> Chain:
 
 
 def chain_cells(chain: Sequence[Seg]) -> tuple[Point2, ...]:
-    """The vertex list of a chain (§0.1); a closed loop lists each vertex once."""
+    """The vertex list of a chain (bottoms.md §0.1); a closed loop lists each vertex once."""
     cells = [chain[0].start]
     for s in chain:
         if s.start != cells[-1]:
@@ -428,7 +428,7 @@ def chain_cells(chain: Sequence[Seg]) -> tuple[Point2, ...]:
 
 
 def chain_linearized(chain: Sequence[Seg], n: int | None = None) -> tuple[Point2, ...]:
-    """Linearised vertex list (§2.3): each edge's start, its interior points, ...; closing duplicate dropped."""
+    """Linearised vertex list (bottoms.md §2.3): each edge's start, its interior points, ...; closing duplicate dropped."""
     pts = [chain[0].start]
     for s in chain:
         if s.start != pts[-1]:
@@ -445,7 +445,7 @@ def chain_length(chain: Sequence[Seg]) -> float:
 
 
 def side_with_cut(start: Point2, end: Point2, start_cut: float = 0.0, end_cut: float = 0.0) -> Chain:
-    """Straight chain start→end with extra vertices at start + start_cut·d and end − end_cut·d (§2.6)."""
+    """Straight chain start→end with extra vertices at start + start_cut·d and end − end_cut·d (bottoms.md §2.6)."""
     d = sub(end, start)
     pts = [start]
     if start_cut > 0:
@@ -459,7 +459,7 @@ def side_with_cut(start: Point2, end: Point2, start_cut: float = 0.0, end_cut: f
 def dart_shape_side(width: float, side_len: float) -> Chain:
     """GarmentCode's ``dart_shape(width, side_len)``: (0,0) → (w/2, −δ) → (w, 0) with
     δ = √(side_len² − (w/2)²). GarmentCode's callers pass what they call the dart *depth* as
-    ``side_len`` (§2.6 note): use this variant to reproduce them."""
+    ``side_len`` (bottoms.md §2.6 note): use this variant to reproduce them."""
     if width / 2 > side_len:
         raise GeometryError("dart-not-a-triangle", width=width, side_length=side_len)
     depth = math.sqrt(side_len * side_len - (width / 2) ** 2)
@@ -472,7 +472,7 @@ def dart_shape_depth(width: float, depth: float) -> Chain:
 
 
 # ======================================================================================
-# cut_into_edge and darts (§2.8, §3.4)
+# cut_into_edge and darts (bottoms.md §2.8, §3.4)
 
 
 @dataclass(frozen=True)
@@ -489,7 +489,7 @@ class EdgeCut:
 def cut_into_edge(shape: Sequence[Seg], base: Seg, offset: float, right: bool = True,
                   tol: float = CUT_TOL) -> EdgeCut:
     """Insert an open chain into ``base`` with the centre of its opening at arc length
-    ``offset`` from base's start, on the ``right`` (or left) side of base (§2.8)."""
+    ``offset`` from base's start, on the ``right`` (or left) side of base (bottoms.md §2.8)."""
     shape = snap_chain(shape, (0.0, 0.0))
     width = norm(sub(shape[-1].end, shape[0].start))
     total = base.length()
@@ -551,7 +551,7 @@ def _solve_cut_params(base: Seg, t0: float, width: float, total: float) -> tuple
 
 def _place_shape(shape: Chain, ins: Point2, fin: Point2, right: bool) -> Chain:
     """Rotate the shape (first cell at the origin) onto I→F, translate to I, and mirror it about
-    its opening when it lies on the wrong side (§2.8 steps 7-8)."""
+    its opening when it lies on the wrong side (bottoms.md §2.8 steps 7-8)."""
     opening = sub(shape[-1].end, shape[0].start)
     angle = signed_angle(opening, sub(fin, ins))
     placed = snap_chain(rotate_chain(shape, angle), ins)
@@ -567,7 +567,7 @@ def _place_shape(shape: Chain, ins: Point2, fin: Point2, right: bool) -> Chain:
 @dataclass(frozen=True)
 class Dart:
     """A dart cut into an edge: ``cut`` as :class:`EdgeCut`; ``sides`` are the two dart legs
-    (stitched to each other by the panel's internal stitching rule, §3.4)."""
+    (stitched to each other by the panel's internal stitching rule, bottoms.md §3.4)."""
 
     cut: EdgeCut
 
@@ -577,7 +577,7 @@ class Dart:
 
 
 def add_dart(shape: Sequence[Seg], base: Seg, offset: float, right: bool = True) -> Dart:
-    """GarmentCode's ``add_dart`` geometry (§3.4): cut the dart shape into ``base``."""
+    """GarmentCode's ``add_dart`` geometry (bottoms.md §3.4): cut the dart shape into ``base``."""
     return Dart(cut_into_edge(shape, base, offset, right))
 
 
@@ -671,12 +671,12 @@ def _solve_corner(lower: Seg, upper: Seg, v: Point2) -> tuple[float, float]:
 
 
 # ======================================================================================
-# curve fits (§2.9, upper.md §2.6, sleeves.md §4.3)
+# curve fits (bottoms.md §2.9, upper.md §2.6, sleeves.md §4.3)
 
 
 def curve_from_tangents(start: Point2, end: Point2, target_tan0: Point2 | None = None,
                         target_tan1: Point2 | None = None, initial_guess: Point2 = (0.5, 0.0)) -> Seg:
-    """Quadratic Bézier start→end whose end tangents match the targets (§2.9).
+    """Quadratic Bézier start→end whose end tangents match the targets (bottoms.md §2.9).
 
     GarmentCode's objective minimised with a port of scipy's BFGS (forward-difference gradient,
     strong-Wolfe line search) from the initial guess: bit-identical to GarmentCode on the

@@ -1,7 +1,7 @@
 """A small deterministic BFGS minimiser that retraces scipy's ``minimize(method='BFGS')``.
 
 Why: GarmentCode fits some curves with scipy's default minimiser, and for ill-posed fits (a
-single target tangent, bottoms_assembly.md §2.9) the answer *is* the BFGS iterate sequence.
+single target tangent, bottoms.md §2.9) the answer *is* the BFGS iterate sequence.
 Following the same algorithm (forward differences with the exactly representable step, the
 MINPACK-2 strong-Wolfe line search ``dcsrch``, the inverse-Hessian update, the stopping
 rules) reproduces GarmentCode's control points (Appendix A test vectors) without depending

@@ -42,10 +42,6 @@ class CompileResult:
 _CHECKED: dict[tuple, tuple[library.LoadedProgram, tuple[Diagnostic, ...]]] = {}
 
 
-def _fingerprint(loaded: library.LoadedProgram, roots) -> tuple:
-    return tuple(roots) + tuple(sorted(loaded.modules))
-
-
 def load_checked(entry: Path, roots: tuple[Path, ...]) -> tuple[library.LoadedProgram, list[Diagnostic]]:
     """Load and check a program, from the per-process cache when no file changed."""
     loaded = library.load(entry, roots)

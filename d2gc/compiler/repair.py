@@ -1,4 +1,4 @@
-"""Repair hints for compile errors that name no design parameter (issue 5).
+"""Repair hints for compile errors that name no design parameter.
 
 A geometry or validation error (``geometry-error``, ``pattern-self-intersection``,
 ``pattern-stitch-length-mismatch`` ...) says which panel or edge went wrong, not which design

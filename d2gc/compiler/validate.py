@@ -1,7 +1,7 @@
 """Validation of a pattern IR: is it a pattern that can be cut, sewn and simulated?
 
 ``validate_pattern`` checks, in one pass, everything the GarmentCode format cannot express
-(bottoms_assembly.md §10 and the schema's list of cross-reference rules) plus the geometry
+(bottoms.md §10 and the schema's list of cross-reference rules) plus the geometry
 GarmentCode's own self-intersection check looks at:
 
 * panels: at least two edges, endpoint indices in range, one closed edge loop, no
@@ -280,7 +280,7 @@ def _is_corner_fold(outline: _Outline, i: int, j: int) -> bool:
 
 
 def _coarse_polyline(panel: Panel, index: int) -> tuple[geometry.Point2, ...]:
-    """An edge linearised as GarmentCode does for its check (§2.3): arcs angle-uniform,
+    """An edge linearised as GarmentCode does for its check (bottoms.md §2.3): arcs angle-uniform,
     Béziers arc-length-uniform, GARMENTCODE_SEGMENTS segments; straight edges as they are."""
     edge = panel.edges[index]
     start, end = panel.vertices[edge.start], panel.vertices[edge.end]

@@ -7,7 +7,7 @@ in place, and interfaces that hold an edge see the change). Nothing outside the 
 :mod:`d2gc.compiler.lower` sees them; the output is the frozen IR.
 
 All curve math comes from the geometry kernel (:mod:`d2gc.compiler.geometry`); this module
-adds what GarmentCode does *with* panels (bottoms_assembly.md §2.3-§2.4, §3, §4, §5):
+adds what GarmentCode does *with* panels (bottoms.md §2.3-§2.4, §3, §4, §5):
 linearisation, bounding boxes, the panel normal and autonorm, pivots with integer truncation,
 translation, rotation, mirroring, placement by interface, interface projection and matching.
 """
@@ -68,7 +68,7 @@ class Edge:
         return g.edge_point(self.start, self.end, self.curvature, t)
 
     def reverse(self) -> None:
-        """Swap the ends in place; the curve keeps its shape (§2.2)."""
+        """Swap the ends in place; the curve keeps its shape (bottoms.md §2.2)."""
         self.start, self.end = self.end, self.start
         self.curvature = reversed_curvature(self.curvature)
 
@@ -126,7 +126,7 @@ def chain_gap(edges: Sequence[Edge]) -> tuple[int, float] | None:
 
 
 def subdivide_by_length(edge: Edge, fractions: Sequence[float]) -> list[Edge]:
-    """Split an edge into chained pieces of the given length fractions (§2.5); labels dropped."""
+    """Split an edge into chained pieces of the given length fractions (bottoms.md §2.5); labels dropped."""
     total = sum(abs(f) for f in fractions)
     if abs(total - 1) > 1e-4:
         raise GeometryError("subdivision-fractions-do-not-sum-to-one", total=total)
@@ -391,7 +391,7 @@ _ALIGN_AXIS = {"left": (0, 1), "right": (0, 0), "top": (1, 1), "bottom": (1, 0)}
 
 
 def place_by_interface(moved, own: "Interface", other: "Interface", gap: float, align: str = "center") -> None:
-    """§5.3: bring ``own``'s centre next to ``other``'s, ``gap`` away towards the outside."""
+    """bottoms.md §5.3: bring ``own``'s centre next to ``other``'s, ``gap`` away towards the outside."""
     (slo, shi), (olo, ohi) = own.bbox3d(), other.bbox3d()
     ps = [(a + b) / 2 for a, b in zip(slo, shi)]
     po = [(a + b) / 2 for a, b in zip(olo, ohi)]
@@ -500,7 +500,7 @@ class Interface:
 
 @dataclass(eq=False)
 class Rule:
-    """A stitching rule between two interfaces (matched when the rule is made, §4.2)."""
+    """A stitching rule between two interfaces (matched when the rule is made, bottoms.md §4.2)."""
 
     a: Interface
     b: Interface
@@ -521,7 +521,7 @@ def make_rule(a: Interface, b: Interface, span: Span | None, file: str | None) -
 
 
 def _project(interface: Interface, targets: Sequence[float], tol: float) -> None:
-    """§4.3: split entries of ``interface`` so that it has boundaries at ``targets``' sums."""
+    """bottoms.md §4.3: split entries of ``interface`` so that it has boundaries at ``targets``' sums."""
     a = b = 0
     ci = ca = 0.0
     current = interface.fractions()

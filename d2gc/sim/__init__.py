@@ -1,8 +1,8 @@
 """The drape: panels meshed, sewn and draped on a body with newton (Warp), checked, mapped, pictured.
 
 Pure API: ``drape(pattern, body_mesh, DrapeOptions(...)) -> DrapeResult``; files with
-``write_drape``. Bodies: ``read_body_mesh`` (OBJ/PLY) or ``fitted_body(measurements)``
-(anny fitted to the measurements). newton, warp, anny and moderngl are imported only when
+``write_drape``. Bodies: ``read_body_mesh`` (OBJ/PLY) or
+:func:`d2gc.sim.fitted_body.fitted_body` (anny fitted to the measurements). newton, warp, anny and moderngl are imported only when
 they are needed, so this package imports without them. See docs/drape.md.
 """
 

@@ -1,5 +1,9 @@
 """Body meshes: reading a user's OBJ/PLY (metres, Y up) and measuring a mesh by slicing.
 
+An OBJ or PLY file may be xz- or gzip-compressed (``body.obj.xz``, ``body.ply.gz``): the format
+is the name's suffix before the compression suffix. The default body, GarmentCode's
+``mean_all.obj`` (MIT, its licence beside it), ships compressed in ``d2gc/sim/bodies/``.
+
 A body mesh is a plain (vertices, triangles) pair in metres. Measurements are taken as a
 tailor takes them: a circumference is the perimeter of the convex hull of a horizontal
 slice (a tape measure bridges the hollows), at the height where the measurement lives.
@@ -7,7 +11,10 @@ slice (a tape measure bridges the hollows), at the height where the measurement 
 
 from __future__ import annotations
 
+import gzip
+import lzma
 from dataclasses import dataclass
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -68,17 +75,39 @@ def _ply(text: str):
 
 
 _READERS = {".obj": _obj, ".ply": _ply}
+_DECOMPRESSORS = {".xz": lzma.decompress, ".gz": gzip.decompress}
+
+#: The body a pattern drafted for the mean measurements is draped on (package data).
+DEFAULT_BODY_FILE = "mean_all.obj.xz"
+
+
+def _mesh_text(path: Path) -> str:
+    """The file's text, decompressed when its name ends in a compression suffix."""
+    data = path.read_bytes()
+    decompress = _DECOMPRESSORS.get(path.suffix.lower())
+    if decompress is not None:
+        data = decompress(data)
+    return data.decode("utf-8", errors="replace")
+
+
+def _mesh_format(path: Path) -> str:
+    """The mesh format's suffix: ``.obj`` for both ``body.obj`` and ``body.obj.xz``."""
+    if path.suffix.lower() in _DECOMPRESSORS:
+        path = path.with_suffix("")
+    return path.suffix.lower()
 
 
 def read_body_mesh(path: str | Path) -> BodyMesh:
-    """Read an OBJ or ASCII PLY body in metres; raise :class:`BodyMeshError` when unusable."""
+    """Read an OBJ or ASCII PLY body in metres (optionally .xz/.gz-compressed); raise
+    :class:`BodyMeshError` when unusable."""
     path = Path(path)
-    reader = _READERS.get(path.suffix.lower())
+    reader = _READERS.get(_mesh_format(path))
     if reader is None:
-        raise BodyMeshError(str(path), f"unknown mesh format {path.suffix!r} (OBJ or PLY expected)")
+        raise BodyMeshError(str(path), f"unknown mesh format {path.name!r} (OBJ or PLY expected, "
+                                       "optionally compressed: .obj.xz, .ply.gz)")
     try:
-        verts, tris = reader(path.read_text(encoding="utf-8", errors="replace"))
-    except (OSError, ValueError, IndexError) as exc:
+        verts, tris = reader(_mesh_text(path))
+    except (OSError, ValueError, IndexError, EOFError, lzma.LZMAError, gzip.BadGzipFile) as exc:
         raise BodyMeshError(str(path), f"cannot be read ({exc})") from None
     v = np.asarray(verts, dtype=float).reshape(-1, 3)
     t = np.asarray(tris, dtype=np.int64).reshape(-1, 3)
@@ -88,6 +117,16 @@ def read_body_mesh(path: str | Path) -> BodyMesh:
     if not 0.5 < height < 2.6:
         raise BodyMeshError(str(path), f"height {height:.3g} is not a human height in metres, Y up")
     return BodyMesh(v, t, str(path))
+
+
+def default_body_path() -> Path:
+    """Where the packaged default body mesh lies (GarmentCode's mean_all, metres, Y up)."""
+    return Path(str(resources.files("d2gc.sim") / "bodies" / DEFAULT_BODY_FILE))
+
+
+def default_body_mesh() -> BodyMesh:
+    """GarmentCode's mean_all body mesh, read from the package."""
+    return read_body_mesh(default_body_path())
 
 
 def slice_loops(body: BodyMesh, y: float) -> list[np.ndarray]:

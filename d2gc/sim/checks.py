@@ -85,8 +85,8 @@ def placed_inside_fraction(garment: GarmentMesh, initial_signed: np.ndarray, t: 
 def fallen_to_floor_fraction(start_y: np.ndarray, end_y: np.ndarray, floor_y: float,
                              t: "Thresholds | None" = None) -> float:
     """Share of the vertices that fell onto the floor: at the floor now, and more than the slide
-    distance lower than they started. Reported, not a failure: it was one until session 12, when 7
-    floor-length gowns of the corpus failed by it with their waists and shoulders in place."""
+    distance lower than they started. Reported, not a failure: the body has no floor, so the hems
+    of floor-length gowns hang past the feet while their waists and shoulders stay in place."""
     t = t or Thresholds()
     fallen = (end_y < floor_y + t.floor_m) & (start_y - end_y > t.slide_drop_m)
     return float(fallen.mean()) if len(fallen) else 0.0
@@ -271,7 +271,7 @@ def decide(run: SimRun, m: dict, t: Thresholds = Thresholds()) -> CheckResult:
         or m.get("body_poke_max_m", 0.0) > t.poke_length_m,
         "self-intersection": m["self_crossing_fraction"] > t.self_crossing_fraction,
         # not cloth on the floor: the body has no floor under it, and the hems of gowns drafted to
-        # the floor hang past the feet while their waists stay up (docs/drape.md, session 12)
+        # the floor hang past the feet while their waists stay up (docs/drape.md, "slid-off")
         "slid-off": m["median_drop_m"] > t.slide_drop_m or m.get("held_drop_m", 0.0) > t.slide_drop_m,
         "seam-open": m["seam_open_fraction"] > t.seam_open_fraction or m.get("seam_slit_max_m", 0.0) > t.slit_length_m,
         "not-settled": not run.settled and not run.exploded and not run.timed_out,

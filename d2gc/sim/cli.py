@@ -1,6 +1,6 @@
 """``d2gc drape DESIGN_OR_PATTERN [--body BODY] [--device cpu|cuda] [--resolution CM] [-o/--output DIR]``.
 
-``drape_command(args, stdout, stderr) -> int`` is registered by d2gc/cli.py; ``configure``
+``drape_command(args, stdout, stderr) -> int`` is registered in d2gc/commands.py; ``configure``
 adds the arguments to its sub-parser. A GarmentCode specification JSON is draped as is.
 A design (YAML) is compiled into a pattern first, on the body it is drafted for.
 
@@ -23,7 +23,6 @@ from d2gc.diagnostics import Diagnostic, Location, has_errors, make
 
 EXIT_OK, EXIT_ERRORS, EXIT_USAGE = 0, 1, 2
 DEFAULT_RESOLUTION_CM = 1.0
-DEFAULT_BODY = Path(__file__).resolve().parents[2] / ".." / "shared" / "garmentcode" / "bodies" / "mean_all.obj"
 
 
 def configure(p: argparse.ArgumentParser) -> None:
@@ -97,19 +96,19 @@ def _read_pattern(path: Path):
 def _read_body(path: Path | None, drafted_for=None):
     """(body mesh, fit report or None, diagnostics) for --body.
 
-    Without --body: GarmentCode's mean_all.obj when the pattern was drafted for the mean body (or
-    is unknown) and the mesh is at hand; otherwise anny fitted to the drafting measurements.
+    Without --body: GarmentCode's mean_all.obj (shipped with d2gc) when the pattern was drafted for
+    the mean body (or is unknown); otherwise anny fitted to the drafting measurements.
     """
     if path is not None and path.suffix.lower() in (".yaml", ".yml", ".json"):
         return _fit_body(path)
-    from d2gc.sim.bodymesh import BodyMeshError, read_body_mesh
+    from d2gc.sim.bodymesh import BodyMeshError, default_body_path, read_body_mesh
     from d2gc.spec.body import MEAN_ALL
 
     if path is None:
         measurements = dict(drafted_for.measurements) if drafted_for is not None else dict(MEAN_ALL)
-        if measurements != dict(MEAN_ALL) or not DEFAULT_BODY.is_file():
+        if measurements != dict(MEAN_ALL):
             return _fit_measurements(measurements, None)
-    path = path or DEFAULT_BODY
+        path = default_body_path()
     try:
         return read_body_mesh(path), None, []
     except BodyMeshError as exc:

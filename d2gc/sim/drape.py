@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import json
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Iterable, Iterator, Sequence
 
@@ -336,7 +336,3 @@ def _write_pictures(result: DrapeResult, body: BodyMesh, out_dir: Path) -> list[
     except RenderError as exc:
         return [make("drape-render-unavailable", f"no pictures: {exc}", Location(out_dir.as_posix()))]
     return []
-
-
-def with_device(options: DrapeOptions, device: str) -> DrapeOptions:
-    return replace(options, sim=replace(options.sim, device=device))

@@ -18,9 +18,8 @@ geometry alone (no vertex indices), so they work on any body mesh:
 A mesh whose arms or neck cannot be found gets NaN for the limb measurements. The shoulder
 point needs the arms held well down (an A-pose; at 10 degrees the outline has no turn to find).
 
-GarmentCode measures with fixed landmark vertices of its body model (see
-``/work/shared/reference/body-measurements.md``); ``docs/drape.md`` lists how far these
-definitions land from GarmentCode's own numbers on ``mean_all.obj``.
+GarmentCode measures with fixed landmark vertices of its body model; ``docs/drape.md`` says how,
+and lists how far these definitions land from GarmentCode's own numbers on ``mean_all.obj``.
 """
 
 from __future__ import annotations

@@ -54,10 +54,6 @@ class PanelMesh:
     edge_vertices: tuple[np.ndarray, ...]  # per edge: local vertex ids from start to end
     positions: np.ndarray  # (n, 3) placed in the world, cm
 
-    def min_angle_deg(self) -> float:
-        return float(triangle_angles_deg(self.uv, self.triangles).min())
-
-
 @dataclass(frozen=True)
 class GarmentMesh:
     """All panels, their vertex offsets in the assembled garment, and the seam pairs."""

@@ -39,32 +39,23 @@ CM = 0.01
 
 @dataclass(frozen=True)
 class SimOptions:
-    solver: str = "vbd"
+    """How a drape runs: solver, time stepping, fabric, contacts and the settle criterion. The
+    measurement behind each default is in docs/drape.md, "Why the defaults are what they are"."""
+
+    solver: str = "vbd"  # a key of SOLVERS
     device: str = "cpu"
     fps: float = 60.0
-    # substeps per frame; 0: by the mesh's resolution (substeps_for). Measured on the corpus
-    # skirt: a finer mesh needs a shorter step, or the cloth (the vertex masses shrink with the
-    # area, the membrane stiffness does not) stays under-converged, stretches over the hips and
-    # falls to the floor: 6 substeps hold it at 2 cm and fail at 1.5 cm, where 12 hold it
-    # (substeps_for says how the count follows the resolution)
+    # substeps per frame; 0: by the mesh's resolution (substeps_for)
     substeps: int = 0
-    # substeps of the sewing frames (no gravity: nothing to slide yet), at most ``substeps``; 0: the
-    # same as substeps. Measured at 1 cm (CPU): sewing at 6 instead of 18 drapes the same garments
-    # in 20-40 % less time (docs/drape.md); at 3 cm and coarser it changes nothing (6 substeps)
+    # substeps of the sewing frames (no gravity), at most ``substeps``; 0: the same as substeps
     sew_substeps: int = 6
     iterations: int = 6
     sew_frames: int = 40  # no gravity, seams pulled shut
     hold_frames: int = 60  # labelled edges held at their height
-    # seams close gradually: each seam spring's rest length shrinks from its start gap to 0
-    # over this many frames (0: zero rest length from the first frame). Measured: with zero
-    # rest length at once, seams 50 cm apart close in ~10 frames, faster than the body's
-    # contacts can stop them, and shirts are sewn through the arms and shoulders
+    # each seam spring's rest length shrinks from its start gap to 0 over this many frames, so seams
+    # close at a bounded speed; 0: zero rest length from the first frame
     seam_ramp_frames: int = 40
-    # the frame cap: GarmentCodeData's (max_sim_steps). 400 until session 13, when 6 of the 492
-    # corpus cases on the H200 were still moving at 400 (very full skirts on the hands, ruffled
-    # tiers), the median garment settling at 118; 800 in session 13, where the same 6 still moved
-    # at 800; 2400 with the settle damping since session 14 (the slowest of them settled at 357)
-    max_frames: int = 2400
+    max_frames: int = 2400  # the frame cap (GarmentCodeData's max_sim_steps)
     timeout_s: float = 600.0
     # fabric (a light cotton): areal density kg/m^2, membrane and bending stiffness
     density: float = 0.15
@@ -73,8 +64,7 @@ class SimOptions:
     tri_kd: float = 1.0e-2
     edge_ke: float = 2.0e-3
     edge_kd: float = 1.0e-4
-    # seam spring stiffness, N/m; 0: by the mesh's resolution (seam_ke_for: 1e4 at 1 cm, 2e3 at
-    # 3 cm and coarser)
+    # seam spring stiffness, N/m; 0: by the mesh's resolution (seam_ke_for)
     seam_ke: float = 0.0
     seam_kd: float = 1.0e-2
     particle_radius: float = 0.004
@@ -86,28 +76,18 @@ class SimOptions:
     contact_ke: float = 1.0e4
     contact_kd: float = 1.0e-2
     damping: float = 0.05  # fraction of velocity removed per frame
-    # the damping from frame settle_damping_frame on, for a garment not static by then: the motion
-    # left after 5 s of simulated time is a slow swing that the light damping lets go on for
-    # hundreds of frames; velocity damping does not move where the cloth comes to rest. Measured
-    # (H100, session 14): damping 0.15 from the start settled 3 of session 13's 6 unsettled
-    # garments by frame 160; from frame 300 on, 5 of the 6 by frame 357 (the sixth slid off), and
-    # the 16 of the 274 settled ones that had needed 301-707 frames all settle (docs/drape.md).
-    # From frame 300 so that a garment static by then drapes exactly as without it. 0 (or
-    # settle_damping = damping): off
+    # the damping from frame settle_damping_frame on, for a garment not static by then (a slow
+    # swing); a garment static earlier drapes as without it. 0 (or = damping): off
     settle_damping: float = 0.15
     settle_damping_frame: int = 300
-    self_contact: bool = True  # measured: needed for layered garments (docs/drape.md)
+    self_contact: bool = True  # cloth-cloth contact (layered garments need it)
     self_contact_distance: float = 0.002  # cloth-cloth interaction distance, m
     # self-contact ignores the triangles and edges around a vertex's seam partner: sewn
     # vertices coincide, so without the filter every seam is a contact pushing itself open
     seam_contact_filter: bool = True
-    # rings of mesh neighbours whose self-contacts VBD ignores (newton's topological filter, its
-    # default 2); below 2 only the seam filter applies (a vertex never meets its own triangles,
-    # nor an edge those sharing an end). 1: the 2 mm contact distance is far below the distance
-    # from a vertex to its neighbours' far triangles (about 0.87 h), so no contact is active at
-    # rest, and a crease that folds at the scale of a triangle is pushed apart instead of
-    # passing through itself unseen (docs/drape.md). Built here by sparse products
-    # (contact_filters), 0.06 s for a 16,700-vertex garment, where newton's own loop took 4-6 s
+    # rings of mesh neighbours whose self-contacts VBD ignores (newton's topological filter, built
+    # here by contact_filters); below 2 only the seam filter applies (a vertex never meets its own
+    # triangles, nor an edge those sharing an end)
     contact_filter_rings: int = 1
     # static: fewer than settle_fraction of the vertices move more than settle_cm in a frame
     settle_cm: float = 0.03
@@ -115,66 +95,38 @@ class SimOptions:
     # measured over a window of frames (net motion / window): contact jitter that goes back
     # and forth does not count, a slow slide does
     settle_window: int = 10
-    # colour the vertices of bending stencils apart too (newton's include_bending). Off: by the
-    # triangles alone, 4 colours instead of 7 at 1 cm, and VBD runs passes over the whole model
-    # per colour (docs/drape.md); the weak bending terms then see a Jacobi neighbour now and then
+    # colour the vertices of bending stencils apart too (newton's include_bending); off: colours by
+    # the triangles alone (fewer colours, so fewer passes over the model per iteration)
     color_bending: bool = False
-    # cloth self-contact detection per substep: "pre" (before VBD's initial guess only),
-    # "pre_post" (before and after it, newton's default) or "" (by the substep count:
-    # self_contact_detection_for). Measured (H200, session 11): at 1 cm "pre" takes a round of 16
-    # garments' frames from 285 to 197 ms and drapes 79 of 80 corpus cases (the 32 of them draped
-    # before with "pre_post" succeed both ways, with as many crossing edges); at 4 cm (6 substeps)
-    # it leaves 3.8 % of the CI shirt's seam pairs open, "pre_post" none
+    # cloth self-contact detection per substep: "pre" (before VBD's initial guess), "pre_post"
+    # (before and after it, newton's default) or "" (by the substep count: self_contact_detection_for)
     self_contact_detection: str = ""
     cuda_graph: bool = True  # replay each frame as a CUDA graph where Warp can capture it
-    # where VBD's iterations start each substep (VBD_STARTS): "adaptive", the VBD paper's guess
-    # (x + h v + h^2 a, a the last step's acceleration along gravity, between 0 and g:
-    # _adaptive_forward_step); "velocity", x + h v; "inertia", newton's own start, the inertial
-    # target x + h v + h^2 g. Measured (1 cm, CPU, session 13): from newton's start six iterations
-    # never lift a resting waist back by the g h^2 of every substep, and random/dev_1125 (a circle
-    # skirt, mean_male) slid 64 cm; from the adaptive one its waist stays 0.7 cm from where it was
-    # sewn, at +4.9 % (the contact distance round the body)
+    # where VBD's iterations start each substep (a key of VBD_STARTS): "adaptive" x + h v + h^2 a
+    # (_adaptive_forward_step), "velocity" x + h v, "inertia" newton's x + h v + h^2 g
     vbd_start: str = "adaptive"
-    # newton's VBD on CUDA only (both ignored on CPU): its tiled elasticity solve and kernels built
-    # with fast math (approximate division and square root), newton's defaults; options so that a
-    # GPU run can compare them (docs/drape.md, session 8)
+    # newton's VBD on CUDA only (ignored on CPU): its tiled elasticity solve and fast-math kernels
+    # (approximate division and square root), newton's defaults
     vbd_tile_solve: bool = True
     vbd_fast_math: bool = True
-    # VBD's contact sums in a fixed order (newton's run-to-run deterministic mode: per-particle
-    # gathers instead of atomic additions). Off by default: on CUDA its sorts allocate scratch memory
-    # while a frame's graph is captured, the capture fails and every frame runs eagerly, 17x slower
-    # (H200, session 11: 914 ms against 53 ms for a 16,737-vertex frame). CPU kernels run in a fixed
-    # order either way (the same input drapes to the same bits); on a GPU without it one garment
-    # draped twice ended up to 1.6 cm apart (H200, session 10).
+    # VBD's contact sums in a fixed order (newton's run-to-run deterministic mode); on CUDA it
+    # defeats the frame's graph capture. CPU runs are deterministic either way
     deterministic: bool = False
     # strain limiting (Provot 1995): from the first frame with gravity, after each substep, cloth
-    # edges longer than (1 + strain_limit) times their rest length are pulled back to it,
-    # strain_limit_passes Jacobi passes; 0: off (the default). Measured at 1 cm on CPU (session 11,
-    # docs/drape.md): 0.1 holds the waist of random/dev_1051 (it slid 10.4 cm without), but the top
-    # random/dev_1212, which drapes without, falls 25 cm with a seam 25 cm open: a garment that needs
-    # its cloth stretched to close around the body pulls its seams apart instead
+    # edges longer than (1 + strain_limit) times their rest length are pulled back to it in
+    # strain_limit_passes Jacobi passes; 0: off
     strain_limit: float = 0.0
     strain_limit_passes: int = 2
-    # the stay of the waist (a stay tape, as a tailor sews into a waistline so it keeps its
-    # length): from the first frame with gravity (sew_frames), after each substep, each closed line
-    # the garment hangs from (drape.stayed_segments: a skirt's or a pair of pants' waist, a
-    # strapless top's top line) longer than (1 + line_stay) times its drafted length is scaled
-    # about its centre back to it (_LineStay). 0: off, the default: run after the solve, it pulls
-    # the line through the body it should rest on (random/dev_1125 at 3 cm: held at +12 %, it slid
-    # 13.5 cm through the hips; docs/drape.md, session 12). 0.12 allows the 6 % by which a ring
-    # kept the contact distance (8 mm) off an 85 cm waist is longer than the waist, and 6 % of
-    # give. A line's length once sewn is no measure of what it may keep: sewing stretched
-    # random/dev_1125's waist 26 % before gravity came on
+    # the stay of the lines a garment hangs from (drape.stayed_segments): from the first frame with
+    # gravity, after each substep, a closed line longer than (1 + line_stay) times its drafted length
+    # is scaled about its centre back to it (_LineStay); 0: off
     line_stay: float = 0.0
     line_stay_passes: int = 1
     # a floor (a plane at the body's lowest point, with the body's friction): a hem longer than the
     # body below it lies on the floor instead of hanging past the feet
     floor: bool = False
-    # hold the labelled edges from the first frame with gravity on, at the heights the sewing left
-    # them at, instead of from the first frame at their placed heights: held while sewn, a waist
-    # keeps the shape of the flat panel's edge and stretches to close round the body (random/dev_1125
-    # at 3 cm: +25 %, +50 % at the side seams, which the flat circle-skirt panel puts 13 cm higher
-    # than its middle; docs/drape.md)
+    # hold the labelled edges from the first frame with gravity, at the heights the sewing left them,
+    # instead of from the first frame at their placed heights
     hold_sewn: bool = False
 
     def damping_at(self, frame: int) -> float:
@@ -838,9 +790,9 @@ def _moving_fraction(before: np.ndarray, now: np.ndarray, frames_between: int, o
 #: launched for a batch being prepared (the body's queries, the models): a capture records whatever
 #: its stream runs meanwhile, and Warp's current stream is the device's, shared by all threads, so no
 #: other thread may launch then (a caller may prepare the next batch in a thread while one steps).
-#: Re-entrant: ``drape_side_by_side`` holds it around ``prepare_garment``, which takes it too. On the H100
-#: (session 8) a run preparing ahead died ("Warp error: unknown stream", then a segmentation fault)
-#: when the body queries were launched outside the lock.
+#: Re-entrant: ``drape_side_by_side`` holds it around ``prepare_garment``, which takes it too. Body
+#: queries launched outside it while another thread captures a graph end in "Warp error: unknown
+#: stream" and a segmentation fault.
 DEVICE_WORK = threading.RLock()
 
 
@@ -934,33 +886,32 @@ def substeps_for(resolution_cm: float) -> int:
     """The default substep count: ceil(18 cm / h), at least 6, even (CUDA graphs replay an even
     number of state swaps): 6 at 3 cm and coarser, 12 at 1.5 cm, 18 at 1 cm. The time step in
     proportion to the edge length keeps a vertex's inertia, m/dt², in ratio to the stiffness;
-    the constant is measured (corpus skirt: 8 substeps at 1.5 cm and 12 at 1 cm let it slide
-    10 cm down to the hips, 12 at 1.5 cm hold it within 2 cm)."""
+    the constant is the one that holds the corpus skirt (docs/drape.md, "Why the defaults are
+    what they are")."""
     n = max(6, math.ceil(18.0 / max(resolution_cm, 1e-3) - 1e-9))
     return n + n % 2
 
 
 def seam_ke_for(resolution_cm: float) -> float:
     """The default seam spring stiffness (N/m): 2e3 at 3 cm and coarser, 1e4 at 1 cm and finer,
-    linear in 1/h between. Both ends are measured: at 1 cm, 2e3 left the shoulder seams of
-    random/dev_1049 (a shirt its waistband stretches by 25-30 %) 2.3-2.8 cm open where 1e4
-    closes them to 6 mm; at 4 cm, 1e4 lets the corpus skirt's top slide 3.7 cm where 2e3 holds
-    it within 5 mm (stiffer seams on a coarse mesh pull the cloth past the body's contacts)."""
+    linear in 1/h between: soft seams leave stretched garments open at 1 cm, stiff ones pull
+    the cloth of a coarse mesh past the body's vertex contacts (docs/drape.md, "Why the
+    defaults are what they are")."""
     coarse, fine = 2.0e3, 1.0e4
     share = (1.0 / max(resolution_cm, 1e-3) - 1.0 / 3.0) / (1.0 - 1.0 / 3.0)
     return coarse + (fine - coarse) * min(1.0, max(0.0, share))
 
 
-#: From this many substeps a frame (1 cm and finer) self-contact is detected once per substep: the
-#: corpus at 1 cm is where that was measured, and on the CI's 4 cm meshes (6 substeps) it left
-#: 3.8 % of the shirt's seam pairs open that two detections close
+#: From this many substeps a frame (1 cm and finer) self-contact is detected once per substep
+#: (self_contact_detection_for)
 FINE_SUBSTEPS = 18
 
 
 def self_contact_detection_for(substeps: int) -> str:
     """The default self-contact schedule: once per substep ("pre") on fine meshes, where a substep
-    moves the cloth little and one detection costs a third of a frame (session 11, H200); twice
-    ("pre_post") with fewer, longer substeps, where once left 3.8 % of the shirt's seams open."""
+    moves the cloth little and one detection costs a third of a frame; twice ("pre_post") with
+    fewer, longer substeps, where once leaves seams open (docs/drape.md, "Why the defaults are
+    what they are")."""
     return "pre" if substeps >= FINE_SUBSTEPS else "pre_post"
 
 
@@ -990,7 +941,7 @@ def simulate_batch(garments: Sequence[GarmentMesh], body: BodyMesh, helds: Seque
     Why not one model for the batch, the garments standing apart: far from the origin float32
     positions are coarse (0.5 um at 4 m against 0.1 um within 1.7 m) and VBD's small corrections
     are lost in them; heavy skirts 4 m and more from the origin never settled (docs/drape.md,
-    session 8). newton's cloth self-contact is not kept within a world, so garments of one model
+    "Speed"). newton's cloth self-contact is not kept within a world, so garments of one model
     could not share the origin either."""
     return run_batch(prepare_batch(garments, body, helds, opts), progress)
 

@@ -133,9 +133,6 @@ class Body:
     def __contains__(self, name: object) -> bool:
         return name in self.measurements or name in DERIVED_BY_NAME
 
-    def all_values(self) -> dict[str, float]:
-        return {**self.measurements, **self.derived()}
-
     def to_gc(self) -> dict:
         """GarmentCode's body file content (measurements only, in GarmentCode's order)."""
         ordered = {m.name: self.measurements[m.name] for m in MEASUREMENTS if m.name in self.measurements}

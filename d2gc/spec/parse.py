@@ -15,7 +15,7 @@ import re
 from functools import lru_cache
 from importlib import resources
 
-from lark import Lark, Token, Transformer, Tree, v_args
+from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken, VisitError
 
 from d2gc.diagnostics import Diagnostic, Location, make
@@ -401,7 +401,3 @@ class _ToAst(Transformer):
 
 def _expr_span(node) -> ast.Span:
     return getattr(node, "span", ast.NO_SPAN)
-
-
-def is_tree(value) -> bool:
-    return isinstance(value, Tree)

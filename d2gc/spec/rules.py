@@ -208,10 +208,6 @@ def _upper(d: Design) -> bool:
     return d["meta.upper"] is not None
 
 
-def _has_sleeves(d: Design, prefix: str = "") -> bool:
-    return _upper(d) and not d[prefix + "sleeve.sleeveless"] and not _strapless_effective(d, prefix)
-
-
 def _uses_bottom(d: Design, *names: str) -> bool:
     b = d["meta.bottom"]
     return b in names or (b == "GodetSkirt" and d["godet-skirt.base"] in names) or \

@@ -33,7 +33,7 @@ if TYPE_CHECKING:  # pragma: no cover
 FORMATS = ("plain", "sparse", "garmentcode")
 
 # GarmentCode's assets/bodies/mean_female.yaml and mean_male.yaml (MIT licence); mean_all is
-# d2gc's embedded default. A test checks these against ../shared/garmentcode/bodies/.
+# d2gc's embedded default. A test checks these against GarmentCode's own body files.
 MEAN_FEMALE: Mapping[str, float] = MappingProxyType({
     "arm_length": 51.594, "arm_pose_angle": 45.487, "armscye_depth": 12.6489, "back_width": 46.1652,
     "bum_points": 17.6707, "bust": 97.4076, "bust_line": 25.5656, "bust_points": 16.212,

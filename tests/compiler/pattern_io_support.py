@@ -11,9 +11,10 @@ import pytest
 
 from d2gc.compiler.gcjson import read_pattern
 from d2gc.compiler.ir import Curvature, Edge, EdgeRef, Panel, Pattern, Stitch
+from shared_data import shared_path
 
 REPO = Path(__file__).resolve().parents[2]
-SHARED = (REPO / ".." / "shared").resolve()
+SHARED = shared_path()
 CORPUS = SHARED / "corpus"
 GOLDEN = REPO / "tests" / "golden" / "compiler_emit"
 SCHEMA = SHARED / "reference" / "garmentcode_specification.schema.json"

@@ -65,7 +65,7 @@ def test_emitters_do_not_mutate_the_ir():
 def test_output_is_identical_across_processes():
     """Same IR, same bytes, also in a fresh interpreter with another string-hash seed."""
     script = (
-        "import sys, hashlib; sys.path.insert(0, 'tests/compiler')\n"
+        "import sys, hashlib; sys.path[:0] = ['tests/compiler', 'tests']\n"
         "from pattern_io_support import load, GOLDEN\n"
         "from d2gc.compiler.emit import EMITTERS\n"
         "p = load(GOLDEN / 'inputs' / 'dev_1219_specification.json')\n"

@@ -30,9 +30,9 @@ from d2gc.compiler.geometry import (
     sample_edge,
 )
 from d2gc.compiler.ir import Curvature
+from shared_data import shared_path
 
-SHARED = Path(__file__).resolve().parents[2] / ".." / "shared"
-CORPUS = SHARED / "corpus"
+CORPUS = shared_path("corpus")
 
 coord = st.floats(-200, 200, allow_nan=False, allow_infinity=False)
 point = st.tuples(coord, coord)

@@ -98,7 +98,7 @@ def test_reflect_twice_is_identity_and_mirrors_points(seg, a, b):
 
 
 def _snapped_to_half_circle(seg: Seg, piece: Seg) -> bool:
-    """GarmentCode rebuilds every arc piece from its chord and the arc's radius (§2.5, §2.7), and
+    """GarmentCode rebuilds every arc piece from its chord and the arc's radius (bottoms.md §2.5, §2.7), and
     a chord within |r² − ℓ²/4| < 1e-3 of a diameter is taken as an exact half circle."""
     if seg.kind != "circle":
         return False
@@ -238,7 +238,7 @@ def test_extend_chain_stretches_along_chord():
     assert out[0].end == pytest.approx((12, 0)) and out[0].curvature == chain[0].curvature
 
 
-# ---------------------------------------------------------------- Appendix A
+# ---------------------------------------------------------------- bottoms.md Appendix A
 
 
 CURVE_VECTORS = [

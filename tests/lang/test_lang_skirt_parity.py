@@ -1,7 +1,7 @@
 """Skirt2 + StraightWB, written in the garment language, against GarmentCode's own output.
 
 Every corpus case with meta.bottom = Skirt2, no upper garment, a waistband the library has
-(StraightWB or none) and status ok is compiled and compared with /work/shared/tools/parity.py's
+(StraightWB or none) and status ok is compiled and compared with ../shared/tools/parity.py's
 measure: same panel names, edge counts and stitch count, area and perimeter within 1 %,
 translations within 1 cm.
 """
@@ -19,8 +19,9 @@ from d2gc.compiler.pipeline import compile_design
 from d2gc.spec.body import default_body, read_body
 from d2gc.spec.design import default_design, read_design
 from d2gc.spec.source import load_path
+from shared_data import shared_path
 
-SHARED = Path(__file__).resolve().parents[2] / ".." / "shared"
+SHARED = shared_path()
 CORPUS = SHARED / "corpus"
 WAISTBANDS_WRITTEN = {"StraightWB", "FittedWB", None}
 
@@ -80,7 +81,7 @@ def test_skirt2_cases_match_garmentcode():
 
 @pytest.mark.skipif(not CASES, reason="../shared/corpus is not available")
 def test_worked_example_numbers():
-    """bottoms_assembly.md §11.4: mean_all, Skirt2 and StraightWB defaults."""
+    """bottoms.md §11.4: mean_all, Skirt2 and StraightWB defaults."""
     case = next(c for c in CASES if c.name == "sweep_meta.bottom__Skirt2")
     pattern = _compile(case).pattern
     front = pattern.panel("skirt_front")

@@ -29,7 +29,7 @@ def _panels(result):
 
 
 def test_curve_from_tangents_reproduces_garmentcodes_single_tangent_fit():
-    # bottoms_assembly.md Appendix A, "pencil right_top"
+    # bottoms.md Appendix A, "pencil right_top"
     edge = bb._curve_from_tangents(_Ctx(), (0.0, 34.1265), (2.0254, 57.6065), (0, 1), None, (0.5, 0))
     (u, w), = edge.curvature.params
     assert u == pytest.approx(0.4980467694277791, abs=1e-9)
@@ -71,7 +71,7 @@ def test_cut_that_does_not_fit_is_empty_when_not_strict():
 
 
 def test_fitted_waistband_matches_the_worked_example():
-    # bottoms_assembly.md §7.2: mean_all, defaults, no lower garment -> rise 0.8, radii 237.809 / 242.506
+    # bottoms.md §7.2: mean_all, defaults, no lower garment -> rise 0.8, radii 237.809 / 242.506
     panels = _panels(compile_design(_bottom(**{"meta.bottom": None, "meta.wb": "FittedWB"}), default_body()))
     assert set(panels) == {"wb_front", "wb_back"}
     radii = sorted(e.curvature.params[0] for e in panels["wb_front"].edges if e.curvature is not None)

@@ -1,4 +1,4 @@
-"""GarmentCode's total-length check (bottoms_assembly.md §1.3(b), §11.3) as the garment-too-long diagnostic.
+"""GarmentCode's total-length check (bottoms.md §1.3(b), §11.3) as the garment-too-long diagnostic.
 
 The garment's length (upper + waistband + lower, each part's GarmentCode length()) may exceed
 body.height - body.head_l by at most 1 cm. Every corpus case GarmentCode rejected for its length
@@ -16,8 +16,9 @@ from d2gc.compiler.pipeline import compile_design
 from d2gc.spec.body import default_body, read_body
 from d2gc.spec.design import default_design, read_design
 from d2gc.spec.source import load_path
+from shared_data import shared_path
 
-CORPUS = Path(__file__).resolve().parents[2] / ".." / "shared" / "corpus"
+CORPUS = shared_path("corpus")
 BUILT = ("ok", "self_intersecting")
 
 

@@ -17,11 +17,11 @@ from d2gc.compiler.pipeline import compile_design
 from d2gc.spec.body import default_body, read_body
 from d2gc.spec.design import default_design, read_design
 from d2gc.spec.source import load_path
+from shared_data import shared_path
 
 CODE = "garment-hem-curve-clamped"
 PARAM = "flare-skirt.skirt-many-panels.panel_curve"
-SHARED = Path(__file__).resolve().parents[2] / ".." / "shared"
-SWEEP_CASE = SHARED / "corpus" / "sweep" / "sweep_flare_skirt.skirt_many_panels.panel_curve__-0.35"
+SWEEP_CASE = shared_path("corpus", "sweep") / "sweep_flare_skirt.skirt_many_panels.panel_curve__-0.35"
 
 
 def _skirt(**values):

@@ -13,8 +13,9 @@ from d2gc.compiler.pipeline import compile_design
 from d2gc.spec.body import read_body
 from d2gc.spec.design import read_design
 from d2gc.spec.source import load_text
+from shared_data import shared_path
 
-SHARED = Path(__file__).resolve().parents[2] / ".." / "shared"
+SHARED = shared_path()
 TSHIRT = SHARED / "garmentcode" / "design_params" / "t-shirt.yaml"
 MEAN_ALL = SHARED / "garmentcode" / "bodies" / "mean_all.yaml"
 

@@ -26,8 +26,9 @@ from d2gc.spec.body import read_body
 from d2gc.spec.design import read_design
 from d2gc.spec.params import PARAMS
 from d2gc.spec.source import load_path
+from shared_data import shared_path
 
-SWEEP = Path(__file__).resolve().parents[2] / ".." / "shared" / "corpus" / "sweep"
+SWEEP = shared_path("corpus", "sweep")
 DIGITS = 3  # 10 µm: far below any tolerance, far above float noise
 
 #: parameters without two built sweep designs that differ in them alone, so no pair to compare (and why)
@@ -51,7 +52,7 @@ INACTIVE_ON_SWEEP_BASE: dict[str, str] = {
     **{f"pants.cuff.{name}": "pants.cuff.type is none on the sweep base"
        for name in ("cuff_len", "skirt_flare", "skirt_fraction", "skirt_ruffle", "top_ruffle")},
     "sleeve.standing_shoulder": "ignored unless max(sleeve_angle, shoulder incline) > incline + 5° "
-                                "(sleeves.md §4 step 7 and bug 9); not so at the default sleeve angle",
+                                "(sleeves.md §7.7 and §17.9); not so at the default sleeve angle",
     "sleeve.standing_shoulder_len": "sleeve.standing_shoulder is false on the sweep base",
     "left.sleeve.standing_shoulder": "as sleeve.standing_shoulder, for the left half",
     "left.sleeve.standing_shoulder_len": "left.sleeve.standing_shoulder is false on the sweep base",

@@ -23,7 +23,7 @@ def shirt_pattern() -> Pattern:
 @pytest.fixture(scope="session")
 def body_obj_path() -> Path:
     if not BODY_OBJ.exists():
-        pytest.skip(f"GarmentCode body mesh not found at {BODY_OBJ} (needs ../shared)")
+        pytest.fail(f"the packaged body mesh {BODY_OBJ} is missing (package data not installed?)")
     return BODY_OBJ
 
 

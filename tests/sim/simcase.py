@@ -1,4 +1,4 @@
-"""Helpers of the drape tests: where the shared data lies, corpus patterns read as IR
+"""Helpers of the drape tests: where the reference corpus and the body mesh lie, corpus patterns read as IR
 with the compiler's reader."""
 
 from __future__ import annotations
@@ -9,10 +9,12 @@ import pytest
 
 from d2gc.compiler.gcjson import read_pattern
 from d2gc.compiler.ir import Pattern
+from d2gc.sim.bodymesh import default_body_path
+from shared_data import shared_path
 
-SHARED = Path(__file__).resolve().parents[2] / ".." / "shared"
+SHARED = shared_path()
 CORPUS = SHARED / "corpus"
-BODY_OBJ = SHARED / "garmentcode" / "bodies" / "mean_all.obj"
+BODY_OBJ = default_body_path()  # GarmentCode's mean_all.obj, shipped with d2gc
 
 # A straight skirt with a waistband, and a shirt with short sleeves: both GarmentCode "ok".
 SKIRT_CASE = "sweep/sweep_skirt.length__0.375"

@@ -2,11 +2,17 @@
 
 from __future__ import annotations
 
+import gzip
+import lzma
+from pathlib import Path
+
 import numpy as np
 import pytest
 import yaml
 
-from d2gc.sim.bodymesh import BodyMeshError, read_body_mesh, torso_circumference
+import d2gc
+from d2gc.sim.bodymesh import (BodyMeshError, default_body_mesh, default_body_path, read_body_mesh,
+                               torso_circumference)
 
 from simcase import SHARED
 
@@ -48,6 +54,44 @@ def test_unusable_files_raise_with_a_reason(tmp_path, name, content, reason):
     with pytest.raises(BodyMeshError) as err:
         read_body_mesh(tmp_path / name)
     assert reason in err.value.reason
+
+
+@pytest.mark.parametrize("suffix,compress", [(".obj.xz", lzma.compress), (".obj.gz", gzip.compress)])
+def test_compressed_obj_reads_like_the_plain_file(tmp_path, suffix, compress):
+    path, _ = _box_obj(tmp_path)
+    packed = tmp_path / f"box{suffix}"
+    packed.write_bytes(compress(path.read_bytes()))
+    plain, body = read_body_mesh(path), read_body_mesh(packed)
+    assert np.array_equal(body.triangles, plain.triangles) and np.array_equal(body.vertices, plain.vertices)
+
+
+@pytest.mark.parametrize("name", ["body.obj.xz", "body.obj.gz"])
+def test_a_corrupt_compressed_mesh_raises_with_a_reason(tmp_path, name):
+    (tmp_path / name).write_bytes(b"not compressed at all")
+    with pytest.raises(BodyMeshError, match="cannot be read"):
+        read_body_mesh(tmp_path / name)
+
+
+def test_an_unknown_format_inside_a_compressed_file_is_named(tmp_path):
+    (tmp_path / "body.stl.xz").write_bytes(lzma.compress(b"solid"))
+    with pytest.raises(BodyMeshError, match="unknown mesh format 'body.stl.xz'"):
+        read_body_mesh(tmp_path / "body.stl.xz")
+
+
+def test_the_default_body_mesh_is_package_data():
+    package = Path(d2gc.__file__).resolve().parent
+    path = default_body_path()
+    assert path.resolve().is_relative_to(package) and (path.parent / "LICENSE").is_file()
+    body = default_body_mesh()
+    assert body.vertices.shape == (23752, 3) and body.triangles.shape == (47500, 3)
+    assert 1.6 < body.height < 1.8  # GarmentCode's mean_all, in metres
+
+
+def test_the_default_body_mesh_is_garmentcodes_mean_all():
+    reference = SHARED / "garmentcode" / "bodies" / "mean_all.obj"
+    if not reference.is_file():
+        pytest.skip(f"GarmentCode's mean_all.obj is not at {reference}")
+    assert lzma.decompress(default_body_path().read_bytes()) == reference.read_bytes()
 
 
 def test_body_in_centimetres_is_refused(tmp_path):

@@ -12,7 +12,8 @@ from pathlib import Path
 
 import pytest
 
-from d2gc.sim.cli import _Progress, configure, drape_command
+from d2gc.sim.bodymesh import default_body_path
+from d2gc.sim.cli import _Progress, _read_body, configure, drape_command
 
 from simcase import CORPUS, SKIRT_CASE
 
@@ -69,6 +70,12 @@ def test_full_cli_drape_writes_everything(tmp_path):
     assert code == 0 and "drape ok" in out
     report = json.loads((tmp_path / "report.json").read_text())
     assert report["success"] and (tmp_path / "front_strain.png").exists()
+
+
+def test_without_body_a_pattern_for_the_mean_body_drapes_on_the_packaged_mesh():
+    mesh, fit, diags = _read_body(None)
+    assert diags == [] and fit is None
+    assert Path(mesh.source) == default_body_path() and mesh.vertices.shape == (23752, 3)
 
 
 def test_body_measurements_with_errors_are_reported_before_fitting(tmp_path):

@@ -1,4 +1,4 @@
-"""Shared helpers for the spec tests: running `d2gc validate` in-process, finding ../shared."""
+"""Helpers for the spec tests: running `d2gc validate` in-process."""
 
 from __future__ import annotations
 
@@ -13,7 +13,6 @@ import pytest
 from d2gc.cli import run
 
 REPO = Path(__file__).resolve().parents[2]
-SHARED = (REPO / ".." / "shared").resolve()
 CASES = REPO / "tests" / "cases" / "inputs"
 
 
@@ -49,10 +48,3 @@ def validate_json():
     # The first call imports every subcommand's modules; keep that out of the per-case timings.
     run(["explain", "--list"], io.StringIO(), io.StringIO())
     return validate
-
-
-@pytest.fixture(scope="session")
-def shared() -> Path:
-    if not (SHARED / "garmentcode").is_dir():
-        pytest.skip(f"reference material not found at {SHARED} (only CI and the project workspace have ../shared)")
-    return SHARED

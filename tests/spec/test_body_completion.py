@@ -19,8 +19,9 @@ from d2gc.spec.body import _CONSISTENCY, BY_NAME, MEAN_ALL, MEASUREMENTS, read_b
 from d2gc.spec.body_estimate import BODIES_DIR, SHAPE_PATH, bundled_bodies, complete
 from d2gc.spec.source import load_text
 from d2gc.spec.strategies import body_measurements
+from shared_data import shared_path
 
-SHARED_BODIES = Path(__file__).resolve().parents[2].parent / "shared" / "garmentcode" / "bodies"
+SHARED_BODIES = shared_path("garmentcode", "bodies")
 NAMES = [m.name for m in MEASUREMENTS]
 
 SUBSETS = {

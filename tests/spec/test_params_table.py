@@ -20,8 +20,9 @@ from d2gc.spec.documents import check_document
 from d2gc.spec.params import BY_PATH, GROUP_PATHS, PARAMS, Kind
 from d2gc.spec.schema import design_schema
 from d2gc.spec.source import load_path
+from shared_data import shared_path
 
-SHARED = (Path(__file__).resolve().parents[2] / ".." / "shared").resolve()
+SHARED = shared_path()
 SAMPLE_SIZE = 30
 NUMERIC = (Kind.INT, Kind.FLOAT)
 

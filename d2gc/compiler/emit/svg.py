@@ -1,7 +1,7 @@
 """SVG drawing of a pattern: every panel flat, at true scale (1 user unit = 1 cm).
 
 Panels are laid out without overlap by :mod:`layout`, drawn in GarmentCode's colours
-(bottoms_assembly.md §10.5) with their names, optional edge labels, and stitch marks:
+(bottoms.md §10.5) with their names, optional edge labels, and stitch marks:
 stitch k puts a tick across the middle of each of its two edges and the number k inside
 the panel next to it, in the same colour, so matching edges are easy to find. SVG's y axis
 points down, so y is negated and an arc's sweep flag is ``not right``. Every number is
