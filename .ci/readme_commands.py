@@ -26,7 +26,7 @@ from pathlib import Path
 FENCE = re.compile(r"^```\s*(\S*)\s*$")
 SHELL_FENCES = ("sh", "bash", "shell")
 COMMAND_SEPARATORS = ("&&", "||", ";")
-# compile's defaults (d2gc/compile_command.py) and the emitter's file names (d2gc/compiler/emit/__init__.py).
+# compile's defaults (d2gc/cli/compile_command.py) and the emitter's file names (d2gc/pattern/emit/__init__.py).
 DEFAULT_OUTPUT, DEFAULT_FORMATS = "out", ("json", "svg")
 OUTPUT_FILES = {"json": "{name}_specification.json", "svg": "{name}_pattern.svg", "dxf": "{name}_pattern.dxf"}
 

@@ -62,8 +62,8 @@ def _field(case, key: str):
     meta = case.meta
     if key in meta:
         return meta[key]
-    from d2gc.spec.design import read_design
-    from d2gc.spec.source import load_path
+    from d2gc.inputs.design import read_design
+    from d2gc.inputs.source import load_path
     design, _ = read_design(load_path(str(case.folder / "design.yaml"))[0])
     return design[f"meta.{key}"]
 

@@ -22,12 +22,12 @@ from pathlib import Path
 
 from corpus_cases import Case, cases
 
-from d2gc.compiler.emit import EMITTERS
-from d2gc.compiler.pipeline import compile_design
+from d2gc.pattern.emit import EMITTERS
+from d2gc.pipeline import compile_design
 from d2gc.diagnostics import has_errors
-from d2gc.spec.body import read_body
-from d2gc.spec.design import read_design
-from d2gc.spec.source import load_path
+from d2gc.inputs.body import read_body
+from d2gc.inputs.design import read_design
+from d2gc.inputs.source import load_path
 
 FORMATS = ("json", "svg", "dxf")
 MANIFEST = "MANIFEST.sha256"

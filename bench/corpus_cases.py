@@ -7,13 +7,13 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from d2gc.compiler import gcjson
-from d2gc.compiler.pipeline import compile_design
-from d2gc.compiler.validate import validate_pattern
+from d2gc.pattern import gcjson
+from d2gc.pipeline import compile_design
+from d2gc.pattern.validate import validate_pattern
 from d2gc.diagnostics import has_errors
-from d2gc.spec.body import read_body
-from d2gc.spec.design import read_design
-from d2gc.spec.source import load_path
+from d2gc.inputs.body import read_body
+from d2gc.inputs.design import read_design
+from d2gc.inputs.source import load_path
 
 SHARED = Path(__file__).resolve().parents[1].parent / "shared"
 CORPUS = SHARED / "corpus"

@@ -38,7 +38,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 import drape_merge  # noqa: E402 - bench/ is on sys.path when this script runs
-from d2gc.compiler.gcjson import read_pattern_file  # noqa: E402
+from d2gc.pattern.gcjson import read_pattern_file  # noqa: E402
 from d2gc.sim.bodymesh import read_body_mesh  # noqa: E402
 from d2gc.sim.drape import DrapeJob, DrapeOptions, drape_side_by_side, mesh_for_drape, write_drape  # noqa: E402
 from d2gc.sim.solver import SimOptions, parse_sim_overrides  # noqa: E402

@@ -26,7 +26,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SHARED = ROOT.parent / "shared"
 sys.path.insert(0, str(ROOT))
 
-from d2gc.compiler.gcjson import read_pattern_file  # noqa: E402
+from d2gc.pattern.gcjson import read_pattern_file  # noqa: E402
 from d2gc.sim.bodymesh import read_body_mesh  # noqa: E402
 from d2gc.sim.drape import DrapeJob, DrapeOptions, drape_side_by_side, mesh_for_drape, stayed_segments  # noqa: E402
 from d2gc.sim.solver import SimOptions, StayedLines, parse_sim_overrides  # noqa: E402

@@ -16,8 +16,8 @@ no /proc), or more than ``--wall-timeout`` seconds of wall-clock time (a design 
 waits), is killed and the design is recorded as a hang, so a hang is a row of the table, not
 the end of the run. CPU time is what a design costs: a run niced on a busy machine does not
 turn slow turns into hangs; a worker that dies is recorded as a crash. Designs go through
-:func:`d2gc.space.compile_checked` (the design rules, then the compiler, as ``d2gc compile``
-does) and their outcomes are those of :func:`d2gc.space.classify`. Every ``--determinism-every``-th design is compiled
+:func:`d2gc.tools.space.compile_checked` (the design rules, then the compiler, as ``d2gc compile``
+does) and their outcomes are those of :func:`d2gc.tools.space.classify`. Every ``--determinism-every``-th design is compiled
 twice and its JSON bytes compared.
 """
 
@@ -39,7 +39,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from d2gc.space import CRASH, HANG, INFEASIBLE, OUTCOMES, VALID  # noqa: E402
+from d2gc.tools.space import CRASH, HANG, INFEASIBLE, OUTCOMES, VALID  # noqa: E402
 
 GARMENTCODE_VALID_SHARE = 0.42  # GarmentCode's own sampler (issue 5's measurement)
 NONDETERMINISTIC = "nondeterministic"
@@ -52,7 +52,7 @@ WALL_FACTOR = 30  # the wall-clock bound per design, in CPU time bounds (a niced
 # --- generation ----------------------------------------------------------------------------
 
 def _param_value(param, rng: random.Random):
-    from d2gc.spec.params import Kind
+    from d2gc.inputs.params import Kind
 
     if param.kind is Kind.BOOL:
         return rng.random() < 0.5
@@ -71,16 +71,16 @@ def _param_value(param, rng: random.Random):
 
 
 def design_values(seed: int, index: int) -> dict:
-    from d2gc.spec.params import PARAMS
+    from d2gc.inputs.params import PARAMS
 
     rng = random.Random(f"design:{seed}:{index}")
     return {p.path: _param_value(p, rng) for p in PARAMS}
 
 
 def _scaled_body(rng: random.Random):
-    from d2gc.spec.body import BY_NAME, read_body
-    from d2gc.spec.source import load_text
-    from d2gc.spec.strategies import GARMENTCODE_BODIES
+    from d2gc.inputs.body import BY_NAME, read_body
+    from d2gc.inputs.source import load_text
+    from d2gc.inputs.strategies import GARMENTCODE_BODIES
 
     base = GARMENTCODE_BODIES[rng.choice(sorted(GARMENTCODE_BODIES))]
     factor = rng.uniform(0.75, 1.3)
@@ -96,8 +96,8 @@ def _scaled_body(rng: random.Random):
 
 def body_pool(seed: int, size: int = 24) -> list:
     """The three mean bodies and ``size`` scaled ones, the same for a seed in every process."""
-    from d2gc.spec.body import Body
-    from d2gc.spec.strategies import GARMENTCODE_BODIES
+    from d2gc.inputs.body import Body
+    from d2gc.inputs.strategies import GARMENTCODE_BODIES
 
     pool = [Body(dict(values), name=name) for name, values in sorted(GARMENTCODE_BODIES.items())]
     rng = random.Random(f"bodies:{seed}")
@@ -119,9 +119,9 @@ class _Context:
 
 
 def run_one(ctx: _Context, index: int) -> dict:
-    from d2gc.compiler import gcjson
-    from d2gc.space import classify, compile_checked
-    from d2gc.spec.design import Design
+    from d2gc.pattern import gcjson
+    from d2gc.tools.space import classify, compile_checked
+    from d2gc.inputs.design import Design
 
     values = design_values(ctx.seed, index)
     design = Design(values, frozenset(values))
@@ -179,7 +179,7 @@ def _plain(value):
 
 def suggestion_builds(ctx: "_Context", design, body, suggestion: dict) -> bool:
     """Re-check a suggestion independently: the design with its value(s) compiles with no error."""
-    from d2gc.space import compile_checked
+    from d2gc.tools.space import compile_checked
 
     changes = {suggestion["param"]: suggestion["value"], **{s["param"]: s["value"] for s in suggestion.get("with", ())}}
     again = compile_checked(design.with_values(changes), body, repair="off", library_dirs=ctx.library,
@@ -407,8 +407,8 @@ def format_table(report: dict) -> str:
 
 def library_banner(library, program) -> str | None:
     """A warning when the library itself does not check: every design would then fail alike."""
-    from d2gc.compiler import library as lib
-    from d2gc.compiler.pipeline import check_programs
+    from d2gc.lang import modules as lib
+    from d2gc.pipeline import check_programs
 
     entry = program or str(lib.BUILTIN_LIBRARY / lib.ENTRY_FILE)
     errors = [d for d in check_programs([entry], library_dirs=library) if d.is_error]
@@ -425,7 +425,7 @@ def snapshot_library(folder: Path) -> tuple[str, str]:
     import hashlib
     import shutil
 
-    from d2gc.compiler import library as lib
+    from d2gc.lang import modules as lib
 
     digest = hashlib.sha256()
     for source in sorted(lib.BUILTIN_LIBRARY.rglob("*.d2g")):
@@ -494,7 +494,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     if args.show is not None:
         import yaml
-        from d2gc.spec.design import Design
+        from d2gc.inputs.design import Design
         values = design_values(args.seed, args.show)
         print(yaml.safe_dump(Design(values, frozenset(values)).to_plain(sparse=True), sort_keys=False), end="")
         return 0

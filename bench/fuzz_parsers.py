@@ -4,9 +4,9 @@
     python bench/fuzz_parsers.py --seconds 60 [--artifacts DIR]
 
 Targets (the first byte of an input picks one, the rest is the text, decoded as UTF-8 with
-replacement): the safe YAML loader and the JSON loader (``d2gc.spec.source.load_text``),
+replacement): the safe YAML loader and the JSON loader (``d2gc.inputs.source.load_text``),
 those followed by ``read_design`` and ``read_body``, and the garment language parser
-(``d2gc.spec.parse.parse_program``). None of them may raise: bad input is a diagnostic. The
+(``d2gc.lang.parse.parse_program``). None of them may raise: bad input is a diagnostic. The
 only exception the API documents is ``DiagnosticError`` (d2gc.diagnostics), so that one is
 tolerated; anything else is a finding, which libFuzzer writes to ``--artifacts`` as
 ``crash-*`` (replay it with ``python bench/fuzz_parsers.py --replay FILE``). An input that
@@ -41,10 +41,10 @@ MAX_SEED_BYTES = 64_000
 
 def _import_targets():
     from d2gc.diagnostics import DiagnosticError
-    from d2gc.spec.body import read_body
-    from d2gc.spec.design import read_design
-    from d2gc.spec.parse import parse_program
-    from d2gc.spec.source import load_text
+    from d2gc.inputs.body import read_body
+    from d2gc.inputs.design import read_design
+    from d2gc.lang.parse import parse_program
+    from d2gc.inputs.source import load_text
     return DiagnosticError, load_text, read_design, read_body, parse_program
 
 

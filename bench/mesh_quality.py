@@ -21,7 +21,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from drape_gpu import ok_cases  # noqa: E402 - bench/ is on sys.path when this script runs
-from d2gc.compiler.gcjson import read_pattern_file  # noqa: E402
+from d2gc.pattern.gcjson import read_pattern_file  # noqa: E402
 from d2gc.sim.mesh import MeshingError, PanelMesh, mesh_pattern, triangle_angles_deg  # noqa: E402
 
 GOOD_ANGLE_DEG = 20.0

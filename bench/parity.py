@@ -37,8 +37,8 @@ import yaml
 
 from corpus_cases import CORPUS, SHARED, Case, cases, compile_result
 
-from d2gc.compiler import gcjson
-from d2gc.compiler.validate import validate_pattern
+from d2gc.pattern import gcjson
+from d2gc.pattern.validate import validate_pattern
 
 PARITY_TOOL = SHARED / "tools" / "parity.py"
 SUBSETS = ("random", "sweep")

@@ -1,7 +1,7 @@
 """Dense polylines of pattern edges and panel placement, for meshing.
 
 The curve math (GarmentCode's relative Bezier and SVG-style arc encodings, its Euler
-convention) is :mod:`d2gc.compiler.geometry`'s; this module only turns it into numpy
+convention) is :mod:`d2gc.runtime.geometry`'s; this module only turns it into numpy
 arrays and resamples polylines at equal arc-length steps.
 """
 
@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from d2gc.compiler import geometry
-from d2gc.compiler.ir import Edge, Panel
+from d2gc.runtime import geometry
+from d2gc.pattern.ir import Edge, Panel
 
 # Segments of the dense polyline per edge: its length is within 1e-4 of the curve's for
 # the edges of the corpus, and it costs little next to the meshing.

@@ -16,7 +16,7 @@ from typing import Callable, Iterable, Iterator, Sequence
 
 import numpy as np
 
-from d2gc.compiler.ir import Pattern
+from d2gc.pattern.ir import Pattern
 from d2gc.diagnostics import Diagnostic, Location, make
 from d2gc.sim.bodymesh import BodyMesh
 from d2gc.sim.checks import CheckResult, decide, measure, where_it_failed
@@ -151,7 +151,7 @@ def mesh_for_drape(pattern: Pattern, resolution_cm: float) -> Meshed:
     seam whose sides differ 3:1 or more, as a compiled design with them is not emitted), meshed
     at the resolution, and its coplanar overlapping panels moved apart into layers
     (:func:`d2gc.sim.layers.separate_layers`); ``seconds`` counts all three."""
-    from d2gc.compiler.validate import validate_pattern
+    from d2gc.pattern.validate import validate_pattern
 
     t0 = time.perf_counter()
     errors = tuple(d for d in validate_pattern(pattern) if d.is_error)

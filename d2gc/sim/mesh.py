@@ -23,7 +23,7 @@ import numpy as np
 import shapely
 from scipy.spatial import Delaunay
 
-from d2gc.compiler.ir import Panel, Pattern
+from d2gc.pattern.ir import Panel, Pattern
 from d2gc.sim.curves import dense_polyline, polyline_length, resample_by_length, rotation_matrix
 
 EdgeKey = tuple[str, int]

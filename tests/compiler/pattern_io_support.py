@@ -9,8 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from d2gc.compiler.gcjson import read_pattern
-from d2gc.compiler.ir import Curvature, Edge, EdgeRef, Panel, Pattern, Stitch
+from d2gc.pattern.gcjson import read_pattern
+from d2gc.pattern.ir import Curvature, Edge, EdgeRef, Panel, Pattern, Stitch
 from shared_data import shared_path
 
 REPO = Path(__file__).resolve().parents[2]

@@ -10,11 +10,12 @@ from pathlib import Path
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from d2gc.compiler import evaluate, gcjson, geometry as g
-from d2gc.compiler.ir import Curvature
-from d2gc.compiler.pipeline import compile_design
-from d2gc.spec.body import default_body
-from d2gc.spec.design import default_design
+from d2gc.runtime import evaluate, geometry as g
+from d2gc.pattern import gcjson
+from d2gc.pattern.ir import Curvature
+from d2gc.pipeline import compile_design
+from d2gc.inputs.body import default_body
+from d2gc.inputs.design import default_design
 
 PROGRAMS = Path(__file__).resolve().parents[1] / "cases" / "programs"
 

@@ -16,13 +16,13 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from d2gc.compiler import geometry
-from d2gc.compiler.emit import EMITTERS
-from d2gc.compiler.emit.dxf import build_document
-from d2gc.compiler.emit.layout import layout
-from d2gc.compiler.precision import CM_PLACES, emitted_pattern, rounded
-from d2gc.compiler.gcjson import read_pattern
-from d2gc.compiler.ir import Pattern
+from d2gc.runtime import geometry
+from d2gc.pattern.emit import EMITTERS
+from d2gc.pattern.emit.dxf import build_document
+from d2gc.pattern.emit.layout import layout
+from d2gc.pattern.precision import CM_PLACES, emitted_pattern, rounded
+from d2gc.pattern.gcjson import read_pattern
+from d2gc.pattern.ir import Pattern
 from pattern_io_support import GOLDEN, REPO, load, next_float_up, square, two_squares
 
 CASES = ("dev_1112", "dev_1272", "dev_1219")  # arcs; quadratic Béziers; shirt with cubics and right_wrong
@@ -67,7 +67,7 @@ def test_output_is_identical_across_processes():
     script = (
         "import sys, hashlib; sys.path[:0] = ['tests/compiler', 'tests']\n"
         "from pattern_io_support import load, GOLDEN\n"
-        "from d2gc.compiler.emit import EMITTERS\n"
+        "from d2gc.pattern.emit import EMITTERS\n"
         "p = load(GOLDEN / 'inputs' / 'dev_1219_specification.json')\n"
         "print(' '.join(hashlib.sha256(EMITTERS[f].emit(p).data).hexdigest() for f in sorted(EMITTERS)))\n")
     runs = {subprocess.run([sys.executable, "-c", script], cwd=REPO, capture_output=True, text=True, check=True,

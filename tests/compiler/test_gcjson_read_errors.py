@@ -8,8 +8,8 @@ import json
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from d2gc.codes import registry
-from d2gc.compiler.gcjson import dumps, read_pattern
+from d2gc.diagnostics.codes import registry
+from d2gc.pattern.gcjson import dumps, read_pattern
 from pattern_io_support import two_squares
 
 GOOD = json.loads(dumps(two_squares()))

@@ -8,8 +8,8 @@ import re
 import jsonschema
 import pytest
 
-from d2gc.compiler.gcjson import dumps, panel_order, pattern_name_from_path, read_pattern
-from d2gc.compiler.ir import Curvature, Pattern
+from d2gc.pattern.gcjson import dumps, panel_order, pattern_name_from_path, read_pattern
+from d2gc.pattern.ir import Curvature, Pattern
 from pattern_io_support import SCHEMA, corpus_files, load, need_shared, sample, square, two_squares
 
 

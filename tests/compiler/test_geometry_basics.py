@@ -12,7 +12,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from d2gc.compiler.geometry import (
+from d2gc.runtime.geometry import (
     GeometryError,
     abs_point,
     arc_c_from_radius,
@@ -29,7 +29,7 @@ from d2gc.compiler.geometry import (
     rel_point,
     sample_edge,
 )
-from d2gc.compiler.ir import Curvature
+from d2gc.pattern.ir import Curvature
 from shared_data import shared_path
 
 CORPUS = shared_path("corpus")
@@ -158,7 +158,7 @@ def test_cubic_length_matches_scipy_quad():
 
     s, e = (0.0, 0.0), (30.0, 10.0)
     curv = Curvature.cubic((0.2, 0.6), (1.1, -0.7))
-    from d2gc.compiler.geometry import bezier_controls, bezier_derivative
+    from d2gc.runtime.geometry import bezier_controls, bezier_derivative
 
     ctrl = bezier_controls(s, e, curv)
     ref, _ = quad(lambda t: math.hypot(*bezier_derivative(ctrl, t)), 0, 1, epsabs=1e-13, limit=200)

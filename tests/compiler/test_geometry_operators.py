@@ -12,9 +12,9 @@ import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from d2gc.compiler.geometry import ARC_HALF_CIRCLE_TOL, GeometryError, circle_geometry
-from d2gc.compiler.ir import Curvature
-from d2gc.compiler.operators import (
+from d2gc.runtime.geometry import ARC_HALF_CIRCLE_TOL, GeometryError, circle_geometry
+from d2gc.pattern.ir import Curvature
+from d2gc.runtime.operators import (
     Seg,
     add_dart,
     chain_cells,
@@ -92,7 +92,7 @@ def test_reflect_twice_is_identity_and_mirrors_points(seg, a, b):
     assert close_pt(twice.start, seg.start, 1e-9) and close_pt(twice.end, seg.end, 1e-9)
     assert once.length() == pytest.approx(seg.length(), rel=1e-7)
     # the mirrored curve passes through the mirrored points
-    from d2gc.compiler.operators import reflect_point
+    from d2gc.runtime.operators import reflect_point
 
     assert close_pt(once.point(0.4), reflect_point(seg.point(0.4), a, b), 1e-6)
 
@@ -259,7 +259,7 @@ def test_curve_from_tangents_reproduces_garmentcode(start, end, tan0, tan1, gues
 
 
 _FITS_SCRIPT = """
-from d2gc.compiler.operators import Seg, curve_from_tangents, curve_match_tangents
+from d2gc.runtime.operators import Seg, curve_from_tangents, curve_match_tangents
 for start, end, tan0, tan1, guess in {vectors!r}:
     print(repr(curve_from_tangents(start, end, tan0, tan1, guess).curvature.params))
 curve = Seg.cubic((0, 0), (20, 4), (0.3, 0.25), (0.7, 0.1))
@@ -399,7 +399,7 @@ def test_curve_match_tangents_tshirt_front():
 
 
 def test_split_halves_of_a_cusp_like_cubic_keep_its_length():
-    from d2gc.compiler.ir import Curvature
+    from d2gc.pattern.ir import Curvature
 
     seg = Seg(start=(0.0, 0.0), end=(5.0, -3.0),
               curvature=Curvature(kind="cubic", params=((1.0, 0.0), (1.34375, 0.0))), label=None)
@@ -413,7 +413,7 @@ def test_split_halves_of_a_cusp_like_cubic_keep_its_length():
 def test_length_of_a_cubic_that_runs_back_along_its_chord(params):
     # the speed has a kink (or a needle-thin dip) where the curve turns back; the adaptive rule
     # used to straddle it and lose 7e-6 of the length
-    from d2gc.compiler.ir import Curvature
+    from d2gc.pattern.ir import Curvature
 
     seg = Seg(start=(0.0, 0.0), end=(5.0, -3.0), curvature=Curvature(kind="cubic", params=params), label=None)
     pts = [seg.point(i / 200_000) for i in range(200_001)]
@@ -422,7 +422,7 @@ def test_length_of_a_cubic_that_runs_back_along_its_chord(params):
 
 
 def test_length_of_a_quadratic_that_runs_back_along_its_chord():
-    from d2gc.compiler.geometry import bezier_length
+    from d2gc.runtime.geometry import bezier_length
 
     ctrl = ((0.0, 0.0), (6.0, 0.0), (4.0, 0.0))  # turns back at x = 4.5
     assert bezier_length(ctrl) == pytest.approx(4.5 + 0.5, rel=1e-12)

@@ -6,9 +6,9 @@ from dataclasses import replace
 
 import pytest
 
-from d2gc.compiler.gcjson import dumps, read_pattern
-from d2gc.compiler.ir import Curvature, Edge, EdgeRef, Panel, Pattern, Stitch
-from d2gc.compiler.validate import validate_pattern
+from d2gc.pattern.gcjson import dumps, read_pattern
+from d2gc.pattern.ir import Curvature, Edge, EdgeRef, Panel, Pattern, Stitch
+from d2gc.pattern.validate import validate_pattern
 from d2gc.diagnostics import Location
 from pattern_io_support import corpus_files, load, sample, square, status_of, two_squares
 

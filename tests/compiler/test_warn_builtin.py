@@ -8,9 +8,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from d2gc.compiler.pipeline import compile_design
-from d2gc.spec.body import default_body
-from d2gc.spec.design import default_design
+from d2gc.pipeline import compile_design
+from d2gc.inputs.body import default_body
+from d2gc.inputs.design import default_design
 
 CODE = "garment-hem-curve-clamped"  # any registered warning code will do
 

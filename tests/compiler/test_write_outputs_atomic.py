@@ -6,10 +6,10 @@ import json
 import os
 from dataclasses import replace
 
-from d2gc.compiler import emit
-from d2gc.compiler.emit import EMITTERS, write_outputs
-from d2gc.compiler.gcjson import dumps, read_pattern
-from d2gc.compiler.ir import Edge
+from d2gc.pattern import emit
+from d2gc.pattern.emit import EMITTERS, write_outputs
+from d2gc.pattern.gcjson import dumps, read_pattern
+from d2gc.pattern.ir import Edge
 from pattern_io_support import CORPUS, load, need_shared, next_float_up, two_squares
 
 

@@ -9,10 +9,10 @@ from pathlib import Path
 import pytest
 import yaml
 
-from d2gc.body_command import ESTIMATED_MARK
+from d2gc.cli.body_command import ESTIMATED_MARK
 from d2gc.cli import run
-from d2gc.spec.body import MEAN_ALL, MEASUREMENTS, read_body
-from d2gc.spec.source import load_text
+from d2gc.inputs.body import MEAN_ALL, MEASUREMENTS, read_body
+from d2gc.inputs.source import load_text
 
 REPO = Path(__file__).resolve().parents[2]
 EXAMPLES = REPO / "examples"

@@ -6,9 +6,9 @@ import jsonschema
 import yaml
 
 from d2gc import __version__
-from d2gc.spec.design import read_design
-from d2gc.spec.params import PARAMS
-from d2gc.spec.source import load_text
+from d2gc.inputs.design import read_design
+from d2gc.inputs.params import PARAMS
+from d2gc.inputs.source import load_text
 
 
 def test_version(cli):
@@ -137,6 +137,6 @@ def test_typed_model_of_a_design():
 
 
 def test_known_formats_match_the_emitter_registry():
-    from d2gc.compile_command import KNOWN_FORMATS
-    from d2gc.compiler.emit import EMITTERS
+    from d2gc.cli.compile_command import KNOWN_FORMATS
+    from d2gc.pattern.emit import EMITTERS
     assert tuple(EMITTERS) == KNOWN_FORMATS

@@ -3,7 +3,7 @@
 import re
 from pathlib import Path
 
-from d2gc.codes import explain, registry
+from d2gc.diagnostics.codes import explain, registry
 
 REPO = Path(__file__).resolve().parents[2]
 

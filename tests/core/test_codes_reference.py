@@ -1,11 +1,11 @@
-"""``python -m d2gc.codes``: docs/codes.md is the registry's reference, and an option is never a file."""
+"""``python -m d2gc.diagnostics.codes``: docs/codes.md is the registry's reference, and an option is never a file."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from d2gc.codes import reference_markdown
-from d2gc.codes.__main__ import main
+from d2gc.diagnostics.codes import reference_markdown
+from d2gc.diagnostics.codes.__main__ import main
 
 DOCS = Path(__file__).resolve().parents[2] / "docs" / "codes.md"
 

@@ -4,8 +4,8 @@ import json
 
 import pytest
 
-from d2gc.spec.design import default_design
-from d2gc.spec.schema import design_schema
+from d2gc.inputs.design import default_design
+from d2gc.inputs.schema import design_schema
 
 llguidance = pytest.importorskip("llguidance")
 

@@ -14,8 +14,8 @@ from pathlib import Path
 
 import pytest
 
-from d2gc.cli import UsageError, build_parser
-from d2gc.commands import COMMANDS
+from d2gc.cli.app import UsageError, build_parser
+from d2gc.cli.commands import COMMANDS
 
 REPO = Path(__file__).resolve().parents[2]
 README = (REPO / "README.md").read_text(encoding="utf-8")

@@ -5,8 +5,8 @@ from pathlib import Path
 
 import jsonschema
 
-from d2gc.spec.params import PARAMS
-from d2gc.spec.schema import SCHEMAS, design_schema, dumps
+from d2gc.inputs.params import PARAMS
+from d2gc.inputs.schema import SCHEMAS, design_schema, dumps
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -14,7 +14,7 @@ REPO = Path(__file__).resolve().parents[2]
 def test_committed_schemas_equal_generated():
     for name, build in SCHEMAS.items():
         committed = (REPO / "schemas" / name).read_text(encoding="utf-8")
-        assert committed == dumps(build()), f"schemas/{name} is stale: run `python -m d2gc.spec.schema schemas`"
+        assert committed == dumps(build()), f"schemas/{name} is stale: run `python -m d2gc.inputs.schema schemas`"
 
 
 def _leaves(node, prefix=""):
@@ -57,7 +57,7 @@ def test_llm_profile_is_strict():
 
 
 def test_llm_profile_accepts_defaults_and_rejects_extras():
-    from d2gc.spec.design import default_design
+    from d2gc.inputs.design import default_design
     validator = jsonschema.Draft202012Validator(design_schema("llm"))
     full = default_design().to_plain()
     assert list(validator.iter_errors(full)) == []

@@ -1,7 +1,7 @@
 """The parser: AST with spans, and syntax errors as friendly diagnostics."""
 
-from d2gc.spec import ast
-from d2gc.spec.parse import parse_program
+from d2gc.lang import ast
+from d2gc.lang.parse import parse_program
 
 
 def test_parses_declarations_with_spans():

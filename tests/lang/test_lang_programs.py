@@ -11,10 +11,10 @@ from pathlib import Path
 
 import pytest
 
-from d2gc.codes import registry
-from d2gc.compiler.pipeline import check_programs, compile_design
-from d2gc.spec.body import default_body
-from d2gc.spec.design import default_design
+from d2gc.diagnostics.codes import registry
+from d2gc.pipeline import check_programs, compile_design
+from d2gc.inputs.body import default_body
+from d2gc.inputs.design import default_design
 
 CASES = Path(__file__).resolve().parents[1] / "cases" / "programs"
 PROGRAMS = sorted(CASES.glob("*.d2g"))

@@ -14,11 +14,11 @@ from pathlib import Path
 import pytest
 import yaml
 
-from d2gc.compiler import gcjson
-from d2gc.compiler.pipeline import compile_design
-from d2gc.spec.body import default_body, read_body
-from d2gc.spec.design import default_design, read_design
-from d2gc.spec.source import load_path
+from d2gc.pattern import gcjson
+from d2gc.pipeline import compile_design
+from d2gc.inputs.body import default_body, read_body
+from d2gc.inputs.design import default_design, read_design
+from d2gc.inputs.source import load_path
 from shared_data import shared_path
 
 SHARED = shared_path()

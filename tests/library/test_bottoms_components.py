@@ -4,12 +4,12 @@ from pathlib import Path
 
 import pytest
 
-from d2gc.compiler import builtins_bottoms as bb
-from d2gc.compiler.builtins import REGISTRY
-from d2gc.compiler import values as v
-from d2gc.compiler.pipeline import compile_design
-from d2gc.spec.body import default_body
-from d2gc.spec.design import default_design
+from d2gc.runtime.builtins import bottoms as bb
+from d2gc.runtime.builtins import REGISTRY
+from d2gc.runtime import values as v
+from d2gc.pipeline import compile_design
+from d2gc.inputs.body import default_body
+from d2gc.inputs.design import default_design
 
 
 class _Ctx:

@@ -13,10 +13,10 @@ from pathlib import Path
 
 import pytest
 
-from d2gc.compiler.pipeline import compile_design
-from d2gc.spec.body import default_body, read_body
-from d2gc.spec.design import default_design, read_design
-from d2gc.spec.source import load_path
+from d2gc.pipeline import compile_design
+from d2gc.inputs.body import default_body, read_body
+from d2gc.inputs.design import default_design, read_design
+from d2gc.inputs.source import load_path
 from shared_data import shared_path
 
 CODE = "garment-hem-curve-clamped"

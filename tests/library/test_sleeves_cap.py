@@ -1,12 +1,12 @@
-"""The sleeve cap rule and the evening of the openings (d2gc/compiler/builtins_sleeves.py)."""
+"""The sleeve cap rule and the evening of the openings (d2gc/runtime/builtins/sleeves.py)."""
 
 import math
 
 import numpy as np
 import pytest
 
-from d2gc.compiler import builtins_sleeves as bs
-from d2gc.compiler.operators import Seg
+from d2gc.runtime.builtins import sleeves as bs
+from d2gc.runtime.operators import Seg
 
 # The t-shirt on mean_all (sleeves.md §3, §4): armhole widths, depth, rest angle, mix.
 TSHIRT_FRONT = (10.158015, 18.44148, 0.378347, 0.1)

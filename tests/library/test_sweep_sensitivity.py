@@ -20,12 +20,12 @@ from pathlib import Path
 
 import pytest
 
-from d2gc.compiler import gcjson
-from d2gc.compiler.pipeline import compile_design
-from d2gc.spec.body import read_body
-from d2gc.spec.design import read_design
-from d2gc.spec.params import PARAMS
-from d2gc.spec.source import load_path
+from d2gc.pattern import gcjson
+from d2gc.pipeline import compile_design
+from d2gc.inputs.body import read_body
+from d2gc.inputs.design import read_design
+from d2gc.inputs.params import PARAMS
+from d2gc.inputs.source import load_path
 from shared_data import shared_path
 
 SWEEP = shared_path("corpus", "sweep")

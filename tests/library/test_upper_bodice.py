@@ -7,9 +7,9 @@ from pathlib import Path
 
 import pytest
 
-from d2gc.compiler.pipeline import compile_design
-from d2gc.spec.body import default_body
-from d2gc.spec.design import default_design
+from d2gc.pipeline import compile_design
+from d2gc.inputs.body import default_body
+from d2gc.inputs.design import default_design
 
 ENTRY = Path(__file__).resolve().parent / "upper_only.d2g"
 
@@ -142,7 +142,7 @@ def test_folded_lapel_back_is_rotated():
 
 
 def test_hood_bottom_meets_the_neckline_length_and_is_horizontal_at_its_ends():
-    from d2gc.compiler import geometry as g
+    from d2gc.runtime import geometry as g
     result = build(**{"collar.component.style": "Hood2Panels"})
     by_name = panels(result)
     hood = by_name["right_hood"]

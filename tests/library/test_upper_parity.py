@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from d2gc.compiler import gcjson
+from d2gc.pattern import gcjson
 from shared_data import shared_path
 
 SHARED = shared_path()

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from d2gc.compiler.ir import Pattern
+from d2gc.pattern.ir import Pattern
 from simcase import BODY_OBJ, SHIRT_CASE, SKIRT_CASE, load_case
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from d2gc.compiler.ir import EdgeRef, Pattern, Stitch
+from d2gc.pattern.ir import EdgeRef, Pattern, Stitch
 
 
 def _swap_panel(pattern: Pattern, name: str, **changes) -> Pattern:

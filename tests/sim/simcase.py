@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from d2gc.compiler.gcjson import read_pattern
-from d2gc.compiler.ir import Pattern
+from d2gc.pattern.gcjson import read_pattern
+from d2gc.pattern.ir import Pattern
 from d2gc.sim.bodymesh import default_body_path
 from shared_data import shared_path
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from d2gc.codes import registry
+from d2gc.diagnostics.codes import registry
 from d2gc.sim.checks import CHECK_ORDER, decide, fallen_to_floor_fraction, slit_lengths
 from d2gc.sim.drape import FAILURE_CODES
 from d2gc.sim.mesh import GarmentMesh, PanelMesh

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from d2gc.sim.bodymesh import default_body_path
-from d2gc.sim.cli import _Progress, _read_body, configure, drape_command
+from d2gc.cli.drape_command import _Progress, _read_body, configure, drape_command
 
 from simcase import CORPUS, SKIRT_CASE
 
@@ -108,7 +108,7 @@ def test_drape_findings_point_at_the_input_file(tmp_path):
 def test_a_pattern_file_with_pattern_errors_is_refused_before_draping(tmp_path, skirt_pattern):
     # a pattern from another tool gets the compiler's pattern checks: a 3:1 seam is an error, and
     # nothing is simulated or written
-    from d2gc.compiler.gcjson import dumps
+    from d2gc.pattern.gcjson import dumps
 
     from drape_variants import gathered_three_to_one
 
@@ -170,7 +170,7 @@ def test_a_measurements_body_without_the_fit_extra_names_the_fit_extra(tmp_path,
         pytest.skip("corpus not available (needs ../shared)")
     monkeypatch.setenv("D2GC_CACHE_DIR", str(tmp_path / "cache"))  # no fit cached from before
     body = tmp_path / "body.yaml"
-    mean_female = (Path(__file__).resolve().parents[2] / "d2gc" / "spec" / "bodies" / "mean_female.yaml")
+    mean_female = (Path(__file__).resolve().parents[2] / "d2gc" / "inputs" / "bodies" / "mean_female.yaml")
     body.write_text(mean_female.read_text())
     code, _, err = _run(str(spec), "--body", str(body), "-o", str(tmp_path / "o"))
     assert code == 1 and "error[drape-body-fit-missing]" in err

@@ -167,7 +167,7 @@ def test_garments_draped_in_one_batch_each_drape_exactly_as_alone(skirt_pattern,
 
 
 def test_a_pattern_with_errors_comes_back_as_their_diagnostics_without_meshing(body):
-    from d2gc.compiler.ir import Edge, Panel, Pattern
+    from d2gc.pattern.ir import Edge, Panel, Pattern
     from d2gc.sim.drape import drape_batch
 
     bow = Panel("bow", ((0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)),
@@ -282,7 +282,7 @@ def test_deterministic_contact_sums_are_an_option_off_by_default_and_change_no_p
 def test_draping_side_by_side_refills_a_slot_as_a_garment_ends(skirt_pattern, shirt_pattern, body):
     # one slot for three jobs: the bow tie's pattern errors come back without taking it, the skirt
     # and then the shirt drape in it, each as it does alone (a few frames only)
-    from d2gc.compiler.ir import Edge, Panel, Pattern
+    from d2gc.pattern.ir import Edge, Panel, Pattern
     from d2gc.sim.drape import DrapeJob, drape_side_by_side
 
     few = DrapeOptions(COARSE_CM, SimOptions(max_frames=4))

@@ -8,7 +8,7 @@ import struct
 import numpy as np
 import pytest
 
-from d2gc.compiler.ir import Edge, EdgeRef, Panel, Pattern, Stitch
+from d2gc.pattern.ir import Edge, EdgeRef, Panel, Pattern, Stitch
 from d2gc.sim.export import glb_bytes, obj_text
 from d2gc.sim.maps import strain_per_triangle
 from d2gc.sim.mesh import mesh_pattern

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from d2gc.compiler.ir import Edge, Panel, Pattern
+from d2gc.pattern.ir import Edge, Panel, Pattern
 from d2gc.sim.layers import LAYER_GAP_CM, layer_shifts, overlapping_pairs, separate_layers
 from d2gc.sim.mesh import mesh_pattern
 
@@ -77,7 +77,7 @@ def test_corpus_levels_skirt_tiers_are_separated():
     spec = CORPUS / "random" / "dev_1108" / "specification.json"
     if not spec.exists():
         pytest.skip("corpus not available (needs ../shared)")
-    from d2gc.compiler.gcjson import read_pattern_file
+    from d2gc.pattern.gcjson import read_pattern_file
 
     pattern, _ = read_pattern_file(str(spec))
     separated = separate_layers(mesh_pattern(pattern, 4.0))

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import shapely
 
-from d2gc.compiler import geometry
-from d2gc.compiler.ir import Curvature, Edge, EdgeRef, Panel, Pattern, Stitch
+from d2gc.runtime import geometry
+from d2gc.pattern.ir import Curvature, Edge, EdgeRef, Panel, Pattern, Stitch
 from d2gc.sim.curves import dense_polyline
 from d2gc.sim.mesh import MeshingError, mesh_pattern, triangle_angles_deg
 

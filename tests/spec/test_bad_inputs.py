@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 
-from d2gc.codes import registry
+from d2gc.diagnostics.codes import registry
 
 CASES = Path(__file__).resolve().parents[1] / "cases" / "inputs"
 GOLDEN_SUFFIX = ".expected.json"

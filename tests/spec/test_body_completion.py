@@ -1,6 +1,6 @@
 """Bodies from a few measurements: `body: {height: 170, ...}` is completed from GarmentCode's mean bodies.
 
-The estimator (d2gc.spec.body_estimate) keeps every given value, estimates the rest within
+The estimator (d2gc.inputs.body_estimate) keeps every given value, estimates the rest within
 each measurement's plausible range and says which it estimated (``body-estimated``); a body
 without its height is refused (``body-missing-measurement``).
 """
@@ -15,10 +15,10 @@ import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from d2gc.spec.body import _CONSISTENCY, BY_NAME, MEAN_ALL, MEASUREMENTS, read_body
-from d2gc.spec.body_estimate import BODIES_DIR, SHAPE_PATH, bundled_bodies, complete
-from d2gc.spec.source import load_text
-from d2gc.spec.strategies import body_measurements
+from d2gc.inputs.body import _CONSISTENCY, BY_NAME, MEAN_ALL, MEASUREMENTS, read_body
+from d2gc.inputs.body_estimate import BODIES_DIR, SHAPE_PATH, bundled_bodies, complete
+from d2gc.inputs.source import load_text
+from d2gc.inputs.strategies import body_measurements
 from shared_data import shared_path
 
 SHARED_BODIES = shared_path("garmentcode", "bodies")

@@ -14,12 +14,12 @@ from pathlib import Path
 import pytest
 
 from d2gc.cli import run
-from d2gc.codes import registry
+from d2gc.diagnostics.codes import registry
 from d2gc.diagnostics import Diagnostic, Location, Severity, make
-from d2gc.render import format_text
-from d2gc.spec.documents import check_path, point_at_design
-from d2gc.spec.params import BY_PATH, PARAMS
-from d2gc.spec.values import check_param, unit_text
+from d2gc.diagnostics.render import format_text
+from d2gc.inputs.documents import check_path, point_at_design
+from d2gc.inputs.params import BY_PATH, PARAMS
+from d2gc.inputs.values import check_param, unit_text
 
 REPO = Path(__file__).resolve().parents[2]
 CASES = REPO / "tests" / "cases" / "inputs"
@@ -257,9 +257,9 @@ def test_a_program_error_that_names_parameters_only_in_its_message_gets_them(tmp
 
 
 def test_a_program_rejection_lists_its_parameters_under_params():
-    from d2gc.compiler.pipeline import compile_design
-    from d2gc.spec.body import default_body
-    from d2gc.spec.design import default_design
+    from d2gc.pipeline import compile_design
+    from d2gc.inputs.body import default_body
+    from d2gc.inputs.design import default_design
 
     design = default_design().with_values({"meta.upper": "Shirt", "meta.bottom": "Skirt2",
                                            "shirt.length": 3.5, "skirt.length": 0.95})

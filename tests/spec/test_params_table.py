@@ -16,10 +16,10 @@ from pathlib import Path
 import pytest
 import yaml
 
-from d2gc.spec.documents import check_document
-from d2gc.spec.params import BY_PATH, GROUP_PATHS, PARAMS, Kind
-from d2gc.spec.schema import design_schema
-from d2gc.spec.source import load_path
+from d2gc.inputs.documents import check_document
+from d2gc.inputs.params import BY_PATH, GROUP_PATHS, PARAMS, Kind
+from d2gc.inputs.schema import design_schema
+from d2gc.inputs.source import load_path
 from shared_data import shared_path
 
 SHARED = shared_path()
@@ -158,7 +158,7 @@ def test_whole_corpus_reads_cleanly(shared):
 
 
 def test_corpus_bodies_read_cleanly(shared):
-    from d2gc.spec.body import read_body
+    from d2gc.inputs.body import read_body
     bodies = sorted((SHARED / "garmentcode" / "bodies").glob("*.yaml"))
     bodies += random.Random(7).sample(sorted((SHARED / "corpus").glob("*/*/body.yaml")), 10)
     for path in bodies:

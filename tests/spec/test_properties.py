@@ -1,4 +1,4 @@
-"""Properties of reading designs and bodies, over the Hypothesis strategies of d2gc.spec.strategies.
+"""Properties of reading designs and bodies, over the Hypothesis strategies of d2gc.inputs.strategies.
 
 Valid designs validate without errors and survive a round trip through either format as
 YAML or JSON text; broken designs never crash, report only registered codes, and report an
@@ -16,13 +16,13 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from d2gc.codes import registry
-from d2gc.spec import strategies
-from d2gc.spec.body import MEASUREMENTS, read_body
-from d2gc.spec.design import Design
-from d2gc.spec.documents import check_document
-from d2gc.spec.params import PARAMS
-from d2gc.spec.source import load_text
+from d2gc.diagnostics.codes import registry
+from d2gc.inputs import strategies
+from d2gc.inputs.body import MEASUREMENTS, read_body
+from d2gc.inputs.design import Design
+from d2gc.inputs.documents import check_document
+from d2gc.inputs.params import PARAMS
+from d2gc.inputs.source import load_text
 
 FAST = settings(max_examples=40, deadline=None, database=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
@@ -168,7 +168,7 @@ def test_each_kind_of_mistake(mutation):
 @settings(max_examples=40, deadline=None, database=None)
 @given(st.binary(max_size=300) | st.text(max_size=300))
 def test_arbitrary_input_never_crashes(data):
-    from d2gc.spec.source import load_bytes
+    from d2gc.inputs.source import load_bytes
     raw = data if isinstance(data, bytes) else data.encode("utf-8")
     doc, problems = load_bytes(raw, "fuzz.yaml")
     if doc is not None:
@@ -178,7 +178,7 @@ def test_arbitrary_input_never_crashes(data):
 
 def test_importing_d2gc_does_not_need_hypothesis():
     code = ("import sys; sys.modules['hypothesis'] = None; "
-            "import d2gc.spec.strategies, d2gc.spec.documents, d2gc.cli; print('ok')")
+            "import d2gc.inputs.strategies, d2gc.inputs.documents, d2gc.cli; print('ok')")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert result.returncode == 0 and result.stdout.strip() == "ok", result.stderr
 

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from d2gc.space import CRASH, HANG, INFEASIBLE, OUTCOMES, VALID
+from d2gc.tools.space import CRASH, HANG, INFEASIBLE, OUTCOMES, VALID
 
 REPO = Path(__file__).resolve().parents[2]
 TUBE_PROGRAM = str(Path(__file__).resolve().parent / "fixtures" / "tube_library" / "garment.d2g")
@@ -27,8 +27,8 @@ def fuzz_parsers():
 
 
 def test_generated_designs_are_valid_and_reproducible(fuzz):
-    from d2gc.spec.params import BY_PATH
-    from d2gc.spec.values import check_param
+    from d2gc.inputs.params import BY_PATH
+    from d2gc.inputs.values import check_param
 
     first = fuzz.design_values(7, 123)
     assert first == fuzz.design_values(7, 123) and first != fuzz.design_values(7, 124)

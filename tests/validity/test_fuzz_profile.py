@@ -7,12 +7,12 @@ import random
 
 import pytest
 
-from d2gc.compiler import gcjson
-from d2gc.compiler.repair import attribute
-from d2gc.space import CRASH, HANG, INFEASIBLE, INVALID_AS_VALID, UNEXPLAINED, VALID, classify, compile_checked, \
+from d2gc.pattern import gcjson
+from d2gc.tools.repair import attribute
+from d2gc.tools.space import CRASH, HANG, INFEASIBLE, INVALID_AS_VALID, UNEXPLAINED, VALID, classify, compile_checked, \
     repair_mode
-from d2gc.spec.body import default_body
-from d2gc.spec.design import Design, default_design
+from d2gc.inputs.body import default_body
+from d2gc.inputs.design import Design, default_design
 
 
 

@@ -8,10 +8,10 @@ import jsonschema
 import pytest
 import yaml
 
-from d2gc.codes import registry
+from d2gc.diagnostics.codes import registry
 from d2gc.diagnostics import Diagnostic, Location, Severity
-from d2gc.lint import LintOptions, lint_paths
-from d2gc.lint_command import github_annotation, sarif_log
+from d2gc.tools.lint import LintOptions, lint_paths
+from d2gc.cli.lint_command import github_annotation, sarif_log
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -105,11 +105,11 @@ def test_clean_library_exits_0_and_sweeps_its_corners(cli, tube_library):
 
 
 def test_corner_sweep_covers_every_read_parameter(tube_library):
-    from d2gc.lint import _Sweep, _sweep_corners, LintResult
-    from d2gc.spec.body import default_body
-    from d2gc.spec.design import default_design
-    from d2gc.space import corner_values
-    from d2gc.spec.params import BY_PATH
+    from d2gc.tools.lint import _Sweep, _sweep_corners, LintResult
+    from d2gc.inputs.body import default_body
+    from d2gc.inputs.design import default_design
+    from d2gc.tools.space import corner_values
+    from d2gc.inputs.params import BY_PATH
 
     result = LintResult()
     sweep = _Sweep(tube_library / "garment.d2g", tube_library, default_body(), result)
@@ -250,7 +250,7 @@ def test_pre_commit_hooks_definition():
     hooks = yaml.safe_load((REPO / ".pre-commit-hooks.yaml").read_text(encoding="utf-8"))
     by_id = {h["id"]: h for h in hooks}
     assert set(by_id) == {"d2gc-validate", "d2gc-check", "d2gc-lint"}
-    from d2gc.commands import COMMANDS
+    from d2gc.cli.commands import COMMANDS
     names = {c.name for c in COMMANDS}
     for hook in hooks:
         assert {"id", "name", "entry", "language"} <= set(hook)

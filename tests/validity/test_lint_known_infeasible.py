@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from d2gc.lint import LintOptions, lint_paths
+from d2gc.tools.lint import LintOptions, lint_paths
 
 TWISTED_SHEET = '''panel sheet(name: text, width: length, height: length, twisted: bool = false) {
   let a = (0 cm, 0 cm)

@@ -19,7 +19,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from d2gc.compiler import library
+from d2gc.lang import modules as library
 
 REPO = Path(__file__).resolve().parents[2]
 LIBRARY = library.BUILTIN_LIBRARY

@@ -1,5 +1,5 @@
 """Errors that name no design parameter get the parameters involved and a nearby value that builds
-(d2gc.compiler.repair.attribute, wired into compile_checked and `d2gc compile`)."""
+(d2gc.tools.repair.attribute, wired into compile_checked and `d2gc compile`)."""
 
 from __future__ import annotations
 
@@ -8,14 +8,14 @@ from pathlib import Path
 
 import pytest
 
-from d2gc.compiler.pipeline import CompileResult
-from d2gc.compiler.repair import Read, Scope, attribute, grid_step, relevance_tiers
+from d2gc.pipeline import CompileResult
+from d2gc.tools.repair import Read, Scope, attribute, grid_step, relevance_tiers
 from d2gc.diagnostics import Location, make
-from d2gc.space import INFEASIBLE, UNEXPLAINED, classify, compile_checked
-from d2gc.spec.body import Body, default_body
-from d2gc.spec.design import default_design
-from d2gc.spec.params import BY_PATH
-from d2gc.spec.strategies import GARMENTCODE_BODIES
+from d2gc.tools.space import INFEASIBLE, UNEXPLAINED, classify, compile_checked
+from d2gc.inputs.body import Body, default_body
+from d2gc.inputs.design import default_design
+from d2gc.inputs.params import BY_PATH
+from d2gc.inputs.strategies import GARMENTCODE_BODIES
 
 REGRESSIONS = Path(__file__).resolve().parent / "regressions"
 DEEP_NECKLINE = {"meta.upper": "FittedShirt", "collar.fc_depth": 2.0}
@@ -81,7 +81,7 @@ def test_fitted_shirt_with_a_deep_armhole_on_mean_female_names_the_armhole_depth
 
 
 def test_the_regression_designs_that_failed_unexplained_now_name_their_parameters():
-    from d2gc.spec.documents import check_path
+    from d2gc.inputs.documents import check_path
 
     checked = check_path(str(REGRESSIONS / "skirt2-at-its-extremes.yaml"))
     body = checked.body or default_body()
@@ -177,8 +177,8 @@ def test_compile_command_reports_the_repair_and_no_repair_switches_it_off(cli, t
 def test_reads_are_placed_by_the_evaluators_declaration_stack():
     # ReadRecorder is handed the evaluator's stack of declarations (attach_evaluator), not the
     # Python call stack: every read knows the declarations it happened in, outermost first
-    from d2gc.compiler.pipeline import compile_design
-    from d2gc.compiler.repair import ReadRecorder
+    from d2gc.pipeline import compile_design
+    from d2gc.tools.repair import ReadRecorder
 
     recorder = ReadRecorder.of(default_design().with_values({"meta.upper": "FittedShirt"}))
     result = compile_design(recorder, default_body())

@@ -1,13 +1,13 @@
-"""The pair search (d2gc.compiler.repair): when no single parameter's change repairs a design,
+"""The pair search (d2gc.tools.repair): when no single parameter's change repairs a design,
 a pair of the most relevant parameters may; both values are suggested, and they build."""
 
 from __future__ import annotations
 
-from d2gc.compiler.pipeline import CompileResult
-from d2gc.compiler.repair import PAIR_COMPILES, Budget, Search, attribute, pair_pool
+from d2gc.pipeline import CompileResult
+from d2gc.tools.repair import PAIR_COMPILES, Budget, Search, attribute, pair_pool
 from d2gc.diagnostics import Location, make
-from d2gc.spec.body import default_body
-from d2gc.spec.design import default_design
+from d2gc.inputs.body import default_body
+from d2gc.inputs.design import default_design
 
 READS = ["collar.width", "collar.fc_depth", "skirt.length", "shirt.length"]
 
@@ -110,8 +110,8 @@ def test_the_pool_puts_the_smallest_set_that_repaired_as_a_whole_first():
 def test_the_library_design_only_a_pair_repairs_gets_both_values_and_they_build():
     from pathlib import Path
 
-    from d2gc.space import INFEASIBLE, classify, compile_checked
-    from d2gc.spec.documents import check_path
+    from d2gc.tools.space import INFEASIBLE, classify, compile_checked
+    from d2gc.inputs.documents import check_path
 
     checked = check_path(str(Path(__file__).resolve().parent / "regressions" / "turtle-collar-deep-back-pair.yaml"))
     design, body = checked.design, default_body()

@@ -31,12 +31,12 @@ import pytest
 import yaml
 from hypothesis import HealthCheck, Phase, given, settings
 
-from d2gc.codes import registry
-from d2gc.compiler import gcjson
-from d2gc.space import INFEASIBLE, UNEXPLAINED, VALID, classify, compile_checked
-from d2gc.spec.design import Design, read_design
-from d2gc.spec.source import load_text
-from d2gc.spec.strategies import bodies, design_values
+from d2gc.diagnostics.codes import registry
+from d2gc.pattern import gcjson
+from d2gc.tools.space import INFEASIBLE, UNEXPLAINED, VALID, classify, compile_checked
+from d2gc.inputs.design import Design, read_design
+from d2gc.inputs.source import load_text
+from d2gc.inputs.strategies import bodies, design_values
 
 REGRESSIONS = Path(__file__).resolve().parent / "regressions"
 # D2GC_VALIDITY_PROGRAM runs the properties on another library's entry program
@@ -60,7 +60,7 @@ SMALL = settings.get_profile("validity-default-small")
 SLOW = settings.get_profile("validity-slow")
 
 # Errors of the geometry and of validation (geometry-error, pattern-self-intersection ...) carry
-# panels and edges; the repair search (d2gc/compiler/repair.py) adds the design parameters
+# panels and edges; the repair search (d2gc/tools/repair.py) adds the design parameters
 # involved and, where one exists, the nearest value that builds.
 
 
@@ -138,8 +138,8 @@ def check_named(design: Design, body) -> None:
 def checked_library() -> None:
     """Fail at once when the library does not pass its static checks: every design would
     fail alike, and shrinking one would say nothing about the design space."""
-    from d2gc.compiler import library
-    from d2gc.compiler.pipeline import check_programs
+    from d2gc.lang import modules as library
+    from d2gc.pipeline import check_programs
 
     entry = PROGRAM or library.BUILTIN_LIBRARY / library.ENTRY_FILE
     errors = [f"{d.location.short()}: [{d.code}] {d.message}" for d in check_programs([entry]) if d.is_error]
@@ -248,8 +248,8 @@ def _gap(path: Path) -> str | None:
 
 
 def _replayed(path: Path):
-    from d2gc.spec.body import default_body
-    from d2gc.spec.documents import check_path
+    from d2gc.inputs.body import default_body
+    from d2gc.inputs.documents import check_path
 
     checked = check_path(str(path))
     # its values read cleanly; design-empty (an error of the design rules, which compile_checked

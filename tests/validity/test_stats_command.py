@@ -5,9 +5,9 @@ import math
 
 import pytest
 
-from d2gc.compiler import gcjson
-from d2gc.compiler.ir import Edge, EdgeRef, Panel, Pattern, Stitch
-from d2gc.stats import Sample, group_stats
+from d2gc.pattern import gcjson
+from d2gc.pattern.ir import Edge, EdgeRef, Panel, Pattern, Stitch
+from d2gc.tools.stats import Sample, group_stats
 
 
 def _square(name: str, size: float, corners: int = 4) -> Panel:

@@ -1,0 +1,247 @@
+"""The command line: a thin layer over the pure core.
+
+``run(argv, stdout, stderr, stdin=None) -> int`` takes its streams as arguments, so tests call
+it directly (``stdin`` defaults to the process's). Exit codes (documented in README.md and
+``d2gc --help``):
+
+  0  success (warnings may have been reported)
+  1  the input has errors (diagnostics were printed)
+  2  usage error, or a file could not be read or written
+  3  internal error: a bug in d2gc (please report it); set D2GC_DEBUG=1 for the traceback
+  141  standard output was closed by its reader (``d2gc ... | head``), as for SIGPIPE
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import secrets
+import stat
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import IO, Callable, Sequence, TextIO
+
+from d2gc import __version__
+
+EXIT_OK, EXIT_ERRORS, EXIT_USAGE, EXIT_INTERNAL = 0, 1, 2, 3
+EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE, what a shell reports for a writer whose reader closed
+
+EPILOG = """exit codes: 0 success (warnings allowed), 1 errors in the input, 2 usage or I/O error,
+3 internal error (a bug; D2GC_DEBUG=1 shows the traceback)"""
+
+#: the argument that names standard input instead of a file
+STDIN_ARG = "-"
+#: how a document read from standard input is named in diagnostics
+STDIN_NAME = "<stdin>"
+
+
+class UsageError(Exception):
+    """A command line that cannot be carried out (bad arguments, unwritable output).
+
+    ``usage`` is the usage line of the (sub)command whose arguments were wrong, when known.
+    """
+
+    def __init__(self, message: str, usage: str | None = None):
+        super().__init__(message)
+        self.usage = usage
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports through exceptions and prints to the given stream, not sys.stdout."""
+
+    def __init__(self, *args, out: TextIO | None = None, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._out = out
+
+    def _print_message(self, message: str, file=None) -> None:
+        if message:
+            (self._out or sys.stdout).write(message)
+
+    def error(self, message: str):  # noqa: D401 - argparse's name
+        raise UsageError(f"{self.prog}: {message}", usage=self.format_usage())
+
+    def exit(self, status: int = 0, message: str | None = None):
+        raise _ParserExit(status, message)
+
+
+class _ParserExit(Exception):
+    def __init__(self, status: int, message: str | None):
+        self.status, self.message = status, message
+
+
+@dataclass(frozen=True)
+class Streams:
+    stdout: TextIO
+    stderr: TextIO
+    stdin: IO | None = None
+
+    def read_stdin(self, limit: int) -> bytes:
+        """At most ``limit`` bytes of standard input (a text stream's characters as UTF-8)."""
+        if self.stdin is None:
+            raise UsageError("standard input is not available")
+        source = getattr(self.stdin, "buffer", self.stdin)
+        data = source.read(limit)
+        return data.encode("utf-8") if isinstance(data, str) else data
+
+
+Handler = Callable[[argparse.Namespace, Streams], int]
+
+
+@dataclass(frozen=True)
+class Command:
+    name: str
+    help: str
+    configure: Callable[[argparse.ArgumentParser], None]
+    handler: Handler
+
+
+def stdin_once(args: Sequence[str]) -> None:
+    """Standard input can be read once: refuse a command line that names it twice."""
+    if sum(1 for a in args if a == STDIN_ARG) > 1:
+        raise UsageError(f"{STDIN_ARG!r} (standard input) may be given only once")
+
+
+def check_input(name: str, streams: Streams, default_body=None):
+    """The checked document of a file, or of standard input when ``name`` is ``-``
+    (:func:`d2gc.inputs.documents.check_path`, with the same size limit)."""
+    from d2gc.inputs.documents import check_bytes, check_path
+    from d2gc.inputs.source import MAX_BYTES
+
+    if name != STDIN_ARG:
+        return check_path(name, default_body)
+    return check_bytes(streams.read_stdin(MAX_BYTES + 1), STDIN_NAME, default_body)
+
+
+def write_atomic(path: Path, data: bytes, *, protect: Sequence[Path] = ()) -> None:
+    """Write via a temporary file and rename, so a failure never leaves a half-written file.
+
+    ``protect`` lists input files that must never be overwritten. The file gets the mode a
+    plain ``open(path, "w")`` would give it: an existing file's own, else 0666 less the umask.
+    An operating-system failure is an I/O error (exit code 2), reported with the path.
+    """
+    target = path.resolve()
+    for p in protect:
+        if p.exists() and target == p.resolve():
+            raise UsageError(f"refusing to overwrite the input file {p}")
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        _replace_with(target, data)
+    except OSError as exc:
+        raise UsageError(f"cannot write {path}: {exc.strerror or exc}") from exc
+
+
+def _replace_with(target: Path, data: bytes) -> None:
+    existing = _mode_of(target)
+    fd, tmp = _create_temporary(target)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            if existing is not None:
+                os.fchmod(f.fileno(), existing)
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, target)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+def _mode_of(path: Path) -> int | None:
+    try:
+        return stat.S_IMODE(path.stat().st_mode)
+    except OSError:
+        return None
+
+
+def _create_temporary(target: Path) -> tuple[int, Path]:
+    # os.open with 0o666 lets the kernel apply the umask, as open() does (mkstemp forces 0600).
+    while True:
+        tmp = target.parent / f".{target.name}.{secrets.token_hex(4)}.tmp"
+        try:
+            return os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666), tmp
+        except FileExistsError:
+            continue
+
+
+def _commands() -> tuple[Command, ...]:
+    from d2gc.cli.commands import COMMANDS
+    return COMMANDS
+
+
+def build_parser(out: TextIO | None = None) -> argparse.ArgumentParser:
+    parser = _Parser(prog="d2gc", description="Design concepts to sewing patterns, checked.",
+                     epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter, out=out)
+    parser.add_argument("--version", action="version", version=f"d2gc {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for command in _commands():
+        p = sub.add_parser(command.name, help=command.help, description=command.help, epilog=EPILOG,
+                           formatter_class=argparse.RawDescriptionHelpFormatter, out=out)
+        command.configure(p)
+        p.set_defaults(_handler=command.handler, _parser=p)
+    return parser
+
+
+def _parse(parser: argparse.ArgumentParser, argv: list[str]) -> argparse.Namespace:
+    # argparse reports a subcommand's leftover arguments from the top-level parser, with the
+    # top-level usage; they are the subcommand's mistake, so its usage is the one to show.
+    args, extras = parser.parse_known_args(argv)
+    if extras:
+        own = getattr(args, "_parser", parser)
+        own.error(f"unrecognized arguments: {' '.join(extras)}")
+    return args
+
+
+def run(argv: Sequence[str], stdout: TextIO, stderr: TextIO, stdin: IO | None = None) -> int:
+    streams = Streams(stdout, stderr, sys.stdin if stdin is None else stdin)
+    parser = build_parser(stdout)
+    try:
+        args = _parse(parser, list(argv))
+    except UsageError as exc:
+        stderr.write(f"{exc.usage or parser.format_usage()}{exc}\n")
+        return EXIT_USAGE
+    except _ParserExit as exc:  # --help / --version
+        if exc.message:
+            stdout.write(exc.message)
+        return exc.status
+    handler = getattr(args, "_handler", None)
+    if handler is None:
+        stdout.write(parser.format_help())
+        return EXIT_USAGE
+    return _run_handler(handler, args, streams)
+
+
+def _run_handler(handler: Handler, args: argparse.Namespace, streams: Streams) -> int:
+    try:
+        return handler(args, streams)
+    except UsageError as exc:
+        streams.stderr.write(f"d2gc: {exc}\n")
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        streams.stderr.write("d2gc: interrupted\n")
+        return 130
+    except BrokenPipeError:  # the reader went away (`d2gc ... | head`): stop quietly, as SIGPIPE would
+        return EXIT_BROKEN_PIPE
+    except Exception as exc:  # a bug in d2gc, not bad input: say so instead of a traceback
+        if os.environ.get("D2GC_DEBUG"):
+            raise
+        streams.stderr.write(f"d2gc: internal error: {type(exc).__name__}: {exc}\n"
+                             "This is a bug in d2gc; rerun with D2GC_DEBUG=1 for the traceback.\n")
+        return EXIT_INTERNAL
+
+
+def main() -> None:
+    # The argparse help formatter and printers use sys.argv[0]; the streams are the process's.
+    code = run(sys.argv[1:], sys.stdout, sys.stderr)
+    try:
+        sys.stdout.flush()
+    except BrokenPipeError:
+        code = EXIT_BROKEN_PIPE
+    if code == EXIT_BROKEN_PIPE:
+        # what is still buffered cannot reach the closed pipe; flushing it again at exit would fail
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    sys.exit(code)
+
+
+if __name__ == "__main__":
+    main()

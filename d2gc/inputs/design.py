@@ -1,0 +1,179 @@
+"""Designs: reading GarmentCode's and the plain format, the effective full design, writing both.
+
+A design document has a top-level ``design:`` mapping. Inside it every parameter may be
+written in either of two ways, and the two may be mixed:
+  * GarmentCode's leaf ``{v: VALUE, range: [...], type: ..., default_prob: ...}``;
+  * a plain value ``name: VALUE``.
+Omitted parameters take their default from the parameter table, always (never sampled).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any, Iterator, Mapping
+
+from d2gc.diagnostics import Diagnostic, Location, make
+from d2gc.inputs.params import BY_PATH, GROUP_PATHS, PARAMS, Param, Value, defaults
+from d2gc.inputs.source import Document, pointer_join
+from d2gc.inputs.values import check_param, describe, suggest
+
+GC_LEAF_KEYS = frozenset({"v", "range", "type", "default_prob"})
+DESIGN_TOP_KEYS = frozenset({"design", "body"})
+
+
+@dataclass(frozen=True)
+class Design:
+    """A complete design: all 122 values, which of them were given, and where each one is."""
+
+    values: Mapping[str, Value]
+    given: frozenset[str] = frozenset()
+    pointers: Mapping[str, str] = field(default_factory=dict)
+    source_format: str = "plain"
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "values", MappingProxyType(dict(self.values)))
+        object.__setattr__(self, "pointers", MappingProxyType(dict(self.pointers)))
+
+    def __getitem__(self, path: str) -> Value:
+        return self.values[path]
+
+    def pointer(self, path: str) -> str:
+        """JSON pointer of the parameter's value in the source document (or where it would be)."""
+        return self.pointers.get(path) or "/design/" + path.replace(".", "/")
+
+    def with_values(self, changes: Mapping[str, Value]) -> "Design":
+        """A copy with some values (by dotted path) changed and marked as given."""
+        unknown = set(changes) - set(self.values)
+        if unknown:
+            raise KeyError(f"not design parameters: {sorted(unknown)}")
+        return Design({**self.values, **changes}, self.given | set(changes), self.pointers, self.source_format)
+
+    def to_plain(self, *, sparse: bool = False) -> dict:
+        """The plain format: ``{"design": {group: {name: value}}}`` (only non-defaults if sparse)."""
+        leaves = {p.path: self.values[p.path] for p in PARAMS
+                  if not sparse or self.values[p.path] != p.default}
+        return {"design": nest(leaves)}
+
+    def model(self):
+        """The typed pydantic model of this design (see d2gc.inputs.models)."""
+        from d2gc.inputs.models import to_model  # pydantic is only imported when models are asked for
+        return to_model(self.to_plain()["design"])
+
+    def to_gc(self) -> dict:
+        """GarmentCode's format: every parameter as a ``{v, range, type, default_prob}`` leaf."""
+        return {"design": nest({p.path: gc_leaf(p, self.values[p.path]) for p in PARAMS})}
+
+
+def gc_leaf(param: Param, value: Value) -> dict[str, Any]:
+    leaf: dict[str, Any] = {"v": value, "range": list(param.gc_range), "type": param.kind.value}
+    if param.default_prob is not None:
+        leaf["default_prob"] = param.default_prob
+    return leaf
+
+
+def nest(flat: Mapping[str, Any]) -> dict:
+    """``{"a.b.c": 1}`` -> ``{"a": {"b": {"c": 1}}}``, keeping the order of ``flat``."""
+    out: dict = {}
+    for path, value in flat.items():
+        *groups, leaf = path.split(".")
+        node = out
+        for g in groups:
+            node = node.setdefault(g, {})
+        node[leaf] = value
+    return out
+
+
+def default_design() -> Design:
+    return Design(defaults())
+
+
+@dataclass
+class _Reader:
+    doc: Document
+    values: dict[str, Value] = field(default_factory=defaults)
+    given: set[str] = field(default_factory=set)
+    pointers: dict[str, str] = field(default_factory=dict)
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+    gc_leaves: int = 0
+
+    def loc(self, pointer: str, *, key: bool = False) -> Location:
+        return self.doc.location(pointer, key=key)
+
+    def walk(self, node: Any, prefix: str, pointer: str) -> None:
+        if not isinstance(node, dict):
+            self.diagnostics.append(make(
+                "expected-mapping", f"{prefix.rstrip('.') or 'design'} should be a mapping, got {describe(node)}",
+                self.loc(pointer), value=describe(node)))
+            return
+        for key, value in node.items():
+            path, child = prefix + key, pointer_join(pointer, key)
+            if path in BY_PATH:
+                self.leaf(BY_PATH[path], value, child)
+            elif path in GROUP_PATHS:
+                self.walk(value, path + ".", child)
+            else:
+                self.unknown(path, child)
+
+    def leaf(self, param: Param, value: Any, pointer: str) -> None:
+        if isinstance(value, dict):
+            if "v" not in value or set(value) - GC_LEAF_KEYS:
+                extra = sorted(set(value) - GC_LEAF_KEYS)
+                self.diagnostics.append(make(
+                    "gc-leaf-malformed",
+                    f"{param.path} is a mapping without a `v` value" if "v" not in value
+                    else f"{param.path} has keys GarmentCode does not write: {', '.join(extra)}",
+                    self.loc(pointer, key=True), param=param.path, extra=extra))
+                if "v" not in value:
+                    return
+            self.gc_leaves += 1
+            value, pointer = value["v"], pointer + "/v"
+        checked, problems = check_param(param, value, self.loc(pointer))
+        self.diagnostics.extend(problems)
+        self.values[param.path] = checked
+        self.given.add(param.path)
+        self.pointers[param.path] = pointer
+
+    def unknown(self, path: str, pointer: str) -> None:
+        last = path.rsplit(".", 1)[-1]
+        same_name = [p for p in BY_PATH if p.rsplit(".", 1)[-1] == last and p != path]
+        candidates = list(BY_PATH) + sorted(GROUP_PATHS)
+        suggestions = list(dict.fromkeys(suggest(path, candidates) + same_name[:3]))[:4]
+        hint = f"did you mean {' or '.join(suggestions)}?" if suggestions else \
+            "see `d2gc schema design` for the 122 parameter names"
+        self.diagnostics.append(make(
+            "unknown-key", f"unknown design parameter {describe(path)}", self.loc(pointer, key=True),
+            hint=hint, key=path, suggestions=suggestions))
+
+
+def read_design(doc: Document) -> tuple[Design | None, list[Diagnostic]]:
+    """Read the ``design:`` section of a document into a complete Design, with every problem."""
+    data = doc.data
+    if not isinstance(data, dict) or "design" not in data:
+        return None, [make("document-kind-unknown", "expected a top-level `design:` key",
+                           Location(file=doc.path, line=1, column=1, pointer=""))]
+    reader = _Reader(doc)
+    for key in data:
+        if key not in DESIGN_TOP_KEYS:
+            reader.diagnostics.append(make(
+                "unknown-key", f"unknown top-level key {key!r}", doc.location(pointer_join("", key), key=True),
+                hint="a design file has `design:` (and optionally `body:`) at the top", key=key,
+                suggestions=suggest(key, DESIGN_TOP_KEYS)))
+    if data["design"] is None:
+        data_design: Any = {}
+    else:
+        data_design = data["design"]
+    reader.walk(data_design, "", "/design")
+    source_format = "garmentcode" if reader.gc_leaves and reader.gc_leaves == len(reader.given) else "plain"
+    design = Design(reader.values, frozenset(reader.given), reader.pointers, source_format)
+    return design, reader.diagnostics
+
+
+def iter_leaves(node: Any, prefix: str = "") -> Iterator[tuple[str, Any]]:
+    """Dotted paths and values of a nested plain mapping."""
+    for key, value in node.items():
+        path = prefix + key
+        if isinstance(value, dict) and path not in BY_PATH:
+            yield from iter_leaves(value, path + ".")
+        else:
+            yield path, value

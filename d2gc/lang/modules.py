@@ -1,0 +1,161 @@
+"""Finding and loading garment program files, with imports confined to the library roots.
+
+The roots are the folder of an explicitly named entry program, the folders given with
+``--library``, and the built-in library (``d2gc/library``, package data), searched in that order. ``import "bands.d2g" as
+bands`` names a file relative to a root; absolute paths, ``..`` components and links that
+resolve outside every root are refused (``import-outside-library``), so a program can never
+read an arbitrary file. Parsed files are cached per process by path, size and mtime, so the
+built-in library is parsed once; a whole clean load (entry + imports) is cached too, and reused
+while one ``os.stat`` per file and per import lookup shows nothing changed (no pathlib work,
+no parsing), so a compile of the built-in library costs a few dozen system calls.
+"""
+
+from __future__ import annotations
+
+import difflib
+import os
+from dataclasses import dataclass, field
+from pathlib import Path, PurePosixPath
+
+from d2gc.runtime.evaluate import Module
+from d2gc.diagnostics import Diagnostic, Location, make
+from d2gc.lang import ast
+from d2gc.lang.parse import parse_program
+
+BUILTIN_LIBRARY = Path(__file__).resolve().parent.parent / "library"
+ENTRY_FILE = "garment.d2g"
+MAX_FILE_BYTES = 1_000_000
+
+_PARSED: dict[tuple[str, int, int], tuple[ast.Program | None, tuple[Diagnostic, ...]]] = {}
+
+
+def parse_file(path: Path, display: str) -> tuple[ast.Program | None, list[Diagnostic]]:
+    try:
+        stat = path.stat()
+    except OSError:
+        return None, [make("file-not-found", f"no such program file: {display}", Location(file=display))]
+    key = (str(path), stat.st_size, stat.st_mtime_ns)
+    if key not in _PARSED:
+        if stat.st_size > MAX_FILE_BYTES:
+            result = (None, (make("file-too-large", f"{display} has {stat.st_size} bytes",
+                                  Location(file=display), max=MAX_FILE_BYTES),))
+        else:
+            try:
+                text = path.read_bytes().decode("utf-8")
+            except (OSError, UnicodeDecodeError):
+                result = (None, (make("file-not-text", f"{display} is not UTF-8 text", Location(file=display)),))
+            else:
+                program, problems = parse_program(text, display)
+                result = (program, tuple(problems))
+        _PARSED[key] = result
+    program, problems = _PARSED[key]
+    return program, list(problems)
+
+
+@dataclass
+class LoadedProgram:
+    """An entry module with every module it imports (transitively), keyed by display name."""
+
+    entry: Module | None
+    modules: dict[str, Module] = field(default_factory=dict)
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+
+
+def library_roots(library_dirs=(), entry: Path | None = None) -> tuple[Path, ...]:
+    """Where imports are looked up, first match wins: the entry program's folder, then the
+    --library folders in order, then the built-in library (so local files can replace it)."""
+    roots = [entry.resolve().parent] if entry is not None else []
+    roots += [Path(d).resolve() for d in library_dirs] + [BUILTIN_LIBRARY]
+    return tuple(dict.fromkeys(roots))
+
+
+def display_name(path: Path, roots: tuple[Path, ...]) -> str:
+    for root in roots:
+        if path.is_relative_to(root):
+            return str(path.relative_to(root)) if root != BUILTIN_LIBRARY else "library/" + \
+                str(path.relative_to(root))
+    return str(path)
+
+
+def resolve_import(spec: str, roots: tuple[Path, ...], location: Location, probes: list[str] | None = None
+                   ) -> tuple[Path | None, Diagnostic | None]:
+    """The file an import names (first root that has it), or the diagnostic why there is none.
+    ``probes`` collects every path looked at, for the load cache."""
+    pure = PurePosixPath(spec)
+    if pure.is_absolute() or ".." in pure.parts or spec.startswith(("~", "\\")) or ":" in spec:
+        return None, make("import-outside-library", f"import {spec!r} leaves the library", location,
+                          path=spec, roots=[str(r) for r in roots])
+    for root in roots:
+        if probes is not None:
+            probes.append(str(root / pure))
+        candidate = (root / pure).resolve()
+        if not candidate.is_relative_to(root):
+            return None, make("import-outside-library", f"import {spec!r} leads outside the library "
+                              "(through a link)", location, path=spec)
+        if candidate.is_file():
+            return candidate, None
+    known = sorted({str(p.relative_to(r)) for r in roots if r.is_dir() for p in r.rglob("*.d2g")})
+    close = difflib.get_close_matches(spec, known, n=3, cutoff=0.5)
+    return None, make("import-not-found", f"no library file {spec!r}", location, path=spec, suggestions=close,
+                      hint=f"did you mean {' or '.join(close)}?" if close else None)
+
+
+#: clean loads by (entry, roots): (the stat signature of every path looked at, the result)
+_LOADED: dict[tuple, tuple[tuple, "LoadedProgram"]] = {}
+
+
+def _signature(path: str):
+    """What must stay the same for a cached load to hold: existence, inode, size, mtime.
+    ``os.stat`` follows links, so a link moved to another file changes the inode."""
+    try:
+        st = os.stat(path)
+    except OSError:
+        return None
+    return (st.st_ino, st.st_size, st.st_mtime_ns)
+
+
+def load(entry: Path, roots: tuple[Path, ...]) -> LoadedProgram:
+    """Parse the entry file and everything it imports; report every problem found.
+    A load without problems is reused while no file it read or looked for changed."""
+    key = (str(entry), roots)
+    cached = _LOADED.get(key)
+    if cached is not None and all(_signature(path) == sig for path, sig in cached[0]):
+        return cached[1]
+    probes: list[str] = [str(entry)]
+    result = LoadedProgram(entry=None)
+    result.entry = _load(entry.resolve(), roots, result, stack=(), probes=probes)
+    if result.diagnostics or result.entry is None:
+        _LOADED.pop(key, None)
+    else:
+        if len(_LOADED) > 64:
+            _LOADED.clear()
+        _LOADED[key] = (tuple((path, _signature(path)) for path in dict.fromkeys(probes)), result)
+    return result
+
+
+def _load(path: Path, roots, result: LoadedProgram, stack: tuple[str, ...], probes: list[str]) -> Module | None:
+    name = display_name(path, roots)
+    if name in result.modules:
+        return result.modules[name]
+    probes.append(str(path))
+    program, problems = parse_file(path, name)
+    result.diagnostics.extend(problems)
+    if program is None:
+        return None
+    module = Module(program, name)
+    result.modules[name] = module
+    for imp in program.imports():
+        location = imp.span.location(name)
+        target, problem = resolve_import(imp.path, roots, location, probes)
+        if problem is not None:
+            result.diagnostics.append(problem)
+            continue
+        target_name = display_name(target, roots)
+        if target_name in stack or target_name == name:
+            result.diagnostics.append(make("import-cycle", f"{name} imports {target_name}, which imports it back",
+                                           location, cycle=list(stack) + [name, target_name]))
+            continue
+        imported = _load(target, roots, result, stack + (name,), probes)
+        if imported is not None:
+            module.imports[imp.alias] = imported
+    return module

@@ -1,0 +1,577 @@
+"""GarmentCode specification JSON <-> pattern IR.
+
+Writing reproduces what GarmentCode v2's ``serialize()`` writes
+(bottoms.md §10.1, §10.2, §10.4): the same key order, 2-space indentation, ``json.dump``'s number
+printing (``repr`` of floats), circle flags as 0/1 and a ``panel_order`` computed by
+GarmentCode's rule. Panels and stitches are written in IR order, so the same IR always
+gives the same bytes.
+
+Reading accepts every file GarmentCode writes (integers where floats are expected, with
+or without ``panel_order``) and turns every malformed input into diagnostics with a JSON
+pointer and a line/column; it never raises. Each panel, edge and stitch read from a file
+carries its JSON location as ``provenance``, so validation points into the file.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+from pathlib import PurePath
+from typing import Any, Callable
+
+from d2gc.runtime import geometry
+from d2gc.pattern.ir import Curvature, Edge, EdgeRef, Panel, Pattern, Stitch
+from d2gc.diagnostics import Diagnostic, Location, has_errors, make
+from d2gc.inputs.source import Document, load_text, pointer_join
+
+PROPERTIES = {
+    "curvature_coords": "relative",
+    "normalize_panel_translation": False,
+    "normalized_edge_loops": True,
+    "units_in_meter": 100,
+}
+
+# The top-level key d2gc adds to a pattern written despite failed validation. GarmentCode's
+# loader reads only `pattern`, `parameters`, `parameter_order` and `properties`.
+MARKER_KEY = "d2gc"
+
+PANEL_ORDER_TOLERANCE_CM = 10.0
+
+
+# ----------------------------------------------------------------------------- writing
+
+
+def dumps(pattern: Pattern, *, marker: dict | None = None) -> str:
+    """The specification JSON text of ``pattern`` (no trailing newline, as json.dump)."""
+    spec = to_spec(pattern)
+    if marker is not None:
+        spec[MARKER_KEY] = marker
+    return dumps_indented(spec)
+
+
+# json.dumps(..., indent=2) runs json's pure-Python encoder (the C one cannot indent); this
+# writes the same bytes from the same kinds of data (dicts with str keys, lists and tuples,
+# str, int, float, bool, None) with one list of pieces and no generators, several times faster.
+_ENCODE_STRING = json.encoder.encode_basestring_ascii
+
+
+def dumps_indented(value: Any) -> str:
+    """``json.dumps(value, indent=2)``, byte for byte, for plain JSON data."""
+    out: list[str] = []
+    _write(value, out, "\n")
+    return "".join(out)
+
+
+def _write(value: Any, out: list[str], newline: str) -> None:
+    if isinstance(value, str):
+        out.append(_ENCODE_STRING(value))
+    elif value is None:
+        out.append("null")
+    elif value is True:
+        out.append("true")
+    elif value is False:
+        out.append("false")
+    elif isinstance(value, int):
+        out.append(int.__repr__(value))
+    elif isinstance(value, float):
+        out.append(_float_text(value))
+    elif isinstance(value, (list, tuple)):
+        if not value:
+            out.append("[]")
+            return
+        inner = newline + "  "
+        if all(type(item) is float for item in value):  # vertices, translations: one piece
+            out.append("[" + inner + ("," + inner).join(map(_float_text, value)) + newline + "]")
+            return
+        out.append("[" + inner)
+        for k, item in enumerate(value):
+            if k:
+                out.append("," + inner)
+            _write(item, out, inner)
+        out.append(newline + "]")
+    elif isinstance(value, dict):
+        if not value:
+            out.append("{}")
+            return
+        inner = newline + "  "
+        out.append("{" + inner)
+        for k, (key, item) in enumerate(value.items()):
+            if k:
+                out.append("," + inner)
+            out.append(_ENCODE_STRING(key if isinstance(key, str) else _key_text(key)) + ": ")
+            _write(item, out, inner)
+        out.append(newline + "}")
+    else:
+        raise TypeError(f"Object of type {value.__class__.__name__} is not JSON serializable")
+
+
+def _float_text(x: float) -> str:
+    if x != x:
+        return "NaN"
+    if x == math.inf:
+        return "Infinity"
+    if x == -math.inf:
+        return "-Infinity"
+    return float.__repr__(x)
+
+
+def _key_text(key: Any) -> str:
+    """json's conversion of a non-string dict key."""
+    if isinstance(key, float):
+        return _float_text(key)
+    if key is True:
+        return "true"
+    if key is False:
+        return "false"
+    if key is None:
+        return "null"
+    if isinstance(key, int):
+        return int.__repr__(key)
+    raise TypeError(f"keys must be str, int, float, bool or None, not {key.__class__.__name__}")
+
+
+def to_spec(pattern: Pattern) -> dict[str, Any]:
+    """The specification as plain data, keys in GarmentCode's order."""
+    return {
+        "pattern": {
+            "panels": {p.name: _panel_spec(p) for p in pattern.panels},
+            "stitches": [_stitch_spec(s) for s in pattern.stitches],
+            "panel_order": panel_order(pattern),
+        },
+        "parameters": {},
+        "parameter_order": [],
+        "properties": dict(PROPERTIES),
+    }
+
+
+def _panel_spec(panel: Panel) -> dict[str, Any]:
+    spec: dict[str, Any] = {
+        "translation": [float(v) for v in panel.translation],
+        "rotation": [float(v) for v in _canonical_rotation(panel.rotation)],
+        "vertices": [[float(x), float(y)] for x, y in panel.vertices],
+        "edges": [_edge_spec(e) for e in panel.edges],
+    }
+    if panel.label:
+        spec["label"] = panel.label
+    return spec
+
+
+def _edge_spec(edge: Edge) -> dict[str, Any]:
+    spec: dict[str, Any] = {"endpoints": [int(edge.start), int(edge.end)]}
+    if edge.label:
+        spec["label"] = edge.label
+    if edge.curvature is not None:
+        spec["curvature"] = _curvature_spec(edge.curvature)
+    return spec
+
+
+def _curvature_spec(curvature: Curvature) -> dict[str, Any]:
+    if curvature.kind == "circle":
+        radius, large_arc, right = curvature.params
+        params: list = [float(radius), int(bool(large_arc)), int(bool(right))]
+    else:
+        params = [[float(u), float(w)] for u, w in curvature.params]
+    return {"type": curvature.kind, "params": params}
+
+
+def _stitch_spec(stitch: Stitch) -> list:
+    sides: list = [{"panel": r.panel, "edge": int(r.edge)} for r in (stitch.a, stitch.b)]
+    if stitch.right_wrong:
+        sides.append("right_wrong")
+    return sides
+
+
+def rotation_in_range(rotation: tuple[float, float, float]) -> bool:
+    a, b, c = rotation
+    return all(math.isfinite(v) for v in rotation) and abs(a) <= 180 and abs(b) <= 90 and abs(c) <= 180
+
+
+def _canonical_rotation(rotation: tuple[float, float, float]) -> tuple[float, float, float]:
+    # GarmentCode's Euler ranges are part of the format (the schema checks them); an IR
+    # rotation outside them is rewritten as the same rotation matrix, anything in range is
+    # written exactly as stored so that round trips are the identity.
+    if rotation_in_range(rotation) or not all(math.isfinite(v) for v in rotation):
+        return rotation
+    return tuple(geometry.matrix_to_euler_xyz(geometry.euler_xyz_to_matrix(*rotation)))
+
+
+# ----------------------------------------------------------------------------- panel_order
+
+
+def panel_order(pattern: Pattern) -> list[str]:
+    """GarmentCode's ``define_panel_order`` (bottoms.md §10.4): fuzzy x, then y, then z of each panel's
+    highest bounding-box side midpoint, ties broken by name."""
+    location = {p.name: _universal_translation(p) for p in pattern.panels}
+    return _fuzzy_sort([p.name for p in pattern.panels], location, 0)
+
+
+def _fuzzy_sort(names: list[str], location: dict[str, tuple], dim: int) -> list[str]:
+    ordered = sorted((location[n][dim], n) for n in names)
+    values = [v for v, _ in ordered]
+    result = [n for _, n in ordered]
+    if dim == 2:
+        return result
+    start = 0
+    for end in range(1, len(values) + 1):
+        run_ends = end == len(values) or values[end] - values[start] >= PANEL_ORDER_TOLERANCE_CM
+        if run_ends:
+            if end - start > 1:
+                result[start:end] = _fuzzy_sort(result[start:end], location, dim + 1)
+            start = end
+    return result
+
+
+def _universal_translation(panel: Panel) -> tuple[float, float, float]:
+    if not panel.vertices:
+        return tuple(float(v) for v in panel.translation)
+    xs = [v[0] for v in panel.vertices]
+    ys = [v[1] for v in panel.vertices]
+    mid_x, mid_y = (max(xs) + min(xs)) / 2, (max(ys) + min(ys)) / 2
+    sides = ((mid_x, max(ys)), (mid_x, min(ys)), (max(xs), mid_y), (min(xs), mid_y))
+    rot = reader_rotation(panel.rotation)
+    points = [_to_world(rot, panel.translation, s) for s in sides]
+    best = max(range(len(points)), key=lambda i: (points[i][1], -i))  # first maximum
+    return points[best]
+
+
+def reader_rotation(rotation: tuple[float, float, float]):
+    """The rotation matrix GarmentCode's *readers* use for an Euler triple: Rz(c) Ry(b) Rx(a)
+    (bottoms.md §10.3 [bug]); panel_order is defined with it, so it is reproduced here."""
+    a, b, c = rotation
+    rz = geometry.euler_xyz_to_matrix(0.0, 0.0, c)
+    ry = geometry.euler_xyz_to_matrix(0.0, b, 0.0)
+    rx = geometry.euler_xyz_to_matrix(a, 0.0, 0.0)
+    return geometry.matmul3(geometry.matmul3(rz, ry), rx)
+
+
+def _to_world(rot, translation, point) -> tuple[float, float, float]:
+    x, y = point
+    return tuple(float(rot[i][0] * x + rot[i][1] * y + translation[i]) for i in range(3))
+
+
+# ----------------------------------------------------------------------------- reading
+
+_NON_FINITE_WORDS = {"NaN", "Infinity", "-Infinity"}
+_SPEC_SUFFIX = re.compile(r"_specification$")
+
+
+def read_pattern(text: str, path: str | None = None, *, name: str | None = None
+                 ) -> tuple[Pattern | None, list[Diagnostic]]:
+    """Parse specification JSON text into a Pattern; (None, diagnostics) when it has errors."""
+    doc, problems = load_text(text, path if path else "<pattern>.json")
+    if doc is None:
+        return None, [_drop_placeholder(d, path) for d in problems]
+    # The values come from the JSON parser itself (exact JSON numbers: the YAML-based loader
+    # reads some exponent forms such as 1e-05 as strings); the loader gives the spans.
+    data = json.loads(text, parse_constant=float)
+    doc = Document(path or None, doc.text, data, doc.value_spans, doc.key_spans)
+    reader = _Reader(doc)
+    pattern = reader.pattern(name or pattern_name_from_path(path))
+    diagnostics = [_drop_placeholder(d, path) for d in problems] + reader.diagnostics
+    if has_errors(diagnostics):
+        return None, diagnostics
+    return pattern, diagnostics
+
+
+def _drop_placeholder(diagnostic: Diagnostic, path: str | None) -> Diagnostic:
+    return diagnostic if path else diagnostic.with_file(None)
+
+
+def pattern_name_from_path(path: str | None) -> str:
+    """``out/skirt_specification.json`` -> ``skirt``; a corpus ``<case>/specification.json``
+    takes the folder's name."""
+    if not path:
+        return "pattern"
+    p = PurePath(path)
+    stem = _SPEC_SUFFIX.sub("", p.stem)
+    if stem in ("specification", "") and p.parent.name:
+        return p.parent.name
+    return stem or "pattern"
+
+
+def read_pattern_file(path: str | os.PathLike) -> tuple[Pattern | None, list[Diagnostic]]:
+    """Read a pattern file from disk (size and encoding checked by the safe loader)."""
+    from d2gc.inputs.source import _decode, read_bytes
+
+    path = os.fspath(path)  # the locations name the file as text
+    raw, problems = read_bytes(path)
+    if raw is None:
+        return None, problems
+    text, problems = _decode(raw, path)
+    if text is None:
+        return None, problems
+    return read_pattern(text, path)
+
+
+class _Reader:
+    """Walks the loaded document once, building IR nodes and collecting every problem."""
+
+    def __init__(self, doc: Document):
+        self.doc = doc
+        self.diagnostics: list[Diagnostic] = []
+
+    # -- reporting
+
+    def loc(self, pointer: str) -> Location:
+        return self.doc.location(pointer)
+
+    def report(self, code: str, message: str, pointer: str, **ctx: Any) -> None:
+        self.diagnostics.append(make(code, message, self.loc(pointer), **ctx))
+
+    def wrong(self, pointer: str, expected: str, value: Any) -> None:
+        if isinstance(value, str) and value in _NON_FINITE_WORDS:
+            self.report("pattern-not-finite", f"{value} is not a finite number", pointer, value=value)
+            return
+        self.report("pattern-wrong-type", f"expected {expected}, found {_describe(value)}",
+                    pointer, expected=expected, got=_describe(value))
+
+    # -- typed accessors: each returns None after reporting a problem
+
+    def obj(self, value: Any, pointer: str, what: str) -> dict | None:
+        if isinstance(value, dict):
+            return value
+        self.wrong(pointer, what, value)
+        return None
+
+    def field(self, obj: dict, key: str, pointer: str, parse: Callable[[Any, str], Any]) -> Any:
+        """``parse(obj[key], its pointer)``; a missing key is reported and gives None."""
+        if key not in obj:
+            self.report("pattern-missing-key", f"missing key {key!r}", pointer, key=key)
+            return None
+        return parse(obj[key], pointer_join(pointer, key))
+
+    def unknown_keys(self, obj: dict, allowed: tuple[str, ...], pointer: str) -> None:
+        for key in obj:
+            if key not in allowed:
+                self.report("pattern-unknown-key", f"unknown key {key!r} is ignored",
+                            pointer_join(pointer, key), key=key, allowed=list(allowed))
+
+    def number(self, value: Any, pointer: str) -> float | None:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            self.wrong(pointer, "a number", value)
+            return None
+        number = float(value)
+        if not math.isfinite(number):
+            self.report("pattern-not-finite", f"{value!r} is not a finite number", pointer, value=repr(value))
+            return None
+        return number
+
+    def index(self, value: Any, pointer: str) -> int | None:
+        whole_float = isinstance(value, float) and value.is_integer()
+        if isinstance(value, bool) or not (isinstance(value, int) or whole_float) or value < 0:
+            self.wrong(pointer, "a whole number >= 0", value)
+            return None
+        return int(value)
+
+    def vector(self, value: Any, pointer: str, size: int) -> tuple[float, ...] | None:
+        expected = f"a list of {size} numbers"
+        if not isinstance(value, list) or len(value) != size:
+            self.wrong(pointer, expected, value)
+            return None
+        items = [self.number(v, pointer_join(pointer, i)) for i, v in enumerate(value)]
+        return None if any(v is None for v in items) else tuple(items)
+
+    def label(self, obj: dict, pointer: str) -> str | None:
+        if "label" not in obj:
+            return None
+        value = obj["label"]
+        if not isinstance(value, str):
+            self.wrong(pointer_join(pointer, "label"), "a string", value)
+            return None
+        return value or None  # GarmentCode omits empty labels
+
+    def each(self, value: Any, pointer: str, what: str, build: Callable[[Any, str], Any]) -> list | None:
+        if not isinstance(value, list):
+            self.wrong(pointer, what, value)
+            return None
+        return [build(item, pointer_join(pointer, i)) for i, item in enumerate(value)]
+
+    # -- the document
+
+    def pattern(self, name: str) -> Pattern | None:
+        top = self.doc.data
+        if not isinstance(top, dict) or not isinstance(top.get("pattern"), dict):
+            found, pointer = _describe(top), ""
+            if isinstance(top, dict):
+                found = "no `pattern` key" if "pattern" not in top else f"`pattern` is {_describe(top['pattern'])}"
+                pointer = "/pattern" if "pattern" in top else ""
+            self.report("pattern-not-object", "not a GarmentCode pattern: expected an object with a "
+                        f"`pattern` object, found {found}", pointer, got=found)
+            return None
+        self.unknown_keys(top, ("pattern", "parameters", "parameter_order", "properties", MARKER_KEY), "")
+        self.properties(top)
+        self.marker(top)
+        body = top["pattern"]
+        self.unknown_keys(body, ("panels", "stitches", "panel_order"), "/pattern")
+        panels = self.field(body, "panels", "/pattern", self.panels)
+        stitches = self.field(body, "stitches", "/pattern",
+                              lambda v, p: self.each(v, p, "a list of stitches", self.stitch))
+        if panels is not None and "panel_order" in body:
+            self.check_panel_order(body["panel_order"], list(body["panels"]))
+        if panels is None or stitches is None or None in panels or None in stitches:
+            return None
+        return Pattern(name=name, panels=tuple(panels), stitches=tuple(stitches))
+
+    def properties(self, top: dict) -> None:
+        if "properties" not in top:
+            return
+        props = self.obj(top["properties"], "/properties", "an object")
+        for key, expected in (props or {}).items():
+            pointer = pointer_join("/properties", key)
+            if key not in PROPERTIES:
+                self.report("pattern-unknown-key", f"unknown property {key!r} is ignored", pointer, key=key)
+            elif key != "normalized_edge_loops" and (props[key] != PROPERTIES[key]
+                                                      or type(props[key]) is not type(PROPERTIES[key])):
+                self.report("pattern-properties-unsupported",
+                            f"property {key!r} is {props[key]!r}; d2gc reads only {PROPERTIES[key]!r}",
+                            pointer, key=key, value=props[key], expected=PROPERTIES[key])
+
+    def marker(self, top: dict) -> None:
+        marker = top.get(MARKER_KEY)
+        if isinstance(marker, dict) and marker.get("valid") is False:
+            self.report("pattern-marked-invalid", "the file says the pattern failed validation",
+                        pointer_join("", MARKER_KEY))
+
+    def check_panel_order(self, value: Any, names: list[str]) -> None:
+        if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+            self.wrong("/pattern/panel_order", "a list of panel names", value)
+            return
+        missing = sorted(set(names) - set(value))
+        extra = sorted(set(value) - set(names))
+        if missing or extra or len(value) != len(set(value)):
+            self.report("pattern-panel-order-mismatch", "panel_order is not a permutation of the panels",
+                        "/pattern/panel_order", missing=missing, extra=extra)
+
+    def panels(self, value: Any, pointer: str) -> list | None:
+        panels = self.obj(value, pointer, "an object of panel name -> panel")
+        if panels is None:
+            return None
+        return [self.panel(name, item, pointer_join(pointer, name)) for name, item in panels.items()]
+
+    def panel(self, name: str, value: Any, pointer: str) -> Panel | None:
+        obj = self.obj(value, pointer, "a panel object")
+        if obj is None:
+            return None
+        self.unknown_keys(obj, ("translation", "rotation", "vertices", "edges", "label"), pointer)
+        translation = self.field(obj, "translation", pointer, lambda v, p: self.vector(v, p, 3))
+        rotation = self.field(obj, "rotation", pointer, lambda v, p: self.vector(v, p, 3))
+        vertices = self.field(obj, "vertices", pointer, lambda v, p: self.each(
+            v, p, "a list of [x, y] vertices", lambda item, q: self.vector(item, q, 2)))
+        edges = self.field(obj, "edges", pointer, lambda v, p: self.each(v, p, "a list of edges", self.edge))
+        label = self.label(obj, pointer)
+        if None in (translation, rotation, vertices, edges) or None in vertices or None in edges:
+            return None
+        return Panel(name=name, vertices=tuple(vertices), edges=tuple(edges), translation=translation,
+                     rotation=rotation, label=label, provenance=self.loc(pointer))
+
+    def edge(self, value: Any, pointer: str) -> Edge | None:
+        obj = self.obj(value, pointer, "an edge object")
+        if obj is None:
+            return None
+        self.unknown_keys(obj, ("endpoints", "label", "curvature"), pointer)
+        ends = self.field(obj, "endpoints", pointer, self.endpoints)
+        curvature = self.curvature(obj["curvature"], pointer + "/curvature") if "curvature" in obj else False
+        label = self.label(obj, pointer)
+        if ends is None or None in ends or curvature is None:
+            return None
+        return Edge(start=ends[0], end=ends[1], curvature=curvature or None, label=label,
+                    provenance=self.loc(pointer))
+
+    def endpoints(self, value: Any, pointer: str) -> list | None:
+        if not isinstance(value, list) or len(value) != 2:
+            self.wrong(pointer, "a list of two vertex indices", value)
+            return None
+        return [self.index(v, pointer_join(pointer, i)) for i, v in enumerate(value)]
+
+    def curvature(self, value: Any, pointer: str) -> Curvature | None:
+        obj = self.obj(value, pointer, "a curvature object {type, params}")
+        if obj is None:
+            return None
+        self.unknown_keys(obj, ("type", "params"), pointer)
+        missing = [key for key in ("type", "params") if key not in obj]
+        for key in missing:
+            self.report("pattern-missing-key", f"missing key {key!r}", pointer, key=key)
+        if missing:
+            return None
+        kind, params = obj["type"], obj["params"]
+        build = _CURVATURE_READERS.get(kind) if isinstance(kind, str) else None
+        if build is None:
+            self.report("pattern-curvature-unknown", f"unknown curvature type {kind!r}", pointer + "/type",
+                        value=repr(kind), allowed=sorted(_CURVATURE_READERS))
+            return None
+        return build(self, params, pointer + "/params")
+
+    def bezier(self, params: Any, pointer: str, count: int) -> Curvature | None:
+        if not isinstance(params, list) or len(params) != count:
+            self.wrong(pointer, f"a list of {count} control point(s) [u, w]", params)
+            return None
+        points = [self.vector(p, pointer_join(pointer, i), 2) for i, p in enumerate(params)]
+        if None in points:
+            return None
+        return Curvature.quadratic(*points[0]) if count == 1 else Curvature.cubic(*points)
+
+    def circle(self, params: Any, pointer: str) -> Curvature | None:
+        if not isinstance(params, list) or len(params) != 3:
+            self.wrong(pointer, "[radius, large_arc, right]", params)
+            return None
+        radius = self.number(params[0], pointer + "/0")
+        flags = [self.flag(v, pointer_join(pointer, i)) for i, v in ((1, params[1]), (2, params[2]))]
+        if radius is None or None in flags:
+            return None
+        return Curvature.circle(radius, flags[0], flags[1])
+
+    def flag(self, value: Any, pointer: str) -> bool | None:
+        if value in (0, 1) and isinstance(value, (int, float)):  # bools included: tolerant
+            return bool(value)
+        self.wrong(pointer, "0 or 1", value)
+        return None
+
+    def stitch(self, value: Any, pointer: str) -> Stitch | None:
+        shaped = isinstance(value, list) and len(value) in (2, 3) and (len(value) == 2 or value[2] == "right_wrong")
+        if not shaped:
+            self.report("pattern-stitch-shape", f"expected [side, side] or [side, side, \"right_wrong\"], "
+                        f"found {_describe(value)}", pointer, got=_describe(value))
+            return None
+        sides = [self.stitch_side(v, pointer_join(pointer, i)) for i, v in enumerate(value[:2])]
+        if None in sides:
+            return None
+        return Stitch(a=sides[0], b=sides[1], right_wrong=len(value) == 3, provenance=self.loc(pointer))
+
+    def stitch_side(self, value: Any, pointer: str) -> EdgeRef | None:
+        obj = self.obj(value, pointer, "a stitch side {\"panel\": NAME, \"edge\": K}")
+        if obj is None:
+            return None
+        self.unknown_keys(obj, ("panel", "edge"), pointer)
+        panel = self.field(obj, "panel", pointer, self.panel_name)
+        edge = self.field(obj, "edge", pointer, self.index)
+        if panel is None or edge is None:
+            return None
+        return EdgeRef(panel=panel, edge=edge)
+
+
+    def panel_name(self, value: Any, pointer: str) -> str | None:
+        if isinstance(value, str):
+            return value
+        self.wrong(pointer, "a panel name", value)
+        return None
+
+
+_CURVATURE_READERS: dict[str, Callable[[_Reader, Any, str], Curvature | None]] = {
+    "quadratic": lambda r, params, p: r.bezier(params, p, 1),
+    "cubic": lambda r, params, p: r.bezier(params, p, 2),
+    "circle": lambda r, params, p: r.circle(params, p),
+}
+
+
+def _describe(value: Any) -> str:
+    kinds = {dict: "an object", list: "a list", str: "a string", bool: "a boolean", type(None): "null"}
+    for kind, word in kinds.items():
+        if isinstance(value, kind):
+            if kind is list:
+                return f"a list of {len(value)}"
+            if kind is str:
+                return f"the string {value[:40]!r}"
+            return word
+    return f"the number {value!r}"

@@ -1,0 +1,454 @@
+"""Validation of a pattern IR: is it a pattern that can be cut, sewn and simulated?
+
+``validate_pattern`` checks, in one pass, everything the GarmentCode format cannot express
+(bottoms.md §10 and the schema's list of cross-reference rules) plus the geometry
+GarmentCode's own self-intersection check looks at:
+
+* panels: at least two edges, endpoint indices in range, one closed edge loop, no
+  zero-length edges, usable curvature parameters, no unused vertices (warning), a simple
+  outline (no two edges crossing, curves sampled finely), positive area, and the winding
+  convention below;
+* stitches: both sides name existing panels and edges, no edge sewn twice or to itself,
+  lengths that agree up to gathering, and ends that meet the way the 3D placement suggests.
+
+Winding convention: GarmentCode does not fix the sense of a panel's loop in its own frame
+(about half the corpus panels run clockwise), but every valid corpus panel satisfies one
+rule, which is what is checked: the oriented normal ``R·(0, 0, sign(area))`` (R the writer
+rotation, area the signed area in the panel frame, y up) points away from the body's
+vertical axis (world x = z = 0), i.e. the loop is counter-clockwise seen from outside.
+
+Every diagnostic carries the panel / edge / stitch in ``ctx`` and is located at the IR
+node's ``provenance`` when it has one, else at its JSON pointer in the written file.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Iterable, Iterator
+
+import numpy as np
+from shapely.geometry import LinearRing, LineString, MultiPoint, Point, Polygon
+from shapely.ops import unary_union
+from shapely.validation import explain_validity
+
+from d2gc.runtime import geometry
+from d2gc.pattern.gcjson import rotation_in_range
+from d2gc.pattern.ir import Edge, EdgeRef, Panel, Pattern, Stitch
+from d2gc.diagnostics import Diagnostic, Location, make
+from d2gc.inputs.source import pointer_join
+
+#: Points per curved edge for the outline checks (GarmentCode's own check uses 10).
+CURVE_SAMPLES = 64
+#: Segments per curved edge in GarmentCode's own self-intersection check.
+GARMENTCODE_SEGMENTS = 10
+#: Intersections closer than this (cm) to the vertex two adjacent edges share are their join.
+JOIN_TOLERANCE_CM = 1e-6
+#: Smallest enclosed area (cm^2) a panel may have.
+MIN_AREA_CM2 = 1e-3
+#: Stitch length ratio (longer / shorter) above which gathering is flagged, and from which (3:1
+#: and more, the fullest gathering sewing practice uses) the stitch is an error. The largest
+#: ratio over every valid GarmentCode corpus pattern is 2.71 (a ruffled cuff); 99% are below 1.79.
+GATHER_WARNING_RATIO = 2.0
+GATHER_ERROR_RATIO = 3.0
+#: A stitch is "twisted" when its pairing of ends is this much worse than the other pairing
+#: in the initial 3D placement: chosen > ratio * other + slack (corpus: chosen <= 1.11 * other).
+TWIST_RATIO = 1.5
+TWIST_SLACK_CM = 5.0
+#: At most this many crossing pairs are reported per panel.
+MAX_CROSSINGS_PER_PANEL = 20
+
+
+def validate_pattern(pattern: Pattern) -> list[Diagnostic]:
+    """Every problem of the pattern, panels in IR order, then stitches."""
+    out: list[Diagnostic] = []
+    if not pattern.panels:
+        out.append(make("pattern-empty", "the pattern has no panels", Location(pointer="/pattern/panels")))
+    outlines: dict[str, _Outline | None] = {}
+    seen: set[str] = set()
+    for panel in pattern.panels:
+        if panel.name in seen:
+            out.append(_panel_diag(panel, "pattern-duplicate-panel", f"panel name {panel.name!r} is used twice"))
+            continue
+        seen.add(panel.name)
+        problems, outline = _check_panel(panel)
+        out += problems
+        outlines[panel.name] = outline
+    out += _check_stitches(pattern, outlines)
+    return out
+
+
+# ----------------------------------------------------------------------------- locations
+
+
+def _panel_pointer(panel: str) -> str:
+    return pointer_join("/pattern/panels", panel)
+
+
+def _edge_pointer(panel: str, edge: int) -> str:
+    return pointer_join(_panel_pointer(panel) + "/edges", edge)
+
+
+def _where(node: Any, pointer: str) -> Location:
+    provenance = getattr(node, "provenance", None)
+    return provenance if provenance is not None else Location(pointer=pointer)
+
+
+def _panel_diag(panel: Panel, code: str, message: str, **ctx: Any) -> Diagnostic:
+    return make(code, f"panel {panel.name!r}: {message}", _where(panel, _panel_pointer(panel.name)),
+                panel=panel.name, **ctx)
+
+
+def _edge_diag(panel: Panel, index: int, code: str, message: str, **ctx: Any) -> Diagnostic:
+    edge = panel.edges[index] if 0 <= index < len(panel.edges) else None
+    node = edge if edge is not None and edge.provenance is not None else panel
+    pointer = _edge_pointer(panel.name, index)
+    return make(code, f"panel {panel.name!r}, edge {index}: {message}", _where(node, pointer),
+                panel=panel.name, edge=index, **ctx)
+
+
+# ----------------------------------------------------------------------------- panels
+
+
+@dataclass(frozen=True)
+class _Outline:
+    """A structurally sound panel's sampled edges (panel frame) and signed area."""
+
+    panel: Panel
+    polylines: tuple[tuple[geometry.Point2, ...], ...]
+    area: float
+
+    def edge_ends(self, index: int) -> tuple[geometry.Point2, geometry.Point2]:
+        edge = self.panel.edges[index]
+        return self.panel.vertices[edge.start], self.panel.vertices[edge.end]
+
+    def edge_length(self, index: int) -> float:
+        edge = self.panel.edges[index]
+        return geometry.edge_length(*self.edge_ends(index), edge.curvature)
+
+
+def _check_panel(panel: Panel) -> tuple[list[Diagnostic], _Outline | None]:
+    structural = list(_check_numbers(panel)) + list(_check_structure(panel))
+    if any(d.is_error for d in structural):
+        return structural, None
+    curves = list(_check_curvatures(panel))
+    structural += curves
+    if any(d.is_error for d in curves):
+        return structural, None
+    outline = _sample_outline(panel)
+    return structural + list(_check_outline(outline)), outline
+
+
+def _finite(values: Iterable[float]) -> bool:
+    return all(isinstance(v, (int, float)) and math.isfinite(v) for v in values)
+
+
+def _check_numbers(panel: Panel) -> Iterator[Diagnostic]:
+    for what, values in (("translation", panel.translation), ("rotation", panel.rotation)):
+        if not _finite(values):
+            yield _panel_diag(panel, "pattern-not-finite", f"{what} {list(values)} is not finite", what=what)
+    bad = [i for i, v in enumerate(panel.vertices) if not _finite(v)]
+    if bad:
+        yield _panel_diag(panel, "pattern-not-finite", f"vertices {bad} are not finite", vertices=bad)
+    if _finite(panel.rotation) and not rotation_in_range(panel.rotation):
+        yield _panel_diag(panel, "pattern-rotation-range", f"rotation {list(panel.rotation)} is outside "
+                          "GarmentCode's Euler ranges", value=list(panel.rotation))
+
+
+def _check_structure(panel: Panel) -> Iterator[Diagnostic]:
+    n_edges, n_vertices = len(panel.edges), len(panel.vertices)
+    if n_edges < 2:
+        yield _panel_diag(panel, "pattern-panel-too-few-edges", f"{n_edges} edge(s); a closed outline needs "
+                          "at least 2", edges=n_edges)
+        return
+    in_range = True
+    for k, edge in enumerate(panel.edges):
+        for end in (edge.start, edge.end):
+            if not 0 <= end < n_vertices:
+                in_range = False
+                yield _edge_diag(panel, k, "pattern-vertex-index", f"vertex {end} does not exist "
+                                 f"(the panel has {n_vertices})", value=end, vertices=n_vertices)
+    yield from _check_loop(panel)
+    if in_range:
+        yield from _check_degenerate(panel)
+        used = {e.start for e in panel.edges} | {e.end for e in panel.edges}
+        for v in range(n_vertices):
+            if v not in used:
+                yield _panel_diag(panel, "pattern-vertex-unused", f"vertex {v} is not used by any edge", vertex=v)
+
+
+def _check_loop(panel: Panel) -> Iterator[Diagnostic]:
+    for k, edge in enumerate(panel.edges):
+        previous = panel.edges[k - 1]
+        if edge.start != previous.end:
+            yield _edge_diag(panel, k, "pattern-loop-broken", f"starts at vertex {edge.start} but edge "
+                             f"{(k - 1) % len(panel.edges)} ends at vertex {previous.end}",
+                             value=edge.start, expected=previous.end)
+
+
+def _check_degenerate(panel: Panel) -> Iterator[Diagnostic]:
+    for k, edge in enumerate(panel.edges):
+        start, end = panel.vertices[edge.start], panel.vertices[edge.end]
+        if edge.start == edge.end or geometry.same_point(start, end):
+            yield _edge_diag(panel, k, "pattern-edge-degenerate", f"start {list(start)} and end {list(end)} "
+                             "coincide", min=geometry.SAME_POINT_TOL, start=list(start), end=list(end))
+
+
+def _check_curvatures(panel: Panel) -> Iterator[Diagnostic]:
+    for k, edge in enumerate(panel.edges):
+        problem = _curvature_problem(panel, edge)
+        if problem is not None:
+            message, ctx = problem
+            yield _edge_diag(panel, k, "pattern-curvature-invalid", message, **ctx)
+
+
+def _curvature_problem(panel: Panel, edge: Edge) -> tuple[str, dict] | None:
+    curvature = edge.curvature
+    if curvature is None:
+        return None
+    if curvature.kind != "circle":
+        if not all(_finite(p) for p in curvature.params):
+            return f"{curvature.kind} control points {list(curvature.params)} are not finite", {}
+        return None
+    radius = curvature.params[0]
+    start, end = panel.vertices[edge.start], panel.vertices[edge.end]
+    half_chord = geometry.norm(geometry.sub(end, start)) / 2
+    if not (_finite([radius]) and radius > 0):
+        return f"arc radius {radius!r} is not a positive number", {"value": radius, "min": 0.0}
+    if radius * radius - half_chord * half_chord < -geometry.ARC_HALF_CIRCLE_TOL:
+        return (f"arc radius {radius:.6g} cm is smaller than half the chord ({half_chord:.6g} cm)",
+                {"value": radius, "min": half_chord})
+    return None
+
+
+def _sample_outline(panel: Panel) -> _Outline:
+    polylines = []
+    for edge in panel.edges:
+        start, end = panel.vertices[edge.start], panel.vertices[edge.end]
+        n = 1 if edge.curvature is None else CURVE_SAMPLES
+        polylines.append(geometry.sample_edge(start, end, edge.curvature, n))
+    ring = [p for line in polylines for p in line[:-1]]
+    area = 0.5 * sum([a[0] * b[1] - a[1] * b[0] for a, b in zip(ring, ring[1:] + ring[:1])])  # cross(a, b)
+    return _Outline(panel, tuple(polylines), area)
+
+
+def _check_outline(outline: _Outline) -> Iterator[Diagnostic]:
+    panel = outline.panel
+    crossings = list(_crossings(outline))
+    for i, j, point in crossings[:MAX_CROSSINGS_PER_PANEL]:
+        what = "crosses itself" if i == j else f"crosses edge {j}"
+        code = "pattern-corner-fold" if _is_corner_fold(outline, i, j) else "pattern-self-intersection"
+        yield _edge_diag(panel, i, code, f"{what} near ({point[0]:.4g}, {point[1]:.4g})",
+                         edges=[i, j], point=list(point), samples=CURVE_SAMPLES + 1,
+                         crossings=len(crossings))
+    if abs(outline.area) < MIN_AREA_CM2:
+        yield _panel_diag(panel, "pattern-panel-area-zero", f"encloses {abs(outline.area):.3g} cm^2",
+                          value=abs(outline.area), min=MIN_AREA_CM2)
+    elif not crossings:
+        yield from _check_winding(outline)
+
+
+def _crossings(outline: _Outline) -> Iterator[tuple[int, int, tuple[float, float]]]:
+    ring = [p for line in outline.polylines for p in line[:-1]]
+    # a float array goes to GEOS as it is (a list of tuples is converted point by point)
+    if len(ring) >= 3 and LinearRing(np.array(ring, dtype=float)).is_simple:
+        return
+    lines = [LineString(p) for p in outline.polylines]
+    found = False
+    for i, line in enumerate(lines):
+        if not line.is_simple:
+            found = True
+            yield i, i, _representative(_self_crossing_point(line))
+        for j in range(i + 1, len(lines)):
+            point = _pair_crossing(outline, lines, i, j)
+            if point is not None:
+                found = True
+                yield i, j, point
+    if not found:  # e.g. fewer than 3 distinct points: report what GEOS sees
+        yield 0, 0, _representative(_validity_point(ring))
+
+
+def _is_corner_fold(outline: _Outline, i: int, j: int) -> bool:
+    """Two consecutive edges that cross only near their shared corner, so finely that
+    GarmentCode's own check (GARMENTCODE_SEGMENTS-segment polylines) does not see it: the
+    curve leaves the corner on the wrong side of its neighbour and folds back. Reported as a
+    warning, because GarmentCode accepts such patterns (2 of its 492 valid corpus cases)."""
+    if i == j or not _shared_joins(outline, i, j):
+        return False
+    coarse = [LineString(_coarse_polyline(outline.panel, k)) for k in (i, j)]
+    return _pair_crossing(outline, coarse, 0, 1, pair=(i, j)) is None
+
+
+def _coarse_polyline(panel: Panel, index: int) -> tuple[geometry.Point2, ...]:
+    """An edge linearised as GarmentCode does for its check (bottoms.md §2.3): arcs angle-uniform,
+    Béziers arc-length-uniform, GARMENTCODE_SEGMENTS segments; straight edges as they are."""
+    edge = panel.edges[index]
+    start, end = panel.vertices[edge.start], panel.vertices[edge.end]
+    if edge.curvature is None:
+        return (start, end)
+    by_length = edge.curvature.kind != "circle"
+    return geometry.sample_edge(start, end, edge.curvature, GARMENTCODE_SEGMENTS, by_length=by_length)
+
+
+def _pair_crossing(outline: _Outline, lines: list[LineString], i: int, j: int,
+                   pair: tuple[int, int] | None = None) -> tuple[float, float] | None:
+    """Where lines i and j meet other than at the corner they share (edges ``pair``, by
+    default (i, j)), or None."""
+    a, b = lines[i], lines[j]
+    if not a.envelope.intersects(b.envelope) or not a.intersects(b):
+        return None
+    overlap = a.intersection(b)
+    joins = _shared_joins(outline, *(pair or (i, j)))
+    if joins:
+        overlap = overlap.difference(joins.buffer(JOIN_TOLERANCE_CM))
+    if overlap.is_empty:
+        return None
+    return _representative(overlap)
+
+
+def _shared_joins(outline: _Outline, i: int, j: int):
+    """The vertices where edges i and j legitimately meet (consecutive in the loop)."""
+    n = len(outline.polylines)
+    points = []
+    if (i + 1) % n == j:
+        points.append(outline.polylines[i][-1])
+    if (j + 1) % n == i:
+        points.append(outline.polylines[j][-1])
+    if not points:
+        return None
+    return MultiPoint(points)
+
+
+def _self_crossing_point(line: LineString):
+    noded = unary_union(line)  # nodes the line at its crossings
+    ends: dict[tuple[float, float], int] = {}
+    for part in getattr(noded, "geoms", [noded]):
+        for p in (part.coords[0], part.coords[-1]):
+            ends[p] = ends.get(p, 0) + 1
+    crossing = [p for p, count in ends.items() if count > 2]
+    return Point(crossing[0]) if crossing else line.centroid
+
+
+def _validity_point(ring: list) -> Any:
+    text = explain_validity(Polygon(ring)) if len(ring) >= 3 else ""
+    if "[" in text:
+        x, y = text[text.index("[") + 1:text.index("]")].split()[:2]
+        return Point(float(x), float(y))
+    return Point(ring[0]) if ring else Point(0.0, 0.0)
+
+
+def _representative(geom: Any) -> tuple[float, float]:
+    point = geom.representative_point() if not isinstance(geom, Point) else geom
+    return (round(point.x, 6), round(point.y, 6))
+
+
+def _check_winding(outline: _Outline) -> Iterator[Diagnostic]:
+    panel = outline.panel
+    rot = geometry.euler_xyz_to_matrix(*panel.rotation)
+    normal = geometry.apply3(rot, (0.0, 0.0, math.copysign(1.0, outline.area)))
+    ring = [p for line in outline.polylines for p in line[:-1]]
+    cx = sum(p[0] for p in ring) / len(ring)
+    cy = sum(p[1] for p in ring) / len(ring)
+    centre = geometry.apply3(rot, (cx, cy, 0.0))
+    radial = (centre[0] + panel.translation[0], centre[2] + panel.translation[2])
+    distance = math.hypot(*radial)
+    if distance < 1.0:  # a panel on the body's axis has no outside to face
+        return
+    facing = (normal[0] * radial[0] + normal[2] * radial[1]) / distance
+    if facing < 0:
+        yield _panel_diag(panel, "pattern-winding-inward", "the outline runs clockwise seen from outside the "
+                          "body (its normal points towards the body's axis)", value=round(facing, 6),
+                          area=outline.area)
+
+
+# ----------------------------------------------------------------------------- stitches
+
+
+def _check_stitches(pattern: Pattern, outlines: dict[str, _Outline | None]) -> list[Diagnostic]:
+    out: list[Diagnostic] = []
+    panels = {p.name: p for p in pattern.panels}
+    users: dict[tuple[str, int], list[int]] = {}
+    rotations: dict[str, Any] = {}  # each panel's rotation matrix, made once
+    for s, stitch in enumerate(pattern.stitches):
+        problems = [d for ref in (stitch.a, stitch.b) for d in _check_side(stitch, s, ref, panels)]
+        out += problems
+        if problems:
+            continue
+        if stitch.a == stitch.b:
+            out.append(_stitch_diag(stitch, s, "pattern-stitch-same-edge", f"sews edge {stitch.a.edge} of "
+                                    f"{stitch.a.panel!r} to itself", panel=stitch.a.panel, edge=stitch.a.edge))
+            continue
+        for ref in (stitch.a, stitch.b):
+            users.setdefault((ref.panel, ref.edge), []).append(s)
+        sides = (outlines.get(stitch.a.panel), outlines.get(stitch.b.panel))
+        if None not in sides:
+            out += _check_lengths(stitch, s, *sides) + _check_twist(stitch, s, *sides, rotations)
+    for (panel, edge), stitches in users.items():
+        if len(stitches) > 1:
+            out.append(_edge_diag(panels[panel], edge, "pattern-edge-multiply-stitched",
+                                  f"is in {len(stitches)} stitches ({stitches})", stitches=stitches))
+    return out
+
+
+def _stitch_pointer(index: int) -> str:
+    return pointer_join("/pattern/stitches", index)
+
+
+def _stitch_diag(stitch: Stitch, index: int, code: str, message: str, **ctx: Any) -> Diagnostic:
+    return make(code, f"stitch {index}: {message}", _where(stitch, _stitch_pointer(index)), stitch=index, **ctx)
+
+
+def _check_side(stitch: Stitch, index: int, ref: EdgeRef, panels: dict[str, Panel]) -> list[Diagnostic]:
+    panel = panels.get(ref.panel)
+    if panel is None:
+        return [_stitch_diag(stitch, index, "pattern-stitch-unknown-panel", f"panel {ref.panel!r} does not exist",
+                             panel=ref.panel, edge=ref.edge, known=sorted(panels))]
+    if not 0 <= ref.edge < len(panel.edges):
+        return [_stitch_diag(stitch, index, "pattern-stitch-edge-index", f"panel {ref.panel!r} has no edge "
+                             f"{ref.edge} (it has {len(panel.edges)})", panel=ref.panel, edge=ref.edge,
+                             edges=len(panel.edges))]
+    return []
+
+
+def _check_lengths(stitch: Stitch, index: int, a: _Outline, b: _Outline) -> list[Diagnostic]:
+    la, lb = a.edge_length(stitch.a.edge), b.edge_length(stitch.b.edge)
+    ratio = max(la, lb) / min(la, lb)
+    if not ratio > GATHER_WARNING_RATIO:  # the common case: nothing to say (NaN falls through)
+        return []
+    ctx = dict(value=round(ratio, 6), lengths=[la, lb], sides=[_side(stitch.a), _side(stitch.b)])
+    text = f"edge lengths {la:.4g} cm and {lb:.4g} cm differ by a factor {ratio:.3g}"
+    if ratio >= GATHER_ERROR_RATIO:
+        return [_stitch_diag(stitch, index, "pattern-stitch-length-mismatch", text, max=GATHER_ERROR_RATIO, **ctx)]
+    if ratio > GATHER_WARNING_RATIO:
+        return [_stitch_diag(stitch, index, "pattern-stitch-gathered", text, max=GATHER_WARNING_RATIO, **ctx)]
+    return []
+
+
+def _side(ref: EdgeRef) -> dict[str, Any]:
+    return {"panel": ref.panel, "edge": ref.edge}
+
+
+def _world_ends(outline: _Outline, edge: int, rotations: dict) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    panel = outline.panel
+    rot = rotations.get(panel.name)
+    if rot is None:
+        rot = rotations[panel.name] = geometry.euler_xyz_to_matrix(*panel.rotation)
+    return tuple(_to_world(rot, panel.translation, p) for p in outline.edge_ends(edge))
+
+
+def _to_world(rot, translation, point) -> tuple[float, float, float]:
+    local = geometry.apply3(rot, (point[0], point[1], 0.0))
+    return tuple(local[i] + translation[i] for i in range(3))
+
+
+def _check_twist(stitch: Stitch, index: int, a: _Outline, b: _Outline, rotations: dict) -> list[Diagnostic]:
+    (a0, a1), (b0, b1) = _world_ends(a, stitch.a.edge, rotations), _world_ends(b, stitch.b.edge, rotations)
+    start_to_end = math.dist(a0, b1) + math.dist(a1, b0)
+    start_to_start = math.dist(a0, b0) + math.dist(a1, b1)
+    chosen, other = (start_to_start, start_to_end) if stitch.right_wrong else (start_to_end, start_to_start)
+    if chosen <= TWIST_RATIO * other + TWIST_SLACK_CM:
+        return []
+    return [_stitch_diag(stitch, index, "pattern-stitch-twisted", f"its ends lie {chosen:.4g} cm apart in the 3D "
+                         f"placement, the other pairing only {other:.4g} cm", value=round(chosen, 6),
+                         expected=round(other, 6), right_wrong=stitch.right_wrong,
+                         sides=[_side(stitch.a), _side(stitch.b)])]

@@ -1,0 +1,755 @@
+"""Evaluation of checked garment programs: AST + design + body -> runtime component tree.
+
+A tree-walking interpreter, deterministic and bounded: every expression evaluated counts one
+step, every call one level of depth, every list, loop, panel and pattern has a size limit
+(:class:`Limits`). A violated limit, a ``fail(...)``, a run-time error (division by zero, a
+member of ``none``) or a kernel :class:`~d2gc.runtime.geometry.GeometryError` stops the
+evaluation with one diagnostic that points at the program span being evaluated; nothing
+here can hang or raise out of :func:`evaluate`.
+
+Semantics in short (docs/language.md has the full story): functions are pure; a panel
+builder's body builds one panel (its first parameter is the panel's name); a component
+builder's body builds a component, and every panel or component built while it runs becomes
+one of its children. Top-level ``let`` and ``interface`` statements of a body are the
+members other code reads as ``x.name``.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from dataclasses import dataclass, field, replace
+from typing import Any, Callable
+
+from d2gc.runtime import builtins as bi
+from d2gc.runtime import values as v
+from d2gc.runtime.geometry import GeometryError
+from d2gc.diagnostics import Diagnostic, Location, make
+from d2gc.lang import ast
+from d2gc.inputs.body import Body
+from d2gc.inputs.design import Design
+from d2gc.inputs.params import BY_PATH, GROUP_PATHS
+
+
+@dataclass(frozen=True)
+class Limits:
+    steps: int = 500_000
+    depth: int = 64
+    list_size: int = 10_000
+    iterations: int = 100_000
+    edges_per_panel: int = 5_000
+    panels: int = 2_000
+    stitches: int = 20_000
+
+
+class EvalAbort(Exception):
+    def __init__(self, diagnostic: Diagnostic):
+        super().__init__(diagnostic.message)
+        self.diagnostic = diagnostic
+
+
+@dataclass(eq=False)
+class Module:
+    """One loaded program file: its definitions by name and its imports by alias."""
+
+    program: ast.Program
+    file: str
+    defs: dict[str, Any] = field(default_factory=dict)
+    imports: dict[str, "Module"] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        for decl in self.program.definitions():
+            self.defs.setdefault(decl.name, decl)
+
+
+# design and body as values ----------------------------------------------------------------
+
+#: GarmentCode's hyphenated group names written with underscores (flare-skirt -> flare_skirt)
+DESIGN_ALIASES: dict[str, str] = {}
+for _path in list(BY_PATH) + sorted(GROUP_PATHS):
+    if "-" in _path:
+        DESIGN_ALIASES[_path.replace("-", "_")] = _path
+
+
+def design_path(prefix: str, name: str) -> str:
+    # The prefix may already be a real hyphenated group (flare-skirt): normalise the whole path.
+    path = f"{prefix}.{name}" if prefix else name
+    return DESIGN_ALIASES.get(path.replace("-", "_"), path)
+
+
+@dataclass(frozen=True)
+class DesignGroup:
+    prefix: str
+
+
+class BodyRoot:
+    pass
+
+
+BODY_ROOT = BodyRoot()
+DESIGN_ROOT = DesignGroup("")
+_SPECIAL_NAMES = {"design": DESIGN_ROOT, "body": BODY_ROOT, "pi": math.pi}
+_MISSING = object()
+
+
+# frames -------------------------------------------------------------------------------------
+
+#: The (frozen) Location of each program node evaluated, by id(node): every call builds one
+#: for its built-in's context, and the library's nodes are the same from compile to compile.
+#: The entry keeps the node alive, so its id cannot be reused while the entry exists.
+_LOCATIONS: dict[int, tuple[Any, str, Location]] = {}
+_LOCATION_LIMIT = 200_000
+
+
+class Frame:
+    __slots__ = ("vars", "parent", "module", "kind", "owner")
+
+    def __init__(self, module: Module, kind: str, owner=None, parent: "Frame | None" = None):
+        self.vars: dict[str, Any] = {}
+        self.parent = parent
+        self.module = module
+        self.kind = kind  # fn, panel, component, const
+        self.owner = owner
+
+    def child(self) -> "Frame":
+        return Frame(self.module, self.kind, self.owner, self)
+
+    def lookup(self, name: str):
+        frame = self
+        while frame is not None:
+            if name in frame.vars:
+                return True, frame.vars[name]
+            frame = frame.parent
+        return False, None
+
+
+class _Return(Exception):
+    def __init__(self, value):
+        self.value = value
+
+
+class CallContext:
+    """What a built-in sees of the evaluation: where it was called and what is being built."""
+
+    __slots__ = ("evaluator", "frame", "location")
+
+    def __init__(self, evaluator: "Evaluator", frame: Frame, location: Location):
+        self.evaluator, self.frame, self.location = evaluator, frame, location
+
+    def current_panel(self) -> v.Panel:
+        return self.frame.owner
+
+    def set_outline(self, edges: list[v.Edge]) -> None:
+        panel: v.Panel = self.frame.owner
+        limit = self.evaluator.limits.edges_per_panel
+        if len(edges) > limit:
+            raise self.evaluator.abort("eval-size-limit", f"panel {panel.name!r} has {len(edges)} edges; "
+                                       f"the limit is {limit}", self.location, max=limit)
+        if len(edges) < 2:
+            raise self.evaluator.abort("outline-not-closed", f"panel {panel.name!r} needs at least two edges",
+                                       self.location, gap=None)
+        gap = v.chain_gap(edges)
+        if gap is not None:
+            k, distance = gap
+            raise self.evaluator.abort(
+                "outline-not-closed", f"the outline of panel {panel.name!r} breaks before edge {k}: "
+                f"the previous edge ends {distance:.4g} cm from where it starts", self.location,
+                gap=distance, edge=k, panel=panel.name)
+        if panel.edges:
+            raise self.evaluator.abort("outline-not-closed", f"panel {panel.name!r} has two outlines",
+                                       self.location, panel=panel.name)
+        panel.edges[:] = edges
+
+    def add_rule(self, a: v.Interface, b: v.Interface) -> None:
+        component: v.Component = self.frame.owner
+        self.evaluator.count_stitch(self.location)
+        try:
+            component.rules.append(v.make_rule(a, b, self.location, self.location.file))
+        except GeometryError as error:
+            code = "interface-mismatch" if error.reason.startswith("interface") else "geometry-error"
+            raise self.evaluator.abort(code, f"cannot stitch these interfaces: {error.reason}",
+                                       self.location, reason=error.reason, **error.numbers)
+
+
+# the evaluator --------------------------------------------------------------------------------
+
+def _naming_params(diagnostic: Diagnostic) -> Diagnostic:
+    """A program's diagnostic with ``ctx.params``, the design parameters it names (in its facts or
+    its message), as every stage gives them: a reader finds them under one name."""
+    from d2gc.tools.space import named_parameters
+
+    if "params" in diagnostic.ctx:
+        return diagnostic
+    params = named_parameters(diagnostic)
+    return replace(diagnostic, ctx={**diagnostic.ctx, "params": list(params)}) if params else diagnostic
+
+
+class Evaluator:
+    def __init__(self, design: Design, body: Body, limits: Limits | None = None):
+        self.design, self.body = design, body
+        self.limits = limits or Limits()
+        self.max_steps = self.limits.steps
+        self.design_members: dict[tuple[str, str], Any] = {}
+        self.steps = 0
+        self.depth = 0
+        self.panel_count = 0
+        self.stitch_count = 0
+        self.deepest = 0  # the deepest call nesting reached (for replaying memoised calls)
+        self.const_steps = 0  # steps spent evaluating constants (each is evaluated once)
+        self.fn_memo: dict[tuple, tuple[Any, int, int]] = {}
+        self.const_cache: dict[tuple[int, str], Any] = {}
+        self.const_busy: set[tuple[int, str]] = set()
+        # warnings a program reports and goes on (warn(...)), each once: a memoised call that
+        # replays a function does not report again, and needs not, for it was reported the first time
+        self.reported: dict[tuple, Diagnostic] = {}
+        # the declarations being evaluated, outermost first: (declaration, its module); read by
+        # a design that records where each parameter is read (repair.ReadRecorder)
+        self.declarations: list[tuple[Any, Module]] = []
+        attach = getattr(design, "attach_evaluator", None)
+        if attach is not None:
+            attach(self)
+        self._expr = {
+            ast.Number: self._number, ast.String: lambda n, f: n.value, ast.Bool: lambda n, f: n.value,
+            ast.NoneLit: lambda n, f: None, ast.Name: self._name, ast.Member: self._member,
+            ast.Call: self._call, ast.Index: self._index, ast.Unary: self._unary, ast.Binary: self._binary,
+            ast.IfExpr: self._if_expr, ast.MatchExpr: self._match_expr, ast.TupleExpr: self._tuple,
+            ast.ListExpr: self._list,
+        }
+        self._stmt = {
+            ast.Let: self._let, ast.InterfaceDecl: self._interface, ast.If: self._if, ast.MatchStmt: self._match,
+            ast.ForRange: self._for_range, ast.ForEach: self._for_each, ast.Return: self._return,
+            ast.CallStmt: lambda s, f: self.eval(s.call, f),
+        }
+
+    # errors
+    def abort(self, code: str, message: str, location: Location, **ctx) -> EvalAbort:
+        return EvalAbort(_naming_params(make(code, message, location, **ctx)))
+
+    def report(self, code: str, message: str, location: Location, **ctx) -> None:
+        diagnostic = _naming_params(make(code, message, location, **ctx))
+        self.reported.setdefault((code, message, location), diagnostic)
+
+    def loc(self, node, frame: Frame) -> Location:
+        file = frame.module.file
+        hit = _LOCATIONS.get(id(node))
+        if hit is not None and hit[0] is node and hit[1] == file:
+            return hit[2]
+        location = node.span.location(file)
+        if len(_LOCATIONS) >= _LOCATION_LIMIT:
+            _LOCATIONS.clear()
+        _LOCATIONS[id(node)] = (node, file, location)
+        return location
+
+    def count_stitch(self, location: Location) -> None:
+        self.stitch_count += 1
+        if self.stitch_count > self.limits.stitches:
+            raise self.abort("eval-size-limit", f"more than {self.limits.stitches} stitches", location,
+                             max=self.limits.stitches)
+
+    # entry
+    def run(self, module: Module, entry: str) -> v.Component:
+        decl = module.defs[entry]
+        root = Frame(module, "component")
+        self.declarations.append((decl, module))
+        try:
+            return self.build_component(decl, module, [], {}, root, decl.span.location(module.file), register=False)
+        finally:
+            self.declarations.pop()
+
+    # expressions
+    def eval(self, node, frame: Frame):
+        steps = self.steps = self.steps + 1
+        if steps > self.max_steps:
+            raise self.abort("eval-step-limit", f"evaluation took more than {self.limits.steps} steps",
+                             self.loc(node, frame), max=self.limits.steps)
+        if type(node) is ast.Name:  # a third of all nodes: looked up here, without a dispatch
+            name = node.name
+            scope = frame
+            while scope is not None:
+                names = scope.vars
+                if name in names:
+                    return names[name]
+                scope = scope.parent
+            return self._global_of(node, frame)
+        return self._expr[type(node)](node, frame)
+
+    def _number(self, node: ast.Number, frame):
+        return int(node.value) if node.is_integer and node.unit is None else node.value
+
+    def _name(self, node: ast.Name, frame: Frame):
+        found, value = frame.lookup(node.name)
+        return value if found else self._global_of(node, frame)
+
+    def _global_of(self, node: ast.Name, frame: Frame):
+        value = self._global(node.name, frame.module)
+        if value is _MISSING:
+            raise self.abort("unknown-name", f"unknown name {node.name!r}", self.loc(node, frame),
+                             name=node.name, suggestions=[])
+        return value
+
+    def global_name(self, name: str, module: Module, location: Location):
+        value = self._global(name, module)
+        if value is _MISSING:
+            raise self.abort("unknown-name", f"unknown name {name!r}", location, name=name, suggestions=[])
+        return value
+
+    def _global(self, name: str, module: Module):
+        """A module-level name: definitions, imports, design/body/pi, built-ins (in that order)."""
+        decl = module.defs.get(name, _MISSING)
+        if decl is not _MISSING:
+            return self.const_value(decl, module) if isinstance(decl, ast.Const) else (decl, module)
+        if name in module.imports:
+            return module.imports[name]
+        special = _SPECIAL_NAMES.get(name, _MISSING)
+        if special is not _MISSING:
+            return special
+        return bi.REGISTRY.get(name, _MISSING)
+
+    def const_value(self, decl: ast.Const, module: Module):
+        key = (id(module), decl.name)
+        if key not in self.const_cache:
+            if key in self.const_busy:
+                raise self.abort("eval-recursion-limit", f"constant {decl.name!r} is defined through itself",
+                                 decl.span.location(module.file), max=0)
+            self.const_busy.add(key)
+            steps, const_steps = self.steps, self.const_steps
+            self.declarations.append((decl, module))
+            try:
+                self.const_cache[key] = self.eval(decl.value, Frame(module, "const"))
+            finally:
+                self.declarations.pop()
+            self.const_steps = const_steps + (self.steps - steps)
+            self.const_busy.discard(key)
+        return self.const_cache[key]
+
+    def _member(self, node: ast.Member, frame: Frame):
+        obj = self.eval(node.obj, frame)
+        return self.member(obj, node.name, self.loc(node, frame))
+
+    def member(self, obj, name: str, location: Location):
+        if isinstance(obj, DesignGroup):
+            key = (obj.prefix, name)
+            known = self.design_members.get(key, _MISSING)
+            if known is not _MISSING:  # the design does not change during a compile
+                return known
+            path = design_path(obj.prefix, name)
+            if path in BY_PATH:
+                known = self.design_members[key] = self.design[path]
+                return known
+            if path in GROUP_PATHS:
+                known = self.design_members[key] = DesignGroup(path)
+                return known
+            raise self.abort("unknown-design-parameter", f"unknown design parameter design.{path}", location,
+                             path=path, suggestions=[])
+        if obj is BODY_ROOT:
+            if name in self.body:
+                return self.body[name]
+            raise self.abort("unknown-measurement", f"unknown body measurement body.{name}", location,
+                             name=name, suggestions=[])
+        if isinstance(obj, Module):
+            if name in obj.defs:
+                return self.global_name(name, obj, location)
+        elif isinstance(obj, (v.Panel, v.Component)):
+            if name in obj.interfaces:
+                return obj.interfaces[name]
+            if name in obj.members:
+                return obj.members[name]
+            if name == "name":
+                return obj.name
+        elif isinstance(obj, tuple) and name in _TUPLE_FIELDS and _TUPLE_FIELDS[name] < len(obj):
+            return obj[_TUPLE_FIELDS[name]]
+        elif isinstance(obj, v.Edge) and name in ("start", "end"):
+            return getattr(obj, name)
+        elif obj is None:
+            raise self.abort("eval-error", f"`.{name}` of none: the value is missing", location, member=name)
+        raise self.abort("unknown-member", f"{_describe(obj)} has no member {name!r}", location,
+                         member=name, suggestions=[])
+
+    def _index(self, node: ast.Index, frame):
+        obj, index = self.eval(node.obj, frame), self.eval(node.index, frame)
+        if not isinstance(obj, (list, tuple)) or not isinstance(index, int):
+            raise self.abort("eval-error", "only lists are indexed, by a count", self.loc(node, frame))
+        if not -len(obj) <= index < len(obj):
+            raise self.abort("eval-error", f"index {index} is outside the list (length {len(obj)})",
+                             self.loc(node, frame), index=index, length=len(obj))
+        return obj[index]
+
+    def _unary(self, node: ast.Unary, frame):
+        x = self.eval(node.operand, frame)
+        if node.op == "not":
+            return not x
+        if isinstance(x, tuple):
+            return tuple(-c for c in x)
+        return -x
+
+    def _binary(self, node: ast.Binary, frame):
+        if node.op == "and":
+            return bool(self.eval(node.left, frame)) and bool(self.eval(node.right, frame))
+        if node.op == "or":
+            return bool(self.eval(node.left, frame)) or bool(self.eval(node.right, frame))
+        a, b = self.eval(node.left, frame), self.eval(node.right, frame)
+        try:
+            result = _OPS[node.op](a, b)
+        except ZeroDivisionError:
+            raise self.abort("eval-error", "division by zero", self.loc(node, frame)) from None
+        except (TypeError, ValueError) as error:
+            raise self.abort("eval-error", f"cannot compute {_describe(a)} {node.op} {_describe(b)}",
+                             self.loc(node, frame), detail=str(error)) from None
+        if isinstance(result, float) and not math.isfinite(result):
+            raise self.abort("eval-error", "the result is not a finite number", self.loc(node, frame))
+        if isinstance(result, list) and len(result) > self.limits.list_size:
+            raise self.abort("eval-size-limit", f"a list of more than {self.limits.list_size} items",
+                             self.loc(node, frame), max=self.limits.list_size)
+        return result
+
+    def _if_expr(self, node: ast.IfExpr, frame):
+        return self.eval(node.then if self.eval(node.cond, frame) else node.otherwise, frame)
+
+    def _match_expr(self, node: ast.MatchExpr, frame):
+        subject = self.eval(node.subject, frame)
+        for arm in node.arms:
+            if _matches(arm.patterns, subject):
+                return self.eval(arm.body, frame)
+        raise self.abort("match-not-exhaustive", f"no arm matches {_describe(subject)}", self.loc(node, frame),
+                         missing=[subject])
+
+    def _tuple(self, node: ast.TupleExpr, frame):
+        return tuple([float(self.eval(x, frame)) for x in node.items])
+
+    def _list(self, node: ast.ListExpr, frame):
+        if len(node.items) > self.limits.list_size:
+            raise self.abort("eval-size-limit", "list literal too long", self.loc(node, frame),
+                             max=self.limits.list_size)
+        return [self.eval(x, frame) for x in node.items]
+
+    # calls
+    def _call(self, node: ast.Call, frame: Frame):
+        location = self.loc(node, frame)
+        func = node.func
+        args = []
+        if type(func) is ast.Member:
+            obj = self.eval(func.obj, frame)
+            if isinstance(obj, Module):
+                target = self.member(obj, func.name, location)
+            elif func.name in bi.REGISTRY:  # method syntax: x.f(a) is f(x, a)
+                target, args = bi.REGISTRY[func.name], [obj]
+            else:
+                target = self.member(obj, func.name, location)
+        else:
+            target = self.eval(func, frame)
+        for a in node.args:
+            args.append(self.eval(a, frame))
+        kwargs = {k.name: self.eval(k.value, frame) for k in node.kwargs} if node.kwargs else {}
+        if isinstance(target, bi.Builtin):
+            return self.call_builtin(target, args, kwargs, frame, location)
+        if isinstance(target, tuple) and len(target) == 2 and isinstance(target[1], Module):
+            return self.call_decl(target[0], target[1], args, kwargs, frame, location)
+        raise self.abort("eval-error", f"{_describe(target)} is not callable", location)
+
+    def call_builtin(self, fn: bi.Builtin, args, kwargs, frame: Frame, location: Location):
+        try:
+            return fn.impl(CallContext(self, frame, location), *args, **kwargs)
+        except GeometryError as error:
+            raise self.abort("geometry-error", f"{fn.name}: {error}", location, reason=error.reason,
+                             **_json_numbers(error.numbers)) from None
+        except bi.ProgramFailure as failure:
+            raise self.abort("eval-failed", str(failure), location, failure=str(failure)) from None
+        except bi.BuiltinError as error:
+            raise self.abort("eval-error", f"{fn.name}: {error}", location) from None
+        except (TypeError, ValueError, ZeroDivisionError, IndexError) as error:
+            raise self.abort("eval-error", f"{fn.name}: cannot use these values ({error})", location) from None
+
+    def call_decl(self, decl, module: Module, args, kwargs, frame: Frame, location: Location):
+        self.depth += 1
+        if self.depth > self.deepest:
+            self.deepest = self.depth
+        self.declarations.append((decl, module))
+        try:
+            if self.depth > self.limits.depth:
+                raise self.abort("eval-recursion-limit", f"calls nest more than {self.limits.depth} deep "
+                                 f"(in {decl.name})", location, max=self.limits.depth, function=decl.name)
+            if isinstance(decl, ast.FnDecl):
+                return self.call_fn(decl, module, args, kwargs, location)
+            if isinstance(decl, ast.PanelDecl):
+                return self.build_panel(decl, module, args, kwargs, frame, location)
+            return self.build_component(decl, module, args, kwargs, frame, location)
+        finally:
+            self.depth -= 1
+            self.declarations.pop()
+
+    def bind(self, decl, module: Module, args, kwargs, new: Frame, location: Location) -> None:
+        params = decl.params
+        if len(args) > len(params):
+            raise self.abort("wrong-arity", f"{decl.name} takes {len(params)} arguments, got {len(args)}",
+                             location, max=len(params))
+        for param, value in zip(params, args):
+            new.vars[param.name] = value
+        for param in params[len(args):]:
+            if param.name in kwargs:
+                new.vars[param.name] = kwargs[param.name]
+            elif param.default is not None:
+                new.vars[param.name] = self.eval(param.default, Frame(module, "const"))
+            else:
+                raise self.abort("wrong-arity", f"{decl.name} needs its parameter {param.name!r}", location,
+                                 missing=param.name)
+
+    def call_fn(self, decl: ast.FnDecl, module: Module, args, kwargs, location):
+        """A function call, memoised: functions are pure, so a call with the same plain
+        arguments (numbers, text, points) gives the same plain result. A replayed call counts
+        the steps and depth the evaluation would have taken (constants it evaluated the first
+        time are cached since, and are not counted again, exactly as a re-evaluation would
+        not), and runs for real where that would break a limit, so every limit diagnostic
+        stays where it was."""
+        key = _memo_key(id(decl), args, kwargs)
+        if key is not None:
+            hit = self.fn_memo.get(key)
+            if hit is not None:
+                value, steps, reach = hit
+                if self.steps + steps <= self.limits.steps and self.depth + reach <= self.limits.depth:
+                    self.steps += steps
+                    if self.depth + reach > self.deepest:
+                        self.deepest = self.depth + reach
+                    return value
+        steps, const_steps, outer_deepest = self.steps, self.const_steps, self.deepest
+        self.deepest = self.depth
+        try:
+            value = self._run_fn(decl, module, args, kwargs, location)
+            if key is not None and _plain(value):
+                self.fn_memo[key] = (value, (self.steps - steps) - (self.const_steps - const_steps),
+                                     self.deepest - self.depth)
+            return value
+        finally:
+            self.deepest = max(outer_deepest, self.deepest)
+
+    def _run_fn(self, decl: ast.FnDecl, module: Module, args, kwargs, location):
+        frame = Frame(module, "fn")
+        self.bind(decl, module, args, kwargs, frame, location)
+        if decl.expr is not None:
+            return self.eval(decl.expr, frame)
+        try:
+            self.exec_block(decl.body, frame)
+        except _Return as ret:
+            return ret.value
+        raise self.abort("missing-return", f"function {decl.name} ended without `return`",
+                         decl.span.location(module.file))
+
+    def build_panel(self, decl: ast.PanelDecl, module: Module, args, kwargs, caller: Frame, location):
+        panel = v.Panel(name="", edges=[], span=location, file=module.file)
+        frame = Frame(module, "panel", panel)
+        self.bind(decl, module, args, kwargs, frame, location)
+        panel.name = str(frame.vars.get(decl.params[0].name, "")) if decl.params else ""
+        self.exec_block(decl.body, frame, members=panel.members)
+        if not panel.edges:
+            raise self.abort("panel-without-outline", f"panel {panel.name!r} ({decl.name}) made no outline",
+                             decl.span.location(module.file), panel=panel.name)
+        self.register(panel, caller, location)
+        return panel
+
+    def build_component(self, decl: ast.ComponentDecl, module: Module, args, kwargs, caller: Frame,
+                        location, register: bool = True):
+        component = v.Component(name=decl.name, span=location)
+        frame = Frame(module, "component", component)
+        self.bind(decl, module, args, kwargs, frame, location)
+        component.members.update(frame.vars)  # parameters are members too (lower.rise)
+        self.exec_block(decl.body, frame, members=component.members)
+        if register:
+            self.register(component, caller, location)
+        return component
+
+    def register(self, part, caller: Frame, location: Location) -> None:
+        if caller.kind != "component" or caller.owner is None:
+            raise self.abort("not-allowed-here", "panels and components can only be built inside a component",
+                             location)
+        if isinstance(part, v.Panel):
+            self.panel_count += 1
+            if self.panel_count > self.limits.panels:
+                raise self.abort("eval-size-limit", f"more than {self.limits.panels} panels", location,
+                                 max=self.limits.panels)
+        caller.owner.children.append(part)
+
+    # statements
+    def exec_block(self, block: ast.Block, frame: Frame, members: dict | None = None) -> None:
+        for stmt in block.stmts:
+            self._stmt[type(stmt)](stmt, frame)
+            if members is not None and isinstance(stmt, ast.Let):
+                members[stmt.name] = frame.vars[stmt.name]
+
+    def _let(self, stmt: ast.Let, frame: Frame):
+        frame.vars[stmt.name] = self.eval(stmt.value, frame)
+
+    def _interface(self, stmt: ast.InterfaceDecl, frame: Frame):
+        value = self.eval(stmt.value, frame)
+        if not isinstance(value, v.Interface):
+            raise self.abort("type-mismatch", f"interface {stmt.name} must be an interface, got {_describe(value)}",
+                             self.loc(stmt, frame), expected="interface", found=_describe(value))
+        frame.owner.interfaces[stmt.name] = value
+        frame.vars[stmt.name] = value
+
+    def _if(self, stmt: ast.If, frame: Frame):
+        for cond, block in stmt.branches:
+            if self.eval(cond, frame):
+                return self.exec_block(block, frame.child())
+        if stmt.otherwise is not None:
+            self.exec_block(stmt.otherwise, frame.child())
+
+    def _match(self, stmt: ast.MatchStmt, frame: Frame):
+        subject = self.eval(stmt.subject, frame)
+        for arm in stmt.arms:
+            if _matches(arm.patterns, subject):
+                return self.exec_block(arm.body, frame.child())
+        raise self.abort("match-not-exhaustive", f"no arm matches {_describe(subject)}", self.loc(stmt, frame),
+                         missing=[subject])
+
+    def _for_range(self, stmt: ast.ForRange, frame: Frame):
+        start, stop = self.eval(stmt.start, frame), self.eval(stmt.stop, frame)
+        if not isinstance(start, int) or not isinstance(stop, int):
+            raise self.abort("type-mismatch", "loop bounds must be counts", self.loc(stmt, frame))
+        if stop - start > self.limits.iterations:
+            raise self.abort("eval-size-limit", f"a loop of {stop - start} iterations", self.loc(stmt, frame),
+                             max=self.limits.iterations)
+        for i in range(start, stop):
+            inner = frame.child()
+            inner.vars[stmt.var] = i
+            self.exec_block(stmt.body, inner)
+
+    def _for_each(self, stmt: ast.ForEach, frame: Frame):
+        items = self.eval(stmt.iterable, frame)
+        if not isinstance(items, list):
+            raise self.abort("type-mismatch", "`for x in xs` needs a list", self.loc(stmt, frame))
+        for item in items:
+            inner = frame.child()
+            inner.vars[stmt.var] = item
+            self.exec_block(stmt.body, inner)
+
+    def _return(self, stmt: ast.Return, frame: Frame):
+        raise _Return(self.eval(stmt.value, frame))
+
+
+_TUPLE_FIELDS = {"x": 0, "y": 1, "z": 2, "u": 0, "w": 1}
+
+_PLAIN_TYPES = (int, float, str, bool, type(None))
+
+
+def _plain(value) -> bool:
+    """Immutable data a memoised call may hand out again: numbers, text, none, tuples of them."""
+    if type(value) in _PLAIN_TYPES:
+        return True
+    return type(value) is tuple and all(_plain(x) for x in value)
+
+
+def _memo_key_part(value):
+    """A dict key for one argument that tells apart what ``==`` does not: 1, 1.0 and true,
+    0.0 and -0.0 (results can differ); None where the value is not plain data."""
+    kind = type(value)
+    if kind is float:
+        return value if value != 0.0 else (float, math.copysign(1.0, value))
+    if kind is int or kind is str or kind is bool or value is None:
+        return (kind, value)
+    if kind is tuple:
+        parts = tuple(_memo_key_part(x) for x in value)
+        return None if None in parts else (tuple, parts)
+    return None
+
+
+def _memo_key(decl_id: int, args, kwargs):
+    parts = [_memo_key_part(a) for a in args]
+    if kwargs:
+        parts += [(name, _memo_key_part(value)) for name, value in sorted(kwargs.items())]
+        if any(p[1] is None for p in parts[len(args):]):
+            return None
+    if None in parts[:len(args)]:
+        return None
+    return (decl_id, tuple(parts))
+
+
+def _add(a, b):
+    if isinstance(a, tuple):
+        return tuple(x + y for x, y in zip(a, b, strict=True))
+    return a + b
+
+
+def _sub(a, b):
+    if isinstance(a, tuple):
+        return tuple(x - y for x, y in zip(a, b, strict=True))
+    return a - b
+
+
+def _mul(a, b):
+    if isinstance(a, tuple):
+        return tuple(x * b for x in a)
+    if isinstance(b, tuple):
+        return tuple(a * y for y in b)
+    return a * b
+
+
+def _div(a, b):
+    if isinstance(a, tuple):
+        return tuple(x / b for x in a)
+    if isinstance(a, int) and isinstance(b, int) and a % b == 0:
+        return a // b
+    return a / b
+
+
+_OPS: dict[str, Callable[[Any, Any], Any]] = {
+    "+": _add, "-": _sub, "*": _mul, "/": _div, "%": lambda a, b: a % b,
+    "==": lambda a, b: a == b, "!=": lambda a, b: a != b, "<": lambda a, b: a < b,
+    "<=": lambda a, b: a <= b, ">": lambda a, b: a > b, ">=": lambda a, b: a >= b,
+}
+
+
+def _matches(patterns, subject) -> bool:
+    for p in patterns:
+        if p.wildcard:
+            return True
+        if p.value is None and subject is None:
+            return True
+        if p.value is not None and subject is not None and type(p.value) is not bool and \
+                type(subject) is not bool and p.value == subject:
+            return True
+        if isinstance(p.value, bool) and isinstance(subject, bool) and p.value == subject:
+            return True
+    return False
+
+
+def _describe(x) -> str:
+    kind = getattr(x, "kind", None)
+    if kind in ("panel", "component"):
+        return f"{kind} {x.name!r}"
+    if isinstance(x, v.Interface):
+        return "an interface"
+    if isinstance(x, v.Edge):
+        return "an edge"
+    if x is None:
+        return "none"
+    if isinstance(x, tuple):
+        return "a point" if len(x) == 2 else "a 3D vector"
+    if isinstance(x, list):
+        return "a list"
+    if isinstance(x, Module):
+        return f"module {x.file}"
+    return repr(x)
+
+
+def _json_numbers(numbers: dict) -> dict:
+    return {k: (float(x) if isinstance(x, (int, float)) and not isinstance(x, bool) else str(x))
+            for k, x in numbers.items()}
+
+
+def evaluate(module: Module, design: Design, body: Body, *, entry: str = "Garment",
+             limits: Limits | None = None) -> tuple[v.Component | None, list[Diagnostic]]:
+    """Run the entry component of a loaded module; never raises for bad programs."""
+    evaluator = Evaluator(design, body, limits)
+    old_limit = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(old_limit, 20_000))
+    try:
+        return evaluator.run(module, entry), list(evaluator.reported.values())
+    except EvalAbort as abort:
+        return None, [*evaluator.reported.values(), abort.diagnostic]
+    except RecursionError:
+        decl = module.defs.get(entry)
+        where = decl.span.location(module.file) if decl is not None else Location(file=module.file)
+        return None, [*evaluator.reported.values(),
+                      make("eval-recursion-limit", "the program nests too deeply to evaluate", where,
+                           max=evaluator.limits.depth)]
+    finally:
+        sys.setrecursionlimit(old_limit)

@@ -1,0 +1,581 @@
+"""Runtime values of garment programs: edges, panels, interfaces and components while they
+are being built, with GarmentCode's placement semantics.
+
+These are the evaluator's working objects (mutable, with identity, as GarmentCode's are:
+a stitch's interface matching splits edges in place, a translation reverses a panel's loop
+in place, and interfaces that hold an edge see the change). Nothing outside the evaluator and
+:mod:`d2gc.pattern.lower` sees them; the output is the frozen IR.
+
+All curve math comes from the geometry kernel (:mod:`d2gc.runtime.geometry`); this module
+adds what GarmentCode does *with* panels (bottoms.md §2.3-§2.4, §3, §4, §5):
+linearisation, bounding boxes, the panel normal and autonorm, pivots with integer truncation,
+translation, rotation, mirroring, placement by interface, interface projection and matching.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Iterable, Sequence
+
+from d2gc.runtime import geometry as g
+from d2gc.runtime import operators
+from d2gc.runtime.geometry import GeometryError
+from d2gc.pattern.ir import Curvature
+from d2gc.lang.ast import Span
+
+Point2 = tuple[float, float]
+Vec3 = tuple[float, float, float]
+IDENTITY: g.Matrix3 = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+
+#: interior sample points of a curve for bounding boxes and normals (GarmentCode's default n)
+CURVE_SAMPLES = 9
+#: interior sample points of every edge for the panel centre
+CENTER_SAMPLES = 3
+#: numpy.allclose(atol=0.05) is how GarmentCode decides two interfaces already match
+MATCH_ATOL = 0.05
+
+
+# --- edges ---------------------------------------------------------------------------------
+
+class Edge:
+    """One edge of a panel under construction: mutable ends (moved by pivots and mirrors)."""
+
+    __slots__ = ("start", "end", "curvature", "label", "span", "_interior")
+
+    def __init__(self, start: Point2, end: Point2, curvature: Curvature | None = None,
+                 label: str | None = None, span: Span | None = None):
+        if g.same_point(start, end):
+            raise GeometryError("edge-ends-coincide", x=float(start[0]), y=float(start[1]))
+        self.start = (start[0], start[1])
+        self.end = (end[0], end[1])
+        self.curvature = curvature
+        self.label = label
+        self.span = span
+        self._interior = None
+
+    def copy(self) -> "Edge":
+        twin = Edge.__new__(Edge)
+        twin.start, twin.end, twin.curvature, twin.label, twin.span = \
+            self.start, self.end, self.curvature, self.label, self.span
+        twin._interior = self._interior
+        return twin
+
+    def length(self) -> float:
+        return g.edge_length(self.start, self.end, self.curvature)
+
+    def point(self, t: float) -> Point2:
+        return g.edge_point(self.start, self.end, self.curvature, t)
+
+    def reverse(self) -> None:
+        """Swap the ends in place; the curve keeps its shape (bottoms.md §2.2)."""
+        self.start, self.end = self.end, self.start
+        self.curvature = reversed_curvature(self.curvature)
+
+    def reflect_features(self) -> None:
+        self.curvature = reflected_curvature(self.curvature)
+
+    def interior(self, n: int | None = None) -> list[Point2]:
+        """GarmentCode's ``lin(e, n)``: n interior points (9 on curves, 0 on lines by default);
+        arc-length uniform on Béziers, angle uniform on arcs."""
+        if n is None:
+            n = 0 if self.curvature is None else CURVE_SAMPLES
+        if n <= 0:
+            return []
+        # the last result, while the ends and the curve are the very same objects (they are
+        # replaced, never changed in place): autonorm asks again after every placement
+        memo = self._interior
+        if memo is not None and memo[0] is self.start and memo[1] is self.end and \
+                memo[2] is self.curvature and memo[3] == n:
+            return list(memo[4])
+        by_length = self.curvature is not None and self.curvature.kind != "circle"
+        points = g.sample_edge(self.start, self.end, self.curvature, n + 1, by_length=by_length)[1:-1]
+        self._interior = (self.start, self.end, self.curvature, n, points)
+        return list(points)
+
+    def move(self, fn) -> None:
+        self.start, self.end = fn(self.start), fn(self.end)
+
+
+def reversed_curvature(c: Curvature | None) -> Curvature | None:
+    if c is None:
+        return None
+    if c.kind == "circle":
+        radius, large, right = c.params
+        return Curvature.circle(radius, large, not right)
+    controls = [(1 - u, -w) for u, w in reversed(c.params)]
+    return Curvature(c.kind, tuple(controls))
+
+
+def reflected_curvature(c: Curvature | None) -> Curvature | None:
+    if c is None:
+        return None
+    if c.kind == "circle":
+        radius, large, right = c.params
+        return Curvature.circle(radius, large, not right)
+    return Curvature(c.kind, tuple((u, -w) for u, w in c.params))
+
+
+def chain_gap(edges: Sequence[Edge]) -> tuple[int, float] | None:
+    """The first place (index of the later edge, distance) where a closed chain breaks."""
+    for k, edge in enumerate(edges):
+        following = edges[(k + 1) % len(edges)]
+        if not g.same_point(edge.end, following.start):
+            return (k + 1) % len(edges), g.norm(g.sub(edge.end, following.start))
+    return None
+
+
+def subdivide_by_length(edge: Edge, fractions: Sequence[float]) -> list[Edge]:
+    """Split an edge into chained pieces of the given length fractions (bottoms.md §2.5); labels dropped."""
+    total = sum(abs(f) for f in fractions)
+    if abs(total - 1) > 1e-4:
+        raise GeometryError("subdivision-fractions-do-not-sum-to-one", total=total)
+    if edge.curvature is not None:
+        pieces = operators.Seg(edge.start, edge.end, edge.curvature).split(list(fractions), by="length")
+        return [Edge(p.start, p.end, p.curvature, None, edge.span) for p in pieces]
+    d = g.sub(edge.end, edge.start)
+    points = [edge.start]
+    for f in fractions[:-1]:
+        points.append(g.add(points[-1], g.scale(d, f)))
+    points.append(edge.end)
+    return [Edge(a, b, None, None, edge.span) for a, b in zip(points, points[1:])]
+
+
+# --- panels ----------------------------------------------------------------------------------
+
+@dataclass(eq=False)
+class Panel:
+    name: str
+    edges: list[Edge]
+    span: Span | None = None
+    file: str | None = None
+    translation: Vec3 = (0.0, 0.0, 0.0)
+    rotation: g.Matrix3 = IDENTITY
+    label: str | None = None
+    interfaces: dict[str, "Interface"] = field(default_factory=dict)
+    members: dict[str, object] = field(default_factory=dict)
+    rules: list["Rule"] = field(default_factory=list)
+
+    kind = "panel"
+
+    # geometry in the panel plane
+    def to_world(self, q: Point2) -> Vec3:
+        x, y, z = g.apply3(self.rotation, (q[0], q[1], 0.0))
+        t = self.translation
+        return (x + t[0], y + t[1], z + t[2])
+
+    def linearised(self, n: int | None = None) -> list[Point2]:
+        points: list[Point2] = []
+        for edge in self.edges:
+            points.append(edge.start)
+            points.extend(edge.interior(n))
+        return points
+
+    def bbox2d(self) -> tuple[float, float, float, float]:
+        pts = self._extreme_candidates()  # the same box: the points left out are inside it
+        xs, ys = [p[0] for p in pts], [p[1] for p in pts]
+        return min(xs), min(ys), max(xs), max(ys)
+
+    def center2d(self) -> Point2:
+        pts = self.linearised(CENTER_SAMPLES)
+        return (sum(p[0] for p in pts) / len(pts), sum(p[1] for p in pts) / len(pts))
+
+    def length(self) -> float:
+        _, y0, _, y1 = self.bbox2d()
+        return y1 - y0
+
+    def bbox3d(self) -> tuple[Vec3, Vec3]:
+        return _bbox([self.to_world(p) for p in self.linearised()])
+
+    def pivot3d(self) -> Vec3:
+        return self.translation
+
+    def panels(self) -> list["Panel"]:
+        return [self]
+
+    # orientation
+    def _bpoints(self) -> list[Point2]:
+        pts = self._extreme_candidates()
+        xs, ys = [p[0] for p in pts], [p[1] for p in pts]
+        x0, x1, y0, y1 = min(xs), max(xs), min(ys), max(ys)
+        kept = [p for p in pts if p[0] in (x0, x1) or p[1] in (y0, y1)]
+        if len(kept) == 2:
+            corner = (x0, y0) if (x0, y0) not in kept else (x0, y1)
+            kept = [kept[0], corner, kept[1]]
+        return kept
+
+    def _extreme_candidates(self, coords=None) -> list[Point2]:
+        """:meth:`linearised` less the samples that cannot be extremes of its bounding box
+        (of the panel points, or of ``coords(point)``: their images in 3D, say).
+
+        A Bézier lies in the convex hull of its controls, and an affine image of it in the hull
+        of their images. When every control's coordinates are strictly inside the range of the
+        vertices' (by far more than rounding), none of its sample points is a minimum or a
+        maximum, or equal to one: a bounding box, or :meth:`_bpoints`, comes out the same
+        (same points, same order) without them, and the curve need not be sampled (by arc
+        length, the costly part) just to place or orient the panel. With a coordinate that is
+        not finite (``min`` and ``max`` then depend on order) everything is kept."""
+        def image(p):
+            return p if coords is None else coords(p)
+
+        vertices = [image(e.start) for e in self.edges]
+        if not vertices or not math.isfinite(sum(sum(v) for v in vertices)):
+            return self.linearised()
+        axes = range(len(vertices[0]))
+        lows = [min(v[i] for v in vertices) for i in axes]
+        highs = [max(v[i] for v in vertices) for i in axes]
+        margin = 1e-9 * (1.0 + max(max(abs(x) for x in lows), max(abs(x) for x in highs)))
+        lows = [x + margin for x in lows]
+        highs = [x - margin for x in highs]
+        points: list[Point2] = []
+        for edge in self.edges:
+            points.append(edge.start)
+            curvature = edge.curvature
+            if curvature is None:
+                continue
+            if curvature.kind == "circle":
+                if not math.isfinite(curvature.params[0]):
+                    return self.linearised()
+            else:
+                ctrl = [image(p) for p in g.bezier_controls(edge.start, edge.end, curvature)]
+                if not math.isfinite(sum(sum(c) for c in ctrl)):
+                    return self.linearised()
+                if all(lows[i] < c[i] < highs[i] for c in ctrl for i in axes):
+                    continue
+            points.extend(edge.interior())
+        return points
+
+    def normal(self) -> Vec3:
+        world = [self.to_world(p) for p in self._bpoints()]
+        c = tuple(sum(p[i] for p in world) / len(world) for i in range(3))
+        normals = []
+        for k, p in enumerate(world):
+            q = world[(k + 1) % len(world)]
+            normals.append(_normalise(_cross3(_sub3(p, c), _sub3(q, c))))
+        mean = tuple(sum(n[i] for n in normals) / len(normals) for i in range(3))
+        if _norm3(mean) < 1e-4:
+            mean = normals[0]
+        n = _normalise(mean)
+        return tuple(0.0 if abs(v) < 1e-8 else v for v in n)  # type: ignore[return-value]
+
+    def autonorm(self) -> None:
+        n = self.normal()
+        if any(math.isnan(v) for v in n):
+            return
+        if sum(a * b for a, b in zip(n, self.translation)) < 0:
+            self.reverse_loop()
+
+    def reverse_loop(self) -> None:
+        self.edges.reverse()
+        for edge in self.edges:
+            edge.reverse()
+
+    # placement (every one followed by autonorm, as in GarmentCode)
+    def translate_by(self, v: Vec3) -> None:
+        t = self.translation
+        self.translation = (t[0] + v[0], t[1] + v[1], t[2] + v[2])
+        self.autonorm()
+
+    def translate_to(self, p: Vec3) -> None:
+        self.translation = (float(p[0]), float(p[1]), float(p[2]))
+        self.autonorm()
+
+    def rotate_by(self, q: g.Matrix3) -> None:
+        self.rotation = g.matmul3(q, self.rotation)
+        self.autonorm()
+
+    def rotate_to(self, q: g.Matrix3) -> None:
+        self.rotation = q
+        self.autonorm()
+
+    def mirror(self) -> None:
+        for edge in self.edges:
+            edge.move(lambda p: (-p[0], p[1]))
+            edge.reflect_features()
+        t = self.translation
+        self.translation = (-t[0], t[1], t[2])
+        a, b, c = g.matrix_to_euler_xyz(self.rotation)
+        self.rotate_to(g.euler_xyz_to_matrix(a, -b, -c))
+        self.autonorm()
+
+    def set_pivot(self, p: Point2, replicate: bool = False) -> None:
+        if replicate:
+            self.translation = self.to_world(p)
+        shift = (-float(math.trunc(p[0])), -float(math.trunc(p[1])))
+        if shift == (0.0, 0.0):
+            return
+        for edge in self.edges:
+            edge.move(lambda q: (q[0] + shift[0], q[1] + shift[1]))
+
+    def top_center_pivot(self) -> None:
+        pts = [e.start for e in self.edges]
+        xs, ys = [p[0] for p in pts], [p[1] for p in pts]
+        x0, x1, y0, y1 = min(xs), max(xs), min(ys), max(ys)
+        mx, my = (x0 + x1) / 2, (y0 + y1) / 2
+        candidates = [(mx, y1), (mx, y0), (x1, my), (x0, my)]
+        heights = [self.to_world(c)[1] for c in candidates]
+        self.set_pivot(candidates[heights.index(max(heights))])
+
+    def center_x(self) -> None:
+        t = self.translation
+        self.translation = (t[0] - self.to_world(self.center2d())[0], t[1], t[2])
+
+    def set_label(self, label: str, overwrite: bool) -> None:
+        if overwrite or not self.label:
+            self.label = label
+
+
+# --- components -----------------------------------------------------------------------------
+
+@dataclass(eq=False)
+class Component:
+    name: str
+    span: Span | None = None
+    children: list[object] = field(default_factory=list)
+    interfaces: dict[str, "Interface"] = field(default_factory=dict)
+    members: dict[str, object] = field(default_factory=dict)
+    rules: list["Rule"] = field(default_factory=list)
+
+    kind = "component"
+
+    def panels(self) -> list[Panel]:
+        out: list[Panel] = []
+        for child in self.children:
+            out.extend(child.panels())
+        return out
+
+    def bbox3d(self) -> tuple[Vec3, Vec3]:
+        if not self.children:
+            inf = float("inf")
+            return (inf, inf, inf), (-inf, -inf, -inf)
+        boxes = [c.bbox3d() for c in self.children]
+        lo = tuple(min(b[0][i] for b in boxes) for i in range(3))
+        hi = tuple(max(b[1][i] for b in boxes) for i in range(3))
+        return lo, hi  # type: ignore[return-value]
+
+    def pivot3d(self) -> Vec3:
+        lo, hi = self.bbox3d()
+        return ((lo[0] + hi[0]) / 2, hi[1], (lo[2] + hi[2]) / 2)
+
+    def length(self) -> float:
+        if "length" in self.members and isinstance(self.members["length"], (int, float)):
+            return float(self.members["length"])
+        return sum(c.length() for c in self.children)
+
+    def translate_by(self, v: Vec3) -> None:
+        for child in self.children:
+            child.translate_by(v)
+
+    def rotate_by(self, q: g.Matrix3) -> None:
+        c = self.pivot3d()
+        for child in self.children:
+            r = _sub3(child.pivot3d(), c)
+            child.rotate_by(q)
+            child.translate_by(_sub3(g.apply3(q, r), r))
+
+    def mirror(self) -> None:
+        for child in self.children:
+            child.mirror()
+
+    def set_label(self, label: str, overwrite: bool) -> None:
+        for child in self.children:
+            child.set_label(label, overwrite)
+
+
+def place_below(moved, other, gap: float) -> None:
+    dy = other.bbox3d()[0][1] - moved.bbox3d()[1][1] - gap
+    moved.translate_by((0.0, dy, 0.0))
+
+
+_ALIGN_AXIS = {"left": (0, 1), "right": (0, 0), "top": (1, 1), "bottom": (1, 0)}
+
+
+def place_by_interface(moved, own: "Interface", other: "Interface", gap: float, align: str = "center") -> None:
+    """bottoms.md §5.3: bring ``own``'s centre next to ``other``'s, ``gap`` away towards the outside."""
+    (slo, shi), (olo, ohi) = own.bbox3d(), other.bbox3d()
+    ps = [(a + b) / 2 for a, b in zip(slo, shi)]
+    po = [(a + b) / 2 for a, b in zip(olo, ohi)]
+    centre = ps[:]
+    if align in _ALIGN_AXIS:
+        axis, use_max = _ALIGN_AXIS[align]
+        po[axis] = ohi[axis] if use_max else olo[axis]
+        ps[axis] = shi[axis] if use_max else slo[axis]
+    mlo, mhi = moved.bbox3d()
+    direction = [centre[i] - (mlo[i] + mhi[i]) / 2 for i in range(3)]
+    length = _norm3(direction)
+    if length == 0:
+        raise GeometryError("placement-direction-undefined")
+    offset = [gap * d / length for d in direction]
+    moved.translate_by(tuple(po[i] - (ps[i] + offset[i]) for i in range(3)))
+
+
+# --- interfaces and stitching rules ----------------------------------------------------------
+
+@dataclass(eq=False)
+class Entry:
+    edge: Edge
+    panel: Panel
+    flip: bool = False
+    right_wrong: bool = False
+
+
+@dataclass(eq=False)
+class Interface:
+    entries: list[Entry]
+    sections: list[list]  # [coeff, a, b): ruffle coefficient over entries a..b-1
+
+    kind = "interface"
+
+    @staticmethod
+    def make(panel: Panel, edges: Sequence[Edge], ruffle: float | Sequence[float] = 1.0,
+             right_wrong: bool = False) -> "Interface":
+        entries = [Entry(e, panel, False, right_wrong) for e in edges]
+        if isinstance(ruffle, (int, float)):
+            sections = [[float(ruffle), 0, len(entries)]]
+        else:
+            sections = []
+            for k, coeff in enumerate(ruffle):
+                if sections and sections[-1][0] == coeff:
+                    sections[-1][2] = k + 1
+                else:
+                    sections.append([float(coeff), k, k + 1])
+        return Interface(entries, sections)
+
+    def copy(self) -> "Interface":
+        return Interface([Entry(e.edge, e.panel, e.flip, e.right_wrong) for e in self.entries],
+                         [list(s) for s in self.sections])
+
+    def reversed(self, with_flip: bool = True) -> "Interface":
+        n = len(self.entries)
+        rws = [e.right_wrong for e in self.entries]  # GarmentCode keeps this list unreversed
+        entries = [Entry(e.edge, e.panel, (not e.flip) if with_flip else e.flip, rw)
+                   for e, rw in zip(reversed(self.entries), rws)]
+        return Interface(entries, [[c, n - b, n - a] for c, a, b in self.sections])
+
+    @staticmethod
+    def join(parts: Iterable["Interface"]) -> "Interface":
+        entries: list[Entry] = []
+        sections: list[list] = []
+        for part in parts:
+            shift = len(entries)
+            entries.extend(Entry(e.edge, e.panel, e.flip, e.right_wrong) for e in part.entries)
+            sections.extend([c, a + shift, b + shift] for c, a, b in part.sections)
+        return Interface(entries, sections)
+
+    def edges(self) -> list[Edge]:
+        return [e.edge for e in self.entries]
+
+    def projected_lengths(self) -> list[float]:
+        out = []
+        for coeff, a, b in self.sections:
+            for entry in self.entries[a:b]:
+                length = entry.edge.length()
+                out.append(length / coeff if abs(coeff - 1) >= 1e-3 else length)
+        return out
+
+    def fractions(self) -> list[float]:
+        lengths = self.projected_lengths()
+        total = sum(lengths)
+        if total <= 0:
+            raise GeometryError("interface-without-length")
+        return [x / total for x in lengths]
+
+    def bbox3d(self) -> tuple[Vec3, Vec3]:
+        pts = []
+        for e in self.entries:
+            for q in [e.edge.start, *e.edge.interior(), e.edge.end]:
+                pts.append(e.panel.to_world(q))
+        return _bbox(pts)
+
+    def substitute(self, index: int, new_edges: Sequence[Edge]) -> None:
+        old = self.entries[index]
+        ordered = list(reversed(new_edges)) if old.flip else list(new_edges)
+        self.entries[index:index + 1] = [Entry(e, old.panel, old.flip, old.right_wrong) for e in ordered]
+        for section in self.sections:
+            if section[1] > index:
+                section[1] += len(new_edges) - 1
+            if section[2] > index:
+                section[2] += len(new_edges) - 1
+
+
+@dataclass(eq=False)
+class Rule:
+    """A stitching rule between two interfaces (matched when the rule is made, bottoms.md §4.2)."""
+
+    a: Interface
+    b: Interface
+    span: Span | None = None
+    file: str | None = None
+
+
+def make_rule(a: Interface, b: Interface, span: Span | None, file: str | None) -> Rule:
+    a, b = a.copy(), b.copy()
+    if not a.entries or not b.entries:
+        raise GeometryError("interface-empty", left=len(a.entries), right=len(b.entries))
+    fa, fb = a.fractions(), b.fractions()
+    if not (len(fa) == len(fb) and all(abs(x - y) <= MATCH_ATOL + 1e-5 * abs(y) for x, y in zip(fa, fb))):
+        tol = min(0.01, min(fa + fb) / 2)
+        _project(a, fb, tol)
+        _project(b, fa, tol)
+    return Rule(a, b, span, file)
+
+
+def _project(interface: Interface, targets: Sequence[float], tol: float) -> None:
+    """bottoms.md §4.3: split entries of ``interface`` so that it has boundaries at ``targets``' sums."""
+    a = b = 0
+    ci = ca = 0.0
+    current = interface.fractions()
+    while b < len(interface.entries) and a < len(targets):
+        ni, na = min(ci + current[b], 1.0), min(ca + targets[a], 1.0)
+        if abs(ni - na) < tol:
+            a, b, ci, ca = a + 1, b + 1, ni, na
+        elif ni < na:
+            b, ci = b + 1, ni
+        else:
+            x = (current[b] - (ni - na)) / current[b]
+            entry = interface.entries[b]
+            if entry.flip:
+                x = 1 - x
+            pieces = subdivide_by_length(entry.edge, [x, 1 - x])
+            _replace_in_loop(entry.panel, entry.edge, pieces)
+            interface.substitute(b, pieces)
+            current = interface.fractions()
+            ci, ca = ci + current[b], na
+            a, b = a + 1, b + 1
+    if a != len(targets):
+        raise GeometryError("interface-projection-failed", placed=a, wanted=len(targets))
+
+
+def _replace_in_loop(panel: Panel, old: Edge, new: Sequence[Edge]) -> None:
+    for k, edge in enumerate(panel.edges):
+        if edge is old:
+            panel.edges[k:k + 1] = list(new)
+            return
+    raise GeometryError("edge-not-in-panel", panel=panel.name)
+
+
+# --- small 3-vector helpers ---------------------------------------------------------------------
+
+def _sub3(a: Sequence[float], b: Sequence[float]) -> Vec3:
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+def _cross3(a: Vec3, b: Vec3) -> Vec3:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _norm3(a: Sequence[float]) -> float:
+    return math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+
+
+def _normalise(a: Sequence[float]) -> Vec3:
+    n = _norm3(a)
+    if n == 0:
+        return (float("nan"),) * 3  # type: ignore[return-value]
+    return (a[0] / n, a[1] / n, a[2] / n)
+
+
+def _bbox(points: Sequence[Vec3]) -> tuple[Vec3, Vec3]:
+    lo = tuple(min(p[i] for p in points) for i in range(3))
+    hi = tuple(max(p[i] for p in points) for i in range(3))
+    return lo, hi  # type: ignore[return-value]
