@@ -21,7 +21,7 @@ sys.path.insert(0, str(ROOT))
 
 from drape_gpu import body_name  # noqa: E402 - bench/ is on sys.path when this script runs
 from d2gc.sim.bodymesh import read_body_mesh  # noqa: E402
-from d2gc.sim.render import GARMENT_RGB, render_views  # noqa: E402
+from d2gc.sim.pictures import GARMENT_RGB, render_views  # noqa: E402
 
 CORPUS = ROOT.parent / "shared" / "corpus"
 

@@ -115,6 +115,10 @@ class Diagnostic:
     def with_file(self, file: str | None) -> "Diagnostic":
         return replace(self, location=replace(self.location, file=file))
 
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data (str, numbers, lists, dicts, None): the form ``--diagnostics json`` writes."""
+        return self.to_json()
+
     def to_json(self) -> dict[str, Any]:
         return {
             "code": self.code,

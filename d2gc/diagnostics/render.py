@@ -6,7 +6,7 @@ import json
 from typing import Iterable, Mapping, Sequence
 
 from d2gc.diagnostics import Diagnostic, Location, Severity
-from d2gc.inputs.source import pointer_to_path
+from d2gc.diagnostics.pointers import pointer_to_path
 
 JSON_FORMAT_VERSION = 1
 

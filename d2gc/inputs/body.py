@@ -17,8 +17,9 @@ from types import MappingProxyType
 from typing import Callable, Mapping
 
 from d2gc.diagnostics import Diagnostic, Location, make
-from d2gc.inputs.source import Document, pointer_join
-from d2gc.inputs.values import check_number, describe, suggest
+from d2gc.diagnostics.pointers import pointer_join
+from d2gc.inputs.source import Document
+from d2gc.inputs.value_checks import check_number, describe, suggest
 
 
 @dataclass(frozen=True, slots=True)

@@ -15,8 +15,9 @@ from typing import Any, Iterator, Mapping
 
 from d2gc.diagnostics import Diagnostic, Location, make
 from d2gc.inputs.params import BY_PATH, GROUP_PATHS, PARAMS, Param, Value, defaults
-from d2gc.inputs.source import Document, pointer_join
-from d2gc.inputs.values import check_param, describe, suggest
+from d2gc.diagnostics.pointers import pointer_join
+from d2gc.inputs.source import Document
+from d2gc.inputs.value_checks import check_param, describe, suggest
 
 GC_LEAF_KEYS = frozenset({"v", "range", "type", "default_prob"})
 DESIGN_TOP_KEYS = frozenset({"design", "body"})

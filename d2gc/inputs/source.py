@@ -21,6 +21,7 @@ from typing import Any, Mapping
 
 import yaml
 
+from d2gc.diagnostics.pointers import pointer_join
 from d2gc.diagnostics import Diagnostic, Location, make
 
 MAX_BYTES = 2_000_000
@@ -73,18 +74,6 @@ class Document:
         if span is None:
             return Location(file=self.path, pointer=pointer)
         return Location(self.path, span.line, span.column, span.end_line, span.end_column, pointer)
-
-
-def pointer_join(parent: str, key: str | int) -> str:
-    """RFC 6901: append one reference token to a JSON pointer."""
-    token = str(key).replace("~", "~0").replace("/", "~1")
-    return f"{parent}/{token}"
-
-
-def pointer_to_path(pointer: str, *, skip: int = 0) -> str:
-    """``/design/sleeve/cuff/type`` -> ``sleeve.cuff.type`` (with skip=1)."""
-    tokens = [t.replace("~1", "/").replace("~0", "~") for t in pointer.split("/")[1:]]
-    return ".".join(tokens[skip:])
 
 
 def _span(node: yaml.Node) -> Span:

@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING, Any, Callable, Mapping
 from d2gc.inputs.body import BY_NAME, MEAN_ALL, MEASUREMENTS, Body
 from d2gc.inputs.design import Design
 from d2gc.inputs.params import BY_PATH, GROUP_PATHS, PARAMS, Kind, Param, Value
-from d2gc.inputs.source import pointer_join
+from d2gc.diagnostics.pointers import pointer_join
 
 if TYPE_CHECKING:  # pragma: no cover
     from hypothesis.strategies import DrawFn, SearchStrategy

@@ -6,7 +6,9 @@ degrees, ratio, count, bool, text, enum, point, vec3, pair, edge, panel, interfa
 component, rotation, lists), arities and keywords, where an operation may be used
 (functions are pure; panel and component operations belong in their bodies), exhaustive
 matches over selects, loops with a provable upper bound, functions that end without a
-return, and unused definitions (warnings).
+return, and unused definitions (warnings). Calls of built-ins are typed with the signatures the
+caller passes (:class:`d2gc.lang.prelude.Signature`, the runtime's registry): arity, argument
+types, the result's type rule, loop bounds and whether a call returns all come from there.
 
 The checker is deliberately lenient where a type cannot be known (``any``): it never
 reports a problem it is not sure of; the evaluator still checks values at run time.
@@ -16,12 +18,12 @@ from __future__ import annotations
 
 import difflib
 from dataclasses import dataclass
-from typing import Iterable
+from typing import Iterable, Mapping
 
-from d2gc.runtime import builtins as bi
-from d2gc.runtime.evaluate import DESIGN_ALIASES, Module, design_path
 from d2gc.diagnostics import Diagnostic, make
 from d2gc.lang import ast
+from d2gc.lang.modules import Module
+from d2gc.lang.prelude import Signature, design_path
 from d2gc.inputs.body import BY_NAME as MEASUREMENTS, DERIVED_BY_NAME
 from d2gc.inputs.params import BY_PATH, GROUP_PATHS, Kind
 
@@ -134,8 +136,9 @@ def measurement_type(name: str) -> Ty:
 # --- the checker ----------------------------------------------------------------------------------
 
 class Checker:
-    def __init__(self, modules: dict[str, Module]):
+    def __init__(self, modules: dict[str, Module], builtins: Mapping[str, Signature]):
         self.modules = modules
+        self.builtins = builtins
         self.diagnostics: list[Diagnostic] = []
         self.globals: dict[int, Scope] = {}
         self.member_cache: dict[int, dict[str, Ty]] = {}
@@ -215,7 +218,7 @@ class Checker:
                 self.expect(ctx.returns, found, decl.expr, module, f"the result of {decl.name}")
             else:
                 self.block(decl.body, inner, ctx, top=False)
-                if not _always_returns(decl.body):
+                if not _always_returns(decl.body, self.builtins):
                     self.report("missing-return", f"function {decl.name} can end without `return`",
                                 decl.body.span, module, function=decl.name)
             return
@@ -337,9 +340,9 @@ class Checker:
             return Ty(node.name, decl="")
         if node.name == "pi":
             return _T["ratio"]
-        if node.name in bi.REGISTRY:
-            return Ty("builtin", decl=bi.REGISTRY[node.name])
-        suggestions = _suggest(node.name, scope.all_names() + list(bi.REGISTRY) + ["design", "body"])
+        if node.name in self.builtins:
+            return Ty("builtin", decl=self.builtins[node.name])
+        suggestions = _suggest(node.name, scope.all_names() + list(self.builtins) + ["design", "body"])
         self.report("unknown-name", f"unknown name {node.name!r}", node.span, ctx.module, name=node.name,
                     suggestions=suggestions, hint=_did_you_mean(suggestions))
         return ANY
@@ -576,8 +579,9 @@ class Checker:
         prefix: list[Ty] = []
         if isinstance(node.func, ast.Member):
             base = self.expr(node.func.obj, scope, ctx)
-            if base.kind != "module" and node.func.name in bi.REGISTRY and not self._has_member(base, node.func.name):
-                target = Ty("builtin", decl=bi.REGISTRY[node.func.name])
+            if base.kind != "module" and node.func.name in self.builtins and \
+                    not self._has_member(base, node.func.name):
+                target = Ty("builtin", decl=self.builtins[node.func.name])
                 prefix = [base]
             else:
                 target = self.member(base, node.func, ctx)
@@ -599,7 +603,7 @@ class Checker:
             return name in self.members_of(base.decl)
         return False
 
-    def call_builtin(self, fn: bi.Builtin, args: list[Ty], kwargs, node: ast.Call, ctx: Context, shift: int) -> Ty:
+    def call_builtin(self, fn: Signature, args: list[Ty], kwargs, node: ast.Call, ctx: Context, shift: int) -> Ty:
         module = ctx.module
         allowed = {"pure": {"fn", "panel", "component", "const"}, "panel": {"panel"},
                    "component": {"component"}, "builder": {"panel", "component"}}[fn.context]
@@ -688,12 +692,10 @@ class Checker:
             return a + b if node.op == "+" else a * b
         if isinstance(node, ast.Binary) and node.op == "-":
             return self.bound(node.left, scope)
-        if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.name == "min":
-            bounds = [b for b in (self.bound(a, scope) for a in node.args) if b is not None]
-            return min(bounds) if bounds else None
-        if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.name == "len" and \
-                node.args and isinstance(node.args[0], ast.ListExpr):
-            return len(node.args[0].items)
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Name):
+            fn = self.builtins.get(node.func.name)
+            if fn is not None and fn.bound is not None:
+                return _BOUNDS[fn.bound](self, node, scope)
         return None
 
     def unused(self) -> None:
@@ -786,18 +788,52 @@ def _accepts_spec(spec: str, ty: Ty) -> bool:
     return _assignable(parse_type_spec(spec), ty) or (ty.kind == "none" and spec not in NUMERIC)
 
 
-def _builtin_result(fn: bi.Builtin, args: list[Ty]) -> Ty:
-    if fn.result == "=1":
-        if fn.name in ("min", "max", "lerp", "clamp") and args:
-            kinds = {a.kind for a in args if a.kind != "any"}
-            if kinds and kinds <= SCALARS:
-                return _T["count"] if kinds == {"count"} and fn.name != "lerp" else _T["ratio"]
-        return args[0] if args else ANY
-    if fn.result == "=elem":
-        return args[0].elem or ANY if args and args[0].kind == "list" else ANY
-    if fn.result == "none":
-        return NONE
-    return parse_type_spec(fn.result)
+def _first_type(args: list[Ty]) -> Ty:
+    return args[0] if args else ANY
+
+
+def _unitless(args: list[Ty]) -> set[str] | None:
+    """The kinds of the known arguments, if they are all numbers without a unit."""
+    kinds = {a.kind for a in args if a.kind != "any"}
+    return kinds if kinds and kinds <= SCALARS else None
+
+
+def _joined_type(args: list[Ty]) -> Ty:
+    kinds = _unitless(args)
+    if kinds is None:
+        return _first_type(args)
+    return _T["count"] if kinds == {"count"} else _T["ratio"]
+
+
+def _blended_type(args: list[Ty]) -> Ty:
+    return _first_type(args) if _unitless(args) is None else _T["ratio"]
+
+
+def _element_type(args: list[Ty]) -> Ty:
+    return args[0].elem or ANY if args and args[0].kind == "list" else ANY
+
+
+#: a built-in's result rules (d2gc.lang.prelude): the result's type from the arguments' types
+_RESULT_RULES = {"=1": _first_type, "=join": _joined_type, "=blend": _blended_type, "=elem": _element_type,
+                 "none": lambda args: NONE}
+
+
+def _builtin_result(fn: Signature, args: list[Ty]) -> Ty:
+    rule = _RESULT_RULES.get(fn.result)
+    return rule(args) if rule is not None else parse_type_spec(fn.result)
+
+
+def _least_bound(checker: Checker, node: ast.Call, scope: Scope) -> int | None:
+    bounds = [b for b in (checker.bound(a, scope) for a in node.args) if b is not None]
+    return min(bounds) if bounds else None
+
+
+def _items_bound(checker: Checker, node: ast.Call, scope: Scope) -> int | None:
+    return len(node.args[0].items) if node.args and isinstance(node.args[0], ast.ListExpr) else None
+
+
+#: a built-in's bound rules (d2gc.lang.prelude.BOUND_RULES): an upper bound of a call's result
+_BOUNDS = {"least": _least_bound, "items": _items_bound}
 
 
 _FIELDS = {
@@ -815,23 +851,23 @@ def _design_member_path(node) -> str | None:
         node = node.obj
     if not isinstance(node, ast.Name) or node.name != "design":
         return None
-    path = ".".join(reversed(parts))
-    return DESIGN_ALIASES.get(path.replace("-", "_"), path)
+    return design_path("", ".".join(reversed(parts)))
 
 
-def _always_returns(block: ast.Block) -> bool:
+def _always_returns(block: ast.Block, builtins: Mapping[str, Signature]) -> bool:
     if not block.stmts:
         return False
     last = block.stmts[-1]
     if isinstance(last, ast.Return):
         return True
     if isinstance(last, ast.If):
-        return last.otherwise is not None and all(_always_returns(b) for _, b in last.branches) and \
-            _always_returns(last.otherwise)
+        return last.otherwise is not None and all(_always_returns(b, builtins) for _, b in last.branches) and \
+            _always_returns(last.otherwise, builtins)
     if isinstance(last, ast.MatchStmt):
-        return all(_always_returns(arm.body) for arm in last.arms)
-    if isinstance(last, ast.CallStmt) and isinstance(last.call.func, ast.Name) and last.call.func.name == "fail":
-        return True
+        return all(_always_returns(arm.body, builtins) for arm in last.arms)
+    if isinstance(last, ast.CallStmt) and isinstance(last.call.func, ast.Name):
+        fn = builtins.get(last.call.func.name)
+        return fn is not None and fn.diverges
     return False
 
 
@@ -859,6 +895,7 @@ def _arity(low: int, high: int | None) -> str:
     return str(low) if low == high else f"{low} to {high}"
 
 
-def check_modules(modules: dict[str, Module]) -> list[Diagnostic]:
-    """Check every module of a loaded program; every problem, in source order."""
-    return Checker(modules).run()
+def check_modules(modules: dict[str, Module], builtins: Mapping[str, Signature]) -> list[Diagnostic]:
+    """Check every module of a loaded program against the built-ins' signatures (the runtime's
+    table, :data:`d2gc.runtime.builtins.REGISTRY`); every problem, in source order."""
+    return Checker(modules, builtins).run()

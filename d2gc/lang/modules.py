@@ -16,8 +16,8 @@ import difflib
 import os
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
+from typing import Any
 
-from d2gc.runtime.evaluate import Module
 from d2gc.diagnostics import Diagnostic, Location, make
 from d2gc.lang import ast
 from d2gc.lang.parse import parse_program
@@ -27,6 +27,20 @@ ENTRY_FILE = "garment.d2g"
 MAX_FILE_BYTES = 1_000_000
 
 _PARSED: dict[tuple[str, int, int], tuple[ast.Program | None, tuple[Diagnostic, ...]]] = {}
+
+
+@dataclass(eq=False)
+class Module:
+    """One loaded program file: its definitions by name and its imports by alias."""
+
+    program: ast.Program
+    file: str
+    defs: dict[str, Any] = field(default_factory=dict)
+    imports: dict[str, "Module"] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        for decl in self.program.definitions():
+            self.defs.setdefault(decl.name, decl)
 
 
 def parse_file(path: Path, display: str) -> tuple[ast.Program | None, list[Diagnostic]]:

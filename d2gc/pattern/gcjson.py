@@ -24,7 +24,8 @@ from typing import Any, Callable
 from d2gc.runtime import geometry
 from d2gc.pattern.ir import Curvature, Edge, EdgeRef, Panel, Pattern, Stitch
 from d2gc.diagnostics import Diagnostic, Location, has_errors, make
-from d2gc.inputs.source import Document, load_text, pointer_join
+from d2gc.diagnostics.pointers import pointer_join
+from d2gc.inputs.source import Document, load_text
 
 PROPERTIES = {
     "curvature_coords": "relative",
@@ -293,13 +294,13 @@ def pattern_name_from_path(path: str | None) -> str:
 
 def read_pattern_file(path: str | os.PathLike) -> tuple[Pattern | None, list[Diagnostic]]:
     """Read a pattern file from disk (size and encoding checked by the safe loader)."""
-    from d2gc.inputs.source import _decode, read_bytes
+    from d2gc.inputs.source import decode, read_bytes
 
     path = os.fspath(path)  # the locations name the file as text
     raw, problems = read_bytes(path)
     if raw is None:
         return None, problems
-    text, problems = _decode(raw, path)
+    text, problems = decode(raw, path)
     if text is None:
         return None, problems
     return read_pattern(text, path)

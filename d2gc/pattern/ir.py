@@ -4,6 +4,8 @@ Frozen dataclasses only: nothing here does I/O or mutates. Geometry is stored ex
 GarmentCode's specification JSON encodes it (panel-local 2D vertices in cm, an edge loop
 whose curvatures are in the edge's relative frame, a 3D translation in cm and intrinsic
 XYZ Euler angles in degrees), so that IR -> JSON -> IR is the identity.
+The curve encoding, :class:`Curvature`, is the geometry kernel's
+(:mod:`d2gc.runtime.geometry`); pattern users take it from here.
 
 Provenance: every panel, edge and stitch may carry the ``Location`` of the program span
 that made it, so that validation diagnostics point into the garment program.
@@ -12,41 +14,11 @@ that made it, so that validation diagnostics point into the garment program.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Literal
 
 from d2gc.diagnostics import Location
 from d2gc.inputs.body import Body
 from d2gc.inputs.design import Design
-
-Point2 = tuple[float, float]
-Point3 = tuple[float, float, float]
-CurveKind = Literal["quadratic", "cubic", "circle"]
-
-
-@dataclass(frozen=True, slots=True)
-class Curvature:
-    """An edge's curve, in GarmentCode's relative encoding.
-
-    * ``quadratic``: ``params = ((u, w),)``, one control point in the edge frame
-      (u along start->end, w to the left, in units of the chord length);
-    * ``cubic``: ``params = ((u1, w1), (u2, w2))``, two control points, same frame;
-    * ``circle``: ``params = (radius_cm, large_arc, right)`` with the two flags as bools.
-    """
-
-    kind: CurveKind
-    params: tuple
-
-    @staticmethod
-    def quadratic(u: float, w: float) -> "Curvature":
-        return Curvature("quadratic", ((float(u), float(w)),))
-
-    @staticmethod
-    def cubic(c1: Point2, c2: Point2) -> "Curvature":
-        return Curvature("cubic", ((float(c1[0]), float(c1[1])), (float(c2[0]), float(c2[1]))))
-
-    @staticmethod
-    def circle(radius: float, large_arc: bool, right: bool) -> "Curvature":
-        return Curvature("circle", (float(radius), bool(large_arc), bool(right)))
+from d2gc.runtime.geometry import Curvature, Point2, Point3
 
 
 @dataclass(frozen=True, slots=True)

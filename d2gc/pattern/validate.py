@@ -36,7 +36,7 @@ from d2gc.runtime import geometry
 from d2gc.pattern.gcjson import rotation_in_range
 from d2gc.pattern.ir import Edge, EdgeRef, Panel, Pattern, Stitch
 from d2gc.diagnostics import Diagnostic, Location, make
-from d2gc.inputs.source import pointer_join
+from d2gc.diagnostics.pointers import pointer_join
 
 #: Points per curved edge for the outline checks (GarmentCode's own check uses 10).
 CURVE_SAMPLES = 64

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 import sys
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Any, Callable
 
 from d2gc.runtime import builtins as bi
@@ -26,6 +26,8 @@ from d2gc.runtime import values as v
 from d2gc.runtime.geometry import GeometryError
 from d2gc.diagnostics import Diagnostic, Location, make
 from d2gc.lang import ast
+from d2gc.lang.modules import Module
+from d2gc.lang.prelude import design_path
 from d2gc.inputs.body import Body
 from d2gc.inputs.design import Design
 from d2gc.inputs.params import BY_PATH, GROUP_PATHS
@@ -48,34 +50,7 @@ class EvalAbort(Exception):
         self.diagnostic = diagnostic
 
 
-@dataclass(eq=False)
-class Module:
-    """One loaded program file: its definitions by name and its imports by alias."""
-
-    program: ast.Program
-    file: str
-    defs: dict[str, Any] = field(default_factory=dict)
-    imports: dict[str, "Module"] = field(default_factory=dict)
-
-    def __post_init__(self) -> None:
-        for decl in self.program.definitions():
-            self.defs.setdefault(decl.name, decl)
-
-
 # design and body as values ----------------------------------------------------------------
-
-#: GarmentCode's hyphenated group names written with underscores (flare-skirt -> flare_skirt)
-DESIGN_ALIASES: dict[str, str] = {}
-for _path in list(BY_PATH) + sorted(GROUP_PATHS):
-    if "-" in _path:
-        DESIGN_ALIASES[_path.replace("-", "_")] = _path
-
-
-def design_path(prefix: str, name: str) -> str:
-    # The prefix may already be a real hyphenated group (flare-skirt): normalise the whole path.
-    path = f"{prefix}.{name}" if prefix else name
-    return DESIGN_ALIASES.get(path.replace("-", "_"), path)
-
 
 @dataclass(frozen=True)
 class DesignGroup:
@@ -176,7 +151,7 @@ class CallContext:
 def _naming_params(diagnostic: Diagnostic) -> Diagnostic:
     """A program's diagnostic with ``ctx.params``, the design parameters it names (in its facts or
     its message), as every stage gives them: a reader finds them under one name."""
-    from d2gc.tools.space import named_parameters
+    from d2gc.inputs.mentions import named_parameters
 
     if "params" in diagnostic.ctx:
         return diagnostic

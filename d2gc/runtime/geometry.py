@@ -24,13 +24,14 @@ darts, curve fits) live in :mod:`d2gc.runtime.operators`.
 from __future__ import annotations
 
 import math
-from typing import Callable, Sequence
+from dataclasses import dataclass
+from typing import Callable, Literal, Sequence
 
 import numpy as np
 
-from d2gc.pattern.ir import Curvature
-
 Point2 = tuple[float, float]
+Point3 = tuple[float, float, float]
+CurveKind = Literal["quadratic", "cubic", "circle"]
 Matrix3 = tuple[tuple[float, float, float], tuple[float, float, float], tuple[float, float, float]]
 
 #: GarmentCode: an edge whose ends agree within this in both coordinates is refused.
@@ -40,6 +41,56 @@ ARC_HALF_CIRCLE_TOL = 1e-3
 #: Target accuracy of arc-length integration and inversion (cm).
 LENGTH_TOL = 1e-12
 ILENGTH_TOL = 1e-12
+
+
+@dataclass(frozen=True, slots=True)
+class Curvature:
+    """An edge's curve, in GarmentCode's relative encoding (the pattern IR stores it as is).
+
+    * ``quadratic``: ``params = ((u, w),)``, one control point in the edge frame
+      (u along start->end, w to the left, in units of the chord length);
+    * ``cubic``: ``params = ((u1, w1), (u2, w2))``, two control points, same frame;
+    * ``circle``: ``params = (radius_cm, large_arc, right)`` with the two flags as bools.
+    """
+
+    kind: CurveKind
+    params: tuple
+
+    @staticmethod
+    def quadratic(u: float, w: float) -> "Curvature":
+        return Curvature("quadratic", ((float(u), float(w)),))
+
+    @staticmethod
+    def cubic(c1: Point2, c2: Point2) -> "Curvature":
+        return Curvature("cubic", ((float(c1[0]), float(c1[1])), (float(c2[0]), float(c2[1]))))
+
+    @staticmethod
+    def circle(radius: float, large_arc: bool, right: bool) -> "Curvature":
+        return Curvature("circle", (float(radius), bool(large_arc), bool(right)))
+
+
+def reversed_curvature(curvature: Curvature | None) -> Curvature | None:
+    """The same curve traversed from end to start (bottoms.md §2.2): an arc flips ``right``;
+    Bézier controls are taken in reverse order, (u, w) -> (1 - u, -w)."""
+    if curvature is None:
+        return None
+    if curvature.kind == "circle":
+        radius, large_arc, right = curvature.params
+        return Curvature.circle(radius, large_arc, not right)
+    flipped = [(1 - u, -w) for u, w in reversed(curvature.params)]
+    return Curvature.quadratic(*flipped[0]) if curvature.kind == "quadratic" else Curvature.cubic(*flipped)
+
+
+def reflected_curvature(curvature: Curvature | None) -> Curvature | None:
+    """The curve of the mirror image of its edge (bottoms.md §2.2): an arc flips ``right``;
+    Bézier controls move to the chord's other side, (u, w) -> (u, -w)."""
+    if curvature is None:
+        return None
+    if curvature.kind == "circle":
+        radius, large_arc, right = curvature.params
+        return Curvature.circle(radius, large_arc, not right)
+    mirrored = [(u, -w) for u, w in curvature.params]
+    return Curvature.quadratic(*mirrored[0]) if curvature.kind == "quadratic" else Curvature.cubic(*mirrored)
 
 
 class GeometryError(Exception):

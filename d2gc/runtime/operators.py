@@ -30,6 +30,7 @@ from functools import cached_property
 from typing import Literal, Sequence
 
 from d2gc.runtime.geometry import (
+    Curvature,
     GeometryError,
     Point2,
     abs_point,
@@ -50,14 +51,15 @@ from d2gc.runtime.geometry import (
     edge_point,
     edge_tangent,
     norm,
+    reflected_curvature,
     rel_point,
     rel_vector,
+    reversed_curvature,
     same_point,
     scale,
     signed_angle,
     sub,
 )
-from d2gc.pattern.ir import Curvature
 from d2gc.runtime.optimize import bfgs
 
 SplitMode = Literal["length", "param"]
@@ -208,12 +210,12 @@ class Seg:
 
     def reversed(self) -> "Seg":
         """Swap start and end (bottoms.md §2.2): arc flips ``right``; Bézier controls reversed, (u, w) -> (1-u, -w)."""
-        return Seg(self.end, self.start, _reverse_curvature(self.curvature), self.label)
+        return Seg(self.end, self.start, reversed_curvature(self.curvature), self.label)
 
     def reflected(self, a: Point2, b: Point2) -> "Seg":
         """Mirror about the line through a and b: vertices mirrored and features reflected (bottoms.md §2.2)."""
         return Seg(reflect_point(self.start, a, b), reflect_point(self.end, a, b),
-                   _reflect_curvature(self.curvature), self.label)
+                   reflected_curvature(self.curvature), self.label)
 
     def translated(self, v: Point2) -> "Seg":
         return Seg(add(self.start, v), add(self.end, v), self.curvature, self.label)
@@ -312,26 +314,6 @@ def _de_casteljau(ctrl: Sequence[Point2], t: float) -> tuple[list[Point2], list[
         left.append(pts[0])
         right.append(pts[-1])
     return left, right[::-1]
-
-
-def _reverse_curvature(curv: Curvature | None) -> Curvature | None:
-    if curv is None:
-        return None
-    if curv.kind == "circle":
-        r, large, right = curv.params
-        return Curvature.circle(r, large, not right)
-    flipped = [(1 - u, -w) for u, w in reversed(curv.params)]
-    return Curvature.quadratic(*flipped[0]) if curv.kind == "quadratic" else Curvature.cubic(*flipped)
-
-
-def _reflect_curvature(curv: Curvature | None) -> Curvature | None:
-    if curv is None:
-        return None
-    if curv.kind == "circle":
-        r, large, right = curv.params
-        return Curvature.circle(r, large, not right)
-    mirrored = [(u, -w) for u, w in curv.params]
-    return Curvature.quadratic(*mirrored[0]) if curv.kind == "quadratic" else Curvature.cubic(*mirrored)
 
 
 def reflect_point(p: Point2, a: Point2, b: Point2) -> Point2:

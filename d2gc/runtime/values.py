@@ -20,8 +20,7 @@ from typing import Iterable, Sequence
 
 from d2gc.runtime import geometry as g
 from d2gc.runtime import operators
-from d2gc.runtime.geometry import GeometryError
-from d2gc.pattern.ir import Curvature
+from d2gc.runtime.geometry import Curvature, GeometryError
 from d2gc.lang.ast import Span
 
 Point2 = tuple[float, float]
@@ -54,6 +53,16 @@ class Edge:
         self.span = span
         self._interior = None
 
+    @staticmethod
+    def from_seg(seg: operators.Seg, span: Span | None) -> "Edge":
+        """A new edge with the segment's ends and curve, made by the program at ``span``.
+        It is unlabelled: a label names an edge the program wrote, not one an operator made."""
+        return Edge(seg.start, seg.end, seg.curvature, None, span)
+
+    def seg(self) -> operators.Seg:
+        """This edge as an immutable segment for the edge and chain operators."""
+        return operators.Seg(self.start, self.end, self.curvature, self.label)
+
     def copy(self) -> "Edge":
         twin = Edge.__new__(Edge)
         twin.start, twin.end, twin.curvature, twin.label, twin.span = \
@@ -70,10 +79,10 @@ class Edge:
     def reverse(self) -> None:
         """Swap the ends in place; the curve keeps its shape (bottoms.md §2.2)."""
         self.start, self.end = self.end, self.start
-        self.curvature = reversed_curvature(self.curvature)
+        self.curvature = g.reversed_curvature(self.curvature)
 
     def reflect_features(self) -> None:
-        self.curvature = reflected_curvature(self.curvature)
+        self.curvature = g.reflected_curvature(self.curvature)
 
     def interior(self, n: int | None = None) -> list[Point2]:
         """GarmentCode's ``lin(e, n)``: n interior points (9 on curves, 0 on lines by default);
@@ -97,25 +106,6 @@ class Edge:
         self.start, self.end = fn(self.start), fn(self.end)
 
 
-def reversed_curvature(c: Curvature | None) -> Curvature | None:
-    if c is None:
-        return None
-    if c.kind == "circle":
-        radius, large, right = c.params
-        return Curvature.circle(radius, large, not right)
-    controls = [(1 - u, -w) for u, w in reversed(c.params)]
-    return Curvature(c.kind, tuple(controls))
-
-
-def reflected_curvature(c: Curvature | None) -> Curvature | None:
-    if c is None:
-        return None
-    if c.kind == "circle":
-        radius, large, right = c.params
-        return Curvature.circle(radius, large, not right)
-    return Curvature(c.kind, tuple((u, -w) for u, w in c.params))
-
-
 def chain_gap(edges: Sequence[Edge]) -> tuple[int, float] | None:
     """The first place (index of the later edge, distance) where a closed chain breaks."""
     for k, edge in enumerate(edges):
@@ -131,8 +121,7 @@ def subdivide_by_length(edge: Edge, fractions: Sequence[float]) -> list[Edge]:
     if abs(total - 1) > 1e-4:
         raise GeometryError("subdivision-fractions-do-not-sum-to-one", total=total)
     if edge.curvature is not None:
-        pieces = operators.Seg(edge.start, edge.end, edge.curvature).split(list(fractions), by="length")
-        return [Edge(p.start, p.end, p.curvature, None, edge.span) for p in pieces]
+        return [Edge.from_seg(p, edge.span) for p in edge.seg().split(list(fractions), by="length")]
     d = g.sub(edge.end, edge.start)
     points = [edge.start]
     for f in fractions[:-1]:

@@ -1,15 +1,15 @@
 """Dense polylines of pattern edges and panel placement, for meshing.
 
 The curve math (GarmentCode's relative Bezier and SVG-style arc encodings, its Euler
-convention) is :mod:`d2gc.runtime.geometry`'s; this module only turns it into numpy
-arrays and resamples polylines at equal arc-length steps.
+convention) is the pattern's (:mod:`d2gc.pattern.shapes`); this module only turns it into
+numpy arrays and resamples polylines at equal arc-length steps.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from d2gc.runtime import geometry
+from d2gc.pattern import shapes
 from d2gc.pattern.ir import Edge, Panel
 
 # Segments of the dense polyline per edge: its length is within 1e-4 of the curve's for
@@ -19,9 +19,8 @@ DENSE_SEGMENTS = 128
 
 def dense_polyline(panel: Panel, edge: Edge, segments: int = DENSE_SEGMENTS) -> np.ndarray:
     """``segments + 1`` points along the edge's true curve, start and end included (cm)."""
-    a, b = panel.vertices[edge.start], panel.vertices[edge.end]
     n = segments if edge.curvature is not None else 1
-    return np.asarray(geometry.sample_edge(a, b, edge.curvature, n), dtype=float)
+    return np.asarray(shapes.edge_points(panel, edge, n), dtype=float)
 
 
 def resample_by_length(poly: np.ndarray, segments: int) -> np.ndarray:
@@ -38,6 +37,7 @@ def polyline_length(poly: np.ndarray) -> float:
     return float(np.hypot(*np.diff(poly, axis=0).T).sum())
 
 
-def rotation_matrix(rotation_deg) -> np.ndarray:
-    """Intrinsic XYZ Euler angles in degrees -> R = Rx @ Ry @ Rz (GarmentCode's writer)."""
-    return np.asarray(geometry.euler_xyz_to_matrix(*map(float, rotation_deg)), dtype=float).reshape(3, 3)
+def placement_matrix(panel: Panel) -> np.ndarray:
+    """The 3x3 rotation that places the panel around the body (R = Rx @ Ry @ Rz of its
+    intrinsic XYZ Euler angles, GarmentCode's writer)."""
+    return np.asarray(shapes.placement_rotation(panel), dtype=float).reshape(3, 3)

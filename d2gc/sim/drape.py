@@ -319,7 +319,7 @@ STRAIN_LEGEND_MAX = 0.10  # the colour scale's top: 10 % stretch and more is red
 
 
 def _write_pictures(result: DrapeResult, body: BodyMesh, out_dir: Path) -> list[Diagnostic]:
-    from d2gc.sim.render import GARMENT_RGB, RenderError, render_views, strain_colors
+    from d2gc.sim.pictures import GARMENT_RGB, RenderError, render_views, strain_colors
 
     garment, x = result.garment, result.run.positions
     tris = garment.triangles()

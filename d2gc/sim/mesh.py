@@ -24,7 +24,7 @@ import shapely
 from scipy.spatial import Delaunay
 
 from d2gc.pattern.ir import Panel, Pattern
-from d2gc.sim.curves import dense_polyline, polyline_length, resample_by_length, rotation_matrix
+from d2gc.sim.curves import dense_polyline, placement_matrix, polyline_length, resample_by_length
 
 EdgeKey = tuple[str, int]
 
@@ -281,7 +281,7 @@ def _mesh_outline(name: str, loop: np.ndarray, h: float):
 
 
 def _place(panel: Panel, uv: np.ndarray) -> np.ndarray:
-    rot = rotation_matrix(panel.rotation)
+    rot = placement_matrix(panel)
     local = np.concatenate([uv, np.zeros((len(uv), 1))], axis=1)
     return local @ rot.T + np.asarray(panel.translation, dtype=float)
 

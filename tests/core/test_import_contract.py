@@ -19,7 +19,8 @@ PACKAGE = Path(__file__).resolve().parents[2] / "d2gc"
 # top and reads patterns only.
 LAYERS = ("diagnostics", "inputs", "lang", "runtime", "pattern", "pipeline", "tools", "cli")
 BESIDE = {"sim": ("diagnostics", "pattern")}
-ROOT_MODULES = {"d2gc": (), "d2gc.__main__": ("cli",)}
+# The command line drives everything, the drape included.
+EXTRA = {"cli": ("sim",)}
 
 
 def module_name(path: Path) -> str:
@@ -28,8 +29,16 @@ def module_name(path: Path) -> str:
 
 
 def layer_of(module: str) -> str | None:
+    """The stage a module belongs to; None for the package root (``d2gc``: its version, the
+    public API), which every stage may read and which may call every stage."""
     parts = module.split(".")
-    return parts[1] if len(parts) > 1 else None
+    return parts[1] if len(parts) > 1 and parts[1] != "__main__" else None
+
+
+def target_of(module: str, name: str) -> str:
+    """``from d2gc import cli`` imports the module d2gc.cli; ``from d2gc import __version__``
+    the root."""
+    return f"d2gc.{name}" if module == "d2gc" and (PACKAGE / name).is_dir() else module
 
 
 def imports_of(path: Path) -> list[tuple[str, str, int]]:
@@ -50,16 +59,18 @@ def graph() -> dict[str, list[tuple[str, str, int]]]:
 def allowed_layers(layer: str) -> tuple[str, ...]:
     if layer in BESIDE:
         return (layer, *BESIDE[layer])
-    return LAYERS[: LAYERS.index(layer) + 1]
+    return (*LAYERS[: LAYERS.index(layer) + 1], *EXTRA.get(layer, ()))
 
 
 def upward_imports(modules: dict) -> list[str]:
     problems = []
     for module, imports in modules.items():
         own = layer_of(module)
-        allowed = ROOT_MODULES.get(module) if own is None or module in ROOT_MODULES else allowed_layers(own)
+        if own is None:
+            continue
+        allowed = allowed_layers(own)
         for target, name, line in imports:
-            to = layer_of(target if target != "d2gc" else f"d2gc.{name}")
+            to = layer_of(target_of(target, name))
             if to is not None and to != own and to not in allowed:
                 problems.append(f"{module}:{line} imports {target} ({own} may not import {to})")
     return problems
@@ -68,7 +79,7 @@ def upward_imports(modules: dict) -> list[str]:
 def private_imports(modules: dict) -> list[str]:
     return [f"{module}:{line} imports the private {target}.{name}"
             for module, imports in modules.items() for target, name, line in imports
-            if name.startswith("_") and layer_of(target) != layer_of(module)]
+            if name.startswith("_") and not name.startswith("__") and layer_of(target) != layer_of(module)]
 
 
 def package_cycles(modules: dict) -> list[list[str]]:
@@ -76,7 +87,7 @@ def package_cycles(modules: dict) -> list[list[str]]:
     edges: dict[str, set[str]] = {}
     for module, imports in modules.items():
         for target, name, _ in imports:
-            a, b = layer_of(module), layer_of(target if target != "d2gc" else f"d2gc.{name}")
+            a, b = layer_of(module), layer_of(target_of(target, name))
             if a and b and a != b:
                 edges.setdefault(a, set()).add(b)
     return _cycles(edges)

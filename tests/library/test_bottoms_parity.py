@@ -22,10 +22,6 @@ EXPECTED_DIFFERENCES = {
         "d2gc reports eval-failed with that explanation",
 }
 
-#: the evaluator's design-path aliases miss nested hyphenated groups (flare-skirt.skirt-many-panels);
-#: while that is so, SkirtManyPanels cases fail with this diagnostic (fix belongs to evaluate.design_path)
-ALIAS_BUG = "design.flare-skirt.skirt_many_panels is not a design parameter"
-
 SAMPLE_PER_TYPE = 2
 MANY_PANELS_ENTRY = Path(__file__).resolve().parent / "bottoms_many_panels_entry.d2g"
 

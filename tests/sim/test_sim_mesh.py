@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import shapely
 
-from d2gc.runtime import geometry
+from d2gc.pattern import shapes
 from d2gc.pattern.ir import Curvature, Edge, EdgeRef, Panel, Pattern, Stitch
 from d2gc.sim.curves import dense_polyline
 from d2gc.sim.mesh import MeshingError, mesh_pattern, triangle_angles_deg
@@ -37,7 +37,7 @@ def test_curved_edge_vertices_lie_on_the_true_curve():
     g = mesh_pattern(Pattern("c", (panel,), ()), 1.0)
     ids = g.panels[0].edge_vertices[0]
     pts = g.panels[0].uv[ids]
-    dense = np.asarray(geometry.sample_edge((0.0, 0.0), (20.0, 0.0), curve, 4000))
+    dense = np.asarray(shapes.edge_points(panel, panel.edges[0], 4000))
     dist = np.min(np.linalg.norm(pts[:, None] - dense[None], axis=2), axis=1)
     assert dist.max() < 1e-2
     steps = np.linalg.norm(np.diff(pts, axis=0), axis=1)
@@ -69,7 +69,7 @@ def test_right_wrong_stitch_pairs_start_with_start():
 def test_placement_applies_rotation_then_translation():
     panel = _rect("p", 10.0, 10.0, translation=(5.0, 100.0, -3.0), rotation=(0.0, 90.0, 0.0))
     g = mesh_pattern(Pattern("p", (panel,), ()), 2.0)
-    rot = np.asarray(geometry.euler_xyz_to_matrix(0.0, 90.0, 0.0)).reshape(3, 3)
+    rot = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])  # 90 degrees about y
     uv = g.panels[0].uv
     expect = np.c_[uv, np.zeros(len(uv))] @ rot.T + [5.0, 100.0, -3.0]
     assert np.allclose(g.panels[0].positions, expect)

@@ -19,7 +19,7 @@ from d2gc.diagnostics import Diagnostic, Location, Severity, make
 from d2gc.diagnostics.render import format_text
 from d2gc.inputs.documents import check_path, point_at_design
 from d2gc.inputs.params import BY_PATH, PARAMS
-from d2gc.inputs.values import check_param, unit_text
+from d2gc.inputs.value_checks import check_param, unit_text
 
 REPO = Path(__file__).resolve().parents[2]
 CASES = REPO / "tests" / "cases" / "inputs"

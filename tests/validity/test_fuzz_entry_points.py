@@ -28,7 +28,7 @@ def fuzz_parsers():
 
 def test_generated_designs_are_valid_and_reproducible(fuzz):
     from d2gc.inputs.params import BY_PATH
-    from d2gc.inputs.values import check_param
+    from d2gc.inputs.value_checks import check_param
 
     first = fuzz.design_values(7, 123)
     assert first == fuzz.design_values(7, 123) and first != fuzz.design_values(7, 124)

@@ -20,14 +20,14 @@ from functools import lru_cache
 from d2gc.diagnostics import Severity
 
 TABLE_MODULES: tuple[str, ...] = (
-    "d2gc.diagnostics.codes.input",
-    "d2gc.diagnostics.codes.design",
-    "d2gc.diagnostics.codes.body",
-    "d2gc.diagnostics.codes.pattern",
-    "d2gc.diagnostics.codes.lang",
-    "d2gc.diagnostics.codes.garment",
-    "d2gc.diagnostics.codes.sim",
-    "d2gc.diagnostics.codes.lint",
+    "d2gc.diagnostics.codes.input_codes",
+    "d2gc.diagnostics.codes.design_codes",
+    "d2gc.diagnostics.codes.body_codes",
+    "d2gc.diagnostics.codes.pattern_codes",
+    "d2gc.diagnostics.codes.lang_codes",
+    "d2gc.diagnostics.codes.garment_codes",
+    "d2gc.diagnostics.codes.sim_codes",
+    "d2gc.diagnostics.codes.lint_codes",
 )
 
 _CODE_SHAPE = re.compile(r"^[a-z][a-z0-9]*(-[a-z0-9]+)+$")

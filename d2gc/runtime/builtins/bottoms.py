@@ -1,8 +1,7 @@
 """Built-ins the bottoms library needs (skirts, pants, cuffs): thin wrappers over the kernel.
 
-Registered in the one built-in registry (:data:`d2gc.runtime.builtins.REGISTRY`), imported at
-the end of :mod:`d2gc.runtime.builtins`. Section references point into
-docs/construction/bottoms.md.
+Rows of the one built-in registry (:mod:`d2gc.runtime.builtins.registry`). Section references
+point into docs/construction/bottoms.md.
 
 * ``curve_from_tangents`` (bottoms.md §2.9): a quadratic Bézier fitted to end tangents (the kernel's
   BFGS port, bit-identical to GarmentCode even for the ill-posed single-tangent fits);
@@ -11,7 +10,7 @@ docs/construction/bottoms.md.
   panel's loop is updated in place, as GarmentCode does when it cuts a placed panel);
 * ``stitch_inside``: a panel's internal stitching rule (a dart's two sides, bottoms.md §3.4);
 * ``iface_of``: an interface over edges of a built panel (component bodies);
-* ``iface_edges``, ``flip_edges``, ``box_low``, ``box_high``, ``origin``, ``sublist``,
+* ``iface_edges``, ``flip_edges``, ``box_low``, ``box_high``, ``origin``,
   ``as_number``: small accessors the components read GarmentCode's state through.
 
 A cut returns ``[new edges, shape edges, leftover pieces]`` (three edge lists): the new edges
@@ -26,16 +25,9 @@ import math
 
 from d2gc.runtime import operators as ops
 from d2gc.runtime import values as v
-from d2gc.runtime.builtins import BuiltinError, _flat_edges, builtin
+from d2gc.runtime.builtins.core import flat_edges
+from d2gc.runtime.builtins.registry import BuiltinError, builtin
 from d2gc.runtime.geometry import GeometryError
-
-
-def _seg(edge: v.Edge) -> ops.Seg:
-    return ops.Seg(edge.start, edge.end, edge.curvature)
-
-
-def _edge(seg: ops.Seg, ctx) -> v.Edge:
-    return v.Edge(seg.start, seg.end, seg.curvature, None, ctx.location)
 
 
 def _direction(x, what: str):
@@ -59,20 +51,20 @@ def _curve_from_tangents(ctx, a, b, start_tangent=None, end_tangent=None, guess=
     if tan0 is None and tan1 is None:
         raise BuiltinError("curve_from_tangents needs a start_tangent, an end_tangent or both")
     seg = ops.curve_from_tangents(a, b, tan0, tan1, (float(guess[0]), float(guess[1])))
-    return _edge(seg, ctx)
+    return v.Edge.from_seg(seg, ctx.location)
 
 
 def _cut(ctx, edge, shape, offset, right, strict):
-    edges = _flat_edges(shape)
+    edges = flat_edges(shape)
     if not edges:
         raise BuiltinError("the shape to cut in has no edges")
-    chain = [_seg(e) for e in edges]
+    chain = [e.seg() for e in edges]
     for k, (first, second) in enumerate(zip(chain, chain[1:])):
         if first.end != second.start and not _close(first.end, second.start):
             raise BuiltinError(f"the shape to cut in is not a chain: edge {k + 1} does not start where "
                                f"edge {k} ends")
     try:
-        cut = ops.cut_into_edge(chain, _seg(edge), float(offset), bool(right))
+        cut = ops.cut_into_edge(chain, edge.seg(), float(offset), bool(right))
     except GeometryError:
         if strict:
             raise
@@ -84,12 +76,12 @@ def _cut(ctx, edge, shape, offset, right, strict):
     # Where the opening snapped to an end of the base edge, GarmentCode uses the base's own
     # vertex as the shape's end (the shape is not scaled, so its own end can be up to 1 % of
     # the edge away): the loop stays closed.
-    base = _seg(edge)
+    base = edge.seg()
     if n_before == 0:
         segs[0] = segs[0].with_ends(base.start, segs[0].end)
     if n_after == 0:
         segs[-1] = segs[-1].with_ends(segs[-1].start, base.end)
-    new = [_edge(s, ctx) for s in segs]
+    new = [v.Edge.from_seg(s, ctx.location) for s in segs]
     shape_edges = new[n_before:n_before + len(cut.shape)]
     leftovers = new[:n_before] + new[n_before + len(cut.shape):]
     return [new, shape_edges, leftovers]
@@ -136,7 +128,7 @@ def _stitch_inside(ctx, a, b):
 def _iface_of(ctx, p, edges, ruffle=1.0):
     if not isinstance(p, v.Panel):
         raise BuiltinError("iface_of takes a panel")
-    edges = _flat_edges(edges)
+    edges = flat_edges(edges)
     for e in edges:
         if not any(edge is e for edge in p.edges):
             raise BuiltinError(f"an edge of the interface is not in the outline of panel {p.name!r}")
@@ -184,14 +176,6 @@ def _placed(x):
     if isinstance(x, v.Component) and not x.panels():
         raise BuiltinError(f"component {x.name!r} has no panels, so no bounding box")
     return x
-
-
-@builtin("sublist", ["xs: [any]", "start: count", "stop: count"], "=1",
-         doc="the items start..stop-1 of a list")
-def _sublist(ctx, xs, start, stop):
-    if not 0 <= start <= stop <= len(xs):
-        raise BuiltinError(f"sublist {start}..{stop} is outside the list (length {len(xs)})")
-    return xs[start:stop]
 
 
 @builtin("as_number", ["x: any"], "ratio", doc="a numeric option of a select parameter as a number")

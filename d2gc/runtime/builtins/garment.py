@@ -6,8 +6,8 @@ program's choice, a message, a hint and structured context (``fact`` entries); `
 a registered warning the same way and lets the evaluation go on (a value the program clamps
 to keep the pattern buildable); ``fmt`` writes
 numbers into messages; ``shorter_value`` proposes a smaller value of a design parameter from
-the rate at which a length grows with it. Registered with the same ``builtin(...)`` mechanism
-as :mod:`d2gc.runtime.builtins`.
+the rate at which a length grows with it. Rows of the one built-in registry
+(:mod:`d2gc.runtime.builtins.registry`).
 """
 
 from __future__ import annotations
@@ -17,8 +17,9 @@ from dataclasses import dataclass
 from typing import Any
 
 from d2gc.diagnostics.codes import registry
-from d2gc.runtime.builtins import BuiltinError, builtin
+from d2gc.runtime.builtins.registry import BuiltinError, builtin
 from d2gc.diagnostics import Severity
+from d2gc.inputs.mentions import parameter_path
 from d2gc.inputs.params import BY_PATH, Kind
 
 #: decimals kept for numbers in a diagnostic's context (0.1 µm: far below any tolerance)
@@ -26,8 +27,6 @@ _CTX_DIGITS = 4
 #: decimals of a proposed parameter value (it is rounded towards the safe side)
 _PROPOSAL_DIGITS = 2
 _MAX_FMT_DIGITS = 6
-#: parameters by their dotted name with the hyphenated groups also written with underscores
-_PARAMS_BY_NAME = {**{path.replace("-", "_"): param for path, param in BY_PATH.items()}, **BY_PATH}
 
 
 @dataclass(frozen=True)
@@ -114,7 +113,7 @@ def _fmt(ctx, x, digits=1):
 
 
 def _param(path: str):
-    param = _PARAMS_BY_NAME.get(path)
+    param = BY_PATH.get(parameter_path(path))
     if param is None or param.kind not in (Kind.FLOAT, Kind.INT):
         raise BuiltinError(f"{path!r} is not a numeric design parameter")
     return param

@@ -28,7 +28,8 @@ from functools import lru_cache
 import numpy as np
 
 from d2gc.runtime import values as v
-from d2gc.runtime.builtins import BuiltinError, _flat_edges, builtin
+from d2gc.runtime.builtins.core import flat_edges
+from d2gc.runtime.builtins.registry import BuiltinError, builtin
 from d2gc.runtime.geometry import GeometryError
 from d2gc.runtime.operators import Seg, extend_chain
 
@@ -244,16 +245,6 @@ def even_openings(front: Seg, back: Seg) -> tuple[tuple[Seg, ...], tuple[Seg, ..
     return _rotate_about_first(fronts, -phi), _rotate_about_first(backs, phi)
 
 
-# --- conversions -------------------------------------------------------------------------------
-
-def _to_edge(seg: Seg, ctx) -> v.Edge:
-    return v.Edge(seg.start, seg.end, seg.curvature, None, ctx.location)
-
-
-def _to_seg(edge: v.Edge) -> Seg:
-    return Seg(edge.start, edge.end, edge.curvature)
-
-
 def _geometry(fn, *args):
     try:
         return fn(*args)
@@ -272,24 +263,24 @@ def _sleeve_cap(ctx, incl, depth, rest, mix):
                            f"× {depth:.6g} cm")
     q = _geometry(solve_cap, float(incl), float(depth), math.radians(rest), float(mix))
     cap = Seg.cubic(q[0], q[3], q[1], q[2], relative=False).reversed()
-    return _to_edge(cap, ctx)
+    return v.Edge.from_seg(cap, ctx.location)
 
 
 @builtin("even_openings", ["front: edge", "back: edge"], "[any]",
          doc="[front opening edges, back opening edges] with the same chord (sleeves.md §5)")
 def _even_openings(ctx, front, back):
-    fronts, backs = _geometry(even_openings, _to_seg(front), _to_seg(back))
-    return [[_to_edge(s, ctx) for s in fronts], [_to_edge(s, ctx) for s in backs]]
+    fronts, backs = _geometry(even_openings, front.seg(), back.seg())
+    return [[v.Edge.from_seg(s, ctx.location) for s in side] for side in (fronts, backs)]
 
 
 @builtin("stretch_chord", ["edges: edges", "factor: ratio"], "[edge]",
          doc="copies of a chain stretched along its chord by a factor (the cap ruffle, sleeves.md §7.2)")
 def _stretch_chord(ctx, edges, factor):
-    chain = tuple(_to_seg(e) for e in _flat_edges(edges))
-    return [_to_edge(s, ctx) for s in _geometry(extend_chain, chain, float(factor))]
+    chain = tuple(e.seg() for e in flat_edges(edges))
+    return [v.Edge.from_seg(s, ctx.location) for s in _geometry(extend_chain, chain, float(factor))]
 
 
 @builtin("chord", ["edges: edges"], "point", doc="end of the chain minus its start")
 def _chord(ctx, edges):
-    flat = _flat_edges(edges)
+    flat = flat_edges(edges)
     return (flat[-1].end[0] - flat[0].start[0], flat[-1].end[1] - flat[0].start[1])

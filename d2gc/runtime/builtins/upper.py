@@ -2,11 +2,11 @@
 
 The bodice library (``library/bodice.d2g``, ``necklines.d2g``, ``armholes.d2g``,
 ``collars.d2g``) builds every torso panel in one pass and needs a few kernel operators that
-the general registry does not expose: the corner cut (upper.md §2.5), darts cut into a
+the core built-ins do not expose: the corner cut (upper.md §2.5), darts cut into a
 possibly curved edge (upper.md §2.4), the one-tangent quadratic of the fitted back hem (§2.6), arcs by
 angle (upper.md §2.2), moving the ends of a curve, and the hood's bottom curves (§2.6, solved
-deterministically, see :func:`_cubic_of_length`). Registered with the same ``builtin(...)``
-mechanism as :mod:`d2gc.runtime.builtins`.
+deterministically, see :func:`_cubic_of_length`). Rows of the one built-in registry
+(:mod:`d2gc.runtime.builtins.registry`).
 """
 
 from __future__ import annotations
@@ -16,48 +16,41 @@ import math
 from d2gc.runtime import geometry as g
 from d2gc.runtime import operators as ops
 from d2gc.runtime import values as v
-from d2gc.runtime.builtins import BuiltinError, _flat_edges, builtin
+from d2gc.runtime.builtins.core import flat_edges
+from d2gc.runtime.builtins.registry import BuiltinError, builtin
 from d2gc.runtime.geometry import GeometryError
-from d2gc.pattern.ir import Curvature
+from d2gc.runtime.geometry import Curvature
 
 #: the hood curve's handle search: bisection steps and the largest handle, in chord lengths
 _HANDLE_STEPS = 200
 _HANDLE_MAX = 50.0
 
 
-def _seg(e: v.Edge) -> ops.Seg:
-    return ops.Seg(e.start, e.end, e.curvature, e.label)
-
-
-def _edge(s: ops.Seg, ctx) -> v.Edge:
-    return v.Edge(s.start, s.end, s.curvature, None, ctx.location)
-
-
 @builtin("arc_by_angle", ["a: point", "b: point", "angle: angle", "right: bool = true"], "edge",
          doc="circular arc a→b that turns through `angle` (GarmentCode's from_points_angle)")
 def _arc_by_angle(ctx, a, b, angle, right=True):
-    return _edge(ops.Seg.arc_from_angle(a, b, math.radians(angle), right), ctx)
+    return v.Edge.from_seg(ops.Seg.arc_from_angle(a, b, math.radians(angle), right), ctx.location)
 
 
 @builtin("with_ends", ["e: edge", "a: point", "b: point"], "edge",
          doc="the same relative curve between new end points (a moved panel corner)")
 def _with_ends(ctx, e, a, b):
-    return _edge(_seg(e).with_ends(a, b), ctx)
+    return v.Edge.from_seg(e.seg().with_ends(a, b), ctx.location)
 
 
 @builtin("quad_from_tangent", ["a: point", "b: point", "tangent: point"], "edge",
          doc="quadratic a→b whose start tangent has the given direction (GarmentCode's "
              "curve_from_tangents, BFGS as GarmentCode runs it)")
 def _quad_from_tangent(ctx, a, b, tangent):
-    return _edge(ops.curve_from_tangents(a, b, tangent), ctx)
+    return v.Edge.from_seg(ops.curve_from_tangents(a, b, tangent), ctx.location)
 
 
 @builtin("dart_into", ["e: edge", "width: length", "leg: length", "offset: length"], "[edge]",
          doc="the edge with a dart cut into it (tip on its right, centre `offset` cm along it): "
              "[piece before, leg, leg, piece after]; `leg` is the dart side length")
 def _dart_into(ctx, e, width, leg, offset):
-    dart = ops.add_dart(ops.dart_shape_side(width, leg), _seg(e), offset, right=True)
-    return [_edge(s, ctx) for s in dart.cut.edges]
+    dart = ops.add_dart(ops.dart_shape_side(width, leg), e.seg(), offset, right=True)
+    return [v.Edge.from_seg(s, ctx.location) for s in dart.cut.edges]
 
 
 @builtin("cut_corner", ["shape: [edge]", "first: edge", "second: edge", "what: text = \"shape\""], "[edge]",
@@ -65,9 +58,9 @@ def _dart_into(ctx, e, width, leg, offset):
              "shape, translated so its ends land on the two edges: [kept part of first, shape edges "
              "in loop order, kept part of second]")
 def _cut_corner(ctx, shape, first, second, what="shape"):
-    segs = [_seg(e) for e in _flat_edges(shape)]
+    segs = [e.seg() for e in flat_edges(shape)]
     try:
-        cut = ops.cut_corner(segs, (_seg(first), _seg(second)))
+        cut = ops.cut_corner(segs, (first.seg(), second.seg()))
     except GeometryError as error:
         if error.reason == "corner-cut-does-not-fit":
             error.args = (f"the {what} does not fit into its panel corner: it would meet the edges at "
@@ -75,13 +68,7 @@ def _cut_corner(ctx, shape, first, second, what="shape"):
                           f"{error.numbers['upper_param']:.4g} (upper edge), outside 0..1 "
                           "(GarmentCode crashes on this design too)",)
         raise
-    return [_edge(s, ctx) for s in cut.edges]
-
-
-@builtin("sublist", ["xs: [any]", "start: count", "stop: count"], "=1",
-         doc="the items start..stop-1 of a list (negative stop counts from the end)")
-def _sublist(ctx, xs, start, stop):
-    return list(xs[start:stop])
+    return [v.Edge.from_seg(s, ctx.location) for s in cut.edges]
 
 
 @builtin("arc_radius", ["e: edge"], "length", doc="the radius of a circular-arc edge")
@@ -105,7 +92,7 @@ def _arc_turn(ctx, e):
          "edge", doc="cubic a→b leaving along tan0 and arriving along tan1, with equal handles "
                      "chosen so that its arc length is `length`")
 def _cubic_of_length_builtin(ctx, a, b, tan0, tan1, length):
-    return _edge(_cubic_of_length(a, b, tan0, tan1, length), ctx)
+    return v.Edge.from_seg(_cubic_of_length(a, b, tan0, tan1, length), ctx.location)
 
 
 def _cubic_of_length(a, b, tan0, tan1, target: float) -> ops.Seg:

@@ -1,0 +1,64 @@
+"""Which design parameters a text or a diagnostic names: the one place that knows how a
+parameter may be written (its dotted path, or with ``_`` for ``-`` as garment programs spell
+``flare-skirt``)."""
+
+from __future__ import annotations
+
+import re
+from typing import Any, Iterable, Mapping
+
+from d2gc.diagnostics import Diagnostic
+from d2gc.inputs.params import BY_PATH
+
+
+def _path_forms() -> dict[str, str]:
+    forms = {}
+    for path in BY_PATH:
+        forms[path] = path
+        forms[path.replace("-", "_")] = path  # how garment programs spell flare-skirt
+    return forms
+
+
+_FORMS = _path_forms()
+_MENTION = re.compile(r"(?<![\w.-])(?:design\.)?(" + "|".join(
+    re.escape(form) for form in sorted(_FORMS, key=len, reverse=True)) + r")(?![\w-])")
+
+
+def parameter_path(written: str) -> str | None:
+    """A parameter's path as a program may write it (``flare_skirt.skirt_many_panels.n_panels``)."""
+    return _FORMS.get(written)
+
+
+def _mentions(text: str) -> list[str]:
+    return [_FORMS[m.group(1)] for m in _MENTION.finditer(text)]
+
+
+# ctx keys whose values are candidates for a misspelt name, not parameters involved
+_NOT_INVOLVED = frozenset({"suggestions"})
+
+
+def _ctx_strings(value: Any) -> Iterable[str]:
+    if isinstance(value, str):
+        yield value
+    elif isinstance(value, Mapping):
+        for key, inner in value.items():
+            if key in _NOT_INVOLVED:
+                continue
+            yield str(key)
+            yield from _ctx_strings(inner)
+    elif isinstance(value, (list, tuple, set, frozenset)):
+        for inner in value:
+            yield from _ctx_strings(inner)
+
+
+def named_parameters(diagnostic: Diagnostic) -> tuple[str, ...]:
+    """The design parameters the diagnostic names, ctx first, then its message; no repeats."""
+    found: list[str] = []
+    for text in _ctx_strings(diagnostic.ctx):
+        found += [_FORMS[text]] if text in _FORMS else _mentions(text)
+    found += _mentions(diagnostic.message)
+    pointer = diagnostic.location.pointer or ""
+    if pointer.startswith("/design/"):
+        dotted = pointer[len("/design/"):].removesuffix("/v").replace("/", ".")
+        found += [dotted] if dotted in BY_PATH else []
+    return tuple(dict.fromkeys(found))
