@@ -1,10 +1,21 @@
-"""The pure core behind ``d2gc compile`` and ``d2gc check``.
+"""The one orchestration of a compile, behind ``d2gc compile``, ``d2gc drape``, lint, stats, the
+fuzzer and the Python API.
 
-``compile_design``: load the entry program and its imports (from the library roots), check
-them statically, evaluate the entry component ``Garment`` on the design and body, and lower
-the result to the pattern IR. Every problem is a diagnostic; nothing raises for bad input.
-The loaded and checked library is cached per process (keyed by the files' paths, sizes and
-modification times), so compiling many designs parses and checks the library once.
+* :func:`compile_design`: load the entry program and its imports (from the library roots),
+  check them statically, evaluate the entry component ``Garment`` on the design and body, lower
+  the result to the pattern IR and validate it. The loaded and checked library is cached per
+  process (keyed by the files' paths, sizes and modification times), so compiling many designs
+  parses and checks the library once.
+* :func:`compile_pattern`: the whole path, rules -> compile -> validate (or write) -> repair:
+  the design rules on the body the design is compiled on (an error among them, such as
+  design-empty, stops there), then :func:`compile_design`, then the repair step (which names
+  the parameters behind errors that name none; it lives in :mod:`d2gc.tools`, because it
+  recompiles variants through this function, and is passed in).
+* :func:`compile_document`: the same for a checked design document (its rules already ran on
+  its resolved body, :func:`d2gc.inputs.documents.resolve_body`), with the diagnostics tied to
+  the design's file.
+
+Every problem is a diagnostic; nothing raises for bad input.
 """
 
 from __future__ import annotations
@@ -13,11 +24,12 @@ import gc
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterable
+from typing import Callable, Iterable, Protocol
 
 from d2gc.lang import check as checker
-from d2gc.runtime import geometry
+from d2gc.runtime import builtins, geometry
 from d2gc.lang import modules as library
+from d2gc.lang.parse import parse_program
 from d2gc.runtime.evaluate import Limits, evaluate
 from d2gc.pattern.ir import Pattern
 from d2gc.pattern.lower import lower
@@ -25,6 +37,8 @@ from d2gc.pattern.precision import emitted_pattern
 from d2gc.diagnostics import Diagnostic, Location, has_errors, make, sorted_diagnostics
 from d2gc.inputs.body import Body
 from d2gc.inputs.design import Design
+from d2gc.inputs.documents import Checked, point_at_design
+from d2gc.inputs.rules import apply_rules
 
 ENTRY_COMPONENT = "Garment"
 
@@ -33,6 +47,8 @@ ENTRY_COMPONENT = "Garment"
 class CompileResult:
     pattern: Pattern | None
     diagnostics: list[Diagnostic] = field(default_factory=list)
+    # False when nothing was compiled: the design rules (or the document's own problems) refused it
+    compiled: bool = True
 
     @property
     def ok(self) -> bool:
@@ -49,17 +65,54 @@ def load_checked(entry: Path, roots: tuple[Path, ...]) -> tuple[library.LoadedPr
     if key not in _CHECKED:
         problems = list(loaded.diagnostics)
         if not has_errors(problems):
-            problems += checker.check_modules(loaded.modules)
+            problems += checker.check_modules(loaded.modules, builtins.REGISTRY)
         _CHECKED.clear() if len(_CHECKED) > 64 else None
         _CHECKED[key] = (loaded, tuple(problems))
     cached, problems = _CHECKED[key]
     return cached, list(problems)
 
 
+@dataclass(frozen=True)
+class ProgramText:
+    """An entry program given as text, not as a file; ``name`` is how diagnostics name it. Its
+    imports are looked up in the library roots (the --library folders, then the built-in one)."""
+
+    text: str
+    name: str = "<program>"
+
+
+def load_checked_text(program: ProgramText, roots: tuple[Path, ...]
+                      ) -> tuple[library.LoadedProgram, list[Diagnostic]]:
+    """Load and check an entry program given as text. Its imports are files, loaded (and
+    cached) as any program's; the text itself is parsed and checked on every call."""
+    parsed, problems = parse_program(program.text, program.name)
+    loaded = library.LoadedProgram(entry=None, diagnostics=list(problems))
+    if parsed is None:
+        return loaded, list(problems)
+    module = library.Module(parsed, program.name)
+    loaded.modules[program.name] = module
+    for imp in parsed.imports():
+        target, problem = library.resolve_import(imp.path, roots, imp.span.location(program.name))
+        imported = library.load(target, roots) if problem is None else None
+        if imported is None:
+            loaded.diagnostics.append(problem)
+            continue
+        loaded.diagnostics += imported.diagnostics
+        loaded.modules.update(imported.modules)
+        if imported.entry is not None:
+            module.imports[imp.alias] = imported.entry
+    loaded.entry = module
+    diagnostics = list(loaded.diagnostics)
+    if not has_errors(diagnostics):
+        diagnostics += checker.check_modules(loaded.modules, builtins.REGISTRY)
+    return loaded, diagnostics
+
+
 def compile_design(design: Design, body: Body, *, library_dirs: Iterable[str | Path] = (),
-                   program: str | Path | None = None, name: str = "garment",
+                   program: str | Path | ProgramText | None = None, name: str = "garment",
                    limits: Limits | None = None, validate: bool = True) -> CompileResult:
-    """Design + body -> pattern IR, with every diagnostic (warnings included).
+    """Design + body -> pattern IR, with every diagnostic (warnings included). ``program``: the
+    entry program, a file or a :class:`ProgramText` (default: the built-in library's garment.d2g).
 
     With ``validate`` the pattern is also checked by :func:`d2gc.pattern.validate.validate_pattern`
     (closed simple loops, stitches); its diagnostics point at the program spans through each
@@ -86,9 +139,12 @@ def _no_cyclic_gc():
 
 def _compile(design: Design, body: Body, library_dirs, program, name: str, limits: Limits | None,
              validate: bool) -> CompileResult:
-    entry = Path(program) if program is not None else library.BUILTIN_LIBRARY / library.ENTRY_FILE
-    roots = library.library_roots(library_dirs, entry if program is not None else None)
-    loaded, diagnostics = load_checked(entry, roots)
+    if isinstance(program, ProgramText):
+        loaded, diagnostics = load_checked_text(program, library.library_roots(library_dirs))
+    else:
+        entry = Path(program) if program is not None else library.BUILTIN_LIBRARY / library.ENTRY_FILE
+        roots = library.library_roots(library_dirs, entry if program is not None else None)
+        loaded, diagnostics = load_checked(entry, roots)
     if has_errors(diagnostics) or loaded.entry is None:
         return CompileResult(None, sorted_diagnostics(diagnostics))
     module = loaded.entry
@@ -133,3 +189,55 @@ def _program_files(paths, diagnostics: list[Diagnostic]) -> list[Path]:
             diagnostics.append(make("file-not-found", f"no such program file or folder: {raw}",
                                     Location(file=str(raw))))
     return files
+
+
+class RepairStep(Protocol):
+    """What runs on a compile with errors: ``(design, body, result, compile options) -> diagnostics``
+    (:class:`d2gc.tools.space.Attribution` names the parameters behind errors that name none)."""
+
+    def __call__(self, design: Design, body: Body, result: CompileResult, options: dict) -> list[Diagnostic]: ...
+
+
+#: writes a valid compile's pattern and returns the pattern's validation diagnostics (the emitters
+#: validate what they write, so the compile does not validate it twice)
+WriteStep = Callable[[Pattern], list[Diagnostic]]
+
+
+def compile_pattern(design: Design, body: Body, *, rules: Iterable[Diagnostic] | None = None,
+                    repair: RepairStep | None = None, write: WriteStep | None = None,
+                    **options) -> CompileResult:
+    """Rules -> compile -> validate (or ``write``) -> repair, for one design on one body.
+
+    ``rules``: the design rules' diagnostics when they ran already (a checked document's), else
+    they run here, on a plain copy of the design (a recording design records what the program
+    reads, not what the rules read). An error among them stops the compile. ``options`` go to
+    :func:`compile_design` and to the repair step (library_dirs, program, name, limits,
+    validate). ``write``, when given, replaces the validation: it is called with a pattern built
+    without errors and returns its validation diagnostics. The rules' diagnostics are kept with
+    the compiler's."""
+    found = list(rules) if rules is not None else apply_rules(
+        Design(design.values, design.given), body)
+    if has_errors(found):
+        return CompileResult(None, sorted_diagnostics(found), compiled=False)
+    result = compile_design(design, body, **({**options, "validate": False} if write is not None else options))
+    diagnostics = list(result.diagnostics)
+    if write is not None and result.pattern is not None and not has_errors(diagnostics):
+        diagnostics += write(result.pattern)
+    result = CompileResult(result.pattern, sorted_diagnostics(diagnostics + found))
+    if repair is not None and has_errors(result.diagnostics):
+        result = CompileResult(result.pattern, repair(design, body, result, options))
+    return result
+
+
+def compile_document(checked: Checked, *, repair: RepairStep | None = None, write: WriteStep | None = None,
+                     **options) -> CompileResult:
+    """:func:`compile_pattern` for a checked design document (``Checked.compile_body`` is its
+    body). The document's own problems come first: with an error among them nothing is
+    compiled. The compile's diagnostics are tied to the design (:func:`point_at_design`)."""
+    problems = list(checked.diagnostics)
+    if checked.design is None or checked.compile_body is None or has_errors(problems):
+        return CompileResult(None, sorted_diagnostics(problems), compiled=False)
+    result = compile_pattern(checked.design, checked.compile_body, rules=(), repair=repair, write=write,
+                             **options)
+    return CompileResult(result.pattern, sorted_diagnostics(problems + point_at_design(result.diagnostics, checked)),
+                         compiled=result.compiled)

@@ -102,14 +102,15 @@ def stdin_once(args: Sequence[str]) -> None:
         raise UsageError(f"{STDIN_ARG!r} (standard input) may be given only once")
 
 
-def check_input(name: str, streams: Streams, default_body=None):
+def check_input(name: str, streams: Streams, default_body=None, *, beside: bool = False):
     """The checked document of a file, or of standard input when ``name`` is ``-``
-    (:func:`d2gc.inputs.documents.check_path`, with the same size limit)."""
+    (:func:`d2gc.inputs.documents.check_path`, with the same size limit; ``beside``: a file's
+    body.yaml beside it counts, as for ``d2gc compile``)."""
     from d2gc.inputs.documents import check_bytes, check_path
     from d2gc.inputs.source import MAX_BYTES
 
     if name != STDIN_ARG:
-        return check_path(name, default_body)
+        return check_path(name, default_body, beside=beside)
     return check_bytes(streams.read_stdin(MAX_BYTES + 1), STDIN_NAME, default_body)
 
 

@@ -21,7 +21,7 @@ from d2gc.inputs.body import Body, read_body
 from d2gc.inputs.documents import expand_paths, iter_checked
 from d2gc.inputs.schema import PROFILES, body_schema, design_schema, dumps
 from d2gc.inputs.source import load_path
-from d2gc.inputs.values import suggest
+from d2gc.inputs.value_checks import suggest
 
 
 def _print_diagnostics(streams: Streams, items: list[tuple[str | None, tuple[Diagnostic, ...], str | None]],

@@ -2,7 +2,8 @@
 
 The body of each design is, in this order: the design file's own ``body:`` section, the
 ``--body`` file, a ``body.yaml`` beside the design (GarmentCode's corpus layout), and
-otherwise the embedded mean body.
+otherwise the embedded mean body (:func:`d2gc.inputs.documents.resolve_body`); the design
+rules run on that body. The compile itself is :func:`d2gc.pipeline.compile_document`.
 
 Each design gets its own subfolder of the output folder, named after the design file (a
 corpus ``design.yaml`` after its folder; ``-``, standard input, is ``stdin``). When two
@@ -25,15 +26,14 @@ from d2gc import __version__
 from d2gc.cli.app import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, STDIN_ARG, STDIN_NAME, Streams, check_input, stdin_once
 from d2gc.diagnostics import Diagnostic, Location, has_errors, make, sorted_diagnostics
 from d2gc.diagnostics.render import format_summary, format_text, json_report, summary_counts
-from d2gc.inputs.body import Body, default_body
+from d2gc.inputs.body import Body
 from d2gc.inputs.design import Design
-from d2gc.inputs.documents import DOCUMENT_SUFFIXES, check_path, document_kind, point_at_design
+from d2gc.inputs.documents import DOCUMENT_SUFFIXES, document_kind, point_at_design, sibling_body
 from d2gc.inputs.source import load_path
 
 if TYPE_CHECKING:
     from d2gc.pattern.emit import Emitted
 
-SIBLING_BODY = "body.yaml"
 DEFAULT_FORMATS = ("json", "svg")
 KNOWN_FORMATS = ("json", "svg", "dxf")  # the emitter registry's keys; kept here so --help needs no emitters
 STDIN_PATTERN = "stdin"  # the subfolder and pattern name of a design read from standard input
@@ -116,33 +116,11 @@ def distinct_jobs(jobs: Sequence[Job]) -> list[Job]:
     return out
 
 
-def sibling_body(design_path: Path) -> Path | None:
-    """The ``body.yaml`` beside a design file, if there is one (none for standard input)."""
-    sibling = design_path.parent / SIBLING_BODY
-    if str(design_path) == STDIN_ARG or not sibling.is_file() or sibling == design_path:
-        return None
-    return sibling
-
-
 def run_inputs(jobs: Sequence[Job], args: argparse.Namespace) -> list[Path]:
     """Every file the run reads: the design files, the bodies beside them, --body and --program."""
     files = [job.path for job in jobs if not job.from_stdin]
     files += [body for body in (sibling_body(job.path) for job in jobs) if body is not None]
     return files + [Path(f) for f in (args.body, args.program) if f]
-
-
-def _body_for(design_path: Path, checked_body: Body | None, option_body: Body | None
-              ) -> tuple[Body, list[Diagnostic]]:
-    if checked_body is not None:
-        return checked_body, []
-    if option_body is not None:
-        return option_body, []
-    sibling = sibling_body(design_path)
-    if sibling is not None:
-        checked = check_path(str(sibling))
-        if checked.body is not None or has_errors(checked.diagnostics):
-            return checked.body or default_body(), list(checked.diagnostics)
-    return default_body(), []
 
 
 def design_record(name: str, design: Design, body: Body) -> Emitted:
@@ -176,51 +154,47 @@ class Outcome:
 def compile_job(job: Job, args: argparse.Namespace, option_body: Body | None, streams: Streams,
                 inputs: Sequence[Path] = ()) -> Outcome:
     """Compile one design and write its files; ``inputs`` (the run's) are never overwritten."""
-    from d2gc.pattern.emit import write_outputs
-    from d2gc.pipeline import compile_design
+    from d2gc.pipeline import compile_document
+    from d2gc.tools.space import repair_step
 
     started = time.perf_counter()
-    checked = check_input(str(job.path), streams)
-    problems = list(checked.diagnostics)
-    if checked.design is None or has_errors(problems):
+    checked = check_input(str(job.path), streams, option_body, beside=True)
+    if checked.design is None or has_errors(checked.diagnostics):
+        problems = list(checked.diagnostics)
         if checked.kind not in (None, "design") and not has_errors(problems):
             problems.append(make("document-kind-unknown", f"{job.display} is a {checked.kind} file, not a design",
                                  Location(file=job.display, line=1, column=1, pointer="")))
         return Outcome(job.display, problems, checked.source, io_failure=checked.io_failure)
-    body, body_problems = _body_for(job.path, checked.body, option_body)
-    problems += body_problems
-    if has_errors(body_problems):
-        return Outcome(job.display, problems, checked.source)
-    result = compile_design(checked.design, body, library_dirs=args.library or (),
-                            program=args.program, name=job.name, validate=False)
-    compiled, writing = list(result.diagnostics), []
-    written: tuple[Path, ...] = ()
-    if result.pattern is not None and not has_errors(result.diagnostics):
-        outcome = write_outputs(result.pattern, Path(args.output) / job.subfolder, args.formats,
-                                allow_invalid=args.allow_invalid, inputs=[job.path, *inputs],
-                                records=[design_record(job.name, checked.design, body)])
-        # validation's findings are the compile's; output-* codes are about writing files
-        compiled += [d for d in outcome.diagnostics if not d.code.startswith(OUTPUT_CODES)]
-        writing = [d for d in outcome.diagnostics if d.code.startswith(OUTPUT_CODES)]
-        written = outcome.written
-    if args.repair:
-        compiled = _attributed(checked.design, body, result.pattern, compiled, args, job.name)
-    problems += point_at_design(compiled + writing, checked)
-    return Outcome(job.display, sorted_diagnostics(problems), checked.source, written,
-                   io_failure=any(d.code in IO_CODES for d in writing), seconds=time.perf_counter() - started)
+    writing = _Writer(job, args, checked, inputs)
+    # the repair search's own bounds (d2gc.tools.repair.attribute's defaults), not the fuzzer's
+    result = compile_document(checked, repair=repair_step("full", limits={}) if args.repair else None,
+                              write=writing, library_dirs=args.library or (), program=args.program, name=job.name)
+    problems = list(result.diagnostics) + point_at_design(writing.diagnostics, checked)
+    return Outcome(job.display, sorted_diagnostics(problems), checked.source, writing.written,
+                   io_failure=any(d.code in IO_CODES for d in writing.diagnostics),
+                   seconds=time.perf_counter() - started)
 
 
-def _attributed(design, body: Body, pattern, diagnostics: list[Diagnostic], args: argparse.Namespace,
-                name: str) -> list[Diagnostic]:
-    """Errors that name no design parameter, enriched with the parameters involved and a
-    nearby value that builds (d2gc.tools.repair); unchanged otherwise."""
-    from d2gc.pipeline import CompileResult
-    from d2gc.tools.repair import attribute, needs_attribution
+class _Writer:
+    """The compile's write step: validates and writes the pattern's files with its design record;
+    the validation's findings are the compile's, the output-* ones (about writing files) are kept
+    here."""
 
-    if not needs_attribution(diagnostics):
-        return diagnostics
-    return attribute(design, body, CompileResult(pattern, diagnostics), library_dirs=args.library or (),
-                     program=args.program, name=name)
+    def __init__(self, job: Job, args: argparse.Namespace, checked, inputs: Sequence[Path]):
+        self.job, self.args, self.checked, self.inputs = job, args, checked, inputs
+        self.diagnostics: list[Diagnostic] = []
+        self.written: tuple[Path, ...] = ()
+
+    def __call__(self, pattern) -> list[Diagnostic]:
+        from d2gc.pattern.emit import write_outputs
+
+        job, args = self.job, self.args
+        outcome = write_outputs(pattern, Path(args.output) / job.subfolder, args.formats,
+                                allow_invalid=args.allow_invalid, inputs=[job.path, *self.inputs],
+                                records=[design_record(job.name, self.checked.design, self.checked.compile_body)])
+        self.diagnostics = [d for d in outcome.diagnostics if d.code.startswith(OUTPUT_CODES)]
+        self.written = outcome.written
+        return [d for d in outcome.diagnostics if not d.code.startswith(OUTPUT_CODES)]
 
 
 class Progress:

@@ -54,26 +54,16 @@ def _print(stream: TextIO, diags: list[Diagnostic]) -> None:
 
 
 def _pattern_from_design(path: Path):
-    """Compile a design first (its body: the design's own, a body.yaml beside it, or the mean body)."""
-    from d2gc.cli.compile_command import _body_for, pattern_name
-    from d2gc.pipeline import compile_design
-    from d2gc.tools.repair import attribute, needs_attribution
-    from d2gc.inputs.documents import check_path, point_at_design
+    """Compile a design first, as ``d2gc compile`` does (its body: the design's own, a body.yaml
+    beside it, or the mean body; errors that name no parameter get the parameters involved)."""
+    from d2gc.cli.compile_command import pattern_name
+    from d2gc.inputs.documents import check_path
+    from d2gc.pipeline import compile_document
+    from d2gc.tools.space import repair_step
 
-    checked = check_path(str(path))
-    diags = list(checked.diagnostics)
-    if checked.design is None or has_errors(diags):
-        return None, diags, None
-    body, body_diags = _body_for(path, checked.body, None)
-    diags += body_diags
-    if has_errors(body_diags):
-        return None, diags, None
-    name = pattern_name(path)
-    result = compile_design(checked.design, body, name=name)
-    found = list(result.diagnostics)
-    if needs_attribution(found):  # as `d2gc compile` does: name the parameters, search for a value that builds
-        found = attribute(checked.design, body, result, name=name)
-    return (result.pattern if result.ok else None), diags + point_at_design(found, checked), body
+    checked = check_path(str(path), beside=True)
+    result = compile_document(checked, repair=repair_step("full", limits={}), name=pattern_name(path))
+    return (result.pattern if result.ok else None), list(result.diagnostics), checked.compile_body
 
 
 def _read_pattern(path: Path):

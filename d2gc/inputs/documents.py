@@ -11,13 +11,14 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Iterable, Iterator
 
-from d2gc.diagnostics import Diagnostic, Location, make, sorted_diagnostics
+from d2gc.diagnostics import Diagnostic, Location, has_errors, make, sorted_diagnostics
 from d2gc.inputs.body import Body, read_body
 from d2gc.inputs.body import default_body as mean_body
 from d2gc.inputs.design import Design, read_design
 from d2gc.inputs.params import BY_PATH
 from d2gc.inputs.rules import apply_rules
-from d2gc.inputs.source import Document, decode, load_text, pointer_to_path, read_text
+from d2gc.diagnostics.pointers import pointer_to_path
+from d2gc.inputs.source import Document, decode, load_text, read_text
 
 DOCUMENT_SUFFIXES = (".yaml", ".yml", ".json")
 
@@ -47,16 +48,55 @@ class Checked:
     body: Body | None = None
     io_failure: bool = False
     document: Document | None = None
+    # a design's: the body its rules ran with and that it is compiled on (see resolve_body)
+    compile_body: Body | None = None
 
     @property
     def ok(self) -> bool:
         return not any(d.is_error for d in self.diagnostics)
 
 
-def check_document(doc: Document, load_problems: Iterable[Diagnostic] = (), default_body: Body | None = None) -> Checked:
+SIBLING_BODY = "body.yaml"
+
+
+def sibling_body(design_path: str | Path | None) -> Path | None:
+    """The ``body.yaml`` beside a design file, if there is one (none for standard input or text)."""
+    if design_path is None or not Path(design_path).is_file():
+        return None
+    sibling = Path(design_path).parent / SIBLING_BODY
+    return sibling if sibling.is_file() and sibling != Path(design_path) else None
+
+
+def resolve_body(design_path: str | Path | None, own: Body | None, given: Body | None = None,
+                 *, beside: bool = True) -> tuple[Body | None, list[Diagnostic]]:
+    """The body a design is compiled on, the first there is of: the design's own ``body:``
+    section, the ``given`` body (``--body``), a ``body.yaml`` beside the design file (GarmentCode's
+    corpus layout; looked for only with ``beside``), the embedded mean body. None, with the
+    sibling's diagnostics, when the body.yaml beside the design has errors; otherwise its
+    diagnostics are the sibling's findings (measurements estimated ...)."""
+    if own is not None:
+        return own, []
+    if given is not None:
+        return given, []
+    sibling = sibling_body(design_path) if beside else None
+    if sibling is not None:
+        checked = check_path(str(sibling))
+        if has_errors(checked.diagnostics):
+            return None, list(checked.diagnostics)
+        if checked.body is not None:
+            return checked.body, list(checked.diagnostics)
+    return mean_body(), []
+
+
+def check_document(doc: Document, load_problems: Iterable[Diagnostic] = (), default_body: Body | None = None,
+                   *, beside: bool = False) -> Checked:
+    """Check one document. A design's rules run on the body :func:`resolve_body` gives
+    (``default_body`` is the given one; the body.yaml beside the file counts only with
+    ``beside``, as ``d2gc compile`` does), so that they see the body it is compiled on."""
     problems = list(load_problems)
     kind = document_kind(doc)
-    design = body = None
+    design = body = compile_body = None
+    found_beside: list[Diagnostic] = []
     if kind is None:
         problems.append(make("document-kind-unknown", "the document has neither a `design:` nor a `body:` key",
                              Location(file=doc.path, line=1, column=1, pointer="")))
@@ -70,11 +110,13 @@ def check_document(doc: Document, load_problems: Iterable[Diagnostic] = (), defa
             body, found = read_body(doc)
             problems += found
         if design is not None:
-            # Rules that read measurements use the mean body when no body is given (as --body documents).
-            rules = apply_rules(design, body or default_body or mean_body(), doc)
+            compile_body, found_beside = resolve_body(doc.path, body, default_body, beside=beside)
+            # a body.yaml beside the design that cannot be read: its errors say so, the rules use the mean body
+            rules = apply_rules(design, compile_body or mean_body(), doc)
             problems += _about_valid_values(rules, problems)
-    problems = _without_tag_followups(problems)
-    return Checked(doc.path, kind, tuple(sorted_diagnostics(problems)), doc.text, design, body, document=doc)
+    problems = _without_tag_followups(problems) + found_beside
+    return Checked(doc.path, kind, tuple(sorted_diagnostics(problems)), doc.text, design, body, document=doc,
+                   compile_body=compile_body)
 
 
 def point_at_design(diagnostics: Iterable[Diagnostic], checked: Checked) -> list[Diagnostic]:
@@ -100,7 +142,7 @@ def _tied_to_design(d: Diagnostic, checked: Checked) -> Diagnostic:
 def design_parameters(d: Diagnostic) -> tuple[str, ...]:
     """The design parameters a diagnostic involves: ``ctx.params`` where a stage gave them, else
     those its ctx or message names."""
-    from d2gc.tools.space import named_parameters  # the one reader of parameter names in diagnostics
+    from d2gc.inputs.mentions import named_parameters  # the one reader of parameter names in diagnostics
 
     given = [p for p in d.ctx.get("params", ()) if isinstance(p, str) and p in BY_PATH]
     return tuple(dict.fromkeys(given + list(named_parameters(d))))
@@ -143,12 +185,12 @@ def _without_tag_followups(problems: list[Diagnostic]) -> list[Diagnostic]:
     return [d for d in problems if not follows(d)]
 
 
-def check_path(path: str, default_body: Body | None = None) -> Checked:
+def check_path(path: str, default_body: Body | None = None, *, beside: bool = False) -> Checked:
     text, problems = read_text(path)
     if text is None:
         io = any(p.code in ("file-not-found", "file-unreadable") for p in problems)
         return Checked(path, None, tuple(problems), None, io_failure=io)
-    return check_text(text, path, default_body)
+    return check_text(text, path, default_body, beside=beside)
 
 
 def check_bytes(raw: bytes, path: str, default_body: Body | None = None) -> Checked:
@@ -159,11 +201,11 @@ def check_bytes(raw: bytes, path: str, default_body: Body | None = None) -> Chec
     return check_text(text, path, default_body)
 
 
-def check_text(text: str, path: str | None, default_body: Body | None = None) -> Checked:
+def check_text(text: str, path: str | None, default_body: Body | None = None, *, beside: bool = False) -> Checked:
     doc, problems = load_text(text, path)
     if doc is None:  # a syntax error: its text is kept so that the error is shown in its line
         return Checked(path, None, tuple(problems), text)
-    return check_document(doc, problems, default_body)
+    return check_document(doc, problems, default_body, beside=beside)
 
 
 @dataclass

@@ -15,7 +15,7 @@ For a folder, in one pass:
    it; with "all" on every built type that reads it. Every corner must give a pattern
    that passes validation; one refused on purpose is reported as an info.
 3. **Component corners**: every component whose parameters all have defaults is built on its
-   own, through a generated entry program, with each bool parameter at true and false and
+   own, through a generated entry program (text, no file), with each bool parameter at true and false and
    each ratio/count parameter whose default is a design parameter at that parameter's
    corners, one at a time on the default design.
 4. **Documents**: every design document under the folder compiles (with the folder's entry
@@ -34,14 +34,14 @@ under it), so SARIF and GitHub annotations point at files in the repository.
 
 from __future__ import annotations
 
-import tempfile
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Iterable, Sequence
 
 from d2gc.lang import modules as library
-from d2gc.pipeline import ENTRY_COMPONENT, CompileResult, check_programs, compile_design
+from d2gc.pipeline import ENTRY_COMPONENT, CompileResult, ProgramText, check_programs, compile_design, \
+    compile_document, compile_pattern
 from d2gc.diagnostics import Diagnostic, Location, has_errors, make, sorted_diagnostics
 from d2gc.lang import ast
 from d2gc.inputs.body import Body, default_body
@@ -49,15 +49,15 @@ from d2gc.inputs.design import Design, default_design
 from d2gc.inputs.documents import DOCUMENT_SUFFIXES, check_path
 from d2gc.inputs.params import BY_PATH, Value
 from d2gc.inputs.source import Document, load_path
-from d2gc.inputs.rules import apply_rules
+from d2gc.inputs.mentions import named_parameters, parameter_path
 from d2gc.tools.space import GARMENT_TYPE_PARAMS, RecordingDesign, corner_values, garment_type_label, \
-    garment_type_of, garment_types, named_parameters, parameter_path
+    garment_type_of, garment_types
 
 REFUSAL_CODE = "eval-failed"  # fail(...) in a program: a refusal on purpose, not a bug
 
 
 def _design_codes() -> frozenset[str]:
-    from d2gc.diagnostics.codes import design as design_codes
+    from d2gc.diagnostics.codes import design_codes
     return frozenset(entry.code for entry in design_codes.CODES)
 
 
@@ -74,7 +74,6 @@ def _refused(errors: list[Diagnostic]) -> bool:
     return all(d.code in REFUSALS for d in errors) or any(named_parameters(d) for d in errors)
 
 
-SIBLING_BODY = "body.yaml"
 CORNER_TYPES = {"ratio", "count"}
 
 
@@ -184,13 +183,12 @@ class _Sweep:
     known: Sequence["KnownInfeasible"] = ()
 
     def compile(self, design: Design) -> tuple[CompileResult, set[str]]:
-        rules = [d for d in apply_rules(design, self.body) if d.is_error]
-        if rules:  # refused by the design rules before any program runs (as `d2gc compile` does)
-            return CompileResult(None, rules), set()
+        """The design rules, then (unless they refuse it, as `d2gc compile` does) the program,
+        recording which design parameters it reads."""
         recording = RecordingDesign.of(design)
-        compiled = compile_design(recording, self.body, library_dirs=(self.folder,), program=self.entry,
-                                  name="lint")
-        self.result.compiles += 1
+        compiled = compile_pattern(recording, self.body, library_dirs=(self.folder,), program=self.entry,
+                                   name="lint")
+        self.result.compiles += compiled.compiled
         return compiled, set(recording.reads)
 
 
@@ -434,31 +432,35 @@ def _literal(value: Value) -> str:
 
 
 def _component_corners(folder: Path, programs: list[Path], result: LintResult) -> None:
-    with tempfile.TemporaryDirectory(prefix="d2gc-lint-") as tmp:
-        for path in programs:
-            program, _ = library.parse_file(path, str(path))
-            if program is None:
-                continue
-            for decl in program.definitions():
-                if isinstance(decl, ast.ComponentDecl) and decl.params and \
-                        all(p.default is not None for p in decl.params):
-                    _one_component(folder, path, decl, Path(tmp), result)
+    for path in programs:
+        program, _ = library.parse_file(path, str(path))
+        if program is None:
+            continue
+        for decl in program.definitions():
+            if isinstance(decl, ast.ComponentDecl) and decl.params and \
+                    all(p.default is not None for p in decl.params):
+                _one_component(folder, path, decl, result)
 
 
-def _one_component(folder: Path, path: Path, decl: ast.ComponentDecl, tmp: Path, result: LintResult) -> None:
+# how diagnostics name the generated entry program that builds one component at one corner
+CORNER_PROGRAM = "<component corner>"
+
+
+def corner_program(import_path: str, component: str, param: str, value: Value) -> ProgramText:
+    """An entry program that builds ``component`` (of the file ``import_path``, relative to the
+    library folder) with one parameter at a corner value."""
+    return ProgramText(f'import "{import_path}" as target\n'
+                       f"component {ENTRY_COMPONENT}() {{\n"
+                       f"  let instance = target.{component}({param}: {_literal(value)})\n}}\n", CORNER_PROGRAM)
+
+
+def _one_component(folder: Path, path: Path, decl: ast.ComponentDecl, result: LintResult) -> None:
     where = decl.span.location(str(path))
     import_path = path.resolve().relative_to(folder.resolve()).as_posix()
     for param in decl.params:
         for value in _parameter_corners(param):
-            # a new file each time: parsed programs are cached by path, size and mtime, and two
-            # wrappers of the same size can be written within the mtime's resolution
-            wrapper = tmp / f"corner_{result.compiles}.d2g"
-            wrapper.write_text(f'import "{import_path}" as target\n'
-                               f"component {ENTRY_COMPONENT}() {{\n"
-                               f"  let instance = target.{decl.name}({param.name}: {_literal(value)})\n}}\n",
-                               encoding="utf-8")
             compiled = compile_design(default_design(), default_body(), library_dirs=(folder,),
-                                      program=wrapper, name="lint")
+                                      program=corner_program(import_path, decl.name, param.name, value), name="lint")
             result.compiles += 1
             errors = [d for d in compiled.diagnostics if d.is_error]
             if _refused(errors):
@@ -468,7 +470,7 @@ def _one_component(folder: Path, path: Path, decl: ast.ComponentDecl, tmp: Path,
                     first=errors[0].message))
             elif errors:
                 first = errors[0]
-                at = where if first.location.file in (None, str(wrapper), wrapper.name) else first.location
+                at = where if first.location.file in (None, CORNER_PROGRAM) else first.location
                 result.diagnostics.append(make(
                     "lint-component-corner-fails", f"{decl.name}({param.name}: {_literal(value)}) fails: "
                     f"[{first.code}] {first.message}", at, component=decl.name, param=param.name, value=value,
@@ -477,34 +479,17 @@ def _one_component(folder: Path, path: Path, decl: ast.ComponentDecl, tmp: Path,
 
 # --- documents ---------------------------------------------------------------------------------
 
-def design_body(path: Path, own: Body | None) -> Body | None:
-    """A design file's body: its own section, else a body.yaml beside it, else the mean body;
-    None when the body.yaml beside it cannot be read (its own problems say why)."""
-    if own is not None:
-        return own
-    sibling = path.parent / SIBLING_BODY
-    if sibling.is_file() and sibling != path:
-        checked = check_path(str(sibling))
-        if checked.body is None:
-            return None  # the sibling's own problems are reported when it is linted
-        return checked.body
-    return default_body()
-
-
 def _documents(folder: Path, files: Iterable[Path], entry: Path | None, result: LintResult) -> None:
     for path in files:
-        checked = check_path(str(path))
+        checked = check_path(str(path), beside=True)
         if checked.kind is None and all(d.code == "document-kind-unknown" for d in checked.diagnostics):
             continue  # some other YAML/JSON file (a CI config, a pattern): not the lint's business
         result.documents.append(str(path))
         result.diagnostics += checked.diagnostics
         if checked.kind != "design" or checked.design is None or not checked.ok:
-            continue
-        body = design_body(path, checked.body)
-        if body is None:
-            continue
-        compiled = compile_design(checked.design, body, library_dirs=(folder,) if entry else (),
-                                  program=entry, name=path.stem)
+            continue  # (a body.yaml beside it that cannot be read is reported when it is linted)
+        compiled = compile_document(checked, library_dirs=(folder,) if entry else (), program=entry,
+                                    name=path.stem)
         result.compiles += 1
         errors = [d for d in compiled.diagnostics if d.is_error]
         if errors:

@@ -364,7 +364,7 @@ def _enriched(error: Diagnostic, params: list[str], suggestions: list[dict], hin
 
 
 def _names_a_parameter(diagnostic: Diagnostic) -> bool:
-    from d2gc.tools.space import named_parameters
+    from d2gc.inputs.mentions import named_parameters
 
     return bool(named_parameters(diagnostic))
 

@@ -17,11 +17,10 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
-import re
-from typing import Any, Iterable, Mapping
+from typing import Iterable, Mapping
 
-from d2gc.diagnostics import Diagnostic
 from d2gc.inputs.design import Design
+from d2gc.inputs.mentions import named_parameters
 from d2gc.inputs.params import BY_PATH, Kind, Param, Value
 
 GARMENT_TYPE_PARAMS: tuple[str, ...] = ("meta.upper", "meta.wb", "meta.bottom")
@@ -68,59 +67,6 @@ class RecordingDesign(Design):
         return self.values[path]
 
 
-def _path_forms() -> dict[str, str]:
-    forms = {}
-    for path in BY_PATH:
-        forms[path] = path
-        forms[path.replace("-", "_")] = path  # how garment programs spell flare-skirt
-    return forms
-
-
-_FORMS = _path_forms()
-_MENTION = re.compile(r"(?<![\w.-])(?:design\.)?(" + "|".join(
-    re.escape(form) for form in sorted(_FORMS, key=len, reverse=True)) + r")(?![\w-])")
-
-
-def parameter_path(written: str) -> str | None:
-    """A parameter's path as a program may write it (``flare_skirt.skirt_many_panels.n_panels``)."""
-    return _FORMS.get(written)
-
-
-def _mentions(text: str) -> list[str]:
-    return [_FORMS[m.group(1)] for m in _MENTION.finditer(text)]
-
-
-# ctx keys whose values are candidates for a misspelt name, not parameters involved
-_NOT_INVOLVED = frozenset({"suggestions"})
-
-
-def _ctx_strings(value: Any) -> Iterable[str]:
-    if isinstance(value, str):
-        yield value
-    elif isinstance(value, Mapping):
-        for key, inner in value.items():
-            if key in _NOT_INVOLVED:
-                continue
-            yield str(key)
-            yield from _ctx_strings(inner)
-    elif isinstance(value, (list, tuple, set, frozenset)):
-        for inner in value:
-            yield from _ctx_strings(inner)
-
-
-def named_parameters(diagnostic: Diagnostic) -> tuple[str, ...]:
-    """The design parameters the diagnostic names, ctx first, then its message; no repeats."""
-    found: list[str] = []
-    for text in _ctx_strings(diagnostic.ctx):
-        found += [_FORMS[text]] if text in _FORMS else _mentions(text)
-    found += _mentions(diagnostic.message)
-    pointer = diagnostic.location.pointer or ""
-    if pointer.startswith("/design/"):
-        dotted = pointer[len("/design/"):].removesuffix("/v").replace("/", ".")
-        found += [dotted] if dotted in BY_PATH else []
-    return tuple(dict.fromkeys(found))
-
-
 # --- outcomes of compiling one design ------------------------------------------------------------
 
 VALID = "valid"
@@ -147,40 +93,60 @@ def repair_mode(repair: str | bool) -> str:
     return mode
 
 
+@dataclasses.dataclass(frozen=True)
+class Attribution:
+    """The repair step of :func:`d2gc.pipeline.compile_pattern`: errors that name no design
+    parameter get the parameters involved (:func:`d2gc.tools.repair.attribute`) and, with
+    ``search``, a nearby value that builds. ``limits`` bound the search (budget_s,
+    max_compiles; the repair module's defaults when empty); ``reads`` is a recording design
+    compiled already (its reads replace phase 1's compile)."""
+
+    search: bool = True
+    limits: Mapping = dataclasses.field(default_factory=dict)
+    recorded: object | None = None
+
+    def __call__(self, design: Design, body, result, options: dict) -> list:
+        from d2gc.tools.repair import attribute
+
+        reads = self.recorded.reads if self.recorded is not None else None
+        return attribute(design, body, result, search=self.search, reads=reads, **self.limits, **options)
+
+
+def repair_step(mode: str | bool, limits: Mapping = REPAIR_LIMITS, recorded=None) -> Attribution | None:
+    """The repair step for a mode (:func:`repair_mode`): None for ``off``."""
+    from d2gc.tools.repair import FULL, OFF
+
+    mode = repair_mode(mode)
+    return None if mode == OFF else Attribution(mode == FULL, limits, recorded)
+
+
 def compile_checked(design: Design, body, *, repair: str | bool = "full", **options):
-    """Compile a design that reads clean, as the fuzzer (``bench/fuzz.py``) and the repair search
-    do: the design rules on ``body`` first (an error among them, such as design-empty, stops
-    there), then :func:`d2gc.pipeline.compile_design`; the rules' warnings are kept with
-    the compiler's diagnostics. ``options`` go to compile_design.
+    """:func:`d2gc.pipeline.compile_pattern` as the fuzzer (``bench/fuzz.py``) and the repair
+    search run it: the design rules on ``body`` (an error among them, such as design-empty,
+    stops there), the compiler, and the repair step with the search bounded by
+    :data:`REPAIR_LIMITS`. ``options`` go to compile_design.
 
     ``repair`` says what happens to errors that name no parameter
     (:func:`d2gc.tools.repair.attribute`): ``full`` (or True) attributes them by experiment
     (the parameters involved and a nearby value that builds), ``attribute`` only records which
-    parameters the failing declarations read (one extra compile, ``ctx.params``, no
-    suggestion), ``off`` (or False) leaves them as they are."""
-    from d2gc.pipeline import CompileResult, compile_design
-    from d2gc.tools.repair import ATTRIBUTE, FULL, ReadRecorder
-    from d2gc.diagnostics import has_errors, sorted_diagnostics
-    from d2gc.inputs.rules import apply_rules
+    parameters the failing declarations read (``ctx.params``, no suggestion), ``off`` (or
+    False) leaves them as they are. The fuzzer's fast path is ``attribute``: the reads are
+    recorded in the compile itself (same values, same output), so it costs no extra compile."""
+    from d2gc.pipeline import CompileResult, compile_pattern
+    from d2gc.tools.repair import ATTRIBUTE, ReadRecorder
 
-    mode = repair_mode(repair)
-    rules = apply_rules(Design(design.values, design.given), body)
-    if has_errors(rules):
-        return CompileResult(None, sorted_diagnostics(rules))
-    # attribution without a search needs only the reads: they are recorded in this compile
-    # (same values, same output), so attribute mode costs no extra compile
-    recorder = ReadRecorder.of(design) if mode == ATTRIBUTE else None
-    result = compile_design(recorder or design, body, **options)
-    pattern = result.pattern if recorder is None or result.pattern is None else \
-        dataclasses.replace(result.pattern, design=design)
-    result = CompileResult(pattern, sorted_diagnostics(list(result.diagnostics) + rules))
-    if mode in (FULL, ATTRIBUTE) and has_errors(result.diagnostics):
-        from d2gc.tools.repair import attribute
+    recorder = ReadRecorder.of(design) if repair_mode(repair) == ATTRIBUTE else None
+    step = repair_step(repair, recorded=recorder)
+    if step is not None:  # the step repairs the design asked for, not the recording copy
+        step = _repairing(design, step)
+    result = compile_pattern(recorder or design, body, repair=step, **options)
+    if recorder is None or result.pattern is None:
+        return result
+    return CompileResult(dataclasses.replace(result.pattern, design=design), result.diagnostics)
 
-        reads = recorder.reads if recorder is not None else None
-        result = CompileResult(pattern, attribute(design, body, result, search=mode == FULL, reads=reads,
-                                                  **REPAIR_LIMITS, **options))
-    return result
+
+def _repairing(design: Design, step: Attribution):
+    return lambda _compiled, body, result, options: step(design, body, result, options)
 
 
 def classify(result, *, revalidate: bool = True) -> tuple[str, tuple[str, ...], tuple[str, ...], str | None]:

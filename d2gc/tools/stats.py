@@ -143,10 +143,9 @@ def _sibling_type(path: Path) -> str:
 
 
 def _compile_design(path: Path, result: StatsResult, library_dirs, program, *, explicit: bool) -> None:
-    from d2gc.pipeline import compile_design
-    from d2gc.tools.lint import design_body
+    from d2gc.pipeline import compile_document
 
-    checked = check_path(str(path))
+    checked = check_path(str(path), beside=True)
     if checked.kind != "design":
         if explicit:
             result.failures.append((str(path), list(checked.diagnostics) or [make(
@@ -154,14 +153,7 @@ def _compile_design(path: Path, result: StatsResult, library_dirs, program, *, e
         else:
             result.skipped.append(str(path))
         return
-    if checked.design is None or not checked.ok:
-        result.failures.append((str(path), list(checked.diagnostics)))
-        return
-    body = design_body(path, checked.body)
-    if body is None:
-        result.failures.append((str(path), list(check_path(str(path.parent / "body.yaml")).diagnostics)))
-        return
-    compiled = compile_design(checked.design, body, library_dirs=library_dirs, program=program, name=path.stem)
+    compiled = compile_document(checked, library_dirs=library_dirs, program=program, name=path.stem)
     if not compiled.ok:
         result.failures.append((str(path), compiled.diagnostics))
         return
