@@ -8,18 +8,11 @@ import re
 from typing import Any, Iterable, Mapping
 
 from d2gc.diagnostics import Diagnostic
-from d2gc.inputs.params import BY_PATH
+from d2gc.inputs.params import BY_PATH, PROGRAM_SPELLINGS
 
-
-def _path_forms() -> dict[str, str]:
-    forms = {}
-    for path in BY_PATH:
-        forms[path] = path
-        forms[path.replace("-", "_")] = path  # how garment programs spell flare-skirt
-    return forms
-
-
-_FORMS = _path_forms()
+# a parameter as a text may name it: its path, or its path as a program spells it
+_FORMS = {**{path: path for path in BY_PATH},
+          **{written: path for written, path in PROGRAM_SPELLINGS.items() if path in BY_PATH}}
 _MENTION = re.compile(r"(?<![\w.-])(?:design\.)?(" + "|".join(
     re.escape(form) for form in sorted(_FORMS, key=len, reverse=True)) + r")(?![\w-])")
 

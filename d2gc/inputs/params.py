@@ -367,5 +367,16 @@ GROUP_PATHS: frozenset[str] = frozenset(
 """Every dotted prefix that is a group (``sleeve``, ``sleeve.cuff``, ``left.sleeve.cuff``...)."""
 
 
+def program_spelling(path: str) -> str:
+    """How a garment program writes a parameter or group path: GarmentCode's hyphenated group
+    names (``flare-skirt``) are not identifiers, so programs write them with ``_``."""
+    return path.replace("-", "_")
+
+
+#: every parameter and group path as a program may write it -> the table's path
+PROGRAM_SPELLINGS: Mapping[str, str] = MappingProxyType(
+    {program_spelling(path): path for path in [*BY_PATH, *sorted(GROUP_PATHS)]})
+
+
 def defaults() -> dict[str, Value]:
     return {p.path: p.default for p in PARAMS}

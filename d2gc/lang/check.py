@@ -25,7 +25,7 @@ from d2gc.lang import ast
 from d2gc.lang.modules import Module
 from d2gc.lang.prelude import Signature, design_path
 from d2gc.inputs.body import BY_NAME as MEASUREMENTS, DERIVED_BY_NAME
-from d2gc.inputs.params import BY_PATH, GROUP_PATHS, Kind
+from d2gc.inputs.params import BY_PATH, GROUP_PATHS, PROGRAM_SPELLINGS, Kind, program_spelling
 
 #: the most iterations a loop may be proven to run
 MAX_LOOP_ITERATIONS = 10_000
@@ -359,8 +359,7 @@ class Checker:
                 return param_type(path)
             if path in GROUP_PATHS:
                 return Ty("design", decl=path)
-            known = [p.replace("-", "_") for p in list(BY_PATH) + list(GROUP_PATHS)]
-            suggestions = ["design." + s for s in _suggest(path.replace("-", "_"), known)]
+            suggestions = ["design." + s for s in _suggest(program_spelling(path), list(PROGRAM_SPELLINGS))]
             self.report("unknown-design-parameter", f"design.{path} is not a design parameter", node.span, module,
                         path=path, suggestions=suggestions, hint=_did_you_mean(suggestions))
             return ANY

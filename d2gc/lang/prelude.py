@@ -29,7 +29,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from d2gc.inputs.params import BY_PATH, GROUP_PATHS
+from d2gc.inputs.params import PROGRAM_SPELLINGS, program_spelling
 
 CONTEXTS = ("pure", "panel", "component", "builder")
 #: how the checker may bound a call's result (loops need a provable bound): ``least``, the
@@ -69,12 +69,11 @@ def parse_param(spec: str) -> tuple[str, str, bool]:
 
 
 #: GarmentCode's hyphenated group names written with underscores (flare-skirt -> flare_skirt)
-DESIGN_ALIASES: dict[str, str] = {
-    path.replace("-", "_"): path for path in list(BY_PATH) + sorted(GROUP_PATHS) if "-" in path}
+DESIGN_ALIASES: dict[str, str] = {written: path for written, path in PROGRAM_SPELLINGS.items() if written != path}
 
 
 def design_path(prefix: str, name: str) -> str:
     """The parameter table's path of ``name`` read from the design group ``prefix``."""
     # The prefix may already be a real hyphenated group (flare-skirt): normalise the whole path.
     path = f"{prefix}.{name}" if prefix else name
-    return DESIGN_ALIASES.get(path.replace("-", "_"), path)
+    return DESIGN_ALIASES.get(program_spelling(path), path)

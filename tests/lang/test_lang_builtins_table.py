@@ -94,3 +94,17 @@ def test_sublist_counts_a_negative_stop_from_the_end():
     """The one sublist (two modules used to register one each; the later silently replaced the other)."""
     assert REGISTRY["sublist"].impl(None, [1, 2, 3, 4], 1, -1) == [2, 3]
     assert REGISTRY["sublist"].impl(None, [1, 2, 3, 4], 0, 9) == [1, 2, 3, 4]
+
+
+
+def test_one_spelling_of_hyphenated_groups_serves_the_checker_and_the_diagnostics():
+    from d2gc.inputs.mentions import parameter_path
+    from d2gc.inputs.params import PROGRAM_SPELLINGS, program_spelling
+    from d2gc.lang.prelude import design_path
+
+    path = "flare-skirt.skirt-many-panels.n_panels"
+    assert program_spelling(path) == "flare_skirt.skirt_many_panels.n_panels"
+    assert PROGRAM_SPELLINGS["flare_skirt.skirt_many_panels"] == "flare-skirt.skirt-many-panels"  # a group
+    assert parameter_path("flare_skirt.skirt_many_panels.n_panels") == path  # diagnostics read it back
+    assert design_path("flare_skirt.skirt_many_panels", "n_panels") == path  # the checker and evaluator
+    assert design_path("flare-skirt", "skirt_many_panels.n_panels") == path
