@@ -37,10 +37,17 @@ class Thresholds:
     slit_gap_m: float = 0.007
     slit_length_m: float = 0.04  # ... over more than this length of the stitched edge
     # a poke: the body through one patch of cloth, more than this length of its cloth edges
-    # inside the body. Both calibrated on the pictures of the examples (docs/drape.md, "What
-    # the pictures show"): a seam shut to 5 mm shows as a line of 1-2 pixels on most seams at
-    # 4 cm and is no opening; a slit is a wedge, and a poke a grey spot on the cloth
+    # inside the body. Calibrated on the pictures of the examples (docs/drape.md, "What the
+    # pictures show"), as the slit's: a seam shut to 5 mm shows as a line of 1-2 pixels on most
+    # seams at 4 cm and is no opening; a slit is a wedge, and a poke a grey spot on the cloth
     poke_length_m: float = 0.015
+    # ... counted only where a cloth vertex of the patch lies at least this deep inside the body.
+    # 0: every patch counts. No depth tells the pokes the pictures show from the false alarms of
+    # 1 cm drapes: a high collar's vertices lie up to 4.3 mm inside the neck (its edges cut the
+    # jaw 12 mm deep), while fingers through a skirt have theirs within 2.2 mm of the surface
+    # (edges 8.5 mm deep), and at 4 cm the examples' pokes within 0 mm: a depth that passes the
+    # collars passes those too (docs/drape.md, "Poke depth")
+    poke_depth_m: float = 0.0
     placed_inside_depth_m: float = 0.05  # at the start, a vertex this deep inside the body ...
     placed_inside_fraction: float = 0.15  # ... on this share of one panel's vertices: placed inside
     # the garment as a whole (its median vertex) or the lines it hangs from (its waist, collar,
@@ -94,9 +101,10 @@ def fallen_to_floor_fraction(start_y: np.ndarray, end_y: np.ndarray, floor_y: fl
 
 def measure(run: SimRun, garment: GarmentMesh, body_min_y: float, signed_dist: np.ndarray,
             queries: BodyQueries, device: str, initial_signed: np.ndarray | None = None,
-            held: np.ndarray | None = None) -> dict:
+            held: np.ndarray | None = None, t: Thresholds = Thresholds()) -> dict:
     """The numbers the checks decide on (all also written to the report). ``held``: the vertices
-    of the attached lines (waist, collar, strapless top), whose drop tells a garment that slid."""
+    of the attached lines (waist, collar, strapless top), whose drop tells a garment that slid;
+    ``t``: the thresholds, of which the poke's depth selects the pokes measured."""
     x = run.positions
     tris = garment.triangles()
     edges = mesh_edges(tris)
@@ -113,7 +121,7 @@ def measure(run: SimRun, garment: GarmentMesh, body_min_y: float, signed_dist: n
         "seam_crossing_fraction": float(queries.segments_through(x[seams[:, 0]], x[seams[:, 1]]).mean())
         if len(seams) else 0.0,
         **_self_crossing(x, tris, seams, device, finite),
-        **_pokes(x, edges, queries, garment, finite),
+        **_pokes(x, edges, queries, garment, finite, t),
         "seam_gap_max_m": float(gaps.max()) if len(gaps) else 0.0,
         "seam_open_fraction": float((gaps > Thresholds.seam_gap_m).mean()) if len(gaps) else 0.0,
         **_slits(x, garment, finite),
@@ -175,10 +183,12 @@ POKE_SAMPLES = 8
 
 @dataclass(frozen=True)
 class Poke:
-    """The body through one patch of cloth: its cloth edges' length inside the body (m) and a
-    vertex of the patch (to name the panel)."""
+    """The body through one patch of cloth: its cloth edges' length inside the body (m), how deep
+    inside the body its deepest cloth vertex lies (m, 0 when none is inside) and a vertex of the
+    patch (to name the panel)."""
 
     length_m: float
+    depth_m: float
     vertex: int
 
 
@@ -201,21 +211,30 @@ def body_pokes(x: np.ndarray, edges: np.ndarray, crossing: np.ndarray, queries: 
     count, component = connected_components(graph, directed=False)
     of_edge = component[local[:, 0]]
     lengths = np.bincount(of_edge, weights=inside_length, minlength=count)
+    depths = np.zeros(count)
+    np.maximum.at(depths, component, np.maximum(-queries.signed_distance(x[ids]), 0.0))
     first = {int(c): int(hit[e, 0]) for e, c in reversed(list(enumerate(of_edge)))}
-    return [Poke(float(lengths[c]), first[c]) for c in range(count)]
+    return [Poke(float(lengths[c]), float(depths[c]), first[c]) for c in range(count)]
 
 
-def _pokes(x: np.ndarray, edges: np.ndarray, queries: BodyQueries, garment: GarmentMesh, finite: bool) -> dict:
-    """The share of cloth edges through the body and the largest poke (m of cloth edge inside),
-    with the panel it is on."""
+def _pokes(x: np.ndarray, edges: np.ndarray, queries: BodyQueries, garment: GarmentMesh, finite: bool,
+           t: Thresholds = Thresholds()) -> dict:
+    """The share of cloth edges through the body; the largest poke (m of cloth edge inside) of
+    those with a vertex at least ``poke_depth_m`` deep, its depth (m, its deepest cloth vertex) and
+    the panel it is on; and the largest of the shallower ones."""
     if not finite:
-        return {"body_crossing_fraction": 1.0, "body_poke_max_m": 0.0, "body_poke_panel": None}
+        return {"body_crossing_fraction": 1.0, "body_poke_max_m": 0.0, "body_poke_depth_m": 0.0,
+                "body_poke_panel": None, "body_poke_shallow_max_m": 0.0}
     crossing = queries.segments_through(x[edges[:, 0]], x[edges[:, 1]])
     pokes = body_pokes(x, edges, crossing, queries)
-    worst = max(pokes, key=lambda poke: poke.length_m, default=None)
+    deep = [poke for poke in pokes if poke.depth_m >= t.poke_depth_m]
+    worst = max(deep, key=lambda poke: poke.length_m, default=None)
+    shallow = max((poke.length_m for poke in pokes if poke.depth_m < t.poke_depth_m), default=0.0)
     return {"body_crossing_fraction": float(crossing.mean()) if len(crossing) else 0.0,
             "body_poke_max_m": worst.length_m if worst else 0.0,
-            "body_poke_panel": garment.panels[garment.vertex_panel()[worst.vertex]].name if worst else None}
+            "body_poke_depth_m": worst.depth_m if worst else 0.0,
+            "body_poke_panel": garment.panels[garment.vertex_panel()[worst.vertex]].name if worst else None,
+            "body_poke_shallow_max_m": shallow}
 
 
 def _slits(x: np.ndarray, garment: GarmentMesh, finite: bool, t: Thresholds = Thresholds()) -> dict:
@@ -252,8 +271,11 @@ def where_it_failed(m: dict, t: Thresholds = Thresholds()) -> list[str]:
     """The panels where the local checks failed, in words: where a person should look."""
     places = []
     if m.get("body_poke_max_m", 0.0) > t.poke_length_m and m.get("body_poke_panel"):
+        depth_mm = 1000 * m.get("body_poke_depth_m", 0.0)
+        # the body between cloth vertices that stay outside it shows only where the edges do
+        depth = f"its deepest cloth vertex {depth_mm:.0f} mm inside" if depth_mm >= 0.5 else "its cloth vertices outside it"
         places.append(f"the body comes through panel {m['body_poke_panel']!r} "
-                      f"({100 * m['body_poke_max_m']:.1f} cm of cloth edge inside it)")
+                      f"({100 * m['body_poke_max_m']:.1f} cm of cloth edge inside it, {depth})")
     if m.get("seam_slit_max_m", 0.0) > t.slit_length_m and m.get("seam_slit_panels"):
         places.append("the seam of " + " and ".join(repr(p) for p in m["seam_slit_panels"])
                       + f" is open over {100 * m['seam_slit_max_m']:.1f} cm")

@@ -76,11 +76,15 @@ def test_the_t_shirt_at_4_cm_fails_for_what_its_pictures_show():
 def test_a_failure_says_where_to_look():
     from d2gc.sim.checks import where_it_failed
 
-    found = {**GOOD, "body_poke_max_m": 0.053, "body_poke_panel": "left_sleeve_f", "seam_slit_max_m": 0.131,
-             "seam_slit_panels": ["right_btorso", "left_btorso"]}
+    found = {**GOOD, "body_poke_max_m": 0.053, "body_poke_depth_m": 0.021, "body_poke_panel": "left_sleeve_f",
+             "seam_slit_max_m": 0.131, "seam_slit_panels": ["right_btorso", "left_btorso"]}
     assert where_it_failed(found) == [
-        "the body comes through panel 'left_sleeve_f' (5.3 cm of cloth edge inside it)",
+        ("the body comes through panel 'left_sleeve_f' (5.3 cm of cloth edge inside it, its deepest cloth "
+         "vertex 21 mm inside)"),
         "the seam of 'right_btorso' and 'left_btorso' is open over 13.1 cm"]
+    # a poke between cloth vertices outside the body
+    assert where_it_failed({**found, "body_poke_depth_m": 0.0, "seam_slit_max_m": 0.0}) == [
+        "the body comes through panel 'left_sleeve_f' (5.3 cm of cloth edge inside it, its cloth vertices outside it)"]
     # below the thresholds: nothing to point at
     assert where_it_failed({**found, "body_poke_max_m": 0.007, "seam_slit_max_m": 0.02}) == []
 
@@ -170,3 +174,57 @@ def test_edges_through_the_body_that_share_a_vertex_make_one_poke(wp):
     pokes = sorted(p.length_m for p in body_pokes(x, edges, crossing, queries))
     # each edge has 20 cm inside the box: measured on 8 samples, 3/4 of its 30 cm
     assert pokes == pytest.approx([0.225, 0.45], abs=0.02)
+
+
+def _ridge() -> tuple[np.ndarray, np.ndarray]:
+    """A prism along z whose cross-section is the triangle (-0.1, 0), (0.1, 0), (0, 0.1): a ridge
+    along y = 0.1 - |x|, triangles wound outwards."""
+    v = np.array([[x, y, z] for z in (-0.1, 0.1) for x, y in ((-0.1, 0.0), (0.1, 0.0), (0.0, 0.1))])
+    tris = [(0, 2, 1), (3, 4, 5), (0, 1, 4), (0, 4, 3), (1, 2, 5), (1, 5, 4), (2, 0, 3), (2, 3, 5)]
+    return v, np.array(tris)
+
+
+def _cloth_over_the_ridge(sunk_m: float) -> tuple[GarmentMesh, np.ndarray, np.ndarray]:
+    """A strip of cloth across the ridge: 4 columns (x = -3, -1, 1, 3 cm) of 5 rows, its vertices
+    1 mm outside the faces, the two middle columns then moved ``sunk_m`` down into the body;
+    the grid's edges and diagonals. The edges between the middle columns cut the ridge's crest."""
+    cols, rows = np.array([-0.03, -0.01, 0.01, 0.03]), np.linspace(-0.02, 0.02, 5)
+    x = np.array([[c, 0.1 - abs(c) + 0.001 * np.sqrt(2.0), z] for z in rows for c in cols])
+    x[np.isin(np.arange(len(x)) % 4, (1, 2)), 1] -= sunk_m
+    at = lambda i, j: 4 * i + j  # row i, column j
+    tris = np.array([t for i in range(4) for j in range(3)
+                     for t in ((at(i, j), at(i, j + 1), at(i + 1, j + 1)), (at(i, j), at(i + 1, j + 1), at(i + 1, j)))])
+    uv = x[:, [0, 2]] * 100
+    panel = PanelMesh("collar", uv, tris, (np.arange(4),), np.zeros((len(x), 3)))
+    garment = GarmentMesh((panel,), (0,), np.zeros((0, 2), dtype=int), 1.0)
+    from d2gc.sim.queries import mesh_edges
+
+    return garment, x, mesh_edges(tris)
+
+
+def test_cloth_lying_on_a_ridge_is_told_from_cloth_sunk_into_it_by_its_depth(wp):
+    """Cloth on a sharply curved part of the body (a high collar under the jaw at 1 cm) has its
+    vertices on the surface while its straight edges cut the body: a poke by length, none by
+    depth. Sunk 2 cm into the body, the same cloth is a poke by both."""
+    from d2gc.sim.checks import Thresholds, _pokes, body_pokes
+    from d2gc.sim.queries import BodyQueries
+
+    queries = BodyQueries(*_ridge())
+    assert queries.signed_distance(np.array([[0.0, 0.05, 0.0]]))[0] < 0.0
+    by_depth = Thresholds(poke_depth_m=0.005)
+    garment, x, edges = _cloth_over_the_ridge(0.0)
+    crossing = queries.segments_through(x[edges[:, 0]], x[edges[:, 1]])
+    (on,) = body_pokes(x, edges, crossing, queries)
+    assert on.length_m > Thresholds().poke_length_m and on.depth_m == 0.0
+    measured = _pokes(x, edges, queries, garment, True, by_depth)
+    assert measured["body_poke_max_m"] == 0.0 and measured["body_poke_panel"] is None
+    assert measured["body_poke_shallow_max_m"] == pytest.approx(on.length_m)
+    # the default counts every patch: the depth is reported, the verdict left to the length
+    assert _pokes(x, edges, queries, garment, True)["body_poke_max_m"] == pytest.approx(on.length_m)
+
+    garment, x, edges = _cloth_over_the_ridge(0.02)
+    measured = _pokes(x, edges, queries, garment, True, by_depth)
+    # 2 cm below a face of slope 1 is 2 / sqrt(2) cm from it
+    assert measured["body_poke_depth_m"] == pytest.approx(0.02 / np.sqrt(2.0) - 0.001, abs=0.001)
+    assert measured["body_poke_max_m"] > by_depth.poke_length_m and measured["body_poke_panel"] == "collar"
+    assert measured["body_poke_shallow_max_m"] == 0.0
