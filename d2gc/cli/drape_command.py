@@ -26,9 +26,8 @@ DEFAULT_RESOLUTION_CM = 1.0
 
 
 def configure(p: argparse.ArgumentParser) -> None:
-    from d2gc.sim.solver import SimOptions
+    from d2gc.sim.defaults import FRAME_CAP as cap
 
-    cap = SimOptions().max_frames
     p.add_argument("input", metavar="DESIGN_OR_PATTERN", help="GarmentCode specification JSON (or a design)")
     p.add_argument("--body", help="body mesh (OBJ/PLY, metres, Y up) or body measurements (YAML/JSON: "
                                   "anny is fitted to them, which needs the fit extra: pip install -e \".[fit]\"); "

@@ -6,10 +6,22 @@ Pure API: ``drape(pattern, body_mesh, DrapeOptions(...)) -> DrapeResult``; files
 they are needed, so this package imports without them. See docs/drape.md.
 """
 
-from d2gc.sim.bodymesh import BodyMesh, BodyMeshError, measure_body, read_body_mesh
-from d2gc.sim.drape import DrapeOptions, DrapeResult, drape, write_drape
-from d2gc.sim.mesh import GarmentMesh, MeshingError, mesh_pattern
-from d2gc.sim.solver import SimOptions
+import importlib
+
+# name -> the module that defines it; loaded on first use, so that ``import d2gc.sim.defaults``
+# (the command line's help) does not load numpy, scipy and shapely
+_EXPORTS = {
+    "BodyMesh": "bodymesh", "BodyMeshError": "bodymesh", "measure_body": "bodymesh", "read_body_mesh": "bodymesh",
+    "DrapeOptions": "drape", "DrapeResult": "drape", "drape": "drape", "write_drape": "drape",
+    "GarmentMesh": "mesh", "MeshingError": "mesh", "mesh_pattern": "mesh",
+    "SimOptions": "solver",
+}
+
+
+def __getattr__(name: str):
+    if name not in _EXPORTS:
+        raise AttributeError(f"module 'd2gc.sim' has no attribute {name!r}")
+    return getattr(importlib.import_module(f"d2gc.sim.{_EXPORTS[name]}"), name)
 
 __all__ = [
     "BodyMesh", "BodyMeshError", "DrapeOptions", "DrapeResult", "GarmentMesh", "MeshingError", "SimOptions",

@@ -31,6 +31,7 @@ import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
 from d2gc.sim.bodymesh import BodyMesh
+from d2gc.sim.defaults import FRAME_CAP
 from d2gc.sim.mesh import GarmentMesh
 from d2gc.sim.queries import mesh_edges
 
@@ -55,7 +56,7 @@ class SimOptions:
     # each seam spring's rest length shrinks from its start gap to 0 over this many frames, so seams
     # close at a bounded speed; 0: zero rest length from the first frame
     seam_ramp_frames: int = 40
-    max_frames: int = 2400  # the frame cap (GarmentCodeData's max_sim_steps)
+    max_frames: int = FRAME_CAP  # the frame cap (GarmentCodeData's max_sim_steps)
     timeout_s: float = 600.0
     # fabric (a light cotton): areal density kg/m^2, membrane and bending stiffness
     density: float = 0.15

@@ -23,8 +23,6 @@ from pathlib import Path
 from typing import Any, Callable, Iterable
 
 from d2gc.pattern import gcjson
-from d2gc.pattern.emit.dxf import render_dxf
-from d2gc.pattern.emit.svg import render_svg
 from d2gc.pattern.ir import Pattern
 from d2gc.pattern.precision import emitted_pattern
 from d2gc.pattern.validate import validate_pattern
@@ -51,6 +49,17 @@ class Emitter:
         return Emitted(file_name=safe_file_stem(pattern.name) + self.suffix, data=data)
 
 
+# The SVG and DXF writers (and ezdxf) are imported only when a pattern is drawn in them.
+def _render_svg(pattern: Pattern, **options: Any) -> bytes:
+    from d2gc.pattern.emit.svg import render_svg
+    return render_svg(pattern, **options)
+
+
+def _render_dxf(pattern: Pattern, **options: Any) -> bytes:
+    from d2gc.pattern.emit.dxf import render_dxf
+    return render_dxf(pattern, **options)
+
+
 def _render_json(pattern: Pattern, *, marker: dict | None = None) -> bytes:
     return gcjson.dumps(pattern, marker=marker).encode("utf-8")
 
@@ -60,8 +69,8 @@ RECORD_SUFFIX = "_design.yaml"  # the design and body a pattern was compiled fro
 
 EMITTERS: dict[str, Emitter] = {
     "json": Emitter("json", SPECIFICATION_SUFFIX + ".json", _render_json, "GarmentCode specification JSON"),
-    "svg": Emitter("svg", "_pattern.svg", render_svg, "flat drawing at 1:1 scale (cm), with stitch marks"),
-    "dxf": Emitter("dxf", "_pattern.dxf", render_dxf, "DXF R2010 in cm: one layer and block per panel"),
+    "svg": Emitter("svg", "_pattern.svg", _render_svg, "flat drawing at 1:1 scale (cm), with stitch marks"),
+    "dxf": Emitter("dxf", "_pattern.dxf", _render_dxf, "DXF R2010 in cm: one layer and block per panel"),
 }
 
 
