@@ -19,9 +19,9 @@ import sys
 from pathlib import Path
 from typing import TextIO
 
+from d2gc.cli.app import EXIT_ERRORS, EXIT_OK, EXIT_USAGE
 from d2gc.diagnostics import Diagnostic, Location, has_errors, make
 
-EXIT_OK, EXIT_ERRORS, EXIT_USAGE = 0, 1, 2
 DEFAULT_RESOLUTION_CM = 1.0
 
 
