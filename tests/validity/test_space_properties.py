@@ -43,17 +43,21 @@ REGRESSIONS = Path(__file__).resolve().parent / "regressions"
 PROGRAM = os.environ.get("D2GC_VALIDITY_PROGRAM") or None
 # D2GC_SAVE_REGRESSIONS=1 writes a failing example to regressions/ (a plain run never writes)
 SAVE_REGRESSIONS = os.environ.get("D2GC_SAVE_REGRESSIONS") == "1"
-TIME_BOUND_S = 20  # far above any real compile (milliseconds): only a hang reaches it
+# CPU seconds, far above any real compile (milliseconds): only a hang reaches it. CPU time, not
+# wall time, so that a machine loaded by other work cannot trip it.
+TIME_BOUND_S = 20
 
 # The default profile is small and does not shrink (shrinking a 122-parameter design through
 # the whole compiler takes minutes); the slow profile shrinks, and its failures are the ones
 # to keep as regressions.
 _QUICK_PHASES = (Phase.explicit, Phase.reuse, Phase.generate)
 _HEALTH = [HealthCheck.too_slow, HealthCheck.data_too_large]
+# The default profiles are derandomized: CI runs the same examples every time, so a failure there
+# reproduces; the slow profile explores.
 settings.register_profile("validity-default", max_examples=20, deadline=None, database=None,
-                          phases=_QUICK_PHASES, suppress_health_check=_HEALTH)
+                          phases=_QUICK_PHASES, suppress_health_check=_HEALTH, derandomize=True)
 settings.register_profile("validity-default-small", max_examples=8, deadline=None, database=None,
-                          phases=_QUICK_PHASES, suppress_health_check=_HEALTH)
+                          phases=_QUICK_PHASES, suppress_health_check=_HEALTH, derandomize=True)
 settings.register_profile("validity-slow", max_examples=3000, deadline=None, suppress_health_check=_HEALTH)
 DEFAULT = settings.get_profile("validity-default")
 SMALL = settings.get_profile("validity-default-small")
@@ -70,7 +74,8 @@ class CompileTimeout(Exception):
 
 @contextlib.contextmanager
 def time_bound(seconds: float):
-    """Raise CompileTimeout in the block after ``seconds`` (SIGALRM: the main thread, POSIX)."""
+    """Raise CompileTimeout in the block after ``seconds`` of CPU time (SIGPROF: the main
+    thread, POSIX)."""
     if not hasattr(signal, "setitimer"):
         yield
         return
@@ -78,13 +83,13 @@ def time_bound(seconds: float):
     def alarm(signum, frame):
         raise CompileTimeout(f"compiling took more than {seconds} s")
 
-    previous = signal.signal(signal.SIGALRM, alarm)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
+    previous = signal.signal(signal.SIGPROF, alarm)
+    signal.setitimer(signal.ITIMER_PROF, seconds)
     try:
         yield
     finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
+        signal.setitimer(signal.ITIMER_PROF, 0)
+        signal.signal(signal.SIGPROF, previous)
 
 
 def _design(values) -> Design:
@@ -225,11 +230,10 @@ def test_normalizing_a_design_keeps_its_pattern_and_json_round_trips_slow(checke
 
 
 def test_time_bound_interrupts_a_hang():
-    import time
-
     with pytest.raises(CompileTimeout):
         with time_bound(0.05):
-            time.sleep(1)
+            while True:  # a hang that burns CPU, as a looping compile would
+                pass
 
 
 def _regression_files() -> list[Path]:
