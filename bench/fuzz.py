@@ -24,6 +24,8 @@ twice and its JSON bytes compared.
 from __future__ import annotations
 
 import argparse
+import functools
+import gc
 import json
 import multiprocessing as mp
 import os
@@ -94,8 +96,10 @@ def _scaled_body(rng: random.Random):
     return body if body is not None and not any(d.is_error for d in problems) else None
 
 
+@functools.lru_cache(maxsize=4)
 def body_pool(seed: int, size: int = 24) -> list:
-    """The three mean bodies and ``size`` scaled ones, the same for a seed in every process."""
+    """The three mean bodies and ``size`` scaled ones, the same for a seed in every process
+    (made once per process; workers forked after :func:`warm_parent` inherit them)."""
     from d2gc.inputs.body import Body
     from d2gc.inputs.strategies import GARMENTCODE_BODIES
 
@@ -245,11 +249,27 @@ class _Slot:
         self.current, self.ready = None, False
 
 
+def warm_parent(seed: int, library, program) -> None:
+    """Load the compiler, the checked library and the body pool in this process, before the
+    workers fork from it: each one starts with them instead of loading (a fresh library
+    snapshot: parsing) its own, and a worker restarted after a hang starts as fast."""
+    from d2gc.lang import modules as lib
+    from d2gc.pipeline import load_checked
+
+    entry = Path(program) if program is not None else lib.BUILTIN_LIBRARY / lib.ENTRY_FILE
+    load_checked(entry, lib.library_roots(list(library), entry if program is not None else None))
+    body_pool(seed)
+    gc.collect()
+    gc.freeze()  # kept for the whole run: the collector never walks it again, in any worker
+
+
 def fuzz(n: int, seed: int = 0, workers: int = 2, timeout: float = 10.0, chunk_size: int = 50,
          library=(), program=None, determinism_every: int = 10, progress=None,
          repair: str = DEFAULT_REPAIR, wall_timeout: float | None = None) -> dict:
     wall_timeout = wall_timeout if wall_timeout is not None else WALL_FACTOR * timeout
     mp_ctx = mp.get_context("fork" if sys.platform != "win32" else "spawn")
+    if mp_ctx.get_start_method() == "fork":
+        warm_parent(seed, library, program)
 
     def spawn():
         parent, child = mp_ctx.Pipe()
@@ -354,10 +374,16 @@ def summarize(records: list[dict], n: int, elapsed: float, workers: int, seed: i
         if r["outcome"] != VALID and r["outcome"] not in examples:
             examples[r["outcome"]] = {k: r[k] for k in ("i", "codes", "params", "reason") if k in r}
     slowest = max(records, key=lambda r: r.get("cpu_seconds", r["seconds"])) if records else None
+    timed = [r["cpu_seconds"] for r in records if "cpu_seconds" in r]
+    cpu_per_design = sum(timed) / len(timed) if timed else None
     return {
         "designs": n, "seed": seed, "workers": workers, "timeout_s": timeout, "repair": repair,
         "seconds": round(elapsed, 2),
         "designs_per_second": round(n / elapsed, 1) if elapsed else None,
+        # the workers' own CPU time per design (the compile, its checks, the determinism re-compiles):
+        # what a design costs whatever else loads the machine; workers / it is the rate on idle cores
+        "cpu_ms_per_design": round(1e3 * cpu_per_design, 2) if cpu_per_design else None,
+        "designs_per_second_idle_cores": round(workers / cpu_per_design, 1) if cpu_per_design else None,
         "outcomes": {o: outcomes.get(o, 0) for o in OUTCOMES},
         "shares": {o: round(outcomes.get(o, 0) / n, 4) if n else 0 for o in OUTCOMES},
         NONDETERMINISTIC: sum(1 for r in records if r.get("nondeterministic")),
@@ -384,6 +410,9 @@ def format_table(report: dict) -> str:
                  f"{report['designs_per_second']} designs/s (seed {report['seed']}, "
                  f"time bound per design {report['timeout_s']:g} s CPU / {report.get('wall_timeout_s', 0):g} s wall, "
                  f"repair {report.get('repair')})")
+    if report.get("cpu_ms_per_design"):
+        lines.append(f"CPU time per design in the workers: {report['cpu_ms_per_design']} ms, so "
+                     f"{report['designs_per_second_idle_cores']} designs/s on {report['workers']} idle cores")
     lines.append(f"GarmentCode's own sampler: {100 * report['garmentcode_valid_share']:.0f}% valid")
     lines.append("codes most often in failing designs: "
                  + ", ".join(f"{c} ({k})" for c, k in report["top_codes"]) or "none")

@@ -47,13 +47,41 @@ class Pattern:
         marker = {"valid": False, "errors": list(self.errors)} if self.errors else None
         return self._emit("json", marker=marker)
 
-    def to_svg(self) -> bytes:
-        """The flat drawing at 1:1 scale (cm), with stitch marks (UTF-8 SVG)."""
-        return self._emit("svg")
+    def to_svg(self, *, markings: bool = False, seam_allowance: float | None = None,
+               hem_allowance: float | None = None) -> bytes:
+        """The flat drawing at 1:1 scale (cm), with stitch marks (UTF-8 SVG); with ``markings`` (or an
+        allowance given) the drawing ready to cut (docs/print.md). An invalid pattern is marked so."""
+        marked = markings or seam_allowance is not None or hem_allowance is not None
+        allowances = {"seam_allowance": seam_allowance, "hem_allowance": hem_allowance} if marked else {}
+        return self._emit("svg", markings=marked or None, invalid=self.errors or None, **allowances)
 
     def to_dxf(self) -> bytes:
         """DXF R2010 in cm, one layer and block per panel."""
         return self._emit("dxf")
+
+    def to_pdf(self, *, paper: str = "a4", seam_allowance: float | None = None,
+               hem_allowance: float | None = None) -> bytes:
+        """The printable PDF ready to cut (docs/print.md): cover with a 10 cm test square, legend
+        and cut list, assembly map, and the pattern tiled on ``paper`` (a4, letter, a0, roll91).
+        Allowances in cm (defaults 1 and 3; ValueError outside 0..10). Needs the print extra
+        (``pip install "d2gc[print]"``): ImportError saying so otherwise."""
+        from d2gc.pattern.emit import EMITTERS
+
+        if EMITTERS["pdf"].missing():
+            raise ImportError('Pattern.to_pdf needs d2gc\'s print extra (pip install "d2gc[print]"): reportlab')
+        return self._emit("pdf", paper=paper, **self._print(seam_allowance, hem_allowance))
+
+    def to_aama(self, *, seam_allowance: float | None = None, hem_allowance: float | None = None) -> bytes:
+        """DXF-AAMA / ASTM D6673 (R12, mm): one block per piece, cutting line, sew line, notches,
+        grainline and piece text on the standard's layers (docs/print.md)."""
+        return self._emit("aama", **self._print(seam_allowance, hem_allowance))
+
+    def cut_list(self, *, seam_allowance: float | None = None, hem_allowance: float | None = None) -> dict:
+        """The cut list and the seams' matching record as plain data (the ``cutlist`` format's JSON)."""
+        return json.loads(self._emit("cutlist", **self._print(seam_allowance, hem_allowance)))
+
+    def _print(self, seam_allowance, hem_allowance) -> dict:
+        return {"seam_allowance": seam_allowance, "hem_allowance": hem_allowance, "invalid": self.errors or None}
 
     def _emit(self, fmt: str, **options: Any) -> bytes:
         from d2gc.pattern.emit import EMITTERS

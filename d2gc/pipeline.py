@@ -21,15 +21,16 @@ Every problem is a diagnostic; nothing raises for bad input.
 from __future__ import annotations
 
 import gc
+import os
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Iterable, Protocol
 
-from d2gc.lang import check as checker
+from d2gc.lang import ast
 from d2gc.runtime import builtins, geometry
+from d2gc.lang import library_cache
 from d2gc.lang import modules as library
-from d2gc.lang.parse import parse_program
 from d2gc.runtime.evaluate import Limits, evaluate
 from d2gc.pattern.ir import Pattern
 from d2gc.pattern.lower import lower
@@ -38,6 +39,7 @@ from d2gc.diagnostics import Diagnostic, Location, has_errors, make, sorted_diag
 from d2gc.inputs.body import Body
 from d2gc.inputs.design import Design
 from d2gc.inputs.documents import Checked, point_at_design
+from d2gc.inputs.safe_files import scan
 from d2gc.inputs.rules import apply_rules
 
 ENTRY_COMPONENT = "Garment"
@@ -59,17 +61,44 @@ _CHECKED: dict[tuple, tuple[library.LoadedProgram, tuple[Diagnostic, ...]]] = {}
 
 
 def load_checked(entry: Path, roots: tuple[Path, ...]) -> tuple[library.LoadedProgram, list[Diagnostic]]:
-    """Load and check a program, from the per-process cache when no file changed."""
-    loaded = library.load(entry, roots)
-    key = (str(entry.resolve()), roots, tuple((name, id(m.program)) for name, m in sorted(loaded.modules.items())))
+    """Load and check a program: from this process's cache while no file changed, else from the
+    disk cache (:mod:`d2gc.lang.library_cache`) while no file's content changed, else parsed and
+    checked, and a clean parse kept on disk for the next process."""
+    loaded = library.load_remembered(entry, roots)
+    if loaded is None:
+        stored = library_cache.read(entry, roots)
+        if stored is not None:
+            loaded, problems = stored
+            library.remember(entry, roots, loaded)
+            _keep_checked(_checked_key(entry, roots, loaded), loaded, problems)
+        else:
+            loaded = library.load(entry, roots)
+    key = _checked_key(entry, roots, loaded)
     if key not in _CHECKED:
         problems = list(loaded.diagnostics)
         if not has_errors(problems):
-            problems += checker.check_modules(loaded.modules, builtins.REGISTRY)
-        _CHECKED.clear() if len(_CHECKED) > 64 else None
-        _CHECKED[key] = (loaded, tuple(problems))
+            problems += _check(loaded)
+        _keep_checked(key, loaded, problems)
+        if not loaded.diagnostics and loaded.entry is not None:
+            library_cache.write(entry, roots, loaded, problems)
     cached, problems = _CHECKED[key]
     return cached, list(problems)
+
+
+def _check(loaded: library.LoadedProgram) -> list[Diagnostic]:
+    from d2gc.lang import check as checker  # loaded on a cache miss only: a stored library is checked
+
+    return checker.check_modules(loaded.modules, builtins.REGISTRY)
+
+
+def _checked_key(entry: Path, roots: tuple[Path, ...], loaded: library.LoadedProgram) -> tuple:
+    return (str(entry.resolve()), roots, tuple((name, id(m.program)) for name, m in sorted(loaded.modules.items())))
+
+
+def _keep_checked(key: tuple, loaded: library.LoadedProgram, problems) -> None:
+    if len(_CHECKED) > 64:
+        _CHECKED.clear()
+    _CHECKED[key] = (loaded, tuple(problems))
 
 
 @dataclass(frozen=True)
@@ -85,6 +114,8 @@ def load_checked_text(program: ProgramText, roots: tuple[Path, ...]
                       ) -> tuple[library.LoadedProgram, list[Diagnostic]]:
     """Load and check an entry program given as text. Its imports are files, loaded (and
     cached) as any program's; the text itself is parsed and checked on every call."""
+    from d2gc.lang.parse import parse_program  # lark is loaded only when a program is parsed
+
     parsed, problems = parse_program(program.text, program.name)
     loaded = library.LoadedProgram(entry=None, diagnostics=list(problems))
     if parsed is None:
@@ -104,7 +135,7 @@ def load_checked_text(program: ProgramText, roots: tuple[Path, ...]
     loaded.entry = module
     diagnostics = list(loaded.diagnostics)
     if not has_errors(diagnostics):
-        diagnostics += checker.check_modules(loaded.modules, builtins.REGISTRY)
+        diagnostics += _check(loaded)
     return loaded, diagnostics
 
 
@@ -148,7 +179,7 @@ def _compile(design: Design, body: Body, library_dirs, program, name: str, limit
     if has_errors(diagnostics) or loaded.entry is None:
         return CompileResult(None, sorted_diagnostics(diagnostics))
     module = loaded.entry
-    if not isinstance(module.defs.get(ENTRY_COMPONENT), checker.ast.ComponentDecl):
+    if not isinstance(module.defs.get(ENTRY_COMPONENT), ast.ComponentDecl):
         diagnostics.append(make("entry-not-found", f"{module.file} has no component {ENTRY_COMPONENT}",
                                 Location(file=module.file, line=1, column=1), entry=ENTRY_COMPONENT))
         return CompileResult(None, sorted_diagnostics(diagnostics))
@@ -182,8 +213,10 @@ def _program_files(paths, diagnostics: list[Diagnostic]) -> list[Path]:
     for raw in paths:
         path = Path(raw)
         if path.is_dir():
-            files += sorted(path.rglob("*.d2g"))
-        elif path.is_file():
+            found, refused = scan(path, (".d2g",))
+            files += found
+            diagnostics += refused
+        elif os.path.lexists(path):  # a pipe or a device named outright: the reader refuses it
             files.append(path)
         else:
             diagnostics.append(make("file-not-found", f"no such program file or folder: {raw}",

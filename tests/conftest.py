@@ -20,6 +20,16 @@ class CliResult:
         self.code, self.out, self.err = code, out, err
 
 
+@pytest.fixture(autouse=True, scope="session")
+def _session_library_cache(tmp_path_factory):
+    """The tests neither read nor fill the user's library cache (~/.cache/d2gc): the session
+    has its own (d2gc.lang.library_cache), which subprocesses inherit through the environment."""
+    patch = pytest.MonkeyPatch()
+    patch.setenv("D2GC_CACHE_DIR", str(tmp_path_factory.mktemp("d2gc-library-cache")))
+    yield
+    patch.undo()
+
+
 @pytest.fixture
 def cli():
     """Run the CLI in-process with captured streams: ``cli("validate", path)``."""

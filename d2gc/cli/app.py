@@ -15,8 +15,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import secrets
-import stat
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -115,54 +113,20 @@ def check_input(name: str, streams: Streams, default_body=None, *, beside: bool 
 
 
 def write_atomic(path: Path, data: bytes, *, protect: Sequence[Path] = ()) -> None:
-    """Write via a temporary file and rename, so a failure never leaves a half-written file.
+    """Write an output file named outright (``-o FILE``) through the safe-output layer
+    (:func:`d2gc.files.writing.write_file`): atomic, never over one of the ``protect``ed
+    input files, a folder, a device or a link, mode 0644 for a new file (a replaced file
+    keeps its read and write bits). A refusal or an operating-system failure is an I/O error
+    (exit code 2), reported with the path."""
+    from d2gc.files.reading import FileRefused
+    from d2gc.files.writing import write_file
 
-    ``protect`` lists input files that must never be overwritten. The file gets the mode a
-    plain ``open(path, "w")`` would give it: an existing file's own, else 0666 less the umask.
-    An operating-system failure is an I/O error (exit code 2), reported with the path.
-    """
-    target = path.resolve()
-    for p in protect:
-        if p.exists() and target == p.resolve():
-            raise UsageError(f"refusing to overwrite the input file {p}")
+    folder = Path(path).parent
     try:
-        target.parent.mkdir(parents=True, exist_ok=True)
-        _replace_with(target, data)
-    except OSError as exc:
-        raise UsageError(f"cannot write {path}: {exc.strerror or exc}") from exc
-
-
-def _replace_with(target: Path, data: bytes) -> None:
-    existing = _mode_of(target)
-    fd, tmp = _create_temporary(target)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            if existing is not None:
-                os.fchmod(f.fileno(), existing)
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, target)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-
-
-def _mode_of(path: Path) -> int | None:
-    try:
-        return stat.S_IMODE(path.stat().st_mode)
-    except OSError:
-        return None
-
-
-def _create_temporary(target: Path) -> tuple[int, Path]:
-    # os.open with 0o666 lets the kernel apply the umask, as open() does (mkstemp forces 0600).
-    while True:
-        tmp = target.parent / f".{target.name}.{secrets.token_hex(4)}.tmp"
-        try:
-            return os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666), tmp
-        except FileExistsError:
-            continue
+        write_file(path, data, folder=folder, inputs=protect, named_by_user=True)
+    except FileRefused as refusal:
+        hint = " (leave -o out to print to standard output)" if refusal.code == "output-path-refused" else ""
+        raise UsageError(refusal.message + hint) from None
 
 
 def _commands() -> tuple[Command, ...]:
@@ -231,8 +195,19 @@ def _run_handler(handler: Handler, args: argparse.Namespace, streams: Streams) -
         return EXIT_INTERNAL
 
 
+def _printable_streams() -> None:
+    """Text that the output encoding cannot carry (a lone surrogate from a JSON ``"\\ud800"``, a file
+    name's undecodable bytes) is printed as a backslash escape rather than failing the command:
+    d2gc quotes its inputs, and its inputs may be anything."""
+    for stream in (sys.stdout, sys.stderr):
+        reconfigure = getattr(stream, "reconfigure", None)
+        if reconfigure is not None:
+            reconfigure(errors="backslashreplace")
+
+
 def main() -> None:
     # The argparse help formatter and printers use sys.argv[0]; the streams are the process's.
+    _printable_streams()
     code = run(sys.argv[1:], sys.stdout, sys.stderr)
     try:
         sys.stdout.flush()

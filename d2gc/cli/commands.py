@@ -12,14 +12,16 @@ from pathlib import Path
 import yaml
 
 from d2gc.cli import body_command, compile_command, lint_command, stats_command
+from d2gc.cli import design_command
 from d2gc.cli.app import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, STDIN_ARG, Command, Streams, UsageError, check_input, \
     stdin_once, write_atomic
 from d2gc.diagnostics.codes import Code, explain, registry
 from d2gc.diagnostics import Diagnostic, has_errors
 from d2gc.diagnostics.render import JSON_FORMAT_VERSION, format_summary, format_text, json_report, summary_counts
 from d2gc.inputs.body import Body, read_body
-from d2gc.inputs.documents import expand_paths, iter_checked
+from d2gc.inputs.documents import expand_paths, iter_checked, refused_file
 from d2gc.inputs.schema import PROFILES, body_schema, design_schema, dumps
+from d2gc.agents.dialects import DIALECTS, in_dialect
 from d2gc.inputs.source import load_path
 from d2gc.inputs.value_checks import suggest
 
@@ -60,6 +62,18 @@ def _drape(args: argparse.Namespace, streams: Streams) -> int:
     return drape_command(args, streams.stdout, streams.stderr)
 
 
+# --- fit (the drape is imported only when a fit runs) -------------------------------------
+
+def _configure_fit(p: argparse.ArgumentParser) -> None:
+    from d2gc.cli.fit_command import configure_fit
+    configure_fit(p)
+
+
+def _fit(args: argparse.Namespace, streams: Streams) -> int:
+    from d2gc.cli.fit_command import run_fit
+    return run_fit(args, streams)
+
+
 # --- validate ----------------------------------------------------------------------------
 
 def _configure_validate(p: argparse.ArgumentParser) -> None:
@@ -84,6 +98,7 @@ def _validate(args: argparse.Namespace, streams: Streams) -> int:
         missing += expansion.missing
         from_folder = set() if Path(arg).is_file() else set(expansion.files)
         checked += iter_checked(expansion.files, from_folder=from_folder, default_body=body)
+        checked += [refused_file(d) for d in expansion.refused]
     for path in missing:
         streams.stderr.write(f"d2gc: no such file or folder: {path}\n")
     _print_diagnostics(streams, [(c.path, c.diagnostics, c.source) for c in checked], args.format,
@@ -147,11 +162,15 @@ def _configure_schema(p: argparse.ArgumentParser) -> None:
     p.add_argument("which", choices=("design", "body"), help="which schema")
     p.add_argument("--profile", choices=PROFILES, default="standard",
                    help="standard (editors, validators) or llm (a strict output contract for an LLM)")
+    p.add_argument("--dialect", choices=tuple(DIALECTS),
+                   help="rewrite the schema into a provider's structured-output dialect (for the wire)")
     p.add_argument("-o", "--output", help="output file (default: standard output)")
 
 
 def _schema(args: argparse.Namespace, streams: Streams) -> int:
     schema = (design_schema if args.which == "design" else body_schema)(args.profile)
+    if args.dialect:
+        schema = in_dialect(schema, args.dialect)
     text = dumps(schema)
     if args.output:
         write_atomic(Path(args.output), text.encode("utf-8"))
@@ -206,6 +225,8 @@ COMMANDS: tuple[Command, ...] = (
             compile_command.configure_check, compile_command.run_check),
     Command("drape", "drape a design or a GarmentCode pattern on a body (Newton cloth on Warp)",
             _configure_drape, _drape),
+    Command("fit", "loosen a design where its drape is tight (contact pressure and strain per panel), "
+            "drape again, report before and after", _configure_fit, _fit),
     Command("validate", "check design and body files (exit 0 clean, 1 errors, 2 usage/I/O)",
             _configure_validate, _validate),
     Command("normalize", "write the effective full design (plain or GarmentCode format)",
@@ -218,4 +239,9 @@ COMMANDS: tuple[Command, ...] = (
             "(text, JSON, SARIF, GitHub annotations)", lint_command.configure_lint, lint_command.run_lint),
     Command("stats", "diversity statistics: panels, edges and stitches per pattern, by garment type",
             stats_command.configure_stats, stats_command.run_stats),
+    Command("design", "a garment described in words (and pictures) becomes a checked design file, "
+            "through a model's answers and the compiler's repairs", design_command.configure_design,
+            design_command.run_design),
+    Command("edit", "change a design as an instruction says (only the parameters it names); prints the diff",
+            design_command.configure_edit, design_command.run_edit),
 )

@@ -15,8 +15,11 @@ ever written over an input of the same run (design, body and program files).
 from __future__ import annotations
 
 import argparse
+import os
+import re
+import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Iterator, Sequence, TextIO
 
@@ -24,22 +27,29 @@ import yaml
 
 from d2gc import __version__
 from d2gc.cli.app import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, STDIN_ARG, STDIN_NAME, Streams, check_input, stdin_once
+from d2gc.cli.pool import available_cores, ordered_map
 from d2gc.diagnostics import Diagnostic, Location, has_errors, make, sorted_diagnostics
 from d2gc.diagnostics.render import format_summary, format_text, json_report, summary_counts
 from d2gc.inputs.body import Body
 from d2gc.inputs.design import Design
 from d2gc.inputs.documents import DOCUMENT_SUFFIXES, document_kind, point_at_design, sibling_body
+from d2gc.inputs.safe_files import IO_CODES as FILE_IO_CODES
+from d2gc.inputs.safe_files import excerpt_text, scan
 from d2gc.inputs.source import load_path
+from d2gc.files.writing import Protected, protected, safe_name
 
 if TYPE_CHECKING:
     from d2gc.pattern.emit import Emitted
 
 DEFAULT_FORMATS = ("json", "svg")
-KNOWN_FORMATS = ("json", "svg", "dxf")  # the emitter registry's keys; kept here so --help needs no emitters
+KNOWN_FORMATS = ("json", "svg", "dxf", "pdf", "aama", "cutlist")  # the emitter registry's keys; kept here so --help needs no emitters
+PAPERS = ("a4", "letter", "a0", "roll91")  # d2gc.pattern.pieces.tiling.PAPERS' keys, for the same reason
+MAX_ALLOWANCE_CM = 10.0  # d2gc.pattern.emit.printing.MAX_ALLOWANCE_CM
 STDIN_PATTERN = "stdin"  # the subfolder and pattern name of a design read from standard input
 OUTPUT_CODES = "output-"
 # Codes about the file system, not the design: exit code 2, like any other I/O or usage error.
-IO_CODES = frozenset({"output-write-failed", "output-overwrites-input"})
+IO_CODES = frozenset({"output-write-failed", "output-overwrites-input", "output-path-refused",
+                      "output-format-unavailable"})
 # Measurements are recorded to a micrometre: a body file's own values unchanged, estimated ones stable.
 RECORD_DIGITS = 6
 
@@ -50,6 +60,8 @@ class Job:
 
     path: Path
     subfolder: Path
+    #: why the file is not read (a file of a searched folder that the safe-file layer refused)
+    refused: tuple[Diagnostic, ...] = ()
 
     @property
     def name(self) -> str:
@@ -66,16 +78,21 @@ class Job:
 
 
 def pattern_name(path: Path) -> str:
-    """The file's stem, or its folder's name for a generic ``design.yaml`` (corpus layout)."""
-    return path.parent.name if path.stem == "design" and path.parent.name else path.stem
+    """The file's stem, or its folder's name for a generic ``design.yaml`` (corpus layout), made
+    a plain file name (:func:`d2gc.files.writing.safe_name`: never ``..``, a separator or a
+    control character, so the design's subfolder stays inside -o)."""
+    folder = Path(os.path.abspath(path)).parent.name  # `sub/../design.yaml` is in the folder above sub
+    return safe_name(folder if path.stem == "design" and folder else path.stem, "design")
 
 
-def _design_files(folder: Path) -> Iterator[Path]:
-    for f in sorted(folder.rglob("*")):
-        if f.suffix.lower() in DOCUMENT_SUFFIXES and f.is_file():
-            doc, _ = load_path(str(f))
-            if doc is not None and document_kind(doc) == "design":
-                yield f
+def _design_files(folder: Path) -> Iterator[Path | Diagnostic]:
+    """The designs of a folder, and a diagnostic for each file of it that is not read."""
+    found, refused = scan(folder, DOCUMENT_SUFFIXES)
+    yield from refused
+    for f in found:
+        doc, _ = load_path(str(f))
+        if doc is not None and document_kind(doc) == "design":
+            yield f
 
 
 def collect_jobs(args: list[str]) -> tuple[list[Job], list[str]]:
@@ -86,10 +103,13 @@ def collect_jobs(args: list[str]) -> tuple[list[Job], list[str]]:
             jobs.append(Job(p, Path(STDIN_PATTERN)))
         elif p.is_dir():
             for f in _design_files(p):
-                rel = f.parent.relative_to(p)
+                if isinstance(f, Diagnostic):
+                    jobs.append(Job(Path(f.location.file), Path(pattern_name(Path(f.location.file))), (f,)))
+                    continue
+                rel = Path(*(safe_name(part, "_") for part in f.parent.relative_to(p).parts))
                 name = pattern_name(f)
                 jobs.append(Job(f, rel if rel.name == name else rel / name))
-        elif p.is_file():
+        elif os.path.lexists(p) and not p.is_dir():  # a pipe or a device named outright: the reader refuses it
             jobs.append(Job(p, Path(pattern_name(p))))
         else:
             missing.append(arg)
@@ -112,7 +132,7 @@ def distinct_jobs(jobs: Sequence[Job]) -> list[Job]:
         while subfolder.as_posix().casefold() in taken:
             subfolder, n = job.subfolder.with_name(f"{job.subfolder.name}-{n}"), n + 1
         taken.add(subfolder.as_posix().casefold())
-        out.append(Job(job.path, subfolder))
+        out.append(replace(job, subfolder=subfolder))
     return out
 
 
@@ -137,8 +157,31 @@ def design_record(name: str, design: Design, body: Body) -> Emitted:
             "body": {key: round(float(value), RECORD_DIGITS) for key, value in measurements.items()}}
     header = (f"# d2gc {__version__}: the design and body the pattern beside this file was compiled from;\n"
               "# `d2gc compile` on this file rebuilds it.\n")
-    text = header + yaml.safe_dump(data, sort_keys=False, allow_unicode=True, default_flow_style=False)
+    text = header + record_yaml(data)
     return Emitted(file_name=safe_file_stem(name) + RECORD_SUFFIX, data=text.encode("utf-8"))
+
+
+_PLAIN_ASCII = re.compile(r"[\x20-\x7e]*")
+
+
+def record_yaml(data: dict) -> str:
+    """The record's YAML, as ``yaml.safe_dump`` writes it. libyaml's emitter (four times faster
+    than PyYAML's) writes the same bytes for data whose strings are all printable ASCII (a
+    design's option names, the body's measurement names), so it writes those; anything else
+    goes to PyYAML's, whose quoting of control and non-ASCII characters differs."""
+    fast = getattr(yaml, "CSafeDumper", None)
+    dumper = fast if fast is not None and _plain_ascii(data) else yaml.SafeDumper
+    return yaml.dump(data, Dumper=dumper, sort_keys=False, allow_unicode=True, default_flow_style=False)
+
+
+def _plain_ascii(value) -> bool:
+    if isinstance(value, str):
+        return _PLAIN_ASCII.fullmatch(value) is not None
+    if isinstance(value, dict):
+        return all(_plain_ascii(k) and _plain_ascii(v) for k, v in value.items())
+    if isinstance(value, (list, tuple)):
+        return all(_plain_ascii(v) for v in value)
+    return value is None or isinstance(value, (bool, int, float))
 
 
 @dataclass
@@ -158,6 +201,8 @@ def compile_job(job: Job, args: argparse.Namespace, option_body: Body | None, st
     from d2gc.tools.space import repair_step
 
     started = time.perf_counter()
+    if job.refused:
+        return Outcome(job.display, list(job.refused), None, io_failure=any(d.code in FILE_IO_CODES for d in job.refused))
     checked = check_input(str(job.path), streams, option_body, beside=True)
     if checked.design is None or has_errors(checked.diagnostics):
         problems = list(checked.diagnostics)
@@ -171,7 +216,8 @@ def compile_job(job: Job, args: argparse.Namespace, option_body: Body | None, st
                               write=writing, library_dirs=args.library or (), program=args.program, name=job.name)
     problems = list(result.diagnostics) + point_at_design(writing.diagnostics, checked)
     return Outcome(job.display, sorted_diagnostics(problems), checked.source, writing.written,
-                   io_failure=any(d.code in IO_CODES for d in writing.diagnostics),
+                   io_failure=any(d.code in IO_CODES for d in writing.diagnostics)
+                   or any(d.code in FILE_IO_CODES for d in result.diagnostics),  # --program unreadable
                    seconds=time.perf_counter() - started)
 
 
@@ -189,9 +235,10 @@ class _Writer:
         from d2gc.pattern.emit import write_outputs
 
         job, args = self.job, self.args
-        outcome = write_outputs(pattern, Path(args.output) / job.subfolder, args.formats,
-                                allow_invalid=args.allow_invalid, inputs=[job.path, *self.inputs],
-                                records=[design_record(job.name, self.checked.design, self.checked.compile_body)])
+        outcome = write_outputs(pattern, Path(args.output) / job.subfolder, args.formats, within=args.output,
+                                allow_invalid=args.allow_invalid, inputs=protected(self.inputs).plus([job.path]),
+                                records=[design_record(job.name, self.checked.design, self.checked.compile_body)],
+                                options=print_options(args))
         self.diagnostics = [d for d in outcome.diagnostics if d.code.startswith(OUTPUT_CODES)]
         self.written = outcome.written
         return [d for d in outcome.diagnostics if not d.code.startswith(OUTPUT_CODES)]
@@ -225,6 +272,38 @@ def _formats(value: str) -> list[str]:
     return formats
 
 
+def _allowance(value: str) -> float:
+    try:
+        cm = float(value)
+    except ValueError:
+        cm = -1.0
+    if not 0.0 <= cm <= MAX_ALLOWANCE_CM:
+        raise argparse.ArgumentTypeError(f"an allowance is a number of cm from 0 to {MAX_ALLOWANCE_CM:g}, not {value!r}")
+    return cm
+
+
+def print_options(args: argparse.Namespace) -> dict[str, dict]:
+    """The render options of the print formats (docs/print.md) from the command line; the SVG
+    gets its markings with --markings or an allowance given."""
+    allowances = {key: getattr(args, key, None) for key in ("seam_allowance", "hem_allowance")}
+    allowances = {key: value for key, value in allowances.items() if value is not None}
+    options = {fmt: dict(allowances) for fmt in ("aama", "cutlist")}
+    options["pdf"] = {**allowances, "paper": getattr(args, "paper", "a4")}
+    if getattr(args, "markings", False) or allowances:
+        options["svg"] = {"markings": True, **allowances}
+    return options
+
+
+def _add_print_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--seam-allowance", type=_allowance, metavar="CM",
+                   help="seam allowance of the pdf, aama and cutlist outputs, and of a marked svg (default 1 cm)")
+    p.add_argument("--hem-allowance", type=_allowance, metavar="CM", help="hem allowance of the same (default 3 cm)")
+    p.add_argument("--paper", choices=PAPERS, default="a4",
+                   help="paper of the pdf output: tiled a4 or letter pages, one a0 sheet, or a 91.4 cm roll (default a4)")
+    p.add_argument("--markings", action="store_true",
+                   help="draw the svg ready to cut: seam allowances, notches, grainlines, labels and a legend")
+
+
 def configure_compile(p: argparse.ArgumentParser) -> None:
     p.add_argument("designs", nargs="+", metavar="DESIGN",
                    help="design files or folders of designs; - reads one design from standard input")
@@ -242,10 +321,34 @@ def configure_compile(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-repair", dest="repair", action="store_false",
                    help="do not search for the design parameters behind errors that name none "
                         "(the search recompiles the design with single parameters moved towards their defaults)")
+    _add_print_arguments(p)
+    p.add_argument("--jobs", "-j", type=_jobs, default=None, metavar="N",
+                   help="compile up to N designs at a time in worker processes (default: one per core); "
+                        "the files and the report are the same as with --jobs 1")
+
+
+def _jobs(value: str) -> int:
+    try:
+        jobs = int(value)
+    except ValueError:
+        jobs = 0
+    if jobs < 1:
+        raise argparse.ArgumentTypeError(f"--jobs takes a whole number of at least 1, not {value!r}")
+    return jobs
+
+
+def _single_threaded_blas() -> None:
+    """A compile's linear algebra is on matrices of a few rows: the BLAS thread pool numpy
+    starts when it loads costs a tenth of a second of CPU time per process and speeds up
+    nothing. Unless the user set it (or numpy is loaded already), one thread."""
+    if "numpy" not in sys.modules:
+        os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 
 def run_compile(args: argparse.Namespace, streams: Streams) -> int:
     from d2gc.cli.commands import load_body_option
+
+    _single_threaded_blas()
 
     stdin_once(args.designs)
     jobs, missing = collect_jobs(args.designs)
@@ -257,10 +360,12 @@ def run_compile(args: argparse.Namespace, streams: Streams) -> int:
     if has_errors(body_problems):
         return EXIT_USAGE
     progress = Progress(streams.stderr, len(jobs))
-    inputs = run_inputs(jobs, args)
+    inputs = Protected(run_inputs(jobs, args))  # stat'ed once for the whole batch
     outcomes = []
-    for job in jobs:
-        outcomes.append(compile_job(job, args, option_body, streams, inputs))
+    workers = 1 if any(job.from_stdin for job in jobs) else (args.jobs or available_cores())
+    for job, outcome in zip(jobs, ordered_map(lambda job: compile_job(job, args, option_body, streams, inputs),
+                                              jobs, workers)):
+        outcomes.append(outcome)
         progress.step(job.display)
     progress.close()
     _report(streams, outcomes, args.diagnostics)
@@ -287,10 +392,7 @@ def _source_for(diag: Diagnostic, outcome: Outcome) -> str | None:
     file = diag.location.file
     if file is None or file == outcome.path:
         return outcome.source
-    try:
-        return Path(file).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError):
-        return None
+    return _read(file)
 
 
 def configure_check(p: argparse.ArgumentParser) -> None:
@@ -314,15 +416,14 @@ def run_check(args: argparse.Namespace, streams: Streams) -> int:
             streams.stdout.write(format_text(d, _read(d.location.file)) + "\n")
         streams.stdout.write(f"{len(diagnostics)} problem{'s' * (len(diagnostics) != 1)} "
                              f"({summary_counts(diagnostics)['errors']} errors)\n")
-    if any(d.code == "file-not-found" for d in diagnostics):
+    if any(d.code in FILE_IO_CODES for d in diagnostics):
         return EXIT_USAGE
     return EXIT_ERRORS if has_errors(diagnostics) else EXIT_OK
 
 
 def _read(file: str | None) -> str | None:
-    if not file:
-        return None
-    try:
-        return Path(file).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError):
-        return None
+    """The text a diagnostic's file had when it was read in this run (a program by its display
+    name, any other file by its path); never the file opened again."""
+    from d2gc.lang.modules import program_source
+
+    return program_source(file) or excerpt_text(file)

@@ -15,6 +15,7 @@ not be read/written or the device asked for is not on this machine.
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 from typing import TextIO
@@ -23,6 +24,35 @@ from d2gc.cli.app import EXIT_ERRORS, EXIT_OK, EXIT_USAGE
 from d2gc.diagnostics import Diagnostic, Location, has_errors, make
 
 DEFAULT_RESOLUTION_CM = 1.0
+
+
+#: the coarsest --resolution (cm): a coarser mesh cannot follow a garment's curves
+MAX_RESOLUTION_CM = 50.0
+#: the largest --frames: at 30 frames a second, over nine hours of simulated time
+MAX_FRAMES = 1_000_000
+
+
+def _resolution(text: str) -> float:
+    """--resolution: a finite length in cm, above 0 and at most MAX_RESOLUTION_CM (how fine a
+    mesh may be is the vertex budget's to say, from the pattern's size: drape-mesh-too-large)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of cm") from None
+    if not (math.isfinite(value) and 0 < value <= MAX_RESOLUTION_CM):
+        raise argparse.ArgumentTypeError(f"{text} cm: the resolution must be above 0 and at most "
+                                         f"{MAX_RESOLUTION_CM:g} cm")
+    return value
+
+
+def _frames(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number of frames") from None
+    if not 1 <= value <= MAX_FRAMES:
+        raise argparse.ArgumentTypeError(f"{text}: the frame cap must be from 1 to {MAX_FRAMES}")
+    return value
 
 
 def configure(p: argparse.ArgumentParser) -> None:
@@ -34,13 +64,13 @@ def configure(p: argparse.ArgumentParser) -> None:
                                   "default: GarmentCode's mean_all.obj")
     p.add_argument("--device", choices=("cpu", "cuda"), default="cpu",
                    help="where the cloth is simulated (default: cpu; cuda needs an NVIDIA GPU)")
-    p.add_argument("--resolution", type=float, default=DEFAULT_RESOLUTION_CM, metavar="CM",
+    p.add_argument("--resolution", type=_resolution, default=DEFAULT_RESOLUTION_CM, metavar="CM",
                    help=f"target edge length in cm (default: {DEFAULT_RESOLUTION_CM:g}, slow on the CPU: "
                         "about 0.5 s a frame per 1000 vertices, 5 to 20 minutes a garment; "
                         "4 is a quick look, about a minute)")
     p.add_argument("-o", "--output", "--out", dest="output", default="drape_out", metavar="DIR",
                    help="output folder (default: drape_out)")
-    p.add_argument("--frames", type=int, default=None,
+    p.add_argument("--frames", type=_frames, default=None,
                    help=f"frame cap (default: {cap}; the drape ends sooner once the cloth is at rest)")
     p.add_argument("--no-pictures", action="store_true", help="skip the PNG renders")
 
@@ -183,6 +213,9 @@ def drape_command(args: argparse.Namespace, stdout: TextIO = sys.stdout, stderr:
     if not src.exists():
         stderr.write(f"d2gc drape: {src}: no such file\n")
         return EXIT_USAGE
+    if not src.is_file():  # a pipe or a device: never opened (it could block or never end)
+        stderr.write(f"d2gc drape: {src}: not a regular file\n")
+        return EXIT_USAGE
     unavailable = device_unavailable(args.device)
     if unavailable:
         stderr.write(f"d2gc drape: --device {args.device}: {unavailable}; drape on the CPU with --device cpu\n")
@@ -210,9 +243,12 @@ def drape_command(args: argparse.Namespace, stdout: TextIO = sys.stdout, stderr:
     drape_diags = [d if d.location.file else d.with_file(str(src)) for d in result.diagnostics]
     if not args.no_pictures:
         progress.phase("rendering the pictures")
+    from d2gc.files.reading import FileRefused
+
     try:
-        diags += drape_diags + write_drape(result, body, out_dir, not args.no_pictures)
-    except OSError as exc:
+        inputs = [src, *([args.body] if args.body else [])]
+        diags += drape_diags + write_drape(result, body, out_dir, not args.no_pictures, inputs)
+    except (OSError, FileRefused) as exc:
         progress.done()
         stderr.write(f"d2gc drape: cannot write {out_dir}: {exc}\n")
         return EXIT_USAGE

@@ -76,10 +76,10 @@ def run_lint(args: argparse.Namespace, streams: Streams) -> int:
 # --- text and JSON -----------------------------------------------------------------------------
 
 def _source(file: str | None) -> str | None:
-    try:
-        return Path(file).read_text(encoding="utf-8") if file else None
-    except (OSError, UnicodeDecodeError):
-        return None
+    """The text of a diagnostic's file as the lint read it; never the file opened again."""
+    from d2gc.inputs.safe_files import excerpt_text
+
+    return excerpt_text(file)
 
 
 def format_lint_text(result: LintResult, shown: list[Diagnostic]) -> str:

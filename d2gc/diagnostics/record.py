@@ -10,7 +10,10 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass, field, replace
 from types import MappingProxyType
-from typing import Any, Iterable, Mapping
+# collections.abc's, not typing's aliases: the same isinstance tests without typing's slow
+# __instancecheck__ (every diagnostic made checks and freezes its context)
+from collections.abc import Iterable, Mapping
+from typing import Any
 
 
 class Severity(enum.Enum):
@@ -83,10 +86,16 @@ class Diagnostic:
 
     ``ctx`` carries the values the message was made from (``value``, ``min``, ``max``,
     ``unit``, ``allowed``, ``effective`` ...) so a program can act on them without parsing
-    the message; ``ctx.params`` names the design parameters involved, as dotted paths.
+    the message. Two of its entries have one shape for every code, checked here, because a
+    repair loop (an agent, ``d2gc compile``'s search) acts on them: ``ctx.params``, the design
+    parameters involved as dotted paths (:attr:`params`), and ``ctx.suggestions``, changes
+    that repair the design as ``{param, value, from}`` items, nearest first (a pair that only
+    repairs together adds ``with``: the other items) (:attr:`suggestions`). Close names for a
+    misspelt one are ``ctx.candidates``. The JSON form always has both entries.
     ``related`` are the places in the design of those parameters (file, line and JSON pointer)
     when the diagnostic itself points elsewhere: an error the garment program reports points at
-    the program's line, and ``related`` at the design values that led there.
+    the program's line, and ``related`` at the design values that led there; :attr:`pointer`
+    is where to change the input either way.
     """
 
     code: str
@@ -98,7 +107,9 @@ class Diagnostic:
     related: tuple[Location, ...] = ()
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "ctx", _freeze(dict(self.ctx)))
+        ctx = dict(self.ctx)
+        _check_repair_fields(self.code, ctx)
+        object.__setattr__(self, "ctx", _freeze(ctx))
         object.__setattr__(self, "related", tuple(self.related))
         _check_severity(self.code, self.severity)
 
@@ -112,6 +123,24 @@ class Diagnostic:
     def is_error(self) -> bool:
         return self.severity is Severity.ERROR
 
+    @property
+    def params(self) -> tuple[str, ...]:
+        """The design parameters involved (``ctx.params``), as dotted paths; () when none is known."""
+        return tuple(self.ctx.get("params", ()))
+
+    @property
+    def suggestions(self) -> tuple[Mapping[str, Any], ...]:
+        """Changes that repair the design (``ctx.suggestions``): ``{param, value, from}``, nearest first."""
+        return tuple(self.ctx.get("suggestions", ()))
+
+    @property
+    def pointer(self) -> str | None:
+        """The JSON pointer of what to change in the input: the diagnostic's own, or, for one that
+        points into a garment program, that of the first design value that led there."""
+        if self.location.pointer is not None:
+            return self.location.pointer
+        return next((loc.pointer for loc in self.related if loc.pointer is not None), None)
+
     def with_file(self, file: str | None) -> "Diagnostic":
         return replace(self, location=replace(self.location, file=file))
 
@@ -120,13 +149,15 @@ class Diagnostic:
         return self.to_json()
 
     def to_json(self) -> dict[str, Any]:
+        ctx = _thaw(self.ctx)
         return {
             "code": self.code,
             "severity": self.severity.value,
             "message": self.message,
             "location": self.location.to_json(),
+            "pointer": self.pointer,
             "hint": self.hint,
-            "ctx": _thaw(self.ctx),
+            "ctx": {"params": ctx.pop("params", []), "suggestions": ctx.pop("suggestions", []), **ctx},
             "related": [loc.to_json() for loc in self.related],
         }
 
@@ -140,6 +171,32 @@ class Diagnostic:
             self.severity.rank,
             self.code,
         )
+
+
+SUGGESTION_KEYS = ("param", "value", "from")
+
+
+def _check_repair_fields(code: str, ctx: Mapping[str, Any]) -> None:
+    """``ctx.params`` and ``ctx.suggestions`` have one shape whatever the code (see
+    :class:`Diagnostic`): a producer that strays from it is a bug, found where it is made."""
+    params = ctx.get("params", ())
+    if isinstance(params, (str, Mapping)) or not all(isinstance(p, str) for p in params):
+        raise ValueError(f"diagnostic {code!r}: ctx.params must be a list of dotted parameter paths, "
+                         f"not {params!r}")
+    suggestions = ctx.get("suggestions", ())
+    if isinstance(suggestions, (str, Mapping)) or not all(_is_suggestion(s, pair=True) for s in suggestions):
+        raise ValueError(f"diagnostic {code!r}: ctx.suggestions must be a list of {{param, value, from}} items "
+                         f"(close names for a misspelt one go in ctx.candidates), not {suggestions!r}")
+
+
+def _is_suggestion(item: Any, *, pair: bool) -> bool:
+    if not isinstance(item, Mapping) or not isinstance(item.get("param"), str):
+        return False
+    extra = set(item) - set(SUGGESTION_KEYS)
+    if not set(SUGGESTION_KEYS) <= set(item) or extra - ({"with"} if pair else set()):
+        return False
+    together = item.get("with", ())
+    return not isinstance(together, (str, Mapping)) and all(_is_suggestion(t, pair=False) for t in together)
 
 
 def _check_severity(code: str, severity: Severity) -> None:

@@ -11,10 +11,22 @@ from d2gc.diagnostics.pointers import pointer_to_path
 JSON_FORMAT_VERSION = 1
 
 
+_split: tuple[str | None, list[str]] = (None, [])
+
+
+def _lines_of(text: str) -> list[str]:
+    """``text.splitlines()``, kept for the last text: a file's diagnostics are rendered one after
+    another with the same source, and splitting it for each one is quadratic."""
+    global _split
+    if _split[0] is not text:
+        _split = (text, text.splitlines())
+    return _split[1]
+
+
 def _source_lines(text: str | None, line: int | None, end_line: int | None) -> list[tuple[int, str]]:
     if text is None or line is None:
         return []
-    lines = text.splitlines()
+    lines = _lines_of(text)
     if not 1 <= line <= len(lines):
         return []
     last = min(end_line or line, line + 2, len(lines))
@@ -41,6 +53,7 @@ def format_text(diag: Diagnostic, source: str | None = None) -> str:
     shown = _source_lines(source, loc.line, loc.end_line)[:1]
     if shown:
         number, text = shown[0]
+        text = _printable(text)
         gutter = " " * len(str(number))
         same = loc.end_line in (None, loc.line)
         out += [f"{gutter} |", f"{number} | {text}", f"{gutter} | {_caret(text, loc.column, loc.end_column, same)}"]
@@ -49,6 +62,16 @@ def format_text(diag: Diagnostic, source: str | None = None) -> str:
     if diag.hint:
         out.append(f"  = hint: {diag.hint}")
     return "\n".join(out)
+
+
+def _printable(line: str) -> str:
+    """A source line safe to print on a terminal: control and format characters (an escape
+    sequence, a NUL, a carriage return, a right-to-left override that would make the line read
+    otherwise than it parses) shown as U+FFFD, one character each so the caret stays under its
+    column; tabs kept."""
+    if line.isprintable():
+        return line
+    return "".join(ch if ch.isprintable() or ch == "\t" else "\ufffd" for ch in line)
 
 
 RELATED_SHOWN = 4  # design places a text diagnostic lists; the JSON output has them all
@@ -90,4 +113,9 @@ def json_report(files: Sequence[Mapping]) -> str:
                   for f in files],
         "summary": summary_counts(all_diags),
     }
-    return json.dumps(payload, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
+    text = json.dumps(payload, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:  # a lone surrogate (from a JSON escape or a file name): escape it, as JSON may
+        text = json.dumps(payload, indent=2, ensure_ascii=True, allow_nan=False) + "\n"
+    return text

@@ -221,7 +221,7 @@ def _extra_top_keys(doc: Document, section: str) -> list[Diagnostic]:
     if "design" in doc.data:  # a design file with its body: the design reader checks the top level
         return []
     return [make("unknown-key", f"unknown top-level key {key!r}", doc.location(pointer_join("", key), key=True),
-                 key=key, suggestions=[section], hint=f"a body file has only `{section}:` at the top")
+                 key=key, candidates=[section], hint=f"a body file has only `{section}:` at the top")
             for key in doc.data if key != section]
 
 
@@ -242,7 +242,7 @@ def _read_measurements(doc: Document, node: dict, pointer: str) -> tuple[dict[st
         if spec is None:
             close = suggest(key, list(BY_NAME) + list(DERIVED_BY_NAME))
             problems.append(make("unknown-key", f"unknown body measurement {key!r}",
-                                 doc.location(child, key=True), key=key, suggestions=close,
+                                 doc.location(child, key=True), key=key, candidates=close,
                                  hint=f"did you mean {' or '.join(close)}?" if close else
                                  "see `d2gc schema body` for the 26 measurement names"))
             continue

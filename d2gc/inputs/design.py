@@ -144,7 +144,7 @@ class _Reader:
             "see `d2gc schema design` for the 122 parameter names"
         self.diagnostics.append(make(
             "unknown-key", f"unknown design parameter {describe(path)}", self.loc(pointer, key=True),
-            hint=hint, key=path, suggestions=suggestions))
+            hint=hint, key=path, candidates=suggestions))
 
 
 def read_design(doc: Document) -> tuple[Design | None, list[Diagnostic]]:
@@ -159,7 +159,7 @@ def read_design(doc: Document) -> tuple[Design | None, list[Diagnostic]]:
             reader.diagnostics.append(make(
                 "unknown-key", f"unknown top-level key {key!r}", doc.location(pointer_join("", key), key=True),
                 hint="a design file has `design:` (and optionally `body:`) at the top", key=key,
-                suggestions=suggest(key, DESIGN_TOP_KEYS)))
+                candidates=suggest(key, DESIGN_TOP_KEYS)))
     if data["design"] is None:
         data_design: Any = {}
     else:

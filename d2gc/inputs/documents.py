@@ -7,6 +7,7 @@ body. This is the pure core of ``d2gc validate``.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Iterable, Iterator
@@ -18,6 +19,7 @@ from d2gc.inputs.design import Design, read_design
 from d2gc.inputs.params import BY_PATH
 from d2gc.inputs.rules import apply_rules
 from d2gc.diagnostics.pointers import pointer_to_path
+from d2gc.inputs.safe_files import IO_CODES, scan
 from d2gc.inputs.source import Document, decode, load_text, read_text
 
 DOCUMENT_SUFFIXES = (".yaml", ".yml", ".json")
@@ -114,7 +116,7 @@ def check_document(doc: Document, load_problems: Iterable[Diagnostic] = (), defa
             # a body.yaml beside the design that cannot be read: its errors say so, the rules use the mean body
             rules = apply_rules(design, compile_body or mean_body(), doc)
             problems += _about_valid_values(rules, problems)
-    problems = _without_tag_followups(problems) + found_beside
+    problems = [with_params(d) for d in _without_tag_followups(problems) + found_beside]
     return Checked(doc.path, kind, tuple(sorted_diagnostics(problems)), doc.text, design, body, document=doc,
                    compile_body=compile_body)
 
@@ -137,6 +139,16 @@ def _tied_to_design(d: Diagnostic, checked: Checked) -> Diagnostic:
         return d
     related = tuple(_parameter_location(path, checked) for path in params)
     return replace(d, ctx={**d.ctx, "params": list(params)}, related=related)
+
+
+def with_params(d: Diagnostic) -> Diagnostic:
+    """``d`` with ``ctx.params`` (the design parameters it involves: the one its pointer names,
+    those its ctx or message names) where its producer gave none, so that every diagnostic of a
+    design document names its parameters the same way."""
+    if "params" in d.ctx:
+        return d
+    params = design_parameters(d)
+    return replace(d, ctx={**d.ctx, "params": list(params)}) if params else d
 
 
 def design_parameters(d: Diagnostic) -> tuple[str, ...]:
@@ -188,7 +200,7 @@ def _without_tag_followups(problems: list[Diagnostic]) -> list[Diagnostic]:
 def check_path(path: str, default_body: Body | None = None, *, beside: bool = False) -> Checked:
     text, problems = read_text(path)
     if text is None:
-        io = any(p.code in ("file-not-found", "file-unreadable") for p in problems)
+        io = any(p.code in IO_CODES for p in problems)
         return Checked(path, None, tuple(problems), None, io_failure=io)
     return check_text(text, path, default_body, beside=beside)
 
@@ -212,6 +224,8 @@ def check_text(text: str, path: str | None, default_body: Body | None = None, *,
 class Expansion:
     files: list[str] = field(default_factory=list)
     missing: list[str] = field(default_factory=list)
+    #: files of the folders searched that are not read (links out of the folder, pipes, devices)
+    refused: list[Diagnostic] = field(default_factory=list)
 
 
 def expand_paths(args: Iterable[str]) -> Expansion:
@@ -220,8 +234,10 @@ def expand_paths(args: Iterable[str]) -> Expansion:
     for arg in args:
         p = Path(arg)
         if p.is_dir():
-            out.files += sorted(str(f) for f in p.rglob("*") if f.suffix.lower() in DOCUMENT_SUFFIXES and f.is_file())
-        elif p.exists():
+            found, refused = scan(p, DOCUMENT_SUFFIXES)
+            out.files += [str(f) for f in found]
+            out.refused += refused
+        elif os.path.lexists(p):  # a pipe or a device named outright: the reader refuses it
             out.files.append(arg)
         elif any(ch in arg for ch in "*?["):
             matches = sorted(str(f) for f in Path().glob(arg) if f.is_file()) if not p.is_absolute() else \
@@ -233,6 +249,11 @@ def expand_paths(args: Iterable[str]) -> Expansion:
         else:
             out.missing.append(arg)
     return out
+
+
+def refused_file(diagnostic: Diagnostic) -> Checked:
+    """A file of a searched folder that was not read (:attr:`Expansion.refused`), as checked."""
+    return Checked(diagnostic.location.file, None, (diagnostic,), io_failure=diagnostic.code in IO_CODES)
 
 
 def iter_checked(paths: Iterable[str], *, from_folder: set[str], default_body: Body | None = None) -> Iterator[Checked]:

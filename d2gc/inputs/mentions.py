@@ -27,7 +27,7 @@ def _mentions(text: str) -> list[str]:
 
 
 # ctx keys whose values are candidates for a misspelt name, not parameters involved
-_NOT_INVOLVED = frozenset({"suggestions"})
+_NOT_INVOLVED = frozenset({"candidates"})
 
 
 def _ctx_strings(value: Any) -> Iterable[str]:

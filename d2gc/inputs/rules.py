@@ -237,6 +237,12 @@ def _reads(d: Design, path: str) -> tuple[bool, str]:
     return checks(d, path, prefix)
 
 
+def parameter_read(design: Design, path: str) -> tuple[bool, str]:
+    """Whether the design's garment reads ``path`` and, if not, what it would need (the test
+    behind ``param-inactive``; the design agents ask only about what is read)."""
+    return _reads(design, path)
+
+
 def _reads_collar(d: Design, path: str, prefix: str) -> tuple[bool, str]:
     if not _upper(d) or _strapless_effective(d, prefix):
         return False, "an upper garment that is not strapless"

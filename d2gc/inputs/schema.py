@@ -14,6 +14,7 @@ from __future__ import annotations
 import json
 from typing import Any
 
+from d2gc.diagnostics.report_schema import diagnostics_schema
 from d2gc.inputs.body import ANCHOR, DERIVED, MEASUREMENTS
 from d2gc.inputs.params import PARAMS, Kind, Param
 
@@ -152,6 +153,7 @@ SCHEMAS = {
     "design.llm.schema.json": lambda: design_schema("llm"),
     "body.schema.json": lambda: body_schema("standard"),
     "body.llm.schema.json": lambda: body_schema("llm"),
+    "diagnostics.schema.json": diagnostics_schema,
 }
 """The committed files under schemas/, by file name."""
 

@@ -16,7 +16,6 @@ import math
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from types import MappingProxyType
 from typing import Any, Mapping
 
 import yaml
@@ -28,7 +27,30 @@ MAX_BYTES = 2_000_000
 MAX_DEPTH = 64
 MAX_NODES = 200_000
 
-_Loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+_BaseLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+#: (node kind, scalar text, implicit flags) -> tag, for the loader's resolver: a document's keys
+#: (and most of its values) are the same words in every design, and resolving one tries a list
+#: of regular expressions
+_RESOLVED: dict[tuple, str] = {}
+_RESOLVED_MAX, _RESOLVED_TEXT_MAX = 50_000, 80
+
+
+class _Loader(_BaseLoader):
+    """The safe loader (libyaml's where installed) with its tag resolution memoised: a pure
+    function of the node kind, the text and the implicit flags while no path resolver is
+    registered (PyYAML's safe loader has none)."""
+
+    def resolve(self, kind, value, implicit):
+        if self.yaml_path_resolvers or (value is not None and len(value) > _RESOLVED_TEXT_MAX):
+            return super().resolve(kind, value, implicit)
+        key = (kind, value, implicit)
+        tag = _RESOLVED.get(key)
+        if tag is None:
+            tag = super().resolve(kind, value, implicit)
+            if len(_RESOLVED) >= _RESOLVED_MAX:
+                _RESOLVED.clear()
+            _RESOLVED[key] = tag
+        return tag
 
 _TAG = "tag:yaml.org,2002:"
 _SCALAR_TAGS = {_TAG + t for t in ("str", "int", "float", "bool", "null")}
@@ -87,89 +109,221 @@ class _Budget(Exception):
 
 
 class _Builder:
-    """Turns a composed node graph into plain data, recording spans and problems."""
+    """Turns a composed node graph into plain data, recording problems. Spans are not recorded:
+    :class:`NodeSpans` finds them in the node graph when a diagnostic asks for one. The path
+    of the node being built is kept as a list of tokens, made a pointer only for a problem."""
 
     def __init__(self, path: str | None, is_json: bool = False):
         self.path = path
         self.is_json = is_json
-        self.value_spans: dict[str, Span] = {}
-        self.key_spans: dict[str, Span] = {}
         self.diagnostics: list[Diagnostic] = []
         self.nodes = 0
+        self._tokens: list[str | int] = []
+
+    def pointer(self) -> str:
+        pointer = ""
+        for token in self._tokens:
+            pointer = pointer_join(pointer, token)
+        return pointer
 
     def _loc(self, node: yaml.Node, pointer: str) -> Location:
         s = _span(node)
         return Location(self.path, s.line, s.column, s.end_line, s.end_column, pointer)
 
-    def build(self, node: yaml.Node, pointer: str = "", depth: int = 0) -> Any:
+    def build(self, node: yaml.Node, depth: int = 0) -> Any:
         self.nodes += 1
         if self.nodes > MAX_NODES:
             raise _Budget("input-too-many-nodes", node, MAX_NODES)
         if depth > MAX_DEPTH:
             raise _Budget("input-too-deep", node, MAX_DEPTH)
-        if pointer not in self.value_spans:
-            self.value_spans[pointer] = _span(node)
         if isinstance(node, yaml.MappingNode):
-            return self._mapping(node, pointer, depth)
+            return self._mapping(node, depth)
         if isinstance(node, yaml.SequenceNode):
             if node.tag != _SEQ:
-                self._check_tag(node, _SEQ, pointer)
-            return [self.build(n, pointer_join(pointer, i), depth + 1) for i, n in enumerate(node.value)]
-        return self._scalar(node, pointer)
+                self._check_tag(node, _SEQ)
+            out = []
+            tokens = self._tokens
+            for index, item in enumerate(node.value):
+                tokens.append(index)
+                out.append(self.build(item, depth + 1))
+                tokens.pop()
+            return out
+        return self._scalar(node)
 
-    def _check_tag(self, node: yaml.Node, expected: str, pointer: str) -> None:
+    def _check_tag(self, node: yaml.Node, expected: str) -> None:
         if node.tag != expected:
             self.diagnostics.append(make(
                 "yaml-unsupported-tag", f"tag {node.tag!r} is not allowed here",
-                self._loc(node, pointer), tag=node.tag))
+                self._loc(node, self.pointer()), tag=node.tag))
 
-    def _mapping(self, node: yaml.MappingNode, pointer: str, depth: int) -> dict:
+    def _mapping(self, node: yaml.MappingNode, depth: int) -> dict:
         if node.tag != _MAP:
-            self._check_tag(node, _MAP, pointer)
+            self._check_tag(node, _MAP)
         out: dict[str, Any] = {}
+        key_nodes: dict[str, yaml.Node] = {}
+        tokens = self._tokens
         for key_node, value_node in node.value:
             if not isinstance(key_node, yaml.ScalarNode):
                 kind = "a list" if isinstance(key_node, yaml.SequenceNode) else "a mapping"
                 self.diagnostics.append(make(
                     "key-not-string", f"a mapping key is {kind}, not a name",
-                    self._loc(key_node, pointer), key=kind))
+                    self._loc(key_node, self.pointer()), key=kind))
                 continue
-            key = self._scalar(key_node, pointer)
+            key = self._scalar(key_node)
             if not isinstance(key, str):
                 self.diagnostics.append(make(
                     "key-not-string", f"mapping key {key!r} is not a name",
-                    self._loc(key_node, pointer), key=repr(key)))
+                    self._loc(key_node, self.pointer()), key=repr(key)))
                 continue
-            child = pointer_join(pointer, key)
+            tokens.append(key)
             if key in out:
-                first = self.key_spans[child]
+                first = _span(key_nodes[key])
                 self.diagnostics.append(make(
                     "duplicate-key", f"key {key!r} is given twice (first on line {first.line})",
-                    self._loc(key_node, child), key=key, first_line=first.line))
-            self.key_spans[child] = _span(key_node)
-            self.value_spans.pop(child, None)
-            out[key] = self.build(value_node, child, depth + 1)
+                    self._loc(key_node, self.pointer()), key=key, first_line=first.line))
+            key_nodes[key] = key_node
+            out[key] = self.build(value_node, depth + 1)
+            tokens.pop()
         return out
 
-    def _scalar(self, node: yaml.ScalarNode, pointer: str) -> Any:
-        tag, text = node.tag, node.value
-        if tag not in _SCALAR_TAGS:
-            self._check_tag(node, _STR, pointer)
-            return text
-        if tag == _STR:
-            plain = node.style in (None, "")  # libyaml writes '' for plain, PyYAML None
-            if plain and _NUMBER_12.match(text):
-                return _number(text)
-            if plain and self.is_json and text in _JSON_CONSTANTS:
-                return _JSON_CONSTANTS[text]
-            return text
-        if tag == _NULL:
+    def _scalar(self, node: yaml.ScalarNode) -> Any:
+        if node.tag not in _SCALAR_TAGS:
+            self._check_tag(node, _STR)
+        return _scalar_value(node, self.is_json)
+
+
+def _scalar_value(node: yaml.ScalarNode, is_json: bool) -> Any:
+    """The plain value of a scalar node, as YAML 1.2 reads it (a tag not allowed keeps the text)."""
+    tag, text = node.tag, node.value
+    if tag not in _SCALAR_TAGS:
+        return text
+    if tag == _STR:
+        plain = node.style in (None, "")  # libyaml writes '' for plain, PyYAML None
+        if plain and _NUMBER_12.match(text):
+            return _number(text)
+        if plain and is_json and text in _JSON_CONSTANTS:
+            return _JSON_CONSTANTS[text]
+        return text
+    if tag == _NULL:
+        return None
+    if tag == _BOOL:
+        return text.lower() in ("true", "yes", "on", "y")
+    if tag == _INT:
+        return _yaml_int(text)
+    return _yaml_float(text)
+
+
+class NodeGraph:
+    """A loaded document's composed node graph, walked by JSON pointer: a pointer leads where the
+    builder's data has its value, through string keys (the last of duplicated ones) and list
+    indexes. Each mapping's keys are indexed the first time a pointer passes through it, and
+    each pointer's end is kept, so a reader that asks for the location of every value it reads
+    pays about what a table of spans made while loading cost, and a loader that is never asked
+    pays nothing. The graph itself may be deferred (:class:`DeferredGraph`)."""
+
+    def __init__(self, root: "yaml.Node | DeferredGraph | None", is_json: bool):
+        self._source, self.is_json = root, is_json
+        self._ends: dict[str, tuple[yaml.Node | None, yaml.Node] | None] = {}
+        self._keys: dict[int, dict[str, tuple[yaml.Node, yaml.Node]]] = {}
+
+    @property
+    def root(self) -> yaml.Node | None:
+        source = self._source
+        return source.node() if isinstance(source, DeferredGraph) else source
+
+    def end(self, pointer: str) -> tuple[yaml.Node | None, yaml.Node] | None:
+        """(key node or None, value node) at ``pointer``; None where the data has no value."""
+        if pointer in self._ends:
+            return self._ends[pointer]
+        found = self._walk(pointer)
+        self._ends[pointer] = found
+        return found
+
+    def _walk(self, pointer: str) -> tuple[yaml.Node | None, yaml.Node] | None:
+        node, key_node = self.root, None
+        if node is None or not isinstance(pointer, str) or (pointer and not pointer.startswith("/")):
             return None
-        if tag == _BOOL:
-            return text.lower() in ("true", "yes", "on", "y")
-        if tag == _INT:
-            return _yaml_int(text)
-        return _yaml_float(text)
+        for token in (pointer.split("/")[1:] if pointer else ()):
+            token = token.replace("~1", "/").replace("~0", "~")
+            if isinstance(node, yaml.MappingNode):
+                pair = self.entries(node).get(token)
+                if pair is None:
+                    return None
+                key_node, node = pair
+            elif isinstance(node, yaml.SequenceNode):
+                if not (token.isdigit() and str(int(token)) == token and int(token) < len(node.value)):
+                    return None
+                key_node, node = None, node.value[int(token)]
+            else:
+                return None
+        return key_node, node
+
+    def entries(self, node: yaml.MappingNode) -> dict[str, tuple[yaml.Node, yaml.Node]]:
+        """A mapping's string keys -> (key node, value node), the last of duplicated keys."""
+        index = self._keys.get(id(node))
+        if index is None:
+            index = {}
+            for key_node, value_node in node.value:
+                if isinstance(key_node, yaml.ScalarNode):
+                    key = _scalar_value(key_node, self.is_json)
+                    if isinstance(key, str):
+                        index.pop(key, None)  # a duplicated key takes the later place, as in the data
+                        index[key] = (key_node, value_node)
+            self._keys[id(node)] = index
+        return index
+
+
+class NodeSpans(Mapping):
+    """The spans of a loaded document's values (or, with ``keys``, of its mapping keys) by JSON
+    pointer, looked up in its :class:`NodeGraph` when asked: loading computes none, a
+    diagnostic's location computes the one it needs."""
+
+    def __init__(self, graph: NodeGraph, keys: bool = False):
+        self._graph, self._keys = graph, keys
+        self._every: dict[str, Span] | None = None
+
+    def __getitem__(self, pointer: str) -> Span:
+        found = self._graph.end(pointer)
+        chosen = None if found is None else found[0] if self._keys else found[1]
+        if chosen is None:
+            raise KeyError(pointer)
+        return _span(chosen)
+
+    def __contains__(self, pointer: object) -> bool:
+        try:
+            self[pointer]  # type: ignore[index]
+        except KeyError:
+            return False
+        return True
+
+    def _all(self) -> dict[str, Span]:
+        if self._every is None:
+            every: dict[str, Span] = {}
+            root = self._graph.root
+            if root is not None:
+                self._collect(root, None, "", 0, every)
+            self._every = every
+        return self._every
+
+    def _collect(self, node: yaml.Node, key_node: yaml.Node | None, pointer: str, depth: int,
+                 every: dict[str, Span]) -> None:
+        chosen = key_node if self._keys else node
+        if chosen is not None:
+            every[pointer] = _span(chosen)
+        if depth >= MAX_DEPTH:
+            return
+        if isinstance(node, yaml.MappingNode):
+            for key, (k, v) in self._graph.entries(node).items():
+                self._collect(v, k, pointer_join(pointer, key), depth + 1, every)
+        elif isinstance(node, yaml.SequenceNode):
+            for index, item in enumerate(node.value):
+                self._collect(item, None, pointer_join(pointer, index), depth + 1, every)
+
+    def __iter__(self):
+        return iter(self._all())
+
+    def __len__(self) -> int:
+        return len(self._all())
 
 
 def _number(text: str) -> int | float:
@@ -236,23 +390,11 @@ def _byte_location(raw: bytes, offset: int, path: str | None) -> Location:
 
 
 def read_bytes(path: str) -> tuple[bytes | None, list[Diagnostic]]:
-    """Read a file within the size limit, turning OS errors into diagnostics."""
-    p = Path(path)
-    try:
-        size = p.stat().st_size
-        if p.is_dir():
-            return None, [make("file-unreadable", f"{path} is a folder, not a file", Location(file=path))]
-        if not p.is_file():  # a named pipe or a device would block or never end
-            return None, [make("file-unreadable", f"{path} is not a regular file", Location(file=path))]
-        if size > MAX_BYTES:
-            return None, [make("file-too-large", f"the file has {size} bytes; at most {MAX_BYTES} are read",
-                               Location(file=path), value=size, max=MAX_BYTES, unit="bytes")]
-        with p.open("rb") as f:
-            return f.read(MAX_BYTES + 1), []
-    except FileNotFoundError:
-        return None, [make("file-not-found", f"no such file: {path}", Location(file=path))]
-    except OSError as exc:
-        return None, [make("file-unreadable", f"cannot read {path}: {exc.strerror or exc}", Location(file=path))]
+    """Read a regular file within the size limit (:mod:`d2gc.inputs.safe_files`), turning
+    refusals and OS errors into diagnostics."""
+    from d2gc.inputs.safe_files import read_checked
+
+    return read_checked(path, MAX_BYTES)
 
 
 def read_text(path: str) -> tuple[str | None, list[Diagnostic]]:
@@ -309,6 +451,9 @@ def _json_syntax(text: str, path: str | None) -> Diagnostic | None:
 
 
 def _load_yaml(text: str, path: str | None, is_json: bool) -> tuple[Document | None, list[Diagnostic]]:
+    crowded = _crowded(text, path, is_json)
+    if crowded is not None:
+        return None, [crowded]
     try:
         node = yaml.compose(_json_as_yaml(text) if is_json else text, Loader=_Loader)
     except yaml.MarkedYAMLError as exc:
@@ -333,7 +478,8 @@ def _load_yaml(text: str, path: str | None, is_json: bool) -> tuple[Document | N
                            builder._loc(stop.node, ""), max=stop.limit)]
     except (ValueError, OverflowError) as exc:
         return None, [make("yaml-syntax", f"cannot read a number: {exc}", Location(file=path))]
-    doc = Document(path, text, data, MappingProxyType(builder.value_spans), MappingProxyType(builder.key_spans))
+    graph = NodeGraph(node, is_json)
+    doc = Document(path, text, data, NodeSpans(graph), NodeSpans(graph, keys=True))
     return doc, builder.diagnostics
 
 
@@ -398,6 +544,28 @@ def _tree_within_budget(text: str) -> bool:
     return "*" not in text and 2 * len(text) + 1 <= MAX_NODES
 
 
+_NODE_EVENTS = (yaml.ScalarEvent, yaml.SequenceStartEvent, yaml.MappingStartEvent, yaml.AliasEvent)
+
+
+def _crowded(text: str, path: str | None, is_json: bool) -> Diagnostic | None:
+    """input-too-many-nodes for a document with more than MAX_NODES values written out,
+    counted on the parser's events before anything is composed: composing a 950,000-item list
+    only for the builder to stop at MAX_NODES took seconds. Texts too short to hold that many
+    are not parsed twice; a syntax error is left to the composer to report."""
+    if 2 * len(text) + 1 <= MAX_NODES:
+        return None
+    count = 0
+    try:
+        for event in yaml.parse(_json_as_yaml(text) if is_json else text, Loader=_Loader):
+            count += isinstance(event, _NODE_EVENTS)
+            if count > MAX_NODES:
+                return make("input-too-many-nodes", _BUDGET_MESSAGES["input-too-many-nodes"].format(
+                    limit=MAX_NODES), _syntax_location(path, event.start_mark), max=MAX_NODES)
+    except (yaml.YAMLError, RecursionError):
+        return None
+    return None
+
+
 def _check_expansion(root: yaml.Node) -> None:
     """Refuse an alias bomb before building anything: its expanded size, from the shared node graph.
 
@@ -405,12 +573,17 @@ def _check_expansion(root: yaml.Node) -> None:
     the check is linear in the text, however large the expansion.
     """
     sizes: dict[int, int] = {}
+    open_nodes: set[int] = set()
 
     def size(node: yaml.Node, depth: int) -> int:
+        if id(node) in open_nodes:  # an alias inside its own anchor (`&a [*a]`): an endless expansion
+            raise _Budget("input-too-many-nodes", node, MAX_NODES)
         if id(node) not in sizes:
+            open_nodes.add(id(node))
             # Over-deep documents are left to the builder, which reports input-too-deep.
             kids = _children(node) if depth <= MAX_DEPTH else []
             sizes[id(node)] = 1 + sum(size(k, depth + 1) for k in kids)
+            open_nodes.discard(id(node))
         return sizes[id(node)]
 
     if size(root, 0) <= MAX_NODES:
@@ -432,6 +605,80 @@ _BUDGET_MESSAGES = {
 def _json_as_yaml(text: str) -> str:
     # JSON allows tabs between tokens; YAML's flow context accepts spaces everywhere tabs may be.
     return text.replace("\t", " ")
+
+
+class DeferredGraph:
+    """The YAML node graph of a JSON text, composed the first time a span is asked for (None
+    where PyYAML cannot compose what the JSON parser read: no spans, as :func:`load_text` gives)."""
+
+    def __init__(self, text: str):
+        self._text: str | None = text
+        self._node: yaml.Node | None = None
+
+    def node(self) -> yaml.Node | None:
+        if self._text is not None:
+            text, self._text = self._text, None
+            try:
+                self._node = yaml.compose(_json_as_yaml(text), Loader=_Loader)
+            except (yaml.YAMLError, RecursionError):
+                self._node = None
+        return self._node
+
+
+def load_json_exact(text: str, path: str | None = None) -> tuple[Document | None, list[Diagnostic]]:
+    """JSON text as the JSON parser reads it (exact JSON numbers, where the YAML-based loader
+    reads some exponent forms its own way), with :func:`load_text`'s checks, diagnostics and
+    spans. A text that passes every check (the common case: a file d2gc wrote) is parsed once,
+    by the JSON parser, and its node graph is composed only if a location is asked for;
+    anything else goes through :func:`load_text`, which reports it."""
+    data = _clean_json(text, path)
+    if data is _NOT_CLEAN:
+        doc, problems = load_text(text, path)
+        if doc is None:
+            return None, problems
+        return Document(doc.path, doc.text, json.loads(text, parse_constant=float), doc.value_spans,
+                        doc.key_spans), problems
+    graph = NodeGraph(DeferredGraph(text), True)
+    return Document(path, text, data, NodeSpans(graph), NodeSpans(graph, keys=True)), []
+
+
+_NOT_CLEAN = object()
+#: a character that YAML's reader may refuse where JSON takes it (controls, DEL, whatever is not
+#: ASCII): such a text is read the long way, which reports what the reader says about it; the
+#: JSON d2gc writes is plain ASCII (non-ASCII characters escaped)
+_BEYOND_PLAIN_ASCII = re.compile(r"[^\t\n\r\x20-\x7e]")
+
+
+class _DuplicateKey(Exception):
+    pass
+
+
+def _unique_pairs(pairs: list[tuple[str, Any]]) -> dict:
+    out = dict(pairs)
+    if len(out) != len(pairs):
+        raise _DuplicateKey
+    return out
+
+
+def _clean_json(text: str, path: str | None) -> Any:
+    """The JSON parser's data of a text :func:`load_text` reads as JSON without a problem, or
+    _NOT_CLEAN: a size, emptiness, syntax, duplicate key, depth or size limit to report."""
+    is_json = (path or "").lower().endswith(".json") or text.lstrip().startswith(("{", "["))
+    if not is_json or not text.strip() or len(text) > MAX_BYTES or _BEYOND_PLAIN_ASCII.search(text):
+        return _NOT_CLEAN
+    try:
+        data = json.loads(text, parse_constant=float, object_pairs_hook=_unique_pairs)
+    except (ValueError, RecursionError, _DuplicateKey):
+        return _NOT_CLEAN
+    nodes, stack = 0, [(data, 0)]
+    while stack:  # the builder's budgets: every value counts, the root at depth 0
+        value, depth = stack.pop()
+        nodes += 1
+        if nodes > MAX_NODES or depth > MAX_DEPTH:
+            return _NOT_CLEAN
+        children = value.values() if isinstance(value, dict) else value if isinstance(value, list) else ()
+        stack.extend((child, depth + 1) for child in children)
+    return data
 
 
 def _load_json_plain(text: str, path: str | None) -> tuple[Document | None, list[Diagnostic]]:

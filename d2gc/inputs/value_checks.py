@@ -8,7 +8,7 @@ from __future__ import annotations
 import difflib
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Iterable
 
 from d2gc.diagnostics import Diagnostic, Location, make
@@ -232,8 +232,17 @@ def _check_bool(param: Param, value: Any, loc: Location):
 
 
 def _check_numeric(param: Param, value: Any, loc: Location):
-    return check_number(value, name=param.path, low=param.low, high=param.high, unit=param.unit,
-                        integer=param.kind is Kind.INT, loc=loc)
+    number, problems = check_number(value, name=param.path, low=param.low, high=param.high, unit=param.unit,
+                                    integer=param.kind is Kind.INT, loc=loc)
+    return number, [_nearest_suggested(param, d) for d in problems]
+
+
+def _nearest_suggested(param: Param, d: Diagnostic) -> Diagnostic:
+    """An out-of-range design value's diagnostic with the nearest value in range as its suggestion."""
+    if d.ctx.get("nearest") is None:
+        return d
+    suggestion = {"param": param.path, "value": d.ctx["nearest"], "from": d.ctx["value"]}
+    return replace(d, ctx={**d.ctx, "params": [param.path], "suggestions": [suggestion]})
 
 
 def _same_option(option: Value, value: Any) -> bool:
@@ -247,9 +256,29 @@ def _check_select(param: Param, value: Any, loc: Location):
         if _same_option(option, value):
             return option, []
     allowed = [o for o in param.allowed]
+    fix = _select_fix(param, value)
+    repair = {"params": [param.path],
+              "suggestions": [{"param": param.path, "value": fix[0], "from": _json_value(value)}] if fix else []}
     return None, [make("option-not-allowed",
                        f"{param.path} = {describe(value)} is not one of {_list(allowed)}", loc,
-                       hint=_select_hint(param, value), value=_json_value(value), allowed=allowed)]
+                       hint=_select_hint(param, value), value=_json_value(value), allowed=allowed, **repair)]
+
+
+def _select_fix(param: Param, value: Any) -> tuple[Value] | None:
+    """The option a refused select value most likely means, as a 1-tuple (the option may be
+    None), or None when nothing is close: the same choices :func:`_select_hint` words."""
+    if isinstance(value, str) and value.strip().lower() in ("none", "null", "~", "") and None in param.allowed:
+        return (None,)
+    if value is False and None in param.allowed:
+        return (None,)
+    names = [o for o in param.allowed if isinstance(o, str)]
+    if isinstance(value, str):
+        folded = {n.lower(): n for n in names}
+        close = folded.get(value.lower()) or next(iter(suggest(value, names, n=1)), None)
+        return (close,) if close is not None else None
+    if is_number(value) and all(is_number(o) for o in param.options):
+        return (min(param.options, key=lambda o: abs(o - value)),)
+    return None
 
 
 def _select_hint(param: Param, value: Any) -> str:

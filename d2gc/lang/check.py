@@ -181,7 +181,7 @@ class Checker:
             if module is not None:
                 suggestions = _suggest(ref.name, TYPE_NAMES)
                 self.report("unknown-type", f"unknown type {ref.name!r}", ref.span, module,
-                            suggestions=suggestions, hint=_did_you_mean(suggestions))
+                            candidates=suggestions, hint=_did_you_mean(suggestions))
             return ANY
         ty = _T[ref.name]
         return Ty(ty.kind, optional=True) if ref.optional else ty
@@ -344,7 +344,7 @@ class Checker:
             return Ty("builtin", decl=self.builtins[node.name])
         suggestions = _suggest(node.name, scope.all_names() + list(self.builtins) + ["design", "body"])
         self.report("unknown-name", f"unknown name {node.name!r}", node.span, ctx.module, name=node.name,
-                    suggestions=suggestions, hint=_did_you_mean(suggestions))
+                    candidates=suggestions, hint=_did_you_mean(suggestions))
         return ANY
 
     def _Member(self, node: ast.Member, scope: Scope, ctx: Context) -> Ty:
@@ -361,14 +361,14 @@ class Checker:
                 return Ty("design", decl=path)
             suggestions = ["design." + s for s in _suggest(program_spelling(path), list(PROGRAM_SPELLINGS))]
             self.report("unknown-design-parameter", f"design.{path} is not a design parameter", node.span, module,
-                        path=path, suggestions=suggestions, hint=_did_you_mean(suggestions))
+                        path=path, candidates=suggestions, hint=_did_you_mean(suggestions))
             return ANY
         if base.kind == "body":
             if name in MEASUREMENTS or name in DERIVED_BY_NAME:
                 return measurement_type(name)
             suggestions = ["body." + s for s in _suggest(name, list(MEASUREMENTS) + list(DERIVED_BY_NAME))]
             self.report("unknown-measurement", f"body.{name} is not a body measurement", node.span, module,
-                        name=name, suggestions=suggestions, hint=_did_you_mean(suggestions))
+                        name=name, candidates=suggestions, hint=_did_you_mean(suggestions))
             return ANY
         if base.kind == "module":
             target: Module | None = base.decl
@@ -379,7 +379,7 @@ class Checker:
             if symbol is None or symbol.kind == "import":
                 suggestions = _suggest(name, [n for n, s in scope.names.items() if s.kind != "import"])
                 self.report("unknown-name", f"{target.file} defines no {name!r}", node.name_span, module,
-                            name=name, suggestions=suggestions, hint=_did_you_mean(suggestions))
+                            name=name, candidates=suggestions, hint=_did_you_mean(suggestions))
                 return ANY
             symbol.used = True
             self.used_decls.add(id(symbol))
@@ -401,7 +401,7 @@ class Checker:
     def _no_member(self, base: Ty, name: str, known: list[str], node: ast.Member, module: Module) -> Ty:
         suggestions = _suggest(name, known)
         self.report("unknown-member", f"{base} has no member {name!r}", node.name_span, module, member=name,
-                    suggestions=suggestions, hint=_did_you_mean(suggestions) or
+                    candidates=suggestions, hint=_did_you_mean(suggestions) or
                     (f"its members are {', '.join(sorted(known))}" if known else None))
         return ANY
 
@@ -476,7 +476,7 @@ class Checker:
                     suggestions = _suggest(str(value), [str(o) for o in options if o is not None])
                     self.report("type-mismatch", f"{value!r} is not one of the options {_options(options)}",
                                 expr.span, module, expected=[o for o in options], found=value,
-                                suggestions=suggestions, hint=_did_you_mean(suggestions))
+                                candidates=suggestions, hint=_did_you_mean(suggestions))
                 return
         if left.kind in NUMERIC and right.kind in NUMERIC and _arith("+", left, right) is None:
             self.report("unit-mismatch", f"cannot compare {left} with {right}", node.span, module,
@@ -538,7 +538,7 @@ class Checker:
                     suggestions = _suggest(str(pattern.value), [str(o) for o in universe if o is not None])
                     self.report("match-unreachable-arm", f"{_show(pattern.value)} is not one of the options "
                                 f"{_options(universe)}", pattern.span, module, allowed=list(universe),
-                                suggestions=suggestions, hint=_did_you_mean(suggestions))
+                                candidates=suggestions, hint=_did_you_mean(suggestions))
                 elif _in(pattern.value, covered):
                     self.report("match-unreachable-arm", f"{_show(pattern.value)} is matched by an earlier arm",
                                 pattern.span, module)
@@ -617,12 +617,12 @@ class Checker:
                 (high is not None and len(args) > high):
             self.report("wrong-arity", f"{fn.name}() takes {_arity(fn.min_args - shift, high and high - shift)} "
                         f"arguments, got {len(args) - shift}", node.span, module, min=fn.min_args - shift,
-                        max=None if high is None else high - shift, params=names[shift:])
+                        max=None if high is None else high - shift, arguments=names[shift:])
         for name, (ty, kw) in kwargs.items():
             if name not in names:
                 suggestions = _suggest(name, names)
                 self.report("wrong-arity", f"{fn.name}() has no parameter {name!r}", kw.span, module,
-                            params=names, suggestions=suggestions, hint=_did_you_mean(suggestions))
+                            arguments=names, candidates=suggestions, hint=_did_you_mean(suggestions))
         specs = [p[1] for p in fn.params]
         typed = list(zip(specs, args)) + [(fn.varargs, a) for a in args[len(specs):] if fn.varargs]
         typed += [(specs[names.index(n)], ty) for n, (ty, _) in kwargs.items() if n in names]
@@ -644,13 +644,13 @@ class Checker:
         if len(args) > len(params) or any(p.name not in kwargs for p in required[len(args):]):
             self.report("wrong-arity", f"{decl.name} takes {_arity(len(required), len(params))} arguments, "
                         f"got {len(args)}", node.span, module, min=len(required), max=len(params),
-                        params=[p.name for p in params])
+                        arguments=[p.name for p in params])
         names = [p.name for p in params]
         for name, (ty, kw) in kwargs.items():
             if name not in names:
                 suggestions = _suggest(name, names)
                 self.report("wrong-arity", f"{decl.name} has no parameter {name!r}", kw.span, module,
-                            params=names, suggestions=suggestions, hint=_did_you_mean(suggestions))
+                            arguments=names, candidates=suggestions, hint=_did_you_mean(suggestions))
             else:
                 self.expect(self.type_ref(params[names.index(name)].type, None), ty, kw.value, module,
                             f"parameter {name} of {decl.name}")
@@ -896,5 +896,12 @@ def _arity(low: int, high: int | None) -> str:
 
 def check_modules(modules: dict[str, Module], builtins: Mapping[str, Signature]) -> list[Diagnostic]:
     """Check every module of a loaded program against the built-ins' signatures (the runtime's
-    table, :data:`d2gc.runtime.builtins.REGISTRY`); every problem, in source order."""
-    return Checker(modules, builtins).run()
+    table, :data:`d2gc.runtime.builtins.REGISTRY`); every problem, in source order. The parser
+    bounds how deep a program nests (:data:`d2gc.lang.parse.MAX_NESTING`), so the checker's
+    recursive walk runs under :func:`d2gc.lang.parse.deep_recursion`."""
+    from d2gc.lang.parse import deep_recursion  # imported here: a library read from the cache needs no parser
+
+    from d2gc.lang.parse import deep_recursion  # the parser's module (and lark) only when checking
+
+    with deep_recursion():
+        return Checker(modules, builtins).run()

@@ -11,17 +11,57 @@ unclosed braces), a hint that says what to write instead.
 from __future__ import annotations
 
 import re
-
+import sys
+from contextlib import contextmanager
 from functools import lru_cache
 from importlib import resources
 
-from lark import Lark, Token, Transformer, v_args
+from lark import Lark, Token, Transformer, Tree, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken, VisitError
 
 from d2gc.diagnostics import Diagnostic, Location, make
 from d2gc.lang import ast
 
-MAX_SOURCE_CHARS = 1_000_000
+#: the longest program text parsed: twelve times the largest library file (bodice.d2g, 21 kB);
+#: parsing takes about a second per 100 kB, so a megabyte would take ten
+MAX_SOURCE_CHARS = 262_144
+#: how deep a program's syntax tree may nest: a term of a sum, an ``if`` inside an ``if``, a
+#: block inside a block count one level each, a call inside a call's arguments two. Library
+#: files nest under 40; the limit is far above any real program and keeps the parser's tree
+#: walk and the checker within :data:`RECURSION_FRAMES`.
+MAX_NESTING = 1000
+#: the interpreter's recursion limit while a tree is transformed or checked (a level takes a
+#: few frames; the default limit of 1000 frames would stop at a 300-term sum)
+RECURSION_FRAMES = 12 * MAX_NESTING
+
+
+@contextmanager
+def deep_recursion():
+    """Raise the interpreter's recursion limit to :data:`RECURSION_FRAMES` for a tree walk
+    over a program already known to nest at most :data:`MAX_NESTING` levels."""
+    old = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(old, RECURSION_FRAMES))
+    try:
+        yield
+    finally:
+        sys.setrecursionlimit(old)
+
+
+def _too_deep(tree: Tree, file: str) -> Diagnostic | None:
+    """``program-too-deep`` at the first node nested deeper than :data:`MAX_NESTING`, or None
+    (an iterative walk: the tree itself may be too deep for a recursive one)."""
+    stack = [(tree, 1)]
+    while stack:
+        node, depth = stack.pop()
+        if depth > MAX_NESTING:
+            meta = node.meta if isinstance(node, Tree) and not node.meta.empty else None
+            where = Location(file, meta.line, meta.column, meta.line, meta.column + 1) if meta else \
+                Location(file=file, line=getattr(node, "line", None), column=getattr(node, "column", None))
+            return make("program-too-deep", f"the program nests deeper than {MAX_NESTING} levels here",
+                        where, max=MAX_NESTING)
+        if isinstance(node, Tree):
+            stack.extend((child, depth + 1) for child in node.children)
+    return None
 
 
 @lru_cache(maxsize=1)
@@ -40,8 +80,12 @@ def parse_program(text: str, file: str = "<program>") -> tuple[ast.Program | Non
         tree = parser().parse(text)
     except UnexpectedInput as error:
         return None, [_syntax_diagnostic(error, text, file)]
+    too_deep = _too_deep(tree, file)
+    if too_deep is not None:
+        return None, [too_deep]
     try:
-        decls = _ToAst(file).transform(tree)
+        with deep_recursion():
+            decls = _ToAst(file).transform(tree)
     except VisitError as error:
         if isinstance(error.orig_exc, _TreeError):
             return None, [make("syntax-error", error.orig_exc.message,

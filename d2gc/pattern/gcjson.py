@@ -25,7 +25,7 @@ from d2gc.runtime import geometry
 from d2gc.pattern.ir import Curvature, Edge, EdgeRef, Panel, Pattern, Stitch
 from d2gc.diagnostics import Diagnostic, Location, has_errors, make
 from d2gc.diagnostics.pointers import pointer_join
-from d2gc.inputs.source import Document, load_text
+from d2gc.inputs.source import Document, load_json_exact
 
 PROPERTIES = {
     "curvature_coords": "relative",
@@ -261,13 +261,12 @@ _SPEC_SUFFIX = re.compile(r"_specification$")
 def read_pattern(text: str, path: str | None = None, *, name: str | None = None
                  ) -> tuple[Pattern | None, list[Diagnostic]]:
     """Parse specification JSON text into a Pattern; (None, diagnostics) when it has errors."""
-    doc, problems = load_text(text, path if path else "<pattern>.json")
+    # The values come from the JSON parser itself (exact JSON numbers: the YAML-based loader
+    # reads some exponent forms its own way); the loader gives the checks and, when asked, spans.
+    doc, problems = load_json_exact(text, path if path else "<pattern>.json")
     if doc is None:
         return None, [_drop_placeholder(d, path) for d in problems]
-    # The values come from the JSON parser itself (exact JSON numbers: the YAML-based loader
-    # reads some exponent forms such as 1e-05 as strings); the loader gives the spans.
-    data = json.loads(text, parse_constant=float)
-    doc = Document(path or None, doc.text, data, doc.value_spans, doc.key_spans)
+    doc = Document(path or None, doc.text, doc.data, doc.value_spans, doc.key_spans)
     reader = _Reader(doc)
     pattern = reader.pattern(name or pattern_name_from_path(path))
     diagnostics = [_drop_placeholder(d, path) for d in problems] + reader.diagnostics

@@ -65,6 +65,17 @@ def _panel(panel: Panel) -> Panel:
     )
 
 
+#: the last pattern rounded and its rounding: the compile's validation, the written files'
+#: validation and each emitter round the same (frozen) pattern
+_LAST: tuple[Pattern, Pattern] | None = None
+
+
 def emitted_pattern(pattern: Pattern) -> Pattern:
     """The pattern as every emitter writes it: its numbers at the documented precision."""
-    return replace(pattern, panels=tuple(_panel(p) for p in pattern.panels))
+    global _LAST
+    last = _LAST
+    if last is not None and last[0] is pattern:
+        return last[1]
+    rounded_pattern = replace(pattern, panels=tuple(_panel(p) for p in pattern.panels))
+    _LAST = (pattern, rounded_pattern)
+    return rounded_pattern

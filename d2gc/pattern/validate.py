@@ -59,8 +59,23 @@ TWIST_SLACK_CM = 5.0
 MAX_CROSSINGS_PER_PANEL = 20
 
 
+#: the last pattern validated and what was found: a compile validates the pattern at the written
+#: precision, and writing its files validates that same (frozen) object again before writing
+_LAST: tuple[Pattern, tuple[Diagnostic, ...]] | None = None
+
+
 def validate_pattern(pattern: Pattern) -> list[Diagnostic]:
     """Every problem of the pattern, panels in IR order, then stitches."""
+    global _LAST
+    last = _LAST
+    if last is not None and last[0] is pattern:
+        return list(last[1])
+    out = _validate(pattern)
+    _LAST = (pattern, tuple(out))
+    return out
+
+
+def _validate(pattern: Pattern) -> list[Diagnostic]:
     out: list[Diagnostic] = []
     if not pattern.panels:
         out.append(make("pattern-empty", "the pattern has no panels", Location(pointer="/pattern/panels")))

@@ -259,13 +259,13 @@ class Evaluator:
         value = self._global(node.name, frame.module)
         if value is _MISSING:
             raise self.abort("unknown-name", f"unknown name {node.name!r}", self.loc(node, frame),
-                             name=node.name, suggestions=[])
+                             name=node.name, candidates=[])
         return value
 
     def global_name(self, name: str, module: Module, location: Location):
         value = self._global(name, module)
         if value is _MISSING:
-            raise self.abort("unknown-name", f"unknown name {name!r}", location, name=name, suggestions=[])
+            raise self.abort("unknown-name", f"unknown name {name!r}", location, name=name, candidates=[])
         return value
 
     def _global(self, name: str, module: Module):
@@ -315,12 +315,12 @@ class Evaluator:
                 known = self.design_members[key] = DesignGroup(path)
                 return known
             raise self.abort("unknown-design-parameter", f"unknown design parameter design.{path}", location,
-                             path=path, suggestions=[])
+                             path=path, candidates=[])
         if obj is BODY_ROOT:
             if name in self.body:
                 return self.body[name]
             raise self.abort("unknown-measurement", f"unknown body measurement body.{name}", location,
-                             name=name, suggestions=[])
+                             name=name, candidates=[])
         if isinstance(obj, Module):
             if name in obj.defs:
                 return self.global_name(name, obj, location)
@@ -338,7 +338,7 @@ class Evaluator:
         elif obj is None:
             raise self.abort("eval-error", f"`.{name}` of none: the value is missing", location, member=name)
         raise self.abort("unknown-member", f"{_describe(obj)} has no member {name!r}", location,
-                         member=name, suggestions=[])
+                         member=name, candidates=[])
 
     def _index(self, node: ast.Index, frame):
         obj, index = self.eval(node.obj, frame), self.eval(node.index, frame)

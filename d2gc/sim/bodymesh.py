@@ -13,11 +13,14 @@ from __future__ import annotations
 
 import gzip
 import lzma
+import zlib
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
 import numpy as np
+
+from d2gc.files.reading import FileRefused, read_file
 
 
 class BodyMeshError(Exception):
@@ -75,7 +78,25 @@ def _ply(text: str):
 
 
 _READERS = {".obj": _obj, ".ply": _ply}
-_DECOMPRESSORS = {".xz": lzma.decompress, ".gz": gzip.decompress}
+#: the largest body mesh file read, and the most text it may decompress to: a scanned body of a
+#: million triangles is about 60 MB of OBJ text
+MAX_MESH_BYTES = 200_000_000
+
+
+def _bounded(decompressor_class, *args):
+    """A decompressor that stops past MAX_MESH_BYTES of output (a small .xz can expand to GB)."""
+    def decompress(data: bytes) -> bytes:
+        decompressor = decompressor_class(*args)
+        out = decompressor.decompress(data, MAX_MESH_BYTES + 1)
+        if len(out) > MAX_MESH_BYTES:
+            raise ValueError(f"it decompresses to more than {MAX_MESH_BYTES} bytes")
+        if not decompressor.eof:
+            raise ValueError("the compressed data ends early")
+        return out
+    return decompress
+
+
+_DECOMPRESSORS = {".xz": _bounded(lzma.LZMADecompressor), ".gz": _bounded(zlib.decompressobj, 16 + zlib.MAX_WBITS)}
 
 #: The body a pattern drafted for the mean measurements is draped on (package data).
 DEFAULT_BODY_FILE = "mean_all.obj.xz"
@@ -83,7 +104,10 @@ DEFAULT_BODY_FILE = "mean_all.obj.xz"
 
 def _mesh_text(path: Path) -> str:
     """The file's text, decompressed when its name ends in a compression suffix."""
-    data = path.read_bytes()
+    try:
+        data = read_file(path, MAX_MESH_BYTES)  # a regular file only: never a pipe or /dev/zero
+    except FileRefused as refusal:
+        raise ValueError(refusal.message) from None
     decompress = _DECOMPRESSORS.get(path.suffix.lower())
     if decompress is not None:
         data = decompress(data)
@@ -107,7 +131,7 @@ def read_body_mesh(path: str | Path) -> BodyMesh:
                                        "optionally compressed: .obj.xz, .ply.gz)")
     try:
         verts, tris = reader(_mesh_text(path))
-    except (OSError, ValueError, IndexError, EOFError, lzma.LZMAError, gzip.BadGzipFile) as exc:
+    except (OSError, ValueError, IndexError, EOFError, lzma.LZMAError, gzip.BadGzipFile, zlib.error) as exc:
         raise BodyMeshError(str(path), f"cannot be read ({exc})") from None
     v = np.asarray(verts, dtype=float).reshape(-1, 3)
     t = np.asarray(tris, dtype=np.int64).reshape(-1, 3)

@@ -8,7 +8,6 @@ Expected failures come back as diagnostics, never as exceptions.
 
 from __future__ import annotations
 
-import json
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -22,7 +21,7 @@ from d2gc.sim.bodymesh import BodyMesh
 from d2gc.sim.checks import CheckResult, decide, measure, where_it_failed
 from d2gc.sim.layers import separate_layers
 from d2gc.sim.maps import Maps, compute_maps
-from d2gc.sim.mesh import GarmentMesh, MeshingError, mesh_pattern
+from d2gc.sim.mesh import GarmentMesh, MeshBudgetError, MeshingError, mesh_pattern
 from d2gc.sim.solver import DEVICE_WORK, SimOptions, SimRun
 
 # Edges held at their height during the first frames (GarmentCodeData's attachments).
@@ -125,6 +124,13 @@ def _mesh_failure(pattern: Pattern, exc: MeshingError) -> Diagnostic:
                 panel=exc.panel, reason=exc.reason)
 
 
+def _budget_failure(exc: MeshBudgetError, resolution_cm: float) -> Diagnostic:
+    where = f"panel {exc.panel!r} would get" if exc.panel else "the mesh would get"
+    return make("drape-mesh-too-large", f"at {resolution_cm:g} cm {where} about {exc.estimate} {exc.what}; "
+                f"the drape meshes at most {exc.limit}", Location(), estimate=exc.estimate, max=exc.limit,
+                resolution_cm=resolution_cm, **({"panel": exc.panel} if exc.panel else {}))
+
+
 def _failure_diagnostic(checks: CheckResult) -> Diagnostic:
     m = checks.measures
     message = f"the drape failed: {checks.reason} (all failed checks: {', '.join(checks.reasons)})"
@@ -161,6 +167,8 @@ def mesh_for_drape(pattern: Pattern, resolution_cm: float) -> Meshed:
         garment = separate_layers(mesh_pattern(pattern, resolution_cm))
     except MeshingError as exc:
         return Meshed(None, (_mesh_failure(pattern, exc),), time.perf_counter() - t0, "meshing")
+    except MeshBudgetError as exc:
+        return Meshed(None, (_budget_failure(exc, resolution_cm),), time.perf_counter() - t0, "meshing")
     return Meshed(garment, (), time.perf_counter() - t0)
 
 
@@ -297,28 +305,32 @@ def _judge(d: _Draping, run: SimRun, options: DrapeOptions, timings: dict[str, f
     return DrapeResult(checks.success, checks.reason, diags, garment, run, checks, maps, timings)
 
 
-def write_drape(result: DrapeResult, body: BodyMesh, out_dir: Path, pictures: bool = True) -> list[Diagnostic]:
-    """Write drape.obj, drape.glb, report.json and the four PNG views into ``out_dir``."""
+def write_drape(result: DrapeResult, body: BodyMesh, out_dir: Path, pictures: bool = True,
+                inputs: Sequence[str | Path] = ()) -> list[Diagnostic]:
+    """Write drape.obj, drape.glb, report.json and the four PNG views into ``out_dir``, through
+    the safe-output layer: never over one of the run's ``inputs`` (FileRefused)."""
     from d2gc.sim.export import write_outputs
 
     diags: list[Diagnostic] = []
     out_dir = Path(out_dir)
     report = result.report()
     if result.garment is None or result.run is None:
-        out_dir.mkdir(parents=True, exist_ok=True)
-        (out_dir / "report.json").write_text(json.dumps(report, indent=2, sort_keys=True) + "\n")
+        from d2gc.files.writing import write_file
+        from d2gc.sim.export import report_bytes
+
+        write_file(out_dir / "report.json", report_bytes(report), folder=out_dir, inputs=inputs)
         return diags
     if pictures:
-        diags += _write_pictures(result, body, out_dir)
+        diags += _write_pictures(result, body, out_dir, inputs)
     report["diagnostics"] = [d.to_json() for d in result.diagnostics + diags]
-    write_outputs(out_dir, result.garment, result.run.positions, report)
+    write_outputs(out_dir, result.garment, result.run.positions, report, inputs)
     return diags
 
 
 STRAIN_LEGEND_MAX = 0.10  # the colour scale's top: 10 % stretch and more is red
 
 
-def _write_pictures(result: DrapeResult, body: BodyMesh, out_dir: Path) -> list[Diagnostic]:
+def _write_pictures(result: DrapeResult, body: BodyMesh, out_dir: Path, inputs: Sequence = ()) -> list[Diagnostic]:
     from d2gc.sim.pictures import GARMENT_RGB, RenderError, render_views, strain_colors
 
     garment, x = result.garment, result.run.positions
@@ -329,10 +341,10 @@ def _write_pictures(result: DrapeResult, body: BodyMesh, out_dir: Path) -> list[
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
         render_views(body.vertices, body.triangles, x, tris, plain,
-                     {"front": out_dir / "front.png", "back": out_dir / "back.png"})
+                     {"front": out_dir / "front.png", "back": out_dir / "back.png"}, inputs=inputs)
         render_views(body.vertices, body.triangles, x, tris, strain,
                      {"front": out_dir / "front_strain.png", "back": out_dir / "back_strain.png"},
-                     legend=("stretch", STRAIN_LEGEND_MAX))
+                     legend=("stretch", STRAIN_LEGEND_MAX), inputs=inputs)
     except RenderError as exc:
         return [make("drape-render-unavailable", f"no pictures: {exc}", Location(out_dir.as_posix()))]
     return []

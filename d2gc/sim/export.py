@@ -10,12 +10,21 @@ from __future__ import annotations
 import json
 import struct
 from pathlib import Path
+from typing import Sequence
 
 import numpy as np
 
+from d2gc.files.writing import write_file
 from d2gc.sim.mesh import GarmentMesh
 
 CM = 0.01
+
+
+def obj_name(name: str) -> str:
+    """A panel name as one OBJ group name: OBJ ends a statement at a line break and splits names
+    at white space, so a name with either would break the file or become several groups."""
+    cleaned = "".join("_" if ch.isspace() or not ch.isprintable() else ch for ch in name)
+    return cleaned or "panel"
 
 
 def obj_text(garment: GarmentMesh, positions: np.ndarray) -> str:
@@ -23,7 +32,7 @@ def obj_text(garment: GarmentMesh, positions: np.ndarray) -> str:
     lines += [f"v {x:.6f} {y:.6f} {z:.6f}" for x, y, z in positions]
     lines += [f"vt {u:.6f} {v:.6f}" for u, v in garment.uvs() * CM]
     for panel, offset in zip(garment.panels, garment.offsets):
-        lines.append(f"g {panel.name}")
+        lines.append(f"g {obj_name(panel.name)}")
         lines += [f"f {a}/{a} {b}/{b} {c}/{c}" for a, b, c in panel.triangles + offset + 1]
     return "\n".join(lines) + "\n"
 
@@ -71,10 +80,17 @@ def glb_bytes(garment: GarmentMesh, positions: np.ndarray) -> bytes:
             + struct.pack("<I4s", len(bin_chunk), b"BIN\0") + bin_chunk)
 
 
-def write_outputs(out_dir: Path, garment: GarmentMesh, positions: np.ndarray, report: dict) -> dict[str, Path]:
-    out_dir.mkdir(parents=True, exist_ok=True)
+def report_bytes(report: dict) -> bytes:
+    return (json.dumps(report, indent=2, sort_keys=True) + "\n").encode("utf-8")
+
+
+def write_outputs(out_dir: Path, garment: GarmentMesh, positions: np.ndarray, report: dict,
+                  inputs: Sequence[str | Path] = ()) -> dict[str, Path]:
+    """drape.obj, drape.glb and report.json in ``out_dir``, through the safe-output layer
+    (atomic, inside ``out_dir``, never over one of ``inputs``, a link or a device); FileRefused
+    otherwise."""
     paths = {"obj": out_dir / "drape.obj", "glb": out_dir / "drape.glb", "report": out_dir / "report.json"}
-    paths["obj"].write_text(obj_text(garment, positions))
-    paths["glb"].write_bytes(glb_bytes(garment, positions))
-    paths["report"].write_text(json.dumps(report, indent=2, sort_keys=True) + "\n")
+    write_file(paths["obj"], obj_text(garment, positions).encode("utf-8"), folder=out_dir, inputs=inputs)
+    write_file(paths["glb"], glb_bytes(garment, positions), folder=out_dir, inputs=inputs)
+    write_file(paths["report"], report_bytes(report), folder=out_dir, inputs=inputs)
     return paths

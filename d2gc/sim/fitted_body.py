@@ -345,7 +345,15 @@ def _fit(target: Mapping[str, float]) -> dict:
 def _write_obj(path: Path, mesh: BodyMesh) -> None:
     lines = [f"v {x:.6f} {y:.6f} {z:.6f}" for x, y, z in mesh.vertices]
     lines += [f"f {a} {b} {c}" for a, b, c in mesh.triangles + 1]
-    path.write_text("\n".join(lines) + "\n")
+    _write_cache(path, "\n".join(lines) + "\n")
+
+
+def _write_cache(path: Path, text: str) -> None:
+    """A cache file, atomically (drapes running side by side may fit the same body at once:
+    a reader must never see half a mesh)."""
+    from d2gc.files.writing import write_file
+
+    write_file(path, text.encode("utf-8"), folder=path.parent)
 
 
 def _cache_paths(target: Mapping[str, float]) -> tuple[Path, Path]:
@@ -379,9 +387,8 @@ def fitted_body(measurements: Mapping[str, float]) -> FittedBody:
     mesh = anny_mesh(*shape, parameters["arm_angle_deg"])
     measured = {**measure_all(anny_mesh(*shape, parameters["reference_arm_angle_deg"])),
                 "arm_pose_angle": measure_limbs(mesh)[0]["arm_pose_angle"]}
-    obj.parent.mkdir(parents=True, exist_ok=True)
     _write_obj(obj, mesh)
     result = FittedBody(BodyMesh(mesh.vertices, mesh.triangles, str(obj)), parameters, target,
                         {k: measured[k] for k in FITTED}, False)
-    meta.write_text(json.dumps(result.to_json(), indent=2, sort_keys=True) + "\n")
+    _write_cache(meta, json.dumps(result.to_json(), indent=2, sort_keys=True) + "\n")
     return result

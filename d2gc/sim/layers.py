@@ -57,11 +57,12 @@ def overlapping_pairs(garment: GarmentMesh, gap_cm: float = LAYER_GAP_CM,
     normals = normals if normals is not None else [_normal(p) for p in garment.panels]
     outlines = [_outline(p) for p in garment.panels]
     out = []
+    candidates = _close_boxes(outlines, gap_cm)
     for i, panel in enumerate(garment.panels):
         u, _, w = plane_frame(normals[i])
         basis = np.stack([u, w])
         polygon_i = None
-        for j in range(i + 1, len(garment.panels)):
+        for j in candidates.get(i, ()):
             if abs(normals[i] @ normals[j]) < PARALLEL_COS:
                 continue
             if abs(_depth(garment.panels[j], normals[i]) - _depth(panel, normals[i])) >= gap_cm:
@@ -72,6 +73,24 @@ def overlapping_pairs(garment: GarmentMesh, gap_cm: float = LAYER_GAP_CM,
             if area >= MIN_OVERLAP_CM2:
                 out.append((i, j, float(area)))
     return out
+
+
+def _close_boxes(outlines: list[np.ndarray], gap_cm: float) -> dict[int, list[int]]:
+    """Panel i -> the panels j > i whose bounding boxes, grown by ``gap_cm``, meet i's: the only
+    ones whose outlines can overlap within the gap. A spatial index (shapely's STRtree on the
+    boxes' x-y extents, then the z extents compared) finds them in about n log n, where
+    comparing every pair made 2,000 panels take minutes."""
+    if len(outlines) < 2:
+        return {}
+    low = np.array([o.min(axis=0) for o in outlines]) - gap_cm
+    high = np.array([o.max(axis=0) for o in outlines]) + gap_cm
+    boxes = shapely.box(low[:, 0], low[:, 1], high[:, 0], high[:, 1])
+    left, right = shapely.STRtree(boxes).query(boxes, predicate="intersects")
+    keep = (left < right) & (low[left, 2] <= high[right, 2]) & (low[right, 2] <= high[left, 2])
+    found: dict[int, list[int]] = {}
+    for i, j in sorted(zip(left[keep].tolist(), right[keep].tolist())):
+        found.setdefault(i, []).append(j)
+    return found
 
 
 def layer_shifts(garment: GarmentMesh, gap_cm: float = LAYER_GAP_CM) -> dict[int, float]:
@@ -93,7 +112,7 @@ def layer_shifts(garment: GarmentMesh, gap_cm: float = LAYER_GAP_CM) -> dict[int
     _, labels = connected_components(touching, directed=False)
     shifts: dict[int, float] = {}
     for label in np.unique(labels[i]):
-        group = [k for k in range(len(panels)) if labels[k] == label]
+        group = np.flatnonzero(labels == label).tolist()
         axis = normals[group[0]]
         layer: dict[int, int] = {}
         for k in sorted(group, key=lambda k: (-panels[k].positions[:, 1].mean(), panels[k].name)):

@@ -32,6 +32,12 @@ class PanelStats:
     pressure_max: float  # Pa
     pressure_mean: float  # Pa, area-weighted over the panel
     contact_area: float  # fraction of the panel's area touching the body
+    # the pressure that 1 % of the panel's area exceeds, and the strain 5 % of it exceeds: at a
+    # coarse resolution a few triangles pressed into the body set pressure_max (a loose tee's
+    # reaches 160 kPa at 4 cm, its pressure_p99 18 kPa; a pencil skirt as narrow as 0.6 hips at
+    # the hem 37 kPa), so these tell a tight panel from a spike (d2gc fit reads them)
+    pressure_p99: float = 0.0  # Pa
+    strain_p95: float = 0.0
 
     def to_json(self) -> dict:
         return {k: (round(v, 6) if isinstance(v, float) else v) for k, v in self.__dict__.items()}
@@ -78,6 +84,14 @@ def pressure_per_triangle(signed_dist: np.ndarray, tris: np.ndarray, tri_area: n
     return p_vertex[tris].mean(axis=1)
 
 
+def area_quantile(values: np.ndarray, weights: np.ndarray, share: float) -> float:
+    """The smallest value that the items holding ``1 - share`` of the weight do not exceed."""
+    order = np.argsort(values, kind="stable")
+    cumulative = np.cumsum(weights[order])
+    k = int(np.searchsorted(cumulative, share * cumulative[-1]))
+    return float(values[order][min(k, len(values) - 1)])
+
+
 def _panel_stats(name, sel, strain, weft, warp, pressure, area, contact_band_hit) -> PanelStats:
     a = area[sel]
     w = a / max(a.sum(), 1e-12)
@@ -85,6 +99,7 @@ def _panel_stats(name, sel, strain, weft, warp, pressure, area, contact_band_hit
         name, float(strain[sel].max()), float((strain[sel] * w).sum()), float((weft[sel] * w).sum()),
         float((warp[sel] * w).sum()), float(pressure[sel].max()), float((pressure[sel] * w).sum()),
         float((contact_band_hit[sel] * w).sum()),
+        area_quantile(pressure[sel], a, 0.99), area_quantile(strain[sel], a, 0.95),
     )
 
 

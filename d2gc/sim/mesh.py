@@ -331,10 +331,51 @@ def _seam_pairs(pattern: Pattern, panels, offsets) -> tuple[np.ndarray, tuple[in
     return (np.concatenate(pairs) if pairs else np.zeros((0, 2), dtype=int)), starts
 
 
+#: the most vertices a drape meshes (all panels): about eight times a dress at 1 cm, a few
+#: hundred MB of simulator state; a finer resolution or a larger pattern is refused before meshing
+MAX_VERTICES = 200_000
+#: the most boundary vertices of one panel: the outline checks and the Delaunay recovery grow
+#: faster than linearly in them, and no garment panel has an outline of 20 m at 0.25 cm
+MAX_PANEL_BOUNDARY = 8_000
+
+
+class MeshBudgetError(Exception):
+    """The mesh a pattern would get at a resolution is larger than the drape's budget."""
+
+    def __init__(self, estimate: int, limit: int, what: str, panel: str | None = None):
+        super().__init__(what)
+        self.estimate, self.limit, self.what, self.panel = estimate, limit, what, panel
+
+
+def _loop_area(loop: np.ndarray) -> float:
+    x, y = loop[:, 0], loop[:, 1]
+    return 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
+
+
+def check_mesh_budget(pattern: Pattern, polylines, counts, resolution_cm: float) -> int:
+    """The vertex count the mesh will about have (boundary segments plus the interior hexagonal
+    lattice's points, area / (h^2 sqrt(3) / 2)); :class:`MeshBudgetError` above the budget."""
+    total = 0
+    for panel in pattern.panels:
+        boundary = sum(counts[(panel.name, k)] for k in range(len(panel.edges)))
+        if boundary > MAX_PANEL_BOUNDARY:
+            raise MeshBudgetError(boundary, MAX_PANEL_BOUNDARY, "boundary vertices", panel.name)
+        loop = np.concatenate([polylines[(panel.name, k)][:-1] for k in range(len(panel.edges))])
+        interior = _loop_area(loop) / (resolution_cm ** 2 * math.sqrt(3) / 2)
+        total += boundary + int(min(interior, 10.0 * MAX_VERTICES))
+        if total > MAX_VERTICES:
+            raise MeshBudgetError(total, MAX_VERTICES, "vertices")
+    return total
+
+
 def mesh_pattern(pattern: Pattern, resolution_cm: float = 1.0) -> GarmentMesh:
-    """Triangulate every panel; raise :class:`MeshingError` for a panel that cannot be."""
+    """Triangulate every panel; raise :class:`MeshingError` for a panel that cannot be, and
+    :class:`MeshBudgetError` (before meshing) when the mesh would exceed the vertex budget."""
+    if not (math.isfinite(resolution_cm) and resolution_cm > 0):
+        raise ValueError(f"the resolution must be a positive length, not {resolution_cm!r}")
     polylines = _edge_polylines(pattern)
     counts = segment_counts(pattern, polylines, resolution_cm)
+    check_mesh_budget(pattern, polylines, counts, resolution_cm)
     partners = _stitch_partners(pattern)
     panels: list[PanelMesh] = []
     # A refinement of a stitched edge changes its partner's count too: mesh until stable.

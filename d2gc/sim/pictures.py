@@ -71,8 +71,9 @@ def _camera(lo: np.ndarray, hi: np.ndarray, back: bool) -> np.ndarray:
 
 
 def render_views(body_v, body_t, cloth_v, cloth_t, cloth_rgb, out_png: dict[str, Path],
-                 legend: tuple[str, float] | None = None) -> None:
-    """Write the front and back views (keys 'front', 'back') to the given PNG paths."""
+                 legend: tuple[str, float] | None = None, inputs=()) -> None:
+    """Write the front and back views (keys 'front', 'back') to the given PNG paths (never over
+    one of ``inputs``)."""
     try:
         import moderngl
         from PIL import Image
@@ -102,9 +103,20 @@ def render_views(body_v, body_t, cloth_v, cloth_t, cloth_rgb, out_png: dict[str,
             img = Image.frombytes("RGBA", (WIDTH, HEIGHT), fbo.read(components=4)).transpose(Image.FLIP_TOP_BOTTOM)
             if legend is not None:
                 _draw_legend(img, *legend)
-            img.convert("RGB").save(path, optimize=False)
+            _save_png(img.convert("RGB"), Path(path), inputs)
     finally:
         ctx.release()
+
+
+def _save_png(img, path: Path, inputs=()) -> None:
+    """The picture through the safe-output layer: atomic, never through a link or onto a device."""
+    import io
+
+    from d2gc.files.writing import write_file
+
+    data = io.BytesIO()
+    img.save(data, format="PNG", optimize=False)
+    write_file(path, data.getvalue(), folder=path.parent, inputs=inputs)
 
 
 def _draw_legend(img, title: str, vmax: float) -> None:

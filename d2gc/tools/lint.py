@@ -48,6 +48,8 @@ from d2gc.inputs.body import Body, default_body
 from d2gc.inputs.design import Design, default_design
 from d2gc.inputs.documents import DOCUMENT_SUFFIXES, check_path
 from d2gc.inputs.params import BY_PATH, Value
+from d2gc.inputs.safe_files import IO_CODES as FILE_IO_CODES
+from d2gc.inputs.safe_files import scan
 from d2gc.inputs.source import Document, load_path
 from d2gc.inputs.mentions import named_parameters, parameter_path
 from d2gc.tools.space import GARMENT_TYPE_PARAMS, RecordingDesign, corner_values, garment_type_label, \
@@ -139,10 +141,12 @@ def lint_paths(paths: Sequence[str | Path], options: LintOptions = LintOptions()
 
 def lint_folder(folder: Path, options: LintOptions = LintOptions()) -> LintResult:
     result = LintResult()
-    programs = sorted(folder.rglob("*.d2g"))
+    programs, refused = scan(folder, (".d2g",))
     config_file = folder / CONFIG_FILE
-    documents = sorted(f for f in folder.rglob("*") if f.suffix.lower() in DOCUMENT_SUFFIXES and f.is_file()
-                       and f != config_file)
+    found, refused_documents = scan(folder, DOCUMENT_SUFFIXES)
+    documents = [f for f in found if f != config_file]
+    result.diagnostics += refused + refused_documents
+    result.io_failure |= any(d.code in FILE_IO_CODES for d in refused + refused_documents)
     result.programs = [str(p) for p in programs]
     known, problems = load_config(config_file)
     result.diagnostics += problems
@@ -442,6 +446,13 @@ def _component_corners(folder: Path, programs: list[Path], result: LintResult) -
                 _one_component(folder, path, decl, result)
 
 
+def string_literal(text: str) -> str:
+    """``text`` as a string of the garment language, with its four escapes (a file name with a
+    quote, a backslash or a line break cannot end the string early and inject code)."""
+    escaped = text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n").replace("\t", "\\t")
+    return f'"{escaped}"'
+
+
 # how diagnostics name the generated entry program that builds one component at one corner
 CORNER_PROGRAM = "<component corner>"
 
@@ -449,7 +460,7 @@ CORNER_PROGRAM = "<component corner>"
 def corner_program(import_path: str, component: str, param: str, value: Value) -> ProgramText:
     """An entry program that builds ``component`` (of the file ``import_path``, relative to the
     library folder) with one parameter at a corner value."""
-    return ProgramText(f'import "{import_path}" as target\n'
+    return ProgramText(f"import {string_literal(import_path)} as target\n"
                        f"component {ENTRY_COMPONENT}() {{\n"
                        f"  let instance = target.{component}({param}: {_literal(value)})\n}}\n", CORNER_PROGRAM)
 

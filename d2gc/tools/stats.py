@@ -12,6 +12,7 @@ Standard deviations are population ones (over the patterns or panels given, ddof
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Iterable, Sequence
@@ -19,6 +20,7 @@ from typing import Iterable, Sequence
 from d2gc.pattern.ir import Pattern
 from d2gc.diagnostics import Diagnostic, Location, make
 from d2gc.inputs.documents import DOCUMENT_SUFFIXES, check_path
+from d2gc.inputs.safe_files import scan
 from d2gc.tools.space import garment_type_label, garment_type_of
 
 ALL = "all"
@@ -84,13 +86,15 @@ class StatsResult:
         }
 
 
-def _files(paths: Iterable[str]) -> tuple[list[Path], list[str]]:
+def _files(paths: Iterable[str], refused: list[Diagnostic]) -> tuple[list[Path], list[str]]:
     files, missing = [], []
     for raw in paths:
         p = Path(raw)
         if p.is_dir():
-            files += sorted(f for f in p.rglob("*") if f.suffix.lower() in DOCUMENT_SUFFIXES and f.is_file())
-        elif p.is_file():
+            found, problems = scan(p, DOCUMENT_SUFFIXES)
+            files += found
+            refused += problems
+        elif os.path.lexists(p):  # a pipe or a device named outright: the reader refuses it
             files.append(p)
         else:
             missing.append(raw)
@@ -105,7 +109,9 @@ def collect(paths: Sequence[str], *, patterns: bool = False, library_dirs: Seque
             program: str | None = None) -> StatsResult:
     """Compile (or read) every input and count; designs that fail are listed, not counted."""
     result = StatsResult()
-    files, missing = _files(paths)
+    refused: list[Diagnostic] = []
+    files, missing = _files(paths, refused)
+    result.failures += [(d.location.file, [d]) for d in refused]
     for raw in missing:
         result.failures.append((raw, [make("file-not-found", f"no such file or folder: {raw}", Location(file=raw))]))
         result.io_failure = True

@@ -34,7 +34,7 @@ def _case(name: str) -> Pattern:
 
 
 @pytest.mark.parametrize("case", CASES)
-@pytest.mark.parametrize("fmt", sorted(EMITTERS))
+@pytest.mark.parametrize("fmt", ("dxf", "json", "svg"))  # the print formats' goldens: tests/print
 def test_golden_files(case, fmt):
     emitted = EMITTERS[fmt].emit(_case(case))
     golden = GOLDEN / case / emitted.file_name
@@ -48,7 +48,8 @@ def test_golden_files(case, fmt):
 def test_file_names_and_registry():
     pattern = two_squares()
     assert {f: EMITTERS[f].emit(pattern).file_name for f in EMITTERS} == {
-        "json": "two_specification.json", "svg": "two_pattern.svg", "dxf": "two_pattern.dxf"}
+        "json": "two_specification.json", "svg": "two_pattern.svg", "dxf": "two_pattern.dxf",
+        "pdf": "two_pattern.pdf", "aama": "two_aama.dxf", "cutlist": "two_cutlist.json"}
     odd = Pattern("../evil name", pattern.panels, pattern.stitches)
     assert EMITTERS["svg"].emit(odd).file_name == "_evil_name_pattern.svg"
 

@@ -59,8 +59,8 @@ def test_never_overwrites_an_input(tmp_path):
 
 
 def test_unknown_format_and_unwritable_folder(tmp_path):
-    result = write_outputs(two_squares(), tmp_path, ["json", "pdf"])
-    assert [d.code for d in result.diagnostics] == ["output-format-unknown"] and result.diagnostics[0].ctx["value"] == "pdf"
+    result = write_outputs(two_squares(), tmp_path, ["json", "png"])
+    assert [d.code for d in result.diagnostics] == ["output-format-unknown"] and result.diagnostics[0].ctx["value"] == "png"
     blocker = tmp_path / "file"
     blocker.write_text("x")
     result = write_outputs(two_squares(), blocker / "sub", ["json"])

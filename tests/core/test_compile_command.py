@@ -67,7 +67,7 @@ def test_missing_design_is_an_io_error(cli, tmp_path):
 
 
 def test_unknown_output_format_is_a_usage_error(cli, tmp_path):
-    assert cli("compile", str(EXAMPLE), "--format", "pdf", "-o", str(tmp_path)).code == 2
+    assert cli("compile", str(EXAMPLE), "--format", "png", "-o", str(tmp_path)).code == 2
 
 
 def test_several_designs_each_get_a_subfolder(cli, tmp_path):

@@ -17,10 +17,11 @@ PACKAGE = Path(__file__).resolve().parents[2] / "d2gc"
 
 # Lowest first. A layer may import every layer before it; "sim" sits beside the pipeline's
 # top and reads patterns only.
-LAYERS = ("diagnostics", "inputs", "lang", "runtime", "pattern", "pipeline", "tools", "cli")
-BESIDE = {"sim": ("diagnostics", "pattern")}
-# The command line drives everything, the drape included.
-EXTRA = {"cli": ("sim",)}
+LAYERS = ("files", "diagnostics", "inputs", "lang", "runtime", "pattern", "pipeline", "tools", "agents", "cli")
+BESIDE = {"sim": ("files", "diagnostics", "pattern")}
+# The command line drives everything, the drape included; the agents' comparison loop pictures
+# drapes (d2gc.sim.pictures) and the physics-based edit reads them.
+EXTRA = {"cli": ("sim",), "agents": ("sim",)}
 
 
 def module_name(path: Path) -> str:
@@ -37,8 +38,8 @@ def layer_of(module: str) -> str | None:
 
 def target_of(module: str, name: str) -> str:
     """``from d2gc import cli`` imports the module d2gc.cli; ``from d2gc import __version__``
-    the root."""
-    return f"d2gc.{name}" if module == "d2gc" and (PACKAGE / name).is_dir() else module
+    and ``import d2gc`` the root."""
+    return f"d2gc.{name}" if module == "d2gc" and name and (PACKAGE / name).is_dir() else module
 
 
 def imports_of(path: Path) -> list[tuple[str, str, int]]:

@@ -64,6 +64,8 @@ def test_the_builtin_entry_program_checks_clean():
 def test_unknown_names_come_with_suggestions():
     result = compile_design(default_design(), default_body(), program=CASES / "unknown_name.d2g")
     by_code = {d.code: d for d in result.diagnostics}
-    assert by_code["unknown-name"].ctx["suggestions"] == ("width",)
-    assert "design.skirt.length" in by_code["unknown-design-parameter"].ctx["suggestions"]
-    assert by_code["unknown-measurement"].ctx["suggestions"][0] == "body.hips"
+    # close names are candidates (ctx.candidates); ctx.suggestions is for {param, value, from} repairs
+    assert by_code["unknown-name"].ctx["candidates"] == ("width",)
+    assert "design.skirt.length" in by_code["unknown-design-parameter"].ctx["candidates"]
+    assert by_code["unknown-measurement"].ctx["candidates"][0] == "body.hips"
+    assert all(d.suggestions == () for d in by_code.values())

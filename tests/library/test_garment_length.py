@@ -57,11 +57,12 @@ def test_every_total_length_case_is_rejected_with_its_numbers():
         assert ctx["length"] == pytest.approx(sum(ctx["parts"].values()), abs=1e-3)
         assert ctx["excess"] == pytest.approx(ctx["length"] - ctx["limit"], abs=1e-3) and ctx["excess"] > 0
         assert set(ctx["parts"]) <= {"upper", "waistband", "lower"} and "lower" in ctx["parts"]
-        assert ctx["parameters"], folder.name
-        assert set(ctx["suggestions"]) <= set(ctx["parameters"])
-        for path, value in ctx["suggestions"].items():
-            assert value < ctx["parameters"][path]
-            assert path in errors[0].hint
+        assert ctx["params"] and list(ctx["params"]) == list(ctx["values"]), folder.name
+        for suggestion in ctx["suggestions"]:
+            assert set(suggestion) == {"param", "value", "from"} and suggestion["param"] in ctx["params"]
+            assert suggestion["from"] == ctx["values"][suggestion["param"]]
+            assert suggestion["value"] < suggestion["from"]
+            assert suggestion["param"] in errors[0].hint
         assert errors[0].location.file.endswith("garment.d2g")
         caught += 1
     print(f"total-length check: {caught}/{len(folders)} corpus cases rejected with garment-too-long")
@@ -72,7 +73,8 @@ def test_suggested_values_make_the_garment_fit():
         design, body = _load(folder)
         ctx = _length_errors(compile_design(design, body, validate=False))[0].to_json()["ctx"]
         assert ctx["suggestions"], f"{folder.name}: no parameter can fix the length on its own"
-        for path, value in ctx["suggestions"].items():
+        for suggestion in ctx["suggestions"]:
+            path, value = suggestion["param"], suggestion["value"]
             fixed = compile_design(design.with_values({path: value}), body, validate=False)
             assert not _length_errors(fixed), (folder.name, path, value)
 
@@ -101,7 +103,9 @@ def test_a_long_default_skirt_is_rejected_and_the_hint_names_the_fix():
     [error] = _length_errors(result)
     assert result.pattern is None
     ctx = error.to_json()["ctx"]
-    assert {"shirt.length", "skirt.length"} <= set(ctx["parameters"])
+    assert {"shirt.length", "skirt.length"} <= set(ctx["params"])
+    # the suggestions in the hint's order, each {param, value, from}
+    assert [(s["param"], s["from"]) for s in ctx["suggestions"]] == [("skirt.length", 0.95), ("shirt.length", 3.0)]
     assert "skirt.length from 0.95 to" in error.hint and "shirt.length from 3.00 to" in error.hint
     assert "cm more than the body allows" in error.message
 
@@ -121,7 +125,8 @@ def test_reject_gives_the_code_message_hint_and_facts(tmp_path):
     [d] = result.diagnostics
     assert result.pattern is None
     assert (d.code, d.message, d.hint) == ("garment-too-long", "too long by 2.35 cm", "shorten it")
-    assert d.to_json()["ctx"] == {"length": 12.5, "parts": {"lower": 3.0}, "names": ["a", "b"]}
+    assert d.to_json()["ctx"] == {"params": [], "suggestions": [], "length": 12.5, "parts": {"lower": 3.0},
+                                  "names": ["a", "b"]}
     assert d.location.line == 2
 
 
@@ -140,6 +145,7 @@ def test_shorter_value_stays_inside_the_range(tmp_path):
                             '    fact("no_rate", shorter_value("skirt.length", 0 cm, 1 cm)),\n'
                             '    fact("now", param_value("flare_skirt.length"))])')
     [d] = result.diagnostics
-    assert d.to_json()["ctx"] == {"fits": 0.0, "too_far": None, "no_rate": None, "now": 0.2}
+    assert d.to_json()["ctx"] == {"params": [], "suggestions": [], "fits": 0.0, "too_far": None, "no_rate": None,
+                                  "now": 0.2}
     [bad] = _run(tmp_path, '  reject("garment-too-long", text(shorter_value("meta.upper", 1 cm, 1 cm)))').diagnostics
     assert bad.code == "eval-error" and "not a numeric design parameter" in bad.message

@@ -1,7 +1,8 @@
 """The broken-input corpus: every file in tests/cases/inputs/ against its golden diagnostics.
 
 Each case ``NAME`` has a golden ``NAME.expected.json``: the exit code, the document kind and
-every diagnostic (code, severity, message, hint, line, column, pointer), in output order.
+every diagnostic (code, severity, message, hint, line, column, pointer, and the repair fields
+ctx.params and ctx.suggestions), in output order.
 Run with ``D2GC_UPDATE_GOLDEN=1`` to rewrite the goldens after a deliberate change, then
 read the diff: a golden is what we want, not whatever the code happens to print.
 
@@ -42,6 +43,7 @@ def observed(result, path: Path) -> dict:
         diagnostics.append({
             "code": d["code"], "severity": d["severity"], "message": d["message"].replace(str(path), "<case>"),
             "hint": d["hint"], "line": loc["line"], "column": loc["column"], "pointer": loc["pointer"],
+            "params": d["ctx"]["params"], "suggestions": d["ctx"]["suggestions"],
         })
     return {"exit_code": result.exit_code, "kind": entry["kind"], "diagnostics": diagnostics}
 

@@ -170,7 +170,7 @@ def test_compile_command_reports_the_repair_and_no_repair_switches_it_off(cli, t
 
     repaired = [d for d in errors(with_repair.out) if d["code"] == "pattern-self-intersection"]
     assert repaired and all("collar.fc_depth" in d["ctx"]["params"] for d in repaired)
-    assert all("params" not in d["ctx"] for d in errors(without.out))
+    assert all(d["ctx"]["params"] == [] == d["ctx"]["suggestions"] for d in errors(without.out))
     assert not (tmp_path / "out" / "deep" / "deep.json").exists()
 
 

@@ -28,6 +28,8 @@ TABLE_MODULES: tuple[str, ...] = (
     "d2gc.diagnostics.codes.garment_codes",
     "d2gc.diagnostics.codes.sim_codes",
     "d2gc.diagnostics.codes.lint_codes",
+    "d2gc.diagnostics.codes.agent_codes",
+    "d2gc.diagnostics.codes.fit_codes",
 )
 
 _CODE_SHAPE = re.compile(r"^[a-z][a-z0-9]*(-[a-z0-9]+)+$")
@@ -87,8 +89,11 @@ def reference_markdown() -> str:
     out = ["# Diagnostic codes", "",
            "Generated from the registry (`python -m d2gc.diagnostics.codes docs/codes.md`); `d2gc explain CODE` prints one.", "",
            "A code has one severity, the one given here, wherever it is emitted (validate, compile, drape, "
-           "lint). Every diagnostic that names design parameters lists them in `ctx.params` (dotted paths); "
-           "when `d2gc compile` reports one that points into a garment program (`library/*.d2g`), its `related` "
+           "lint). Every diagnostic carries the same repair fields in its JSON (`schemas/diagnostics.schema.json`): "
+           "`ctx.params`, the design parameters involved (dotted paths), `ctx.suggestions`, changes that repair the "
+           "design as `{param, value, from}` items, nearest first (both lists, maybe empty), and `pointer`, the JSON "
+           "pointer of what to change in the input; close names for a misspelt one are `ctx.candidates`. When "
+           "`d2gc compile` reports one that points into a garment program (`library/*.d2g`), its `related` "
            "locations are the places of those parameters in the design file (line and column where the file gives the value, the "
            "JSON pointer always).", ""]
     for module_name in TABLE_MODULES:

@@ -6,7 +6,7 @@ CODES = (
     code("unknown-key", "error", "Unknown parameter or group",
          """The key is not one of the 122 GarmentCode design parameters or their groups (or,
          in a body, not one of the 26 measurements). A misspelt key would otherwise be
-         ignored and the parameter would silently keep its default. ctx.suggestions lists the
+         ignored and the parameter would silently keep its default. ctx.candidates lists the
          closest known names.""",
          "Check the spelling; `d2gc schema design` (or `d2gc schema body`) lists every name."),
     code("wrong-type", "error", "Value of the wrong type",

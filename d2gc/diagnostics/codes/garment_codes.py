@@ -10,11 +10,11 @@ CODES = (
          GarmentCode's length() measures it) is more than 1 cm longer than the body below the
          head (body.height - body.head_l). No pattern is written. ctx.length is the total,
          ctx.limit the allowed length, ctx.excess the difference, ctx.parts the length of
-         each part, ctx.params the design parameters that set those lengths (the field every
-         diagnostic that names design parameters has) and ctx.parameters their values, and
-         ctx.suggestions, for each of them, the largest value (rounded down to
-         two decimals, inside the parameter's range) that would make the garment fit on its
-         own. A part's length is GarmentCode's, quirks included: an AsymmSkirtCircle counts
+         each part, ctx.params the design parameters that set those lengths and ctx.values
+         their values, and ctx.suggestions, as every diagnostic gives them ({param, value,
+         from}, in the hint's order), for each parameter that can do it alone the largest value
+         (rounded down to two decimals, inside the parameter's range) that would make the
+         garment fit. A part's length is GarmentCode's, quirks included: an AsymmSkirtCircle counts
          only its side seam, a loose Shirt its back panel's height, a FittedShirt ends at
          the waist.""",
          "Shorten the upper garment, the waistband or the lower garment (the parameters the message names)."),

@@ -11,6 +11,13 @@ CODES = (
          """The operating system refused to read the file (permissions, a folder where a file
          was expected, a device).""",
          "Check that the path names a regular, readable file."),
+    code("file-link-refused", "error", "A link in a scanned folder leads outside it",
+         """A folder given on the command line (to check, lint, validate or compile) holds a
+         symbolic link that resolves outside that folder (ctx.target). d2gc does not follow it: a
+         design library from a pull request could otherwise make d2gc show the lines of any file
+         the run can read (/proc/self/environ, a credentials file) in its diagnostics. Links that
+         stay inside the folder are read; a file named on the command line may be a link.""",
+         "Copy the file into the folder, or name it on the command line."),
     code("file-too-large", "error", "The file is larger than d2gc reads",
          """Design, body and program files are small (a full GarmentCode design is about
          20 kB). Larger inputs are refused before parsing so that a runaway generator or a

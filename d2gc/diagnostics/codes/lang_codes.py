@@ -14,15 +14,26 @@ CODES = (
          """Garment programs are small; a file over ctx.max characters is refused before
          parsing so that a runaway generator cannot exhaust memory.""",
          "Split the program into several library files."),
+    code("program-too-deep", "error", "The program nests too deeply",
+         """An expression or block nests deeper than the parser allows (ctx.max levels: each term
+         of a sum, each `if` inside another, each block inside a block is a level; a call inside
+         a call's arguments is two). Library programs nest under 40 levels; the limit keeps a
+         generated program from exhausting the stack of the parser, checker or evaluator.""",
+         "Name intermediate values with `let`, or use `sum(...)` over a list instead of a long `+` chain."),
     code("import-outside-library", "error", "Import leaves the library",
          """An import may name only files inside the library roots (the built-in library and
          the folders given with --library). Absolute paths, `..` components and links that
          lead outside are refused, so that a program cannot read arbitrary files.""",
          "Import a library file by its path relative to a library root, e.g. \"bands.d2g\"."),
     code("import-not-found", "error", "Imported file not found",
-         """No library root holds the imported path. ctx.suggestions lists library files
+         """No library root holds the imported path. ctx.candidates lists library files
          with similar names.""",
          "Check the path against the library's files."),
+    code("import-path-invalid", "error", "The import path is not a file name",
+         """The imported path holds a control character (a NUL byte, a newline) or is longer than a
+         file system allows (a component over ctx.max bytes, or the whole path over 1024 bytes).
+         No file can have such a name, so d2gc refuses it before asking the file system.""",
+         "Import a library file by its real name, e.g. \"bands.d2g\"."),
     code("import-cycle", "error", "Files import each other in a cycle",
          """A file imports itself, directly or through other files. Imports must form a
          tree so that every name has one definition.""",
@@ -34,7 +45,7 @@ CODES = (
     # --- names and types ---------------------------------------------------------------
     code("unknown-name", "error", "Unknown name",
          """The name is not a parameter, a `let`, a constant, a function, a panel or component
-         builder, an import alias or a built-in. ctx.suggestions lists close names.""",
+         builder, an import alias or a built-in. ctx.candidates lists close names.""",
          "Check the spelling, or define the name before using it."),
     code("unknown-design-parameter", "error", "Unknown design parameter",
          """`design.a.b` must name one of the 122 design parameters (or one of its groups).

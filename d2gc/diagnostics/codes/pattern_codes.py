@@ -173,6 +173,17 @@ _WRITE = (
          """The requested output format (ctx.value) is not one d2gc can write; ctx.allowed lists
          them.""",
          "Use one of the formats the message lists."),
+    code("output-path-refused", "error", "An output path is not safe to write",
+         """The output would land outside the output folder (a `..` in a name, a link to a folder
+         elsewhere), go through a linked folder, or replace something that is not a regular file
+         (a folder, a device such as /dev/null, a pipe, a link). d2gc writes regular files inside
+         the folder it was given, and nothing else (docs/security.md).""",
+         "Give an output folder or file of your own; leave -o out to print to standard output."),
+    code("output-format-unavailable", "error", "An output format needs a library that is not installed",
+         """The requested output format (ctx.value) is drawn with a library of one of d2gc's
+         optional extras (ctx.extra), which this installation lacks (ctx.missing); nothing was
+         written.""",
+         "Install the extra the message names (pip install \"d2gc[print]\" for pdf), or leave the format out."),
     code("output-write-failed", "error", "An output file could not be written",
          """The operating system refused to create or replace the file (ctx.path): permissions,
          a full disk, or a file where a folder was expected. Nothing was left half-written.""",

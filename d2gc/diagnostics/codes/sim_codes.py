@@ -8,6 +8,13 @@ CODES = (
          its boundary segments could not be recovered even after refining the edges around it.
          ctx.panel names the panel, ctx.reason says which.""",
          "Check the panel's outline in the SVG output (`d2gc compile ... --svg`); fix the crossing edges."),
+    code("drape-mesh-too-large", "error", "The drape's mesh would be too large",
+         """At the resolution asked for, the pattern's mesh would have more vertices than the drape
+         simulates (ctx.max; ctx.estimate is the count it would have), or one panel's outline
+         more boundary vertices than it meshes. The estimate is made before meshing, from the
+         panels' areas and outline lengths, so a huge panel or a tiny --resolution is refused in
+         milliseconds instead of exhausting memory.""",
+         "Drape at a coarser --resolution (1 cm is the default; 2 to 4 cm for a quick look)."),
     code("drape-body-unreadable", "error", "The body mesh cannot be used",
          """The body file is not an OBJ or ASCII PLY, has no usable triangles, or its height is not
          a human height in metres with Y up (the drape expects GarmentCode's body convention).""",

@@ -14,14 +14,14 @@ input files.
 
 from __future__ import annotations
 
-import contextlib
 import os
 import re
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Iterable
+from typing import Any, Callable, Iterable, Mapping
 
+from d2gc.files.reading import FileRefused
+from d2gc.files.writing import Protected, protected, safe_name, write_file
 from d2gc.pattern import gcjson
 from d2gc.pattern.ir import Pattern
 from d2gc.pattern.precision import emitted_pattern
@@ -43,6 +43,14 @@ class Emitter:
     suffix: str
     render: Callable[..., bytes]
     description: str
+    requires: tuple[str, ...] = ()  # modules it needs beyond the core install (an extra's)
+    extra: str | None = None        # the extra that installs them
+
+    def missing(self) -> list[str]:
+        """The required modules that cannot be imported here."""
+        import importlib.util
+
+        return [m for m in self.requires if importlib.util.find_spec(m) is None]
 
     def emit(self, pattern: Pattern, **options: Any) -> Emitted:
         data = self.render(emitted_pattern(pattern), **options)
@@ -50,9 +58,31 @@ class Emitter:
 
 
 # The SVG and DXF writers (and ezdxf) are imported only when a pattern is drawn in them.
-def _render_svg(pattern: Pattern, **options: Any) -> bytes:
+def _render_svg(pattern: Pattern, *, markings: bool = False, **options: Any) -> bytes:
+    if markings:  # the drawing ready to cut: seam allowances, notches, grainlines, labels, legend
+        from d2gc.pattern.emit.printing import render_marked_svg_file
+        return render_marked_svg_file(pattern, **options)
     from d2gc.pattern.emit.svg import render_svg
-    return render_svg(pattern, **options)
+    return render_svg(pattern, **{k: v for k, v in options.items() if k not in PRINT_OPTIONS})
+
+
+#: the options of the print emitters (d2gc.pattern.emit.printing) that a plain drawing ignores
+PRINT_OPTIONS = ("seam_allowance", "hem_allowance", "paper")
+
+
+def _render_pdf(pattern: Pattern, **options: Any) -> bytes:
+    from d2gc.pattern.emit.printing import render_pdf_file
+    return render_pdf_file(pattern, **options)
+
+
+def _render_aama(pattern: Pattern, **options: Any) -> bytes:
+    from d2gc.pattern.emit.printing import render_aama_file
+    return render_aama_file(pattern, **{k: v for k, v in options.items() if k != "paper"})
+
+
+def _render_cutlist(pattern: Pattern, **options: Any) -> bytes:
+    from d2gc.pattern.emit.printing import render_cutlist_file
+    return render_cutlist_file(pattern, **{k: v for k, v in options.items() if k != "paper"})
 
 
 def _render_dxf(pattern: Pattern, **options: Any) -> bytes:
@@ -71,13 +101,19 @@ EMITTERS: dict[str, Emitter] = {
     "json": Emitter("json", SPECIFICATION_SUFFIX + ".json", _render_json, "GarmentCode specification JSON"),
     "svg": Emitter("svg", "_pattern.svg", _render_svg, "flat drawing at 1:1 scale (cm), with stitch marks"),
     "dxf": Emitter("dxf", "_pattern.dxf", _render_dxf, "DXF R2010 in cm: one layer and block per panel"),
+    "pdf": Emitter("pdf", "_pattern.pdf", _render_pdf, "tiled printable PDF ready to cut (A4, Letter, A0, roll)",
+                   requires=("reportlab",), extra="print"),
+    "aama": Emitter("aama", "_aama.dxf", _render_aama, "DXF-AAMA / ASTM D6673 pieces (mm) for pattern CAD"),
+    "cutlist": Emitter("cutlist", "_cutlist.json", _render_cutlist, "cut list and seam matching record (JSON)"),
 }
+#: formats drawn from the cut plan: they take the print options and mark an invalid pattern
+PRINT_FORMATS = ("pdf", "aama", "cutlist")
 
 
 def safe_file_stem(name: str) -> str:
     """A pattern name made safe as a file name (no folders, no hidden or empty names)."""
     stem = re.sub(r"[^A-Za-z0-9._-]", "_", name).lstrip(".")
-    return stem or "pattern"
+    return safe_name(stem)
 
 
 @dataclass(frozen=True)
@@ -94,7 +130,8 @@ class WriteResult:
 
 def write_outputs(pattern: Pattern, out_dir: str | os.PathLike, formats: Iterable[str], *,
                   allow_invalid: bool = False, inputs: Iterable[str | os.PathLike] = (),
-                  records: Iterable[Emitted] = ()) -> WriteResult:
+                  records: Iterable[Emitted] = (), within: str | os.PathLike | None = None,
+                  options: Mapping[str, Mapping[str, Any]] | None = None) -> WriteResult:
     """Validate, render and atomically write ``formats`` of ``pattern`` into ``out_dir``.
 
     An invalid pattern is refused (nothing written) unless ``allow_invalid``; then it is written
@@ -102,26 +139,51 @@ def write_outputs(pattern: Pattern, out_dir: str | os.PathLike, formats: Iterabl
     ``records`` are files written beside the pattern's, under the same checks (what the
     pattern was made from).
     ``inputs`` (plus every file named in the pattern's provenance) are never overwritten.
+    Every file stays inside ``within`` (default ``out_dir``; the compile passes its -o folder),
+    through :mod:`d2gc.files.writing`: no file through a linked folder, onto a device or link.
+    ``options`` are each format's render options (the print options: docs/print.md); an invalid
+    pattern's drawings and print files are marked invalid too. A format whose extra is not
+    installed is refused before anything is written.
     """
     formats = list(dict.fromkeys(formats))
     unknown = [f for f in formats if f not in EMITTERS]
     if unknown:
         return WriteResult(diagnostics=[make("output-format-unknown", f"unknown output format {f!r}",
                                              value=f, allowed=sorted(EMITTERS)) for f in unknown])
+    unavailable = _unavailable(formats)
+    if unavailable:
+        return WriteResult(diagnostics=unavailable)
     diagnostics = validate_pattern(emitted_pattern(pattern))  # what is written, as written
     invalid = has_errors(diagnostics)
     if invalid and not allow_invalid:
         return WriteResult(diagnostics=diagnostics + [make(
             "output-invalid-pattern", f"pattern {pattern.name!r} has errors; nothing was written",
             errors=sorted({d.code for d in diagnostics if d.is_error}))])
-    options = {"json": {"marker": _invalid_marker(diagnostics)}} if invalid else {}
+    options = {f: dict(given) for f, given in (options or {}).items()}
+    if invalid:
+        marker = _invalid_marker(diagnostics)
+        options.setdefault("json", {})["marker"] = marker
+        for f in ("svg", *PRINT_FORMATS):
+            options.setdefault(f, {})["invalid"] = tuple(marker["errors"])
     files = [EMITTERS[f].emit(pattern, **options.get(f, {})) for f in formats] + list(records)
     targets = [Path(out_dir) / f.file_name for f in files]
-    clashes = _input_clashes(targets, list(inputs) + _provenance_files(pattern))
+    kept = protected(inputs).plus(_provenance_files(pattern))
+    clashes = _input_clashes(targets, kept)
     if clashes:
         return WriteResult(diagnostics=diagnostics + clashes)
-    written, problems = _write_all(Path(out_dir), zip(targets, files))
+    written, problems = _write_all(Path(out_dir), zip(targets, files), Path(within or out_dir), kept)
     return WriteResult(written=tuple(written), diagnostics=diagnostics + problems)
+
+
+def _unavailable(formats: list[str]) -> list[Diagnostic]:
+    out = []
+    for f in formats:
+        missing = EMITTERS[f].missing()
+        if missing:
+            out.append(make("output-format-unavailable", f"the {f} output needs {', '.join(missing)}, which is not "
+                            f"installed (pip install \"d2gc[{EMITTERS[f].extra}]\")", value=f, missing=missing,
+                            extra=EMITTERS[f].extra))
+    return out
 
 
 def _invalid_marker(diagnostics: list[Diagnostic]) -> dict:
@@ -133,60 +195,19 @@ def _provenance_files(pattern: Pattern) -> list[str]:
     return sorted({n.provenance.file for n in nodes if n.provenance is not None and n.provenance.file})
 
 
-def _same_file(a: Path, b: Path) -> bool:
-    try:
-        if a.exists() and b.exists():
-            return os.path.samefile(a, b)
-        return a.resolve() == b.resolve()
-    except OSError:
-        return False
-
-
-def _input_clashes(targets: list[Path], inputs: list[str | os.PathLike]) -> list[Diagnostic]:
+def _input_clashes(targets: list[Path], inputs: Protected) -> list[Diagnostic]:
     return [make("output-overwrites-input", f"refusing to overwrite input file {target}",
                  Location(file=str(target)), path=str(target))
-            for target in targets if any(_same_file(target, Path(i)) for i in inputs)]
+            for target in targets if inputs.match(target) is not None]
 
 
-def _write_all(out_dir: Path, items) -> tuple[list[Path], list[Diagnostic]]:
-    try:
-        out_dir.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        return [], [_write_failed(out_dir, exc)]
+def _write_all(out_dir: Path, items, within: Path, inputs: list) -> tuple[list[Path], list[Diagnostic]]:
+    """Write each file through the safe-output layer, confined to ``within`` (the -o folder)."""
     written, problems = [], []
     for target, emitted in items:
         try:
-            write_atomic(target, emitted.data)
-            written.append(target)
-        except OSError as exc:
-            problems.append(_write_failed(target, exc))
+            written.append(write_file(target, emitted.data, folder=within, inputs=inputs))
+        except FileRefused as refusal:
+            problems.append(make(refusal.code, refusal.message, Location(file=refusal.path), path=refusal.path))
     return written, problems
-
-
-def _write_failed(path: Path, exc: OSError) -> Diagnostic:
-    return make("output-write-failed", f"cannot write {path}: {exc.strerror or exc}",
-                Location(file=str(path)), path=str(path))
-
-
-def write_atomic(target: Path, data: bytes) -> None:
-    """Write ``data`` to ``target`` so that readers see the old file or the new one, never
-    a part: a temporary file in the same folder, flushed to disk, then renamed over it."""
-    fd, temp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    try:
-        os.fchmod(fd, 0o666 & ~_umask())  # mkstemp makes 0600 files; outputs get the usual mode
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(temp, target)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(temp)
-        raise
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
 

@@ -46,13 +46,21 @@ def _xml_id(name: str) -> str:
     return "panel-" + re.sub(r"[^A-Za-z0-9_.-]", "_", name)
 
 
-def render_svg(pattern: Pattern, *, edge_labels: bool = False, stitch_marks: bool = True) -> bytes:
+def render_svg(pattern: Pattern, *, edge_labels: bool = False, stitch_marks: bool = True,
+               invalid: tuple[str, ...] = ()) -> bytes:
+    """The plain drawing; ``invalid`` (the error codes of a pattern written with allow-invalid)
+    adds a red mark saying it is not for cutting. The drawing ready to cut, with seam allowances
+    and markings, is :func:`d2gc.pattern.emit.svg_marks.render_marked_svg`."""
     sheet = layout(pattern)
     drawing = svgwrite.Drawing(size=(f"{num(sheet.width)}cm", f"{num(sheet.height)}cm"),
                                viewBox=f"0 0 {num(sheet.width)} {num(sheet.height)}", profile="full", debug=False)
     marks = stitch_numbers(pattern) if stitch_marks else {}
     for placement in sheet.placements:
         drawing.add(_panel_group(drawing, placement, edge_labels, marks))
+    if invalid:
+        from d2gc.pattern.emit.svg_marks import invalid_mark
+
+        drawing.add(invalid_mark(drawing, invalid, sheet.width, sheet.height))
     buffer = io.StringIO()
     drawing.write(buffer, pretty=True, indent=1)
     return buffer.getvalue().encode("utf-8")

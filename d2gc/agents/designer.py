@@ -1,0 +1,77 @@
+"""From a brief to a checked design file: the question flow, then the repair loop.
+
+:func:`design_from_brief` asks the model (:mod:`d2gc.agents.flow`), compiles and repairs the
+design (:mod:`d2gc.agents.repair_loop`) and returns the design document, the compile's result
+and the transcript of every exchange. :func:`design_yaml` gives the file's bytes: the same
+brief, seed and replies give the same bytes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import yaml
+
+from d2gc.agents.backends.base import Backend
+from d2gc.agents.flow import Brief, FlowResult, Session, continue_flow, run_flow
+from d2gc.agents.repair_loop import MAX_MODEL_ROUNDS, RepairOutcome, design_document, repair
+from d2gc.agents.transcript import Transcript
+from d2gc.agents.vocabulary import active_parameters, vocabulary
+from d2gc.diagnostics import Diagnostic
+
+
+@dataclass(frozen=True)
+class DesignRun:
+    """A finished session: the design document, the flow's answers, the repair's outcome
+    (its ``result`` is the last :class:`d2gc.Result`), the agent's own diagnostics (answers
+    re-asked or defaulted) and the transcript."""
+
+    document: dict
+    flow: FlowResult
+    repair: RepairOutcome
+    diagnostics: tuple[Diagnostic, ...]
+    transcript: Transcript
+
+    @property
+    def result(self) -> Any:
+        return self.repair.result
+
+    @property
+    def ok(self) -> bool:
+        return self.repair.ok
+
+
+def design_from_brief(backend: Backend, brief: Brief, *, body=None, seed: int | None = None,
+                      repair_rounds: int = MAX_MODEL_ROUNDS, transcript: Transcript | None = None) -> DesignRun:
+    """Ask, compile, repair; when the repair chose another garment (a design that was empty,
+    say), ask about the parts it opened and repair once more, within the same ``repair_rounds``.
+    ``body`` (a :class:`d2gc.inputs.body.Body`, default the mean body) converts labels in cm and
+    is the body the design is compiled on. A backend that cannot answer raises
+    :class:`d2gc.agents.backends.base.BackendError` (the transcript keeps what was exchanged
+    until then)."""
+    session = Session(backend, transcript or Transcript(), seed)
+    vocab = vocabulary(body)
+    flow = run_flow(session, brief, vocab)
+    outcome = repair(session, brief, flow.values, vocab, body, max_model_rounds=repair_rounds)
+    if _opened(flow, outcome.values):  # the repair chose another garment: ask about its parts, once
+        flow = continue_flow(session, brief, vocab, flow, outcome.values)
+        earlier = outcome
+        outcome = repair(session, brief, flow.values, vocab, body, max_model_rounds=repair_rounds,
+                         rounds_done=earlier.model_rounds)
+        outcome.applied[:0] = earlier.applied
+    document = design_document(outcome.values)
+    return DesignRun(document, flow, outcome, tuple(session.diagnostics), session.transcript)
+
+
+def _opened(flow: FlowResult, values) -> bool:
+    """Whether ``values`` read parameters that no stage of ``flow`` asked about."""
+    asked = {p for stage in flow.stages for p in stage}
+    return any(p not in asked for p in active_parameters(values))
+
+
+def design_yaml(document: dict, header: str = "") -> bytes:
+    """The design file: ``header`` as comment lines, then the document as YAML."""
+    comments = "".join(f"# {line}".rstrip() + "\n" for line in header.splitlines())
+    return (comments + yaml.safe_dump(document, sort_keys=False, allow_unicode=True,
+                                      default_flow_style=False)).encode("utf-8")

@@ -1,0 +1,238 @@
+"""``d2gc design`` and ``d2gc edit``: a description (words, pictures) or an edit becomes a design file.
+
+``d2gc design PROMPT -o design.yaml`` asks a model the vocabulary's questions
+(:mod:`d2gc.agents.flow`), compiles the design and repairs it (:mod:`d2gc.agents.repair_loop`),
+writes the design file, the pattern (``<stem>_specification.json`` and ``<stem>_pattern.svg``
+beside it, when it builds) and the transcript of every model exchange
+(``<stem>.transcript.jsonl``), and prints the diagnostics. ``d2gc edit DESIGN INSTRUCTION -o
+new.yaml`` changes only the parameters the instruction names and prints the parameter diff.
+
+The default backend is ``projector`` when it is registered and loads here, else ``local``;
+the line ``backend: NAME`` says which ran. The agents' modules are imported only when one of
+these commands runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from d2gc.cli.app import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, Streams, UsageError, write_atomic
+
+DEFAULT_BACKENDS = ("projector", "local")  # the first of these that loads is the default
+IMAGE_TYPES = {".png": "image/png", ".jpg": "image/jpeg", ".jpeg": "image/jpeg", ".webp": "image/webp"}
+MAX_IMAGE_BYTES = 20 * 1024 * 1024
+TRANSCRIPT_SUFFIX = ".transcript.jsonl"
+
+
+def _backend_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--image", action="append", default=[], metavar="FILE",
+                   help="a picture of the garment (PNG, JPEG, WebP); may be repeated")
+    p.add_argument("--backend", help="the model: local, openai, scripted, projector, lookup "
+                   "(default: projector if it loads here, else local)")
+    p.add_argument("--model", help="the model name (openai backend; default from D2GC_MODEL / OPENAI_MODEL)")
+    p.add_argument("--base-url", help="the server (openai backend; default from D2GC_BASE_URL / OPENAI_BASE_URL)")
+    p.add_argument("--script", metavar="FILE", help="the reply script of the scripted backend (JSON or YAML)")
+    p.add_argument("--seed", type=int, help="seed for the model's sampling (the same seed gives the same design)")
+    p.add_argument("--body", help="body file the design is made for (default: the mean body)")
+    p.add_argument("--format", choices=("text", "json"), default="text", help="diagnostics as text (default) or JSON")
+
+
+def configure_design(p: argparse.ArgumentParser) -> None:
+    p.add_argument("prompt", metavar="PROMPT", help="the garment in words")
+    _backend_options(p)
+    p.add_argument("--refine", type=int, default=0, metavar="N",
+                   help="rounds of the comparison loop after the design builds (default 0)")
+    p.add_argument("-o", "--output", required=True, metavar="FILE", help="the design file to write (YAML)")
+
+
+def configure_edit(p: argparse.ArgumentParser) -> None:
+    p.add_argument("design", metavar="DESIGN", help="the design file to edit")
+    p.add_argument("instruction", metavar="INSTRUCTION", help='what to change, e.g. "make the sleeves longer"')
+    _backend_options(p)
+    p.add_argument("-o", "--output", required=True, metavar="FILE", help="the edited design file to write")
+
+
+# --- shared ----------------------------------------------------------------------------------------
+
+def _images(paths: list[str]):
+    from d2gc.agents.backends.base import Image
+
+    images = []
+    for name in paths:
+        path = Path(name)
+        media_type = IMAGE_TYPES.get(path.suffix.lower())
+        if media_type is None:
+            raise UsageError(f"--image {name}: not a PNG, JPEG or WebP file")
+        try:
+            if path.stat().st_size > MAX_IMAGE_BYTES:
+                raise UsageError(f"--image {name}: larger than {MAX_IMAGE_BYTES // (1024 * 1024)} MiB")
+            images.append(Image(path.read_bytes(), media_type))
+        except OSError as exc:
+            raise UsageError(f"--image {name}: cannot read it ({exc.strerror or exc})") from None
+    return tuple(images)
+
+
+def _options(args: argparse.Namespace) -> dict:
+    given = {"model": args.model, "base_url": args.base_url, "script": args.script}
+    return {key: value for key, value in given.items() if value is not None}
+
+
+def _backend(args: argparse.Namespace, streams: Streams, *, default: tuple[str, ...] = DEFAULT_BACKENDS):
+    """The backend asked for, or the first default that loads; the line ``backend: NAME``."""
+    from d2gc.agents.backends import BACKENDS, get_backend
+    from d2gc.agents.backends.base import BackendError
+
+    if args.backend:
+        backend = get_backend(args.backend, _options(args))
+        streams.stderr.write(f"backend: {args.backend}\n")
+        return backend
+    skipped = []
+    for name in default:
+        if name not in BACKENDS:
+            skipped.append(f"{name} (not registered)")
+            continue
+        try:
+            backend = get_backend(name, _options(args))
+        except BackendError as error:
+            skipped.append(f"{name} ({error.message})")
+            continue
+        streams.stderr.write(f"backend: {name} (default" + (f"; skipped {', '.join(skipped)}" if skipped else "")
+                             + ")\n")
+        return backend
+    raise BackendError("agent-backend-unavailable", "no default backend loads here: " + "; ".join(skipped),
+                       "install d2gc[agents] (local model) or name a backend with --backend")
+
+
+def _body(path: str | None):
+    if path is None:
+        return None
+    from d2gc.cli.commands import load_body_option
+    from d2gc.diagnostics import has_errors
+
+    body, problems = load_body_option(path)
+    if body is None or has_errors(problems):
+        raise UsageError(f"--body {path}: " + "; ".join(d.message for d in problems if d.is_error))
+    return body
+
+
+def _print(streams: Streams, diagnostics, fmt: str) -> None:
+    from d2gc.diagnostics.render import format_summary, format_text, json_report, summary_counts
+
+    if fmt == "json":
+        streams.stdout.write(json_report([{"path": None, "kind": "design", "diagnostics": list(diagnostics)}]))
+        return
+    for d in diagnostics:
+        streams.stdout.write(format_text(d, None) + "\n")
+    streams.stdout.write(format_summary(summary_counts(list(diagnostics)), 1) + "\n")
+
+
+def _backend_failure(streams: Streams, error) -> int:
+    streams.stderr.write(f"error [{error.code}]: {error.message}\n" + (f"  hint: {error.hint}\n" if error.hint else ""))
+    return EXIT_USAGE
+
+
+# --- design -----------------------------------------------------------------------------------------
+
+def run_design(args: argparse.Namespace, streams: Streams) -> int:
+    from d2gc.agents.backends.base import BackendError
+    from d2gc.agents.designer import design_from_brief, design_yaml
+    from d2gc.agents.flow import Brief
+    from d2gc.agents.transcript import Transcript
+
+    if args.refine < 0:
+        raise UsageError("--refine takes 0 or more rounds")
+    output = Path(args.output)
+    images, body = _images(args.image), _body(args.body)
+    transcript = Transcript()
+    brief = Brief(args.prompt, images)
+    try:
+        backend = _backend(args, streams)
+        run = design_from_brief(backend, brief, body=body, seed=args.seed, transcript=transcript)
+        document, result, notes = _refined(args, backend, run, brief, body)
+    except BackendError as error:
+        _write_transcript(output, transcript, _inputs(args))
+        return _backend_failure(streams, error)
+    header = f"d2gc design (backend {getattr(backend, 'name', args.backend)}, seed {args.seed}): {args.prompt}"
+    write_atomic(output, design_yaml(document, " ".join(header.split())), protect=_inputs(args))
+    written = _write_transcript(output, run.transcript, _inputs(args))
+    _print(streams, [*run.diagnostics, *notes, *result.diagnostics], args.format)
+    streams.stderr.write(f"design: {output}\ntranscript: {written}\n")
+    if not result.ok:
+        streams.stderr.write("pattern: not written (the design has errors)\n")
+        return EXIT_ERRORS
+    for path in _write_pattern(output, result.pattern, _inputs(args)):
+        streams.stderr.write(f"pattern: {path}\n")
+    return EXIT_OK
+
+
+def _refined(args, backend, run, brief, body):
+    """(document, compile result, the loop's diagnostics) after ``--refine N`` rounds of the
+    comparison loop (:func:`d2gc.agents.refine.refine`) on a design that builds; the session's
+    own otherwise. The loop's exchanges join the session's transcript."""
+    if not args.refine or not run.ok:
+        return run.document, run.result, ()
+    from d2gc.agents.refine import refine
+    from d2gc.agents.repair_loop import design_document
+    from d2gc.inputs.design import Design
+
+    refined = refine(Design(run.repair.values), backend, rounds=args.refine, body=body, seed=args.seed,
+                     transcript=run.transcript, brief=brief)
+    return design_document(refined.design.values), refined.compiled, tuple(refined.diagnostics)
+
+
+def _inputs(args: argparse.Namespace) -> list[Path]:
+    """The files a run reads, which none of its outputs may replace."""
+    named = [*args.image, *([args.body] if args.body else []), *([args.script] if args.script else [])]
+    return [Path(name) for name in named]
+
+
+def _write_transcript(output: Path, transcript, protect: list[Path]) -> Path:
+    path = output.with_name(output.stem + TRANSCRIPT_SUFFIX)
+    write_atomic(path, transcript.to_jsonl(), protect=[output, *protect])
+    return path
+
+
+def _write_pattern(output: Path, pattern, protect: list[Path]) -> list[Path]:
+    written = []
+    for suffix, data in (("_specification.json", pattern.to_json()), ("_pattern.svg", pattern.to_svg())):
+        path = output.with_name(output.stem + suffix)
+        write_atomic(path, data, protect=[output, *protect])
+        written.append(path)
+    return written
+
+
+# --- edit -------------------------------------------------------------------------------------------
+
+def run_edit(args: argparse.Namespace, streams: Streams) -> int:
+    import d2gc
+    from d2gc.agents.backends.base import BackendError
+    from d2gc.agents.designer import design_yaml
+    from d2gc.agents.edit import edit_design
+    from d2gc.agents.repair_loop import design_document
+
+    from d2gc.inputs.safe_files import IO_CODES
+
+    source = Path(args.design)
+    design, problems = d2gc.read_design(source)
+    if design is None or any(d.is_error for d in problems):
+        _print(streams, problems, args.format)
+        return EXIT_USAGE if any(d.code in IO_CODES for d in problems) else EXIT_ERRORS
+    images, body = _images(args.image), _body(args.body)
+    try:
+        backend = _backend(args, streams, default=()) if args.backend else None
+        result = edit_design(design, args.instruction, images=images, backend=backend, body=body, seed=args.seed)
+    except BackendError as error:
+        return _backend_failure(streams, error)
+    output = Path(args.output)
+    document = design_document(result.after.values, keep=sorted(design.given | {c.path for c in result.changes}))
+    write_atomic(output, design_yaml(document, " ".join(f"d2gc edit {source.name}: {args.instruction}".split())),
+                 protect=[source, *_inputs(args)])
+    if backend is not None:
+        _write_transcript(output, result.transcript, [source, *_inputs(args)])
+    streams.stdout.write((result.diff() or "no parameter changed") + "\n")
+    for note in result.notes:
+        streams.stderr.write(f"note: {note}\n")
+    compiled = d2gc.compile(output, body=body)
+    _print(streams, [*result.diagnostics, *compiled.diagnostics], args.format)
+    return EXIT_OK if compiled.ok else EXIT_ERRORS

@@ -1,0 +1,186 @@
+"""``d2gc design`` and ``d2gc edit`` end to end, with the scripted and lookup backends."""
+
+from __future__ import annotations
+
+import io
+import json
+from argparse import Namespace
+
+import pytest
+import yaml
+
+import d2gc
+from d2gc.cli.app import Streams
+from d2gc.cli.design_command import _backend
+
+STAGE1 = {"meta.upper": "none", "meta.wb": "straight", "meta.bottom": "pencil-skirt", "left.enable_asym": "symmetric",
+          "shirt.strapless": "unsure", "sleeve.sleeveless": "unsure", "collar.component.style": "none",
+          "sleeve.cuff.type": "none", "pants.cuff.type": "none"}
+SCRIPT = [
+    {"schema_name": "stage1", "reply": {"value": STAGE1}},
+    {"schema_name": "stage2", "reply": {"value": {"pencil-skirt.length": "knee", "waistband.width": "wide"}}},
+    {"contains": "These answers were missing", "reply": {"value": {}}},
+]
+PROMPT = "a knee-length pencil skirt with a fitted waistband"
+
+
+@pytest.fixture
+def script(tmp_path):
+    path = tmp_path / "script.yaml"
+    path.write_text(yaml.safe_dump(SCRIPT), encoding="utf-8")
+    return path
+
+
+def design(cli, script, out, *extra):
+    return cli("design", PROMPT, "--backend", "scripted", "--script", str(script), "--seed", "5", "-o", str(out), *extra)
+
+
+def test_design_writes_the_design_the_pattern_and_the_transcript(cli, script, tmp_path):
+    out = tmp_path / "out" / "skirt.yaml"
+    result = design(cli, script, out)
+    assert result.code == 0, result.err
+    assert "backend: scripted" in result.err and f"pattern: {tmp_path / 'out' / 'skirt_pattern.svg'}" in result.err
+    assert "agent-answer-defaulted" in result.out  # the defaults are reported
+    written = yaml.safe_load(out.read_text(encoding="utf-8"))
+    assert written["design"]["meta"] == {"upper": None, "wb": "StraightWB", "bottom": "PencilSkirt"}
+    assert written["design"]["pencil-skirt"]["length"] == 0.45
+    assert out.read_text(encoding="utf-8").startswith("# d2gc design (backend scripted, seed 5): " + PROMPT)
+    assert d2gc.compile(str(out)).ok
+    spec = json.loads((tmp_path / "out" / "skirt_specification.json").read_text(encoding="utf-8"))
+    assert spec["pattern"]["panels"]
+    records = [json.loads(line) for line in (tmp_path / "out" / "skirt.transcript.jsonl").read_text().splitlines()]
+    exchanges = [r for r in records if r["kind"] == "exchange"]
+    assert [r["step"] for r in exchanges] == ["stage1", "stage2", "stage2.reask1", "stage2.reask2"]
+    assert all(r["request"]["seed"] == 5 for r in exchanges)
+
+
+def test_the_same_input_seed_and_replies_give_the_same_bytes(cli, script, tmp_path):
+    outputs = []
+    for name in ("a", "b"):
+        out = tmp_path / name / "skirt.yaml"
+        assert design(cli, script, out).code == 0
+        outputs.append([(out.parent / f).read_bytes() for f in ("skirt.yaml", "skirt.transcript.jsonl",
+                                                                 "skirt_specification.json", "skirt_pattern.svg")])
+    assert outputs[0] == outputs[1]
+
+
+def test_a_design_that_cannot_be_built_exits_1_and_writes_no_pattern(cli, tmp_path):
+    empty = {p: "none" if p.startswith("meta.") else "unsure" for p in STAGE1}
+    script = tmp_path / "empty.json"
+    script.write_text(json.dumps([{"schema_name": "stage1", "reply": {"value": empty}},
+                                  {"contains": "does not build", "reply": {"value": {}}},
+                                  {"contains": "These answers were missing", "reply": {"value": {}}}]))
+    out = tmp_path / "nothing.yaml"
+    result = cli("design", "nothing at all", "--backend", "scripted", "--script", str(script), "-o", str(out))
+    assert result.code == 1
+    assert "design-empty" in result.out and "pattern: not written" in result.err
+    assert out.exists() and not (tmp_path / "nothing_pattern.svg").exists()
+    transcript = (tmp_path / "nothing.transcript.jsonl").read_text()
+    assert "design-empty" in transcript  # the diagnostics the model was given
+
+
+def test_an_unexpected_request_is_an_error_and_the_transcript_is_kept(cli, tmp_path):
+    script = tmp_path / "short.json"
+    script.write_text(json.dumps([{"schema_name": "stage1", "reply": {"value": STAGE1}}]))
+    out = tmp_path / "skirt.yaml"
+    result = cli("design", PROMPT, "--backend", "scripted", "--script", str(script), "-o", str(out))
+    assert result.code == 2 and "agent-script-unexpected-request" in result.err
+    assert not out.exists()
+    records = (tmp_path / "skirt.transcript.jsonl").read_text().splitlines()
+    assert json.loads(records[-1])["error"]["code"] == "agent-script-unexpected-request"
+
+
+def test_usage_errors_exit_2(cli, tmp_path):
+    out = str(tmp_path / "x.yaml")
+    assert cli("design", PROMPT, "--backend", "telepathy", "-o", out).code == 2
+    assert cli("design", PROMPT, "--backend", "lookup", "--image", str(tmp_path / "missing.png"), "-o", out).code == 2
+    assert cli("design", PROMPT, "--backend", "lookup", "--image", str(tmp_path / "notes.txt"), "-o", out).code == 2
+
+
+def test_the_lookup_backend_designs_offline(cli, tmp_path):
+    out = tmp_path / "hoodie.yaml"
+    result = cli("design", "a hoodie with long sleeves", "--backend", "lookup", "-o", str(out))
+    assert result.code == 0, result.out
+    written = yaml.safe_load(out.read_text())["design"]
+    assert written["meta"]["upper"] == "Shirt" and written["collar"]["component"]["style"] == "Hood2Panels"
+    assert written["sleeve"]["sleeveless"] is False and written["sleeve"]["length"] == 1.0
+
+
+def test_the_default_backend_is_the_first_that_loads_and_says_so():
+    err = io.StringIO()
+    args = Namespace(backend=None, model=None, base_url=None, script=None)
+    backend = _backend(args, Streams(io.StringIO(), err), default=("not-registered", "lookup"))
+    assert backend.name == "lookup"
+    assert err.getvalue() == "backend: lookup (default; skipped not-registered (not registered))\n"
+
+
+def test_edit_changes_only_the_named_parameters_and_prints_the_diff(cli, tmp_path):
+    source = tmp_path / "top.yaml"
+    source.write_text("design:\n  meta: {upper: Shirt}\n  sleeve: {sleeveless: false, length: 0.25}\n  shirt: {width: 1.15}\n")
+    out = tmp_path / "top2.yaml"
+    result = cli("edit", str(source), "make the sleeves longer and add a hood", "-o", str(out))
+    assert result.code == 0, result.out
+    assert result.out.splitlines()[:2] == ["collar.component.style: null -> Hood2Panels (hood)",
+                                           "sleeve.length: 0.25 -> 0.5 (elbow)"]
+    before, after = d2gc.read_design(str(source))[0], d2gc.read_design(str(out))[0]
+    changed = {p for p in before.values if before[p] != after[p]}
+    assert changed == {"sleeve.length", "collar.component.style"} and after["shirt.width"] == 1.15
+
+
+def test_edit_never_writes_over_its_input(cli, tmp_path):
+    source = tmp_path / "top.yaml"
+    text = "design:\n  meta: {upper: Shirt}\n"
+    source.write_text(text)
+    result = cli("edit", str(source), "add a hood", "-o", str(source))
+    assert result.code == 2 and source.read_text() == text
+
+
+def test_edit_of_a_missing_file_exits_2(cli, tmp_path):
+    assert cli("edit", str(tmp_path / "nope.yaml"), "add a hood", "-o", str(tmp_path / "x.yaml")).code == 2
+
+
+def test_refine_runs_the_comparison_loop_on_a_design_that_builds(cli, script, tmp_path, monkeypatch):
+    import d2gc.agents.refine as refine_module
+
+    calls = []
+
+    class Refined:
+        def __init__(self, design):
+            self.design, self.diagnostics = design, ()
+            self.compiled = d2gc.compile(design.to_plain())
+
+    def fake_refine(design, backend, *, rounds, body=None, seed=None, transcript=None, brief=None, render=None):
+        calls.append((rounds, seed, brief.text, transcript is not None))
+        return Refined(design.with_values({"pencil-skirt.length": 0.6}))
+
+    monkeypatch.setattr(refine_module, "refine", fake_refine)
+    out = tmp_path / "skirt.yaml"
+    assert design(cli, script, out, "--refine", "2").code == 0
+    assert calls == [(2, 5, PROMPT, True)]
+    assert yaml.safe_load(out.read_text())["design"]["pencil-skirt"]["length"] == 0.6
+    assert cli("design", PROMPT, "--backend", "lookup", "--refine", "-1", "-o", str(out)).code == 2
+
+
+def test_images_go_to_the_model_and_the_transcript_records_their_hash(cli, script, tmp_path):
+    import hashlib
+
+    picture = tmp_path / "sketch.png"
+    picture.write_bytes(b"\x89PNG\r\n\x1a\n a sketch")
+    out = tmp_path / "skirt.yaml"
+    result = design(cli, script, out, "--image", str(picture), "--format", "json")
+    assert result.code == 0
+    report = json.loads(result.out)
+    assert {d["code"] for f in report["files"] for d in f["diagnostics"]} >= {"agent-answer-defaulted"}
+    first = json.loads((tmp_path / "skirt.transcript.jsonl").read_text().splitlines()[0])
+    images = first["request"]["messages"][1]["images"]
+    assert images == [{"sha256": hashlib.sha256(picture.read_bytes()).hexdigest(), "media_type": "image/png"}]
+    assert picture.read_bytes() == b"\x89PNG\r\n\x1a\n a sketch"
+
+
+def test_edit_reads_a_design_file_whatever_its_name(cli, tmp_path):
+    source = tmp_path / "top.design"
+    source.write_text("design:\n  meta: {upper: Shirt}\n  sleeve: {sleeveless: false}\n")
+    out = tmp_path / "top2.design"
+    result = cli("edit", str(source), "add a hood", "-o", str(out))
+    assert result.code == 0, result.out
+    assert d2gc.read_design(out)[0]["collar.component.style"] == "Hood2Panels"
