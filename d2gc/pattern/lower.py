@@ -25,7 +25,7 @@ def lower(root: v.Component, name: str, design: Design | None = None, body: Body
           ) -> tuple[Pattern | None, list[Diagnostic]]:
     diagnostics: list[Diagnostic] = []
     panels: list[Panel] = []
-    ids: dict[int, tuple[str, int]] = {}
+    ids: dict[int, tuple[str, int]] = {}  # edge key -> (panel name, edge index)
     seen: dict[str, v.Panel] = {}
     for runtime in _unique_panels(root):
         if runtime.name in seen:
@@ -75,7 +75,7 @@ def _panel(runtime: v.Panel, ids: dict[int, tuple[str, int]]) -> Panel | None:
         return None
     edges = []
     for k, (edge, (a, b)) in enumerate(zip(runtime.edges, endpoints)):
-        ids[id(edge)] = (runtime.name, k)
+        ids[edge.key] = (runtime.name, k)
         edges.append(Edge(a, b, edge.curvature, edge.label, edge.span))
     return Panel(
         name=runtime.name,
@@ -103,7 +103,7 @@ def _stitches(root: v.Component, ids: dict[int, tuple[str, int]], diagnostics: l
         for ea, eb in zip(rule.a.entries, rule.b.entries):
             refs = []
             for entry in (ea, eb):
-                ref = ids.get(id(entry.edge))
+                ref = ids.get(entry.edge.key)
                 if ref is None:
                     diagnostics.append(make(
                         "stitch-edge-missing", f"a stitch uses an edge of panel {entry.panel.name!r} that is not "

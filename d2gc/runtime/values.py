@@ -14,6 +14,7 @@ translation, rotation, mirroring, placement by interface, interface projection a
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 from typing import Iterable, Sequence
@@ -37,10 +38,14 @@ MATCH_ATOL = 0.05
 
 # --- edges ---------------------------------------------------------------------------------
 
+#: a fresh key for every edge made: stitches and the lowering name an edge by its key
+_KEYS = itertools.count()
+
+
 class Edge:
     """One edge of a panel under construction: mutable ends (moved by pivots and mirrors)."""
 
-    __slots__ = ("start", "end", "curvature", "label", "span", "_interior")
+    __slots__ = ("start", "end", "curvature", "label", "span", "key", "_interior")
 
     def __init__(self, start: Point2, end: Point2, curvature: Curvature | None = None,
                  label: str | None = None, span: Span | None = None):
@@ -51,6 +56,7 @@ class Edge:
         self.curvature = curvature
         self.label = label
         self.span = span
+        self.key = next(_KEYS)
         self._interior = None
 
     @staticmethod
@@ -67,6 +73,7 @@ class Edge:
         twin = Edge.__new__(Edge)
         twin.start, twin.end, twin.curvature, twin.label, twin.span = \
             self.start, self.end, self.curvature, self.label, self.span
+        twin.key = next(_KEYS)
         twin._interior = self._interior
         return twin
 
