@@ -24,6 +24,7 @@ from typing import Any, Callable
 from d2gc.runtime import builtins as bi
 from d2gc.runtime import values as v
 from d2gc.runtime.geometry import GeometryError
+from d2gc.runtime.operators import Edge
 from d2gc.diagnostics import Diagnostic, Location, make
 from d2gc.lang import ast
 from d2gc.lang.modules import Module
@@ -114,7 +115,7 @@ class CallContext:
     def current_panel(self) -> v.Panel:
         return self.frame.owner
 
-    def set_outline(self, edges: list[v.Edge]) -> None:
+    def set_outline(self, edges: list[Edge]) -> None:
         panel: v.Panel = self.frame.owner
         limit = self.evaluator.limits.edges_per_panel
         if len(edges) > limit:
@@ -133,7 +134,7 @@ class CallContext:
         if panel.edges:
             raise self.evaluator.abort("outline-not-closed", f"panel {panel.name!r} has two outlines",
                                        self.location, panel=panel.name)
-        panel.edges[:] = edges
+        panel.replace_edges(edges)
 
     def add_rule(self, a: v.Interface, b: v.Interface) -> None:
         component: v.Component = self.frame.owner
@@ -169,6 +170,7 @@ class Evaluator:
         self.depth = 0
         self.panel_count = 0
         self.stitch_count = 0
+        self.edges = v.EdgeTable()  # the current value of every edge in (or once in) an outline
         self.deepest = 0  # the deepest call nesting reached (for replaying memoised calls)
         self.const_steps = 0  # steps spent evaluating constants (each is evaluated once)
         self.fn_memo: dict[tuple, tuple[Any, int, int]] = {}
@@ -333,8 +335,8 @@ class Evaluator:
                 return obj.name
         elif isinstance(obj, tuple) and name in _TUPLE_FIELDS and _TUPLE_FIELDS[name] < len(obj):
             return obj[_TUPLE_FIELDS[name]]
-        elif isinstance(obj, v.Edge) and name in ("start", "end"):
-            return getattr(obj, name)
+        elif isinstance(obj, Edge) and name in ("start", "end"):
+            return getattr(self.edges.resolve(obj), name)
         elif obj is None:
             raise self.abort("eval-error", f"`.{name}` of none: the value is missing", location, member=name)
         raise self.abort("unknown-member", f"{_describe(obj)} has no member {name!r}", location,
@@ -422,6 +424,11 @@ class Evaluator:
         raise self.abort("eval-error", f"{_describe(target)} is not callable", location)
 
     def call_builtin(self, fn: bi.Builtin, args, kwargs, frame: Frame, location: Location):
+        if self.edges.current:  # a built-in sees every edge as it is now (moved by a pivot, ...)
+            resolved = self.edges.resolved
+            args = [resolved(a) for a in args]
+            if kwargs:
+                kwargs = {k: resolved(x) for k, x in kwargs.items()}
         try:
             return fn.impl(CallContext(self, frame, location), *args, **kwargs)
         except GeometryError as error:
@@ -509,7 +516,7 @@ class Evaluator:
                          decl.span.location(module.file))
 
     def build_panel(self, decl: ast.PanelDecl, module: Module, args, kwargs, caller: Frame, location):
-        panel = v.Panel(name="", edges=[], span=location, file=module.file)
+        panel = v.Panel(name="", table=self.edges, span=location, file=module.file)
         frame = Frame(module, "panel", panel)
         self.bind(decl, module, args, kwargs, frame, location)
         panel.name = str(frame.vars.get(decl.params[0].name, "")) if decl.params else ""
@@ -692,7 +699,7 @@ def _describe(x) -> str:
         return f"{kind} {x.name!r}"
     if isinstance(x, v.Interface):
         return "an interface"
-    if isinstance(x, v.Edge):
+    if isinstance(x, Edge):
         return "an edge"
     if x is None:
         return "none"

@@ -17,7 +17,7 @@ compiler is measured against GarmentCode's own output:
   1.17's ``Rotation.from_euler('XYZ')`` / ``as_euler('XYZ')`` (quaternion method, bottoms.md §10.3).
 
 Failures raise :class:`GeometryError` (one reason string + the numbers that explain it), which the
-evaluator turns into diagnostics. Higher-level values and operators (``Seg``, subdivision, cuts,
+evaluator turns into diagnostics. Higher-level values and operators (``Edge``, subdivision, cuts,
 darts, curve fits) live in :mod:`d2gc.runtime.operators`.
 """
 

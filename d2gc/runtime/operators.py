@@ -1,17 +1,24 @@
-"""Runtime edges and GarmentCode's edge/chain operators, as immutable values.
+"""The runtime edge and GarmentCode's edge/chain operators, as immutable values.
+
+:class:`Edge` is the one edge type of the evaluator (the frozen IR has its own,
+:class:`d2gc.pattern.ir.Edge`, indexing the panel's vertex list). An edge is immutable and carries
+a ``key``: a panel that moves, reverses, mirrors or relabels its outline replaces each edge by a
+new value with the same key, and everything that refers to an edge (interfaces, stitches, the
+lowering) does so by key (:class:`d2gc.runtime.values.EdgeTable` holds the current value of each).
+Operations that make a different edge (a copy, a piece, a fitted curve) give it a fresh key.
 
 GarmentCode mutates shared vertex cells; here every operation returns new values and a chain is a
-tuple of :class:`Seg` whose consecutive ends are *equal* (``chain[i].end == chain[i+1].start``).
-"Moving a cell" (GarmentCode changing a vertex that an edge references) is :meth:`Seg.with_ends`:
+tuple of :class:`Edge` whose consecutive ends are *equal* (``chain[i].end == chain[i+1].start``).
+"Moving a cell" (GarmentCode changing a vertex that an edge references) is :meth:`Edge.with_ends`:
 the curve keeps its *relative* shape (Bézier control points relative to the chord, an arc's
 control-y ``c``), exactly what GarmentCode's curves do when their end cells move.
 
 API (all pure; failures raise :class:`~d2gc.runtime.geometry.GeometryError`):
 
-* ``Seg(start, end, curvature=None, label=None)`` with ``Seg.line / quadratic / cubic / arc /
-  arc_from_c / arc_from_angle / arc_through`` constructors and methods ``reversed, reflected,
-  translated, rotated, with_ends, with_label, length, point, derivative, tangent, split,
-  split_at, linearize, arc_c``;
+* ``Edge(start, end, curvature=None, label=None, span=None)`` with ``Edge.line / quadratic / cubic /
+  arc / arc_from_c / arc_from_angle / arc_through`` constructors and methods ``reversed, reflected,
+  translated, rotated, moved, mirrored, with_ends, with_label, made_at, copied, length, point,
+  derivative, tangent, split, split_at, linearize, interior, arc_c``;
 * chains: ``chain_from_verts, close_loop, reverse_chain, translate_chain, snap_chain,
   rotate_chain, reflect_chain, extend_chain, chain_cells, chain_linearized, chain_length,
   side_with_cut, dart_shape_side, dart_shape_depth``;
@@ -24,10 +31,11 @@ Section references (``bottoms.md §2.8``) point into docs/construction/.
 
 from __future__ import annotations
 
+import itertools
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from functools import cached_property
-from typing import Literal, Sequence
+from typing import Any, Callable, Literal, Sequence
 
 from d2gc.runtime.geometry import (
     Curvature,
@@ -53,6 +61,7 @@ from d2gc.runtime.geometry import (
     norm,
     reflected_curvature,
     rel_point,
+    sample_edge,
     rel_vector,
     reversed_curvature,
     same_point,
@@ -72,17 +81,27 @@ CUT_TOL = 0.01
 CUT_RESIDUAL_MAX = 0.01
 
 
+#: interior sample points of a curve in :meth:`Edge.interior` (GarmentCode's default n of ``lin``)
+CURVE_SAMPLES = 9
+
+#: every edge made gets the next key; an edge transformed in place of another keeps that one's
+_KEYS = itertools.count()
+
+
 def _pt(p: Sequence[float]) -> Point2:
     return (float(p[0]), float(p[1]))
 
 
 # ======================================================================================
-# Seg: one immutable edge
+# Edge: one immutable edge
 
 
 @dataclass(frozen=True)
-class Seg:
-    """An edge from ``start`` to ``end``; ``curvature`` in the IR's (GarmentCode JSON) encoding.
+class Edge:
+    """An edge from ``start`` to ``end``; ``curvature`` in the IR's (GarmentCode JSON) encoding;
+    ``label`` the name a program gave it, ``span`` the program location that made it, ``key``
+    which edge it is (kept by the transforms a panel applies to its outline, see the module
+    docstring). Two edges are equal when their geometry and label are.
 
     Construction refuses ends that agree within 1e-4 in both coordinates, as GarmentCode does
     ("Start and end of an edge should differ")."""
@@ -91,6 +110,8 @@ class Seg:
     end: Point2
     curvature: Curvature | None = None
     label: str | None = None
+    span: Any = field(default=None, compare=False, repr=False)
+    key: int = field(default_factory=lambda: next(_KEYS), compare=False, repr=False)
 
     def __post_init__(self):
         object.__setattr__(self, "start", _pt(self.start))
@@ -98,43 +119,52 @@ class Seg:
         if same_point(self.start, self.end):
             raise GeometryError("edge-ends-coincide", x=self.start[0], y=self.start[1])
 
+    def _same_edge(self, start: Point2, end: Point2, curvature: Curvature | None,
+                   label: str | None) -> "Edge":
+        """This edge (same key and span) with new geometry or label, without the construction
+        check: a rigid motion of a valid edge keeps its ends apart."""
+        twin = object.__new__(Edge)
+        twin.__dict__.update(start=start, end=end, curvature=curvature, label=label,
+                             span=self.span, key=self.key)
+        return twin
+
     # ------------------------------------------------------------------ constructors
 
     @staticmethod
-    def line(start: Point2, end: Point2, label: str | None = None) -> "Seg":
+    def line(start: Point2, end: Point2, label: str | None = None) -> "Edge":
         """A straight edge."""
-        return Seg(start, end, None, label)
+        return Edge(start, end, None, label)
 
     @staticmethod
     def quadratic(start: Point2, end: Point2, control: Point2, *, relative: bool = True,
-                  label: str | None = None) -> "Seg":
+                  label: str | None = None) -> "Edge":
         """Quadratic Bézier; ``control`` relative to the chord (GarmentCode's storage) or absolute."""
         rel = control if relative else rel_point(start, end, control)
-        return Seg(start, end, Curvature.quadratic(*rel), label)
+        return Edge(start, end, Curvature.quadratic(*rel), label)
 
     @staticmethod
     def cubic(start: Point2, end: Point2, c1: Point2, c2: Point2, *, relative: bool = True,
-              label: str | None = None) -> "Seg":
+              label: str | None = None) -> "Edge":
         """Cubic Bézier; controls relative to the chord (GarmentCode's storage) or absolute."""
         if not relative:
             c1, c2 = rel_point(start, end, c1), rel_point(start, end, c2)
-        return Seg(start, end, Curvature.cubic(c1, c2), label)
+        return Edge(start, end, Curvature.cubic(c1, c2), label)
 
     @staticmethod
-    def arc_from_c(start: Point2, end: Point2, c: float, label: str | None = None) -> "Seg":
+    def arc_from_c(start: Point2, end: Point2, c: float, label: str | None = None) -> "Edge":
         """Arc through ``abs(0.5, c)`` (GarmentCode's CircleEdge storage); JSON radius by Heron."""
-        return Seg(start, end, Curvature.circle(*arc_radius_from_c(start, end, c)), label)
+        return Edge(start, end, Curvature.circle(*arc_radius_from_c(start, end, c)), label)
 
     @staticmethod
     def arc(start: Point2, end: Point2, radius: float, large_arc: bool = False, right: bool = True,
-            label: str | None = None) -> "Seg":
+            label: str | None = None) -> "Edge":
         """GarmentCode's "circle from points and radius" (bottoms.md §2.7), stored through its control y
         so the written radius is GarmentCode's (Heron) value."""
-        return Seg.arc_from_c(start, end, arc_c_from_radius(start, end, radius, large_arc, right), label)
+        return Edge.arc_from_c(start, end, arc_c_from_radius(start, end, radius, large_arc, right), label)
 
     @staticmethod
     def arc_from_angle(start: Point2, end: Point2, angle: float, right: bool = True,
-                       label: str | None = None) -> "Seg":
+                       label: str | None = None) -> "Edge":
         """GarmentCode's ``from_points_angle`` (upper.md §2.2); ``angle`` in radians, ≠ 0."""
         if angle == 0:
             raise GeometryError("arc-angle-zero", angle=angle)
@@ -144,16 +174,16 @@ class Seg:
         rel_radius = 1 / (2 * math.sin(angle / 2))
         h = 1 / (2 * math.tan(angle / 2))
         c = rel_radius + sign * h
-        return Seg.arc_from_c(start, end, -c if right else c, label)
+        return Edge.arc_from_c(start, end, -c if right else c, label)
 
     @staticmethod
     def arc_through(start: Point2, end: Point2, q: Point2, *, relative: bool = False,
-                    label: str | None = None) -> "Seg":
+                    label: str | None = None) -> "Edge":
         """GarmentCode's "circle from three points" (bottoms.md §2.7): the arc start→end through q."""
         if relative:
             q = abs_point(start, end, q)
         r, large, right = arc_from_three_points(start, end, q).params
-        return Seg.arc(start, end, r, large, right, label)
+        return Edge.arc(start, end, r, large, right, label)
 
     # ------------------------------------------------------------------ geometry
 
@@ -198,36 +228,56 @@ class Seg:
 
     # ------------------------------------------------------------------ transforms
 
-    def with_label(self, label: str | None) -> "Seg":
-        return replace(self, label=label)
+    def with_label(self, label: str | None) -> "Edge":
+        return self._same_edge(self.start, self.end, self.curvature, label)
 
-    def with_ends(self, start: Point2, end: Point2) -> "Seg":
+    def made_at(self, span: Any) -> "Edge":
+        """A new edge (fresh key, no label) with this geometry, made by the program at ``span``:
+        a label names an edge the program wrote, not one an operator made."""
+        return Edge(self.start, self.end, self.curvature, None, span)
+
+    def copied(self, span: Any = None) -> "Edge":
+        """A new edge (fresh key) with this geometry and label, made at ``span`` (default: this one's)."""
+        return Edge(self.start, self.end, self.curvature, self.label, self.span if span is None else span)
+
+    def moved(self, fn: Callable[[Point2], Point2]) -> "Edge":
+        """The same edge with both ends moved by ``fn`` (a translation: the curve is relative to
+        the ends, so it follows)."""
+        return self._same_edge(fn(self.start), fn(self.end), self.curvature, self.label)
+
+    def mirrored(self, fn: Callable[[Point2], Point2]) -> "Edge":
+        """The same edge with both ends moved by the mirror ``fn`` and the curve's features
+        reflected (bottoms.md §2.2)."""
+        return self._same_edge(fn(self.start), fn(self.end), reflected_curvature(self.curvature), self.label)
+
+    def with_ends(self, start: Point2, end: Point2) -> "Edge":
         """Same relative curve between new end points (GarmentCode moving the end cells):
         Bézier controls stay relative, an arc keeps its control y c."""
         if self.kind == "circle":
-            return Seg(start, end, Curvature.circle(*arc_radius_from_c(start, end, self.arc_c())), self.label)
-        return Seg(start, end, self.curvature, self.label)
+            return replace(self, start=start, end=end,
+                           curvature=Curvature.circle(*arc_radius_from_c(start, end, self.arc_c())))
+        return replace(self, start=start, end=end)
 
-    def reversed(self) -> "Seg":
+    def reversed(self) -> "Edge":
         """Swap start and end (bottoms.md §2.2): arc flips ``right``; Bézier controls reversed, (u, w) -> (1-u, -w)."""
-        return Seg(self.end, self.start, reversed_curvature(self.curvature), self.label)
+        return self._same_edge(self.end, self.start, reversed_curvature(self.curvature), self.label)
 
-    def reflected(self, a: Point2, b: Point2) -> "Seg":
+    def reflected(self, a: Point2, b: Point2) -> "Edge":
         """Mirror about the line through a and b: vertices mirrored and features reflected (bottoms.md §2.2)."""
-        return Seg(reflect_point(self.start, a, b), reflect_point(self.end, a, b),
-                   reflected_curvature(self.curvature), self.label)
+        return replace(self, start=reflect_point(self.start, a, b), end=reflect_point(self.end, a, b),
+                       curvature=reflected_curvature(self.curvature))
 
-    def translated(self, v: Point2) -> "Seg":
-        return Seg(add(self.start, v), add(self.end, v), self.curvature, self.label)
+    def translated(self, v: Point2) -> "Edge":
+        return replace(self, start=add(self.start, v), end=add(self.end, v))
 
-    def rotated(self, angle: float, about: Point2 = (0.0, 0.0)) -> "Seg":
+    def rotated(self, angle: float, about: Point2 = (0.0, 0.0)) -> "Edge":
         """Rigid rotation by ``angle`` radians (counter-clockwise) about ``about``."""
-        return Seg(rotate_point(self.start, angle, about), rotate_point(self.end, angle, about),
-                   self.curvature, self.label)
+        return replace(self, start=rotate_point(self.start, angle, about),
+                       end=rotate_point(self.end, angle, about))
 
     # ------------------------------------------------------------------ subdivision
 
-    def split(self, fractions: Sequence[float], by: SplitMode = "length") -> tuple["Seg", ...]:
+    def split(self, fractions: Sequence[float], by: SplitMode = "length") -> tuple["Edge", ...]:
         """GarmentCode's subdivide (bottoms.md §2.5): len(fractions) chained, *unlabelled* pieces.
         ``by="length"``: fractions of arc length; ``"param"``: of the curve parameter
         (identical for lines and arcs)."""
@@ -242,20 +292,20 @@ class Seg:
             return self._split_arc(fractions)
         return self._split_bezier(fractions, by)
 
-    def split_at(self, t: float) -> tuple["Seg", "Seg"]:
+    def split_at(self, t: float) -> tuple["Edge", "Edge"]:
         """Split by parameter into [0, t] and [t, 1] (GarmentCode ``subdivide_param([t, 1-t])``)."""
         first, second = self.split((t, 1 - t), by="param")
         return first, second
 
-    def _split_line(self, fractions: Sequence[float]) -> tuple["Seg", ...]:
+    def _split_line(self, fractions: Sequence[float]) -> tuple["Edge", ...]:
         d = sub(self.end, self.start)
         verts = [self.start]
         for f in fractions[:-1]:
             verts.append(add(verts[-1], scale(d, f)))
         verts.append(self.end)
-        return tuple(Seg(a, b) for a, b in zip(verts, verts[1:]))
+        return tuple(Edge(a, b) for a, b in zip(verts, verts[1:]))
 
-    def _split_arc(self, fractions: Sequence[float]) -> tuple["Seg", ...]:
+    def _split_arc(self, fractions: Sequence[float]) -> tuple["Edge", ...]:
         _, r, _, sweep = circle_geometry(self.start, self.end, *self.curvature.params)
         right = self.curvature.params[2]
         cum, verts, larges = 0.0, [self.start], []
@@ -264,9 +314,9 @@ class Seg:
             larges.append(abs(math.degrees(sweep) * (cum - prev)) > 180)
             verts.append(self.point(cum))
         verts[-1] = self.end
-        return tuple(Seg.arc(a, b, r, large, right) for a, b, large in zip(verts, verts[1:], larges))
+        return tuple(Edge.arc(a, b, r, large, right) for a, b, large in zip(verts, verts[1:], larges))
 
-    def _split_bezier(self, fractions: Sequence[float], by: SplitMode) -> tuple["Seg", ...]:
+    def _split_bezier(self, fractions: Sequence[float], by: SplitMode) -> tuple["Edge", ...]:
         cum, params = 0.0, []
         total = self.length()
         for f in fractions[:-1]:
@@ -293,17 +343,33 @@ class Seg:
             n = 0 if self.kind == "line" else 9
         ts = [k * (1 / (n + 1)) for k in range(1, n + 1)]
         if self.kind in ("quadratic", "cubic"):
-            unit = Seg((0.0, 0.0), (1.0, 0.0), self.curvature)
+            unit = Edge((0.0, 0.0), (1.0, 0.0), self.curvature)
             total = unit.length()
             ts = [unit.param_at_length(t * total) for t in ts]
         return tuple(self.point(t) for t in ts)
 
+    def interior(self, n: int | None = None) -> list[Point2]:
+        """GarmentCode's ``lin(e, n)`` as a panel's bounding box and normal use it: n interior
+        points (9 on curves, 0 on lines by default), arc-length uniform on Béziers, angle uniform
+        on arcs. Computed once per edge value and n (autonorm asks again after every placement)."""
+        if n is None:
+            n = 0 if self.curvature is None else CURVE_SAMPLES
+        if n <= 0:
+            return []
+        cache = self.__dict__.setdefault("_interiors", {})
+        points = cache.get(n)
+        if points is None:
+            by_length = self.curvature is not None and self.curvature.kind != "circle"
+            points = cache[n] = tuple(sample_edge(self.start, self.end, self.curvature, n + 1,
+                                                  by_length=by_length)[1:-1])
+        return list(points)
 
-def _bezier_seg(ctrl: Sequence[Point2]) -> Seg:
+
+def _bezier_seg(ctrl: Sequence[Point2]) -> Edge:
     start, end = ctrl[0], ctrl[-1]
     rel = [rel_point(start, end, p) for p in ctrl[1:-1]]
     curv = Curvature.quadratic(*rel[0]) if len(rel) == 1 else Curvature.cubic(*rel)
-    return Seg(start, end, curv)
+    return Edge(start, end, curv)
 
 
 def _de_casteljau(ctrl: Sequence[Point2], t: float) -> tuple[list[Point2], list[Point2]]:
@@ -336,9 +402,9 @@ def rotate_point(p: Point2, angle: float, about: Point2 = (0.0, 0.0)) -> Point2:
 
 
 # ======================================================================================
-# chains (tuples of Seg with equal consecutive ends)
+# chains (tuples of Edge with equal consecutive ends)
 
-Chain = tuple[Seg, ...]
+Chain = tuple[Edge, ...]
 
 
 def chain_from_verts(points: Sequence[Point2], loop: bool = False) -> Chain:
@@ -346,44 +412,44 @@ def chain_from_verts(points: Sequence[Point2], loop: bool = False) -> Chain:
     pts = [_pt(p) for p in points]
     if loop:
         pts.append(pts[0])
-    return tuple(Seg(a, b) for a, b in zip(pts, pts[1:]))
+    return tuple(Edge(a, b) for a, b in zip(pts, pts[1:]))
 
 
-def close_loop(chain: Sequence[Seg]) -> Chain:
+def close_loop(chain: Sequence[Edge]) -> Chain:
     """Append a straight closing edge when the last end is not the first start (bottoms.md §2.6)."""
     chain = tuple(chain)
     if chain[-1].end != chain[0].start:
-        chain += (Seg(chain[-1].end, chain[0].start),)
+        chain += (Edge(chain[-1].end, chain[0].start),)
     return chain
 
 
-def reverse_chain(chain: Sequence[Seg]) -> Chain:
+def reverse_chain(chain: Sequence[Edge]) -> Chain:
     """Reverse the order and every edge."""
     return tuple(s.reversed() for s in reversed(chain))
 
 
-def translate_chain(chain: Sequence[Seg], v: Point2) -> Chain:
+def translate_chain(chain: Sequence[Edge], v: Point2) -> Chain:
     return tuple(s.translated(v) for s in chain)
 
 
-def snap_chain(chain: Sequence[Seg], p: Point2) -> Chain:
+def snap_chain(chain: Sequence[Edge], p: Point2) -> Chain:
     """Translate so that the first start is at p."""
     return translate_chain(chain, sub(p, chain[0].start))
 
 
-def rotate_chain(chain: Sequence[Seg], angle: float) -> Chain:
+def rotate_chain(chain: Sequence[Edge], angle: float) -> Chain:
     """Rotate by ``angle`` radians about the first start (via snap to the origin, as GarmentCode)."""
     origin = chain[0].start
     at_zero = snap_chain(chain, (0.0, 0.0))
     return snap_chain(tuple(s.rotated(angle) for s in at_zero), origin)
 
 
-def reflect_chain(chain: Sequence[Seg], a: Point2, b: Point2) -> Chain:
+def reflect_chain(chain: Sequence[Edge], a: Point2, b: Point2) -> Chain:
     """Mirror every vertex about the line through a, b and reflect every edge's features."""
     return tuple(s.reflected(a, b) for s in chain)
 
 
-def extend_chain(chain: Sequence[Seg], r: float) -> Chain:
+def extend_chain(chain: Sequence[Edge], r: float) -> Chain:
     """GarmentCode's ``EdgeSequence.extend(r)`` (sleeves.md §7.2): every vertex P becomes
     P − (1 − r)·((P − P0)·ĉ)·ĉ (stretch along the unit chord ĉ about the first vertex P0);
     relative curve shapes are kept."""
@@ -397,7 +463,7 @@ def extend_chain(chain: Sequence[Seg], r: float) -> Chain:
     return tuple(s.with_ends(move(s.start), move(s.end)) for s in chain)
 
 
-def chain_cells(chain: Sequence[Seg]) -> tuple[Point2, ...]:
+def chain_cells(chain: Sequence[Edge]) -> tuple[Point2, ...]:
     """The vertex list of a chain (bottoms.md §0.1); a closed loop lists each vertex once."""
     cells = [chain[0].start]
     for s in chain:
@@ -409,7 +475,7 @@ def chain_cells(chain: Sequence[Seg]) -> tuple[Point2, ...]:
     return tuple(cells)
 
 
-def chain_linearized(chain: Sequence[Seg], n: int | None = None) -> tuple[Point2, ...]:
+def chain_linearized(chain: Sequence[Edge], n: int | None = None) -> tuple[Point2, ...]:
     """Linearised vertex list (bottoms.md §2.3): each edge's start, its interior points, ...; closing duplicate dropped."""
     pts = [chain[0].start]
     for s in chain:
@@ -422,7 +488,7 @@ def chain_linearized(chain: Sequence[Seg], n: int | None = None) -> tuple[Point2
     return tuple(pts)
 
 
-def chain_length(chain: Sequence[Seg]) -> float:
+def chain_length(chain: Sequence[Edge]) -> float:
     return sum(s.length() for s in chain)
 
 
@@ -468,7 +534,7 @@ class EdgeCut:
     residual: float
 
 
-def cut_into_edge(shape: Sequence[Seg], base: Seg, offset: float, right: bool = True,
+def cut_into_edge(shape: Sequence[Edge], base: Edge, offset: float, right: bool = True,
                   tol: float = CUT_TOL) -> EdgeCut:
     """Insert an open chain into ``base`` with the centre of its opening at arc length
     ``offset`` from base's start, on the ``right`` (or left) side of base (bottoms.md §2.8)."""
@@ -497,13 +563,13 @@ def cut_into_edge(shape: Sequence[Seg], base: Seg, offset: float, right: bool = 
     return EdgeCut(before + placed + after, placed, before + after, residual)
 
 
-def _cut_residuals(base: Seg, t0: float, width: float, s1: float, s2: float) -> tuple[float, float]:
+def _cut_residuals(base: Edge, t0: float, width: float, s1: float, s2: float) -> tuple[float, float]:
     centre = base.point(t0)
     fwd, back = base.point(t0 + s1), base.point(t0 - s2)
     return norm(sub(fwd, back)) - width, norm(sub(fwd, centre)) - norm(sub(back, centre))
 
 
-def _solve_cut_params(base: Seg, t0: float, width: float, total: float) -> tuple[tuple[float, float], float]:
+def _solve_cut_params(base: Edge, t0: float, width: float, total: float) -> tuple[tuple[float, float], float]:
     """σ = (σ1, σ2) with |P(t0+σ1) − P(t0−σ2)| = w and equal chords to P(t0): closed form on
     lines, 2-D Newton (finite-difference Jacobian) on curves. Returns (σ, objective f)."""
     guess = width / (2 * total)
@@ -554,11 +620,11 @@ class Dart:
     cut: EdgeCut
 
     @property
-    def sides(self) -> tuple[Seg, Seg]:
+    def sides(self) -> tuple[Edge, Edge]:
         return self.cut.shape[0], self.cut.shape[1]
 
 
-def add_dart(shape: Sequence[Seg], base: Seg, offset: float, right: bool = True) -> Dart:
+def add_dart(shape: Sequence[Edge], base: Edge, offset: float, right: bool = True) -> Dart:
     """GarmentCode's ``add_dart`` geometry (bottoms.md §3.4): cut the dart shape into ``base``."""
     return Dart(cut_into_edge(shape, base, offset, right))
 
@@ -578,11 +644,11 @@ class CornerCut:
 
     edges: Chain
     shape: Chain
-    kept: tuple[Seg, Seg]
+    kept: tuple[Edge, Edge]
     params: tuple[float, float]
 
 
-def cut_corner(shape: Sequence[Seg], corner: tuple[Seg, Seg]) -> CornerCut:
+def cut_corner(shape: Sequence[Edge], corner: tuple[Edge, Edge]) -> CornerCut:
     """Fit ``shape`` (a chain) into the panel corner formed by two consecutive edges, without
     scaling or rotating it: its low end lands on the lower edge and its high end on the upper
     edge. Fails with ``corner-cut-does-not-fit`` when a cut point is not strictly inside its edge
@@ -618,17 +684,17 @@ def cut_corner(shape: Sequence[Seg], corner: tuple[Seg, Seg]) -> CornerCut:
     return CornerCut((kept_first,) + inserted + (kept_second,), inserted, kept, (l_low, l_up))
 
 
-def _piece_before(edge: Seg, t: float, new_end: Point2) -> Seg:
+def _piece_before(edge: Edge, t: float, new_end: Point2) -> Edge:
     piece = edge.split_at(t)[0]
     return piece.with_ends(piece.start, new_end).with_label(None)
 
 
-def _piece_after(edge: Seg, t: float, new_start: Point2) -> Seg:
+def _piece_after(edge: Edge, t: float, new_start: Point2) -> Edge:
     piece = edge.split_at(t)[1]
     return piece.with_ends(new_start, piece.end).with_label(None)
 
 
-def _solve_corner(lower: Seg, upper: Seg, v: Point2) -> tuple[float, float]:
+def _solve_corner(lower: Edge, upper: Edge, v: Point2) -> tuple[float, float]:
     """(l0, l1) with upper(l1) − lower(l0) = v: a 2×2 linear solve for straight edges, Newton
     otherwise (unbounded, so that out-of-range solutions are reported, not clamped)."""
     def resid(l0: float, l1: float) -> Point2:
@@ -657,7 +723,7 @@ def _solve_corner(lower: Seg, upper: Seg, v: Point2) -> tuple[float, float]:
 
 
 def curve_from_tangents(start: Point2, end: Point2, target_tan0: Point2 | None = None,
-                        target_tan1: Point2 | None = None, initial_guess: Point2 = (0.5, 0.0)) -> Seg:
+                        target_tan1: Point2 | None = None, initial_guess: Point2 = (0.5, 0.0)) -> Edge:
     """Quadratic Bézier start→end whose end tangents match the targets (bottoms.md §2.9).
 
     GarmentCode's objective minimised with a port of scipy's BFGS (forward-difference gradient,
@@ -684,7 +750,7 @@ def curve_from_tangents(start: Point2, end: Point2, target_tan0: Point2 | None =
         return total
 
     result = bfgs(objective, initial_guess)
-    return Seg(start, end, Curvature.quadratic(*result.x))
+    return Edge(start, end, Curvature.quadratic(*result.x))
 
 
 def _unit_rel(start: Point2, end: Point2, v: Point2 | None) -> Point2 | None:
@@ -716,8 +782,8 @@ def _ray_intersection(tau0: Point2, tau1: Point2) -> Point2 | None:
     return (lam * tau0[0], lam * tau0[1])
 
 
-def curve_match_tangents(curve: Seg, target_tan0: Point2, target_tan1: Point2,
-                         target_len: float | None = None) -> Seg:
+def curve_match_tangents(curve: Edge, target_tan0: Point2, target_tan1: Point2,
+                         target_len: float | None = None) -> Edge:
     """GarmentCode's ``curve_match_tangents`` (sleeves.md §4.3): move the two inner controls
     freely and the end along the unit chord to minimise (len − target)² + tangent mismatches
     + (max curvature over 70 samples)² + 0.001·s4². GarmentCode's result is chaotic in round-off
@@ -753,7 +819,7 @@ def curve_match_tangents(curve: Seg, target_tan0: Point2, target_tan1: Point2,
 
     result = bfgs(objective, (0.0, 0.0, 0.0, 0.0, 0.0), gtol=1e-5, step=1e-8)
     q = candidate(result.x)
-    return Seg.cubic(q[0], q[3], q[1], q[2], relative=False, label=curve.label)
+    return Edge.cubic(q[0], q[3], q[1], q[2], relative=False, label=curve.label)
 
 
 def _cubic_length(q: Sequence[Point2]) -> float:

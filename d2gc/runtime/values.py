@@ -1,10 +1,17 @@
-"""Runtime values of garment programs: edges, panels, interfaces and components while they
-are being built, with GarmentCode's placement semantics.
+"""Runtime values of garment programs: panels, interfaces and components while they are being
+built, with GarmentCode's placement semantics.
 
-These are the evaluator's working objects (mutable, with identity, as GarmentCode's are:
-a stitch's interface matching splits edges in place, a translation reverses a panel's loop
-in place, and interfaces that hold an edge see the change). Nothing outside the evaluator and
-:mod:`d2gc.pattern.lower` sees them; the output is the frozen IR.
+These are the evaluator's working objects. Their edges are immutable
+(:class:`d2gc.runtime.operators.Edge`), but GarmentCode's edges are shared mutable objects: a
+pivot moves a panel's edges, a translation reverses its loop, a stitch's interface matching splits
+edges, and every interface or variable that holds one of those edges sees the change. Here a panel
+replaces its outline's edges by new values with the same keys (:meth:`Panel.replace_edges`, the
+one place an outline changes), an :class:`EdgeTable` shared by the panels of one evaluation holds
+the current value of every edge key that has been in an outline, and whatever holds an edge value
+reads it through the table: interfaces through their panel, the evaluator where a program uses an
+edge. An edge that leaves an outline (split by a stitch, replaced by a cut) keeps its last value.
+Nothing outside the evaluator and :mod:`d2gc.pattern.lower` sees these objects; the output is
+the frozen IR.
 
 All curve math comes from the geometry kernel (:mod:`d2gc.runtime.geometry`); this module
 adds what GarmentCode does *with* panels (bottoms.md §2.3-§2.4, §3, §4, §5):
@@ -14,22 +21,19 @@ translation, rotation, mirroring, placement by interface, interface projection a
 
 from __future__ import annotations
 
-import itertools
 import math
 from dataclasses import dataclass, field
 from typing import Iterable, Sequence
 
 from d2gc.runtime import geometry as g
-from d2gc.runtime import operators
-from d2gc.runtime.geometry import Curvature, GeometryError
+from d2gc.runtime.geometry import GeometryError
+from d2gc.runtime.operators import Edge
 from d2gc.lang.ast import Span
 
 Point2 = tuple[float, float]
 Vec3 = tuple[float, float, float]
 IDENTITY: g.Matrix3 = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 
-#: interior sample points of a curve for bounding boxes and normals (GarmentCode's default n)
-CURVE_SAMPLES = 9
 #: interior sample points of every edge for the panel centre
 CENTER_SAMPLES = 3
 #: numpy.allclose(atol=0.05) is how GarmentCode decides two interfaces already match
@@ -38,79 +42,44 @@ MATCH_ATOL = 0.05
 
 # --- edges ---------------------------------------------------------------------------------
 
-#: a fresh key for every edge made: stitches and the lowering name an edge by its key
-_KEYS = itertools.count()
+class EdgeTable:
+    """The current value of every edge key that is or was in an outline, and the panel whose
+    outline holds it now; shared by the panels of one evaluation."""
 
+    __slots__ = ("current", "home")
 
-class Edge:
-    """One edge of a panel under construction: mutable ends (moved by pivots and mirrors)."""
+    def __init__(self):
+        self.current: dict[int, Edge] = {}
+        self.home: dict[int, "Panel"] = {}
 
-    __slots__ = ("start", "end", "curvature", "label", "span", "key", "_interior")
+    def resolve(self, edge: Edge) -> Edge:
+        """The current value of ``edge`` (itself when its key never was in an outline)."""
+        return self.current.get(edge.key, edge)
 
-    def __init__(self, start: Point2, end: Point2, curvature: Curvature | None = None,
-                 label: str | None = None, span: Span | None = None):
-        if g.same_point(start, end):
-            raise GeometryError("edge-ends-coincide", x=float(start[0]), y=float(start[1]))
-        self.start = (start[0], start[1])
-        self.end = (end[0], end[1])
-        self.curvature = curvature
-        self.label = label
-        self.span = span
-        self.key = next(_KEYS)
-        self._interior = None
+    def resolved(self, value):
+        """``value`` with every edge in it (it, or in lists, at any depth) at its current value;
+        the same object when nothing changed."""
+        if type(value) is Edge:
+            return self.current.get(value.key, value)
+        if type(value) is not list:
+            return value
+        out = None
+        for k, item in enumerate(value):
+            now = self.resolved(item)
+            if now is not item:
+                if out is None:
+                    out = list(value)
+                out[k] = now
+        return value if out is None else out
 
-    @staticmethod
-    def from_seg(seg: operators.Seg, span: Span | None) -> "Edge":
-        """A new edge with the segment's ends and curve, made by the program at ``span``.
-        It is unlabelled: a label names an edge the program wrote, not one an operator made."""
-        return Edge(seg.start, seg.end, seg.curvature, None, span)
-
-    def seg(self) -> operators.Seg:
-        """This edge as an immutable segment for the edge and chain operators."""
-        return operators.Seg(self.start, self.end, self.curvature, self.label)
-
-    def copy(self) -> "Edge":
-        twin = Edge.__new__(Edge)
-        twin.start, twin.end, twin.curvature, twin.label, twin.span = \
-            self.start, self.end, self.curvature, self.label, self.span
-        twin.key = next(_KEYS)
-        twin._interior = self._interior
-        return twin
-
-    def length(self) -> float:
-        return g.edge_length(self.start, self.end, self.curvature)
-
-    def point(self, t: float) -> Point2:
-        return g.edge_point(self.start, self.end, self.curvature, t)
-
-    def reverse(self) -> None:
-        """Swap the ends in place; the curve keeps its shape (bottoms.md §2.2)."""
-        self.start, self.end = self.end, self.start
-        self.curvature = g.reversed_curvature(self.curvature)
-
-    def reflect_features(self) -> None:
-        self.curvature = g.reflected_curvature(self.curvature)
-
-    def interior(self, n: int | None = None) -> list[Point2]:
-        """GarmentCode's ``lin(e, n)``: n interior points (9 on curves, 0 on lines by default);
-        arc-length uniform on Béziers, angle uniform on arcs."""
-        if n is None:
-            n = 0 if self.curvature is None else CURVE_SAMPLES
-        if n <= 0:
-            return []
-        # the last result, while the ends and the curve are the very same objects (they are
-        # replaced, never changed in place): autonorm asks again after every placement
-        memo = self._interior
-        if memo is not None and memo[0] is self.start and memo[1] is self.end and \
-                memo[2] is self.curvature and memo[3] == n:
-            return list(memo[4])
-        by_length = self.curvature is not None and self.curvature.kind != "circle"
-        points = g.sample_edge(self.start, self.end, self.curvature, n + 1, by_length=by_length)[1:-1]
-        self._interior = (self.start, self.end, self.curvature, n, points)
-        return list(points)
-
-    def move(self, fn) -> None:
-        self.start, self.end = fn(self.start), fn(self.end)
+    def relabel(self, edge: Edge, label: str) -> None:
+        """Give the edge (wherever it is held) a label."""
+        now = self.resolve(edge).with_label(label)
+        panel = self.home.get(edge.key)
+        if panel is None:
+            self.current[edge.key] = now
+        else:
+            panel.splice(edge, [now])
 
 
 def chain_gap(edges: Sequence[Edge]) -> tuple[int, float] | None:
@@ -123,12 +92,13 @@ def chain_gap(edges: Sequence[Edge]) -> tuple[int, float] | None:
 
 
 def subdivide_by_length(edge: Edge, fractions: Sequence[float]) -> list[Edge]:
-    """Split an edge into chained pieces of the given length fractions (bottoms.md §2.5); labels dropped."""
+    """Split an edge into chained pieces (new edges, unlabelled, made where the edge was made) of
+    the given length fractions (bottoms.md §2.5)."""
     total = sum(abs(f) for f in fractions)
     if abs(total - 1) > 1e-4:
         raise GeometryError("subdivision-fractions-do-not-sum-to-one", total=total)
     if edge.curvature is not None:
-        return [Edge.from_seg(p, edge.span) for p in edge.seg().split(list(fractions), by="length")]
+        return [p.made_at(edge.span) for p in edge.split(list(fractions), by="length")]
     d = g.sub(edge.end, edge.start)
     points = [edge.start]
     for f in fractions[:-1]:
@@ -142,7 +112,8 @@ def subdivide_by_length(edge: Edge, fractions: Sequence[float]) -> list[Edge]:
 @dataclass(eq=False)
 class Panel:
     name: str
-    edges: list[Edge]
+    edges: tuple[Edge, ...] = ()
+    table: EdgeTable = field(default_factory=EdgeTable, repr=False)
     span: Span | None = None
     file: str | None = None
     translation: Vec3 = (0.0, 0.0, 0.0)
@@ -153,6 +124,35 @@ class Panel:
     rules: list["Rule"] = field(default_factory=list)
 
     kind = "panel"
+
+    # the outline
+    def replace_edges(self, edges: Iterable[Edge]) -> None:
+        """The one way the outline changes: it becomes ``edges``, each the current value of its
+        key. An edge key the outline no longer holds keeps its last value in the table and stops
+        following the panel."""
+        new = tuple(edges)
+        current, home = self.table.current, self.table.home
+        if len(new) != len(self.edges) or any(a.key != b.key for a, b in zip(new, self.edges)):
+            kept = {e.key for e in new}
+            for e in self.edges:
+                if e.key not in kept and home.get(e.key) is self:
+                    del home[e.key]
+        for e in new:
+            current[e.key] = e
+            home[e.key] = self
+        self.edges = new
+
+    def holds(self, edge: Edge) -> bool:
+        """Whether the outline has this edge (by key) now."""
+        return any(e.key == edge.key for e in self.edges)
+
+    def splice(self, old: Edge, new: Sequence[Edge]) -> None:
+        """Put ``new`` in the outline where ``old`` (by key) is."""
+        for k, edge in enumerate(self.edges):
+            if edge.key == old.key:
+                self.replace_edges(self.edges[:k] + tuple(new) + self.edges[k + 1:])
+                return
+        raise GeometryError("edge-not-in-panel", panel=self.name)
 
     # geometry in the panel plane
     def to_world(self, q: Point2) -> Vec3:
@@ -262,9 +262,7 @@ class Panel:
             self.reverse_loop()
 
     def reverse_loop(self) -> None:
-        self.edges.reverse()
-        for edge in self.edges:
-            edge.reverse()
+        self.replace_edges(edge.reversed() for edge in reversed(self.edges))
 
     # placement (every one followed by autonorm, as in GarmentCode)
     def translate_by(self, v: Vec3) -> None:
@@ -285,9 +283,7 @@ class Panel:
         self.autonorm()
 
     def mirror(self) -> None:
-        for edge in self.edges:
-            edge.move(lambda p: (-p[0], p[1]))
-            edge.reflect_features()
+        self.replace_edges(edge.mirrored(lambda p: (-p[0], p[1])) for edge in self.edges)
         t = self.translation
         self.translation = (-t[0], t[1], t[2])
         a, b, c = g.matrix_to_euler_xyz(self.rotation)
@@ -300,8 +296,7 @@ class Panel:
         shift = (-float(math.trunc(p[0])), -float(math.trunc(p[1])))
         if shift == (0.0, 0.0):
             return
-        for edge in self.edges:
-            edge.move(lambda q: (q[0] + shift[0], q[1] + shift[1]))
+        self.replace_edges(edge.moved(lambda q: (q[0] + shift[0], q[1] + shift[1])) for edge in self.edges)
 
     def top_center_pivot(self) -> None:
         pts = [e.start for e in self.edges]
@@ -409,10 +404,17 @@ def place_by_interface(moved, own: "Interface", other: "Interface", gap: float, 
 
 @dataclass(eq=False)
 class Entry:
-    edge: Edge
+    """One edge of an interface: ``held`` is the edge as it was given (read through the panel's
+    table, :attr:`edge` is its current value)."""
+
+    held: Edge
     panel: Panel
     flip: bool = False
     right_wrong: bool = False
+
+    @property
+    def edge(self) -> Edge:
+        return self.panel.table.resolve(self.held)
 
 
 @dataclass(eq=False)
@@ -438,13 +440,13 @@ class Interface:
         return Interface(entries, sections)
 
     def copy(self) -> "Interface":
-        return Interface([Entry(e.edge, e.panel, e.flip, e.right_wrong) for e in self.entries],
+        return Interface([Entry(e.held, e.panel, e.flip, e.right_wrong) for e in self.entries],
                          [list(s) for s in self.sections])
 
     def reversed(self, with_flip: bool = True) -> "Interface":
         n = len(self.entries)
         rws = [e.right_wrong for e in self.entries]  # GarmentCode keeps this list unreversed
-        entries = [Entry(e.edge, e.panel, (not e.flip) if with_flip else e.flip, rw)
+        entries = [Entry(e.held, e.panel, (not e.flip) if with_flip else e.flip, rw)
                    for e, rw in zip(reversed(self.entries), rws)]
         return Interface(entries, [[c, n - b, n - a] for c, a, b in self.sections])
 
@@ -454,7 +456,7 @@ class Interface:
         sections: list[list] = []
         for part in parts:
             shift = len(entries)
-            entries.extend(Entry(e.edge, e.panel, e.flip, e.right_wrong) for e in part.entries)
+            entries.extend(Entry(e.held, e.panel, e.flip, e.right_wrong) for e in part.entries)
             sections.extend([c, a + shift, b + shift] for c, a, b in part.sections)
         return Interface(entries, sections)
 
@@ -479,7 +481,8 @@ class Interface:
     def bbox3d(self) -> tuple[Vec3, Vec3]:
         pts = []
         for e in self.entries:
-            for q in [e.edge.start, *e.edge.interior(), e.edge.end]:
+            edge = e.edge
+            for q in [edge.start, *edge.interior(), edge.end]:
                 pts.append(e.panel.to_world(q))
         return _bbox(pts)
 
@@ -533,21 +536,13 @@ def _project(interface: Interface, targets: Sequence[float], tol: float) -> None
             if entry.flip:
                 x = 1 - x
             pieces = subdivide_by_length(entry.edge, [x, 1 - x])
-            _replace_in_loop(entry.panel, entry.edge, pieces)
+            entry.panel.splice(entry.held, pieces)
             interface.substitute(b, pieces)
             current = interface.fractions()
             ci, ca = ci + current[b], na
             a, b = a + 1, b + 1
     if a != len(targets):
         raise GeometryError("interface-projection-failed", placed=a, wanted=len(targets))
-
-
-def _replace_in_loop(panel: Panel, old: Edge, new: Sequence[Edge]) -> None:
-    for k, edge in enumerate(panel.edges):
-        if edge is old:
-            panel.edges[k:k + 1] = list(new)
-            return
-    raise GeometryError("edge-not-in-panel", panel=panel.name)
 
 
 # --- small 3-vector helpers ---------------------------------------------------------------------

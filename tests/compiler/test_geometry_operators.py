@@ -1,4 +1,4 @@
-"""Seg values, chains and GarmentCode's operators against the construction notes' numbers."""
+"""Edge values, chains and GarmentCode's operators against the construction notes' numbers."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 from d2gc.runtime.geometry import ARC_HALF_CIRCLE_TOL, GeometryError, circle_geometry
 from d2gc.pattern.ir import Curvature
 from d2gc.runtime.operators import (
-    Seg,
+    Edge,
     add_dart,
     chain_cells,
     chain_from_verts,
@@ -48,21 +48,21 @@ def segs(draw):
         b = (a[0] + 5.0, a[1] - 3.0)
     kind = draw(st.sampled_from(["line", "quadratic", "cubic", "circle"]))
     if kind == "line":
-        return Seg.line(a, b)
+        return Edge.line(a, b)
     if kind == "quadratic":
-        return Seg.quadratic(a, b, draw(rel))
+        return Edge.quadratic(a, b, draw(rel))
     if kind == "cubic":
-        return Seg.cubic(a, b, draw(rel), draw(rel))
+        return Edge.cubic(a, b, draw(rel), draw(rel))
     chord = math.dist(a, b)
     radius = chord / 2 * draw(st.floats(1.05, 5))
-    return Seg.arc(a, b, radius, draw(st.booleans()), draw(st.booleans()))
+    return Edge.arc(a, b, radius, draw(st.booleans()), draw(st.booleans()))
 
 
 def close_pt(p, q, tol=1e-9):
     return math.dist(p, q) <= tol
 
 
-# ---------------------------------------------------------------- Seg properties
+# ---------------------------------------------------------------- Edge properties
 
 
 @settings(max_examples=60, deadline=None)
@@ -97,7 +97,7 @@ def test_reflect_twice_is_identity_and_mirrors_points(seg, a, b):
     assert close_pt(once.point(0.4), reflect_point(seg.point(0.4), a, b), 1e-6)
 
 
-def _snapped_to_half_circle(seg: Seg, piece: Seg) -> bool:
+def _snapped_to_half_circle(seg: Edge, piece: Edge) -> bool:
     """GarmentCode rebuilds every arc piece from its chord and the arc's radius (bottoms.md §2.5, §2.7), and
     a chord within |r² − ℓ²/4| < 1e-3 of a diameter is taken as an exact half circle."""
     if seg.kind != "circle":
@@ -115,7 +115,7 @@ HALF_CIRCLE_SNAP_CM = 2 * math.sqrt(ARC_HALF_CIRCLE_TOL) + 1e-6
 @settings(max_examples=50, deadline=None)
 @given(segs(), st.lists(st.floats(0.05, 1.0), min_size=1, max_size=4), st.sampled_from(["length", "param"]))
 # a piece of this near-full arc sweeps 179.8°: GarmentCode (and d2gc) make it an exact half circle
-@example(Seg((0.0, 0.0), (5.0, -3.0), Curvature("circle", (12.390772776546262, True, False))),
+@example(Edge((0.0, 0.0), (5.0, -3.0), Curvature("circle", (12.390772776546262, True, False))),
          [1.0, 0.2578125, 0.2578125, 0.3359375], "length")
 def test_split_preserves_length_and_chain(seg, weights, by):
     fractions = [w / sum(weights) for w in weights]
@@ -142,18 +142,18 @@ def test_rigid_motions_keep_shape(seg, v, angle):
 
 
 def test_split_examples():
-    line = Seg.line((0, 0), (10, 0), label="hem")
+    line = Edge.line((0, 0), (10, 0), label="hem")
     assert [p.end for p in line.split([0.25, 0.75])] == [(2.5, 0), (10, 0)]
     with pytest.raises(GeometryError) as err:
         line.split([0.5, 0.4])
     assert err.value.reason == "split-fractions-do-not-sum-to-one"
-    arc = Seg.arc((0, 0), (10, 0), 5.0, False, True)  # half circle
+    arc = Edge.arc((0, 0), (10, 0), 5.0, False, True)  # half circle
     halves = arc.split([0.5, 0.5])
     # GarmentCode's half circles are ill-conditioned (Heron radius round trip): ~1e-7 cm noise
     assert halves[0].end == pytest.approx((5, -5), abs=1e-6)
     assert all(h.curvature.params[2] is True for h in halves)
     assert halves[0].curvature.params[0] == pytest.approx(5.0, rel=1e-9)
-    cubic = Seg.cubic((0, 0), (10, 0), (0.2, 0.5), (0.7, -0.3))
+    cubic = Edge.cubic((0, 0), (10, 0), (0.2, 0.5), (0.7, -0.3))
     a, b = cubic.split_at(0.3)
     assert close_pt(a.end, cubic.point(0.3), 1e-12)
     assert close_pt(a.point(0.5), cubic.point(0.15), 1e-9)
@@ -162,31 +162,31 @@ def test_split_examples():
 
 def test_edge_refuses_coincident_ends():
     with pytest.raises(GeometryError) as err:
-        Seg.line((1.0, 1.0), (1.00005, 0.99995))
+        Edge.line((1.0, 1.0), (1.00005, 0.99995))
     assert err.value.reason == "edge-ends-coincide"
 
 
 def test_linearize_defaults():
-    assert Seg.line((0, 0), (4, 0)).linearize() == ()
-    assert Seg.line((0, 0), (4, 0)).linearize(3) == ((1, 0), (2, 0), (3, 0))
-    quad = Seg.quadratic((0, 0), (10, 0), (0.5, 0.5))
+    assert Edge.line((0, 0), (4, 0)).linearize() == ()
+    assert Edge.line((0, 0), (4, 0)).linearize(3) == ((1, 0), (2, 0), (3, 0))
+    quad = Edge.quadratic((0, 0), (10, 0), (0.5, 0.5))
     pts = quad.linearize()
     assert len(pts) == 9
     full = [quad.start, *pts, quad.end]
     steps = [math.dist(p, q) for p, q in zip(full, full[1:])]
     assert max(steps) / min(steps) < 1.02  # arc-length uniform
-    arc = Seg.arc((0, 0), (2, 0), 1.0, False, False)
+    arc = Edge.arc((0, 0), (2, 0), 1.0, False, False)
     assert arc.linearize(1)[0] == pytest.approx((1, 1))
 
 
 def test_arc_constructors():
-    arc = Seg.arc_from_angle((0, 0), (2, 0), math.pi / 2, right=True)
+    arc = Edge.arc_from_angle((0, 0), (2, 0), math.pi / 2, right=True)
     r, large, right = arc.curvature.params
     assert r == pytest.approx(math.sqrt(2)) and not large and right
     assert arc.length() == pytest.approx(math.sqrt(2) * math.pi / 2)
-    through = Seg.arc_through((0, 0), (4, 0), (2, 2))
+    through = Edge.arc_through((0, 0), (4, 0), (2, 2))
     assert through.curvature.params[0] == pytest.approx(2) and through.point(0.5) == pytest.approx((2, 2))
-    rel_q = Seg.arc_through((0, 0), (4, 0), (0.5, -0.5), relative=True)
+    rel_q = Edge.arc_through((0, 0), (4, 0), (0.5, -0.5), relative=True)
     assert rel_q.point(0.5) == pytest.approx((2, -2))
     # with_ends keeps GarmentCode's control y: the arc scales with its chord
     bigger = arc.with_ends((0, 0), (4, 0))
@@ -194,11 +194,11 @@ def test_arc_constructors():
 
 
 def test_bezier_constructors_absolute_and_relative():
-    a = Seg.cubic((0, 0), (10, 0), (2, 3), (8, -1), relative=False)
+    a = Edge.cubic((0, 0), (10, 0), (2, 3), (8, -1), relative=False)
     (u1, w1), (u2, w2) = a.curvature.params
     assert (u1, w1, u2, w2) == pytest.approx((0.2, 0.3, 0.8, -0.1))
     assert a.controls()[1] == pytest.approx((2, 3))
-    q = Seg.quadratic((0, 0), (0, 10), (0.5, 0.2))
+    q = Edge.quadratic((0, 0), (0, 10), (0.5, 0.2))
     assert q.controls()[1] == pytest.approx((-2, 5))
 
 
@@ -233,7 +233,7 @@ def test_side_with_cut_and_darts():
 
 
 def test_extend_chain_stretches_along_chord():
-    chain = (Seg.cubic((0, 0), (10, 0), (0.3, 0.2), (0.6, -0.2)),)
+    chain = (Edge.cubic((0, 0), (10, 0), (0.3, 0.2), (0.6, -0.2)),)
     out = extend_chain(chain, 1.2)
     assert out[0].end == pytest.approx((12, 0)) and out[0].curvature == chain[0].curvature
 
@@ -259,10 +259,10 @@ def test_curve_from_tangents_reproduces_garmentcode(start, end, tan0, tan1, gues
 
 
 _FITS_SCRIPT = """
-from d2gc.runtime.operators import Seg, curve_from_tangents, curve_match_tangents
+from d2gc.runtime.operators import Edge, curve_from_tangents, curve_match_tangents
 for start, end, tan0, tan1, guess in {vectors!r}:
     print(repr(curve_from_tangents(start, end, tan0, tan1, guess).curvature.params))
-curve = Seg.cubic((0, 0), (20, 4), (0.3, 0.25), (0.7, 0.1))
+curve = Edge.cubic((0, 0), (20, 4), (0.3, 0.25), (0.7, 0.1))
 print(repr(curve_match_tangents(curve, (1, 1), (1, -0.4), 23.0).controls()))
 """
 
@@ -300,7 +300,7 @@ def test_tangent_ray_intersection_is_the_two_tangent_optimum():
 
 
 def test_cut_into_straight_edge_appendix_a():
-    cut = cut_into_edge(dart_shape_side(3, 10), Seg.line((0, 0), (40, 0)), 15, right=True)
+    cut = cut_into_edge(dart_shape_side(3, 10), Edge.line((0, 0), (40, 0)), 15, right=True)
     expected = [(0, 0), (13.50000020449694, 0), (15.00000020449694, -9.886859966642595),
                 (16.500000204496942, 0), (40, 0)]
     cells = chain_cells(cut.edges)
@@ -311,7 +311,7 @@ def test_cut_into_straight_edge_appendix_a():
 
 
 def test_cut_into_arc_edge_appendix_a():
-    base = Seg.arc((30, 0), (-30, 0), 45, False, False)
+    base = Edge.arc((30, 0), (-30, 0), 45, False, False)
     cut = cut_into_edge(dart_shape_depth(6, 12), base, 20, right=True)
     expected = [(30, 0), (15.514886622479464, -8.699817131908716), (9.258989931239155, 1.9708790304102433),
                 (9.757394700065799, -10.388392496925455), (-30, 0)]
@@ -321,20 +321,20 @@ def test_cut_into_arc_edge_appendix_a():
 
 def test_cut_into_edge_failures():
     with pytest.raises(GeometryError) as err:
-        cut_into_edge(dart_shape_side(3, 10), Seg.line((0, 0), (40, 0)), 1.0)
+        cut_into_edge(dart_shape_side(3, 10), Edge.line((0, 0), (40, 0)), 1.0)
     assert err.value.reason == "cut-offset-outside-edge"
     assert err.value.numbers["offset"] == 1.0
 
 
 def test_cut_into_edge_left_side_and_snap():
-    cut = cut_into_edge(dart_shape_side(4, 5), Seg.line((0, 0), (20, 0)), 2.0, right=False)
+    cut = cut_into_edge(dart_shape_side(4, 5), Edge.line((0, 0), (20, 0)), 2.0, right=False)
     assert cut.edges[0].start == (0, 0) and len(cut.leftovers) == 1  # snapped to the start cell
     tip = cut.shape[0].end
     assert tip[1] > 0  # left of travel
 
 
 def test_add_dart_sides_have_equal_length():
-    dart = add_dart(dart_shape_side(3, 10), Seg.cubic((0, 0), (40, 0), (0.3, 0.1), (0.7, 0.1)), 20)
+    dart = add_dart(dart_shape_side(3, 10), Edge.cubic((0, 0), (40, 0), (0.3, 0.1), (0.7, 0.1)), 20)
     a, b = dart.sides
     assert a.length() == pytest.approx(b.length(), rel=1e-9)
     assert dart.cut.residual < 1e-12
@@ -345,21 +345,21 @@ def test_add_dart_sides_have_equal_length():
 
 def test_cut_corner_straight_panel():
     # back-like loop, clockwise: side A->S (up), shoulder S->N: the loop passes lower then upper
-    side = Seg.line((-20, 0), (-20, 40))
-    shoulder = Seg.line((-20, 40), (0, 45))
-    shape = (Seg.cubic((0, 0), (6, 15), (0.2, -0.35), (0.5, -0.2)),)
+    side = Edge.line((-20, 0), (-20, 40))
+    shoulder = Edge.line((-20, 40), (0, 45))
+    shape = (Edge.cubic((0, 0), (6, 15), (0.2, -0.35), (0.5, -0.2)),)
     cut = cut_corner(shape, (side, shoulder))
     p1, p2 = cut.shape[0].start, cut.shape[-1].end
     assert p1[0] == pytest.approx(-20) and 0 < p1[1] < 40
     assert p2 == pytest.approx((p1[0] + 6, p1[1] + 15))
     assert p2[1] == pytest.approx(40 + 0.25 * 6)  # on the shoulder line
-    assert cut.edges[0] == Seg.line((-20, 0), p1)
+    assert cut.edges[0] == Edge.line((-20, 0), p1)
     assert cut.edges[-1].end == (0, 45) and cut.kept == (cut.edges[0], cut.edges[-1])
 
 
 def test_cut_corner_reversed_loop_and_swapped_input():
-    side = Seg.line((-20, 40), (-20, 0))
-    shoulder = Seg.line((0, 45), (-20, 40))
+    side = Edge.line((-20, 40), (-20, 0))
+    shoulder = Edge.line((0, 45), (-20, 40))
     shape = chain_from_verts([(0, 0), (6, 0), (6, 15)])
     cut = cut_corner(shape, (side, shoulder))  # given in reverse loop order
     assert cut.edges[0].start == (0, 45) and cut.edges[-1].end == (-20, 0)
@@ -368,8 +368,8 @@ def test_cut_corner_reversed_loop_and_swapped_input():
 
 
 def test_cut_corner_does_not_fit():
-    side = Seg.line((-20, 0), (-20, 10))
-    shoulder = Seg.line((-20, 10), (0, 15))
+    side = Edge.line((-20, 0), (-20, 10))
+    shoulder = Edge.line((-20, 10), (0, 15))
     shape = chain_from_verts([(0, 0), (6, 30)])
     with pytest.raises(GeometryError) as err:
         cut_corner(shape, (side, shoulder))
@@ -382,18 +382,18 @@ def test_cut_corner_does_not_fit():
 def test_curve_match_tangents_tshirt_front():
     """sleeves.md §4.3 t-shirt front cap; GarmentCode's optimum is chaotic, compare to mm."""
     t = (10.158015, 18.441480)
-    target = Seg.cubic((0, 0), t, (0.2, -0.35), (0.5, -0.2)).length()
+    target = Edge.cubic((0, 0), t, (0.2, -0.35), (0.5, -0.2)).length()
     assert target == pytest.approx(23.557029, abs=1e-6)
     u = (-0.369385, -0.929276)
     d = math.hypot(*t)
-    init = Seg.cubic(t, (t[0] + d * u[0], t[1] + d * u[1]), (0.2, -0.35), (0.5, 0.2))
+    init = Edge.cubic(t, (t[0] + d * u[0], t[1] + d * u[1]), (0.2, -0.35), (0.5, 0.2))
     fit = curve_match_tangents(init, (0, -1), (-0.334583, -0.942366), target)
     q = fit.controls()
     assert q[0] == t
     assert math.dist(q[3], (1.595246, -3.100210)) < 0.15  # end point within 1.5 mm
     assert fit.length() == pytest.approx(target, abs=0.02)
     assert math.degrees(math.acos(max(-1, min(1, fit.tangent(0)[1] * -1)))) < 3
-    ref = Seg.cubic(t, (1.595246, -3.100210), (10.131968, 7.233427), (4.259776, 4.332387), relative=False)
+    ref = Edge.cubic(t, (1.595246, -3.100210), (10.131968, 7.233427), (4.259776, 4.332387), relative=False)
     dist = max(min(math.dist(fit.point(i / 50), ref.point(j / 200)) for j in range(201)) for i in range(51))
     assert dist < 0.6  # cm: GarmentCode's own answer moves this much under 1-ulp changes
 
@@ -401,7 +401,7 @@ def test_curve_match_tangents_tshirt_front():
 def test_split_halves_of_a_cusp_like_cubic_keep_its_length():
     from d2gc.pattern.ir import Curvature
 
-    seg = Seg(start=(0.0, 0.0), end=(5.0, -3.0),
+    seg = Edge(start=(0.0, 0.0), end=(5.0, -3.0),
               curvature=Curvature(kind="cubic", params=((1.0, 0.0), (1.34375, 0.0))), label=None)
     pieces = seg.split([0.5, 0.5], by="length")
     assert sum(p.length() for p in pieces) == pytest.approx(seg.length(), rel=1e-7)
@@ -415,7 +415,7 @@ def test_length_of_a_cubic_that_runs_back_along_its_chord(params):
     # used to straddle it and lose 7e-6 of the length
     from d2gc.pattern.ir import Curvature
 
-    seg = Seg(start=(0.0, 0.0), end=(5.0, -3.0), curvature=Curvature(kind="cubic", params=params), label=None)
+    seg = Edge(start=(0.0, 0.0), end=(5.0, -3.0), curvature=Curvature(kind="cubic", params=params), label=None)
     pts = [seg.point(i / 200_000) for i in range(200_001)]
     polyline = sum(math.dist(p, q) for p, q in zip(pts, pts[1:]))
     assert seg.length() == pytest.approx(polyline, rel=1e-8)

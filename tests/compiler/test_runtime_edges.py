@@ -1,5 +1,6 @@
-"""The evaluator's edges and the operators' segments: one conversion each way, one rule for
-reversing and mirroring a curve."""
+"""The runtime edge: one immutable type; a panel's transforms keep an edge's key, whatever holds
+it reads its current value through the panel's edge table; one rule for reversing and mirroring
+a curve."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ import pytest
 from d2gc.runtime import geometry as g
 from d2gc.runtime import values
 from d2gc.runtime.geometry import Curvature
-from d2gc.runtime.operators import Seg
+from d2gc.runtime.operators import Edge
 
 START, END = (1.0, 2.0), (9.0, -1.0)
 CURVES = [
@@ -48,23 +49,63 @@ def test_the_reflected_curve_is_the_mirror_image_of_the_edge(curve):
 
 
 @pytest.mark.parametrize("curve", CURVES)
-def test_evaluator_edges_and_operator_segments_flip_curves_alike(curve):
-    edge = values.Edge(START, END, curve)
-    edge.reverse()
-    seg = Seg(START, END, curve).reversed()
-    assert (edge.start, edge.end, edge.curvature) == (seg.start, seg.end, seg.curvature)
-    edge = values.Edge(START, END, curve)
-    edge.reflect_features()
-    assert edge.curvature == g.reflected_curvature(curve)
+def test_a_panel_transform_keeps_the_edge_and_its_label(curve):
+    edge = Edge(START, END, curve, label="hem", span="here")
+    for moved in (edge.reversed(), edge.moved(lambda p: (p[0] + 1, p[1])), edge.mirrored(lambda p: (-p[0], p[1])),
+                  edge.with_label("waist")):
+        assert moved.key == edge.key and moved.span == "here"
+    assert edge.reversed().curvature == g.reversed_curvature(curve)
+    assert edge.mirrored(lambda p: (-p[0], p[1])).curvature == g.reflected_curvature(curve)
+    assert edge.reversed().label == "hem" and edge.with_label("waist").label == "waist"
+    assert edge.label == "hem"  # immutable: the original is unchanged
 
 
 @pytest.mark.parametrize("curve", CURVES)
-def test_an_edge_converts_to_a_segment_and_back_with_its_geometry(curve):
-    span = object()  # any provenance: it is carried, never read here
-    edge = values.Edge(START, END, curve, label="hem", span=span)
-    seg = edge.seg()
-    assert (seg.start, seg.end, seg.curvature, seg.label) == (START, END, curve, "hem")
-    back = values.Edge.from_seg(seg.with_ends((0.0, 0.0), END), span)
-    assert (back.start, back.end, back.span) == ((0.0, 0.0), END, span)
-    assert back.label is None  # an edge an operator made is not the edge the label named
-    assert back.length() == pytest.approx(seg.with_ends((0.0, 0.0), END).length())
+def test_an_edge_an_operator_made_is_a_new_unlabelled_edge(curve):
+    edge = Edge(START, END, curve, label="hem", span="there")
+    made = edge.with_ends((0.0, 0.0), END).made_at("here")
+    assert (made.start, made.end, made.span, made.label) == ((0.0, 0.0), END, "here", None)
+    assert made.key != edge.key
+    assert made.length() == pytest.approx(edge.with_ends((0.0, 0.0), END).length())
+    twin = edge.copied()
+    assert twin.key != edge.key and (twin.label, twin.span) == ("hem", "there") and twin == edge
+
+
+def _square(table: values.EdgeTable) -> values.Panel:
+    panel = values.Panel("p", table=table)
+    corners = [(0.5, 0.5), (10.5, 0.5), (10.5, 10.5), (0.5, 10.5)]
+    panel.replace_edges(Edge(a, b) for a, b in zip(corners, corners[1:] + corners[:1]))
+    return panel
+
+
+def test_what_holds_an_edge_sees_the_panel_move_it():
+    table = values.EdgeTable()
+    panel = _square(table)
+    held = panel.edges[0]
+    interface = values.Interface.make(panel, [held])
+    panel.set_pivot((0.5, 0.5))  # truncated to whole cm: nothing moves
+    assert interface.edges()[0].start == (0.5, 0.5)
+    panel.set_pivot((1.7, 0.2))
+    assert table.resolve(held).start == (-0.5, 0.5)
+    assert interface.edges()[0].start == (-0.5, 0.5)
+    assert table.resolved([[held]])[0][0].start == (-0.5, 0.5)
+    assert held.start == (0.5, 0.5)  # the value itself is immutable
+
+
+def test_an_edge_split_out_of_the_outline_keeps_its_last_value():
+    table = values.EdgeTable()
+    panel = _square(table)
+    bottom = panel.edges[0]
+    pieces = values.subdivide_by_length(bottom, [0.5, 0.5])
+    panel.splice(bottom, pieces)
+    assert [len(panel.edges), panel.holds(bottom), panel.holds(pieces[0])] == [5, False, True]
+    panel.mirror()
+    assert table.resolve(bottom).start == (0.5, 0.5)  # left the outline before the mirror
+    assert table.resolve(pieces[0]).start[0] == -0.5
+
+
+def test_a_label_reaches_the_outline_through_any_holder():
+    table = values.EdgeTable()
+    panel = _square(table)
+    table.relabel(panel.edges[2], "top")
+    assert [e.label for e in panel.edges] == [None, None, "top", None]

@@ -6,7 +6,7 @@ import pytest
 
 from d2gc.runtime.builtins import bottoms as bb
 from d2gc.runtime.builtins import REGISTRY
-from d2gc.runtime import values as v
+from d2gc.runtime.operators import Edge
 from d2gc.pipeline import compile_design
 from d2gc.inputs.body import default_body
 from d2gc.inputs.design import default_design
@@ -43,8 +43,8 @@ def test_curve_from_tangents_needs_a_direction():
 
 def test_cut_into_a_straight_edge_centres_the_opening():
     # Appendix A: dart of width 3 and side 10 into (0,0)->(40,0) at 15 (exact optimum 13.5 / 15 / 16.5)
-    base = v.Edge((0.0, 0.0), (40.0, 0.0))
-    shape = [v.Edge((0.0, 0.0), (1.5, -9.886859966642595)), v.Edge((1.5, -9.886859966642595), (3.0, 0.0))]
+    base = Edge((0.0, 0.0), (40.0, 0.0))
+    shape = [Edge((0.0, 0.0), (1.5, -9.886859966642595)), Edge((1.5, -9.886859966642595), (3.0, 0.0))]
     new, sides, pieces = bb._cut_into(_Ctx(), base, shape, 15.0, True)
     assert len(new) == 4 and len(sides) == 2 and len(pieces) == 2
     assert sides[0].start == pytest.approx((13.5, 0.0), abs=1e-6)
@@ -55,7 +55,7 @@ def test_cut_into_a_straight_edge_centres_the_opening():
 
 def test_cut_snapped_to_the_end_of_an_arc_keeps_the_loop_closed():
     arc = REGISTRY["arc"].impl(_Ctx(), (30.0, 0.0), (-30.0, 0.0), 45.0, False, False)
-    shape = [v.Edge((0.0, 0.0), (3.0, -12.0)), v.Edge((3.0, -12.0), (6.0, 0.0))]
+    shape = [Edge((0.0, 0.0), (3.0, -12.0)), Edge((3.0, -12.0), (6.0, 0.0))]
     new, sides, pieces = bb._cut_into(_Ctx(), arc, shape, arc.length() - 3.0, True)
     assert len(pieces) == 1 and len(sides) == 2
     assert sides[-1].end == arc.end  # the base's own vertex, as in GarmentCode
@@ -63,8 +63,8 @@ def test_cut_snapped_to_the_end_of_an_arc_keeps_the_loop_closed():
 
 
 def test_cut_that_does_not_fit_is_empty_when_not_strict():
-    base = v.Edge((0.0, 0.0), (4.0, 0.0))
-    shape = [v.Edge((0.0, 0.0), (5.0, -2.0)), v.Edge((5.0, -2.0), (10.0, 0.0))]
+    base = Edge((0.0, 0.0), (4.0, 0.0))
+    shape = [Edge((0.0, 0.0), (5.0, -2.0)), Edge((5.0, -2.0), (10.0, 0.0))]
     assert bb._cut_into(_Ctx(), base, shape, 2.0, True, strict=False) == []
     with pytest.raises(bb.GeometryError):
         bb._cut_into(_Ctx(), base, shape, 2.0, True)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from d2gc.runtime.builtins import sleeves as bs
-from d2gc.runtime.operators import Seg
+from d2gc.runtime.operators import Edge
 
 # The t-shirt on mean_all (sleeves.md §3, §4): armhole widths, depth, rest angle, mix.
 TSHIRT_FRONT = (10.158015, 18.44148, 0.378347, 0.1)
@@ -63,8 +63,8 @@ def test_cap_is_deterministic():
 
 
 def test_tshirt_cap_is_close_to_garmentcodes():
-    ours = Seg.cubic(*[bs.solve_cap(*TSHIRT_FRONT)[i] for i in (0, 3, 1, 2)], relative=False)
-    theirs = Seg.cubic(*[GC_FRONT_CAP[i] for i in (0, 3, 1, 2)], relative=False)
+    ours = Edge.cubic(*[bs.solve_cap(*TSHIRT_FRONT)[i] for i in (0, 3, 1, 2)], relative=False)
+    theirs = Edge.cubic(*[GC_FRONT_CAP[i] for i in (0, 3, 1, 2)], relative=False)
     a = np.array([ours.point(t) for t in np.linspace(0, 1, 200)])
     b = np.array([theirs.point(t) for t in np.linspace(0, 1, 200)])
     gap = np.linalg.norm(a[:, None] - b[None], axis=-1)
@@ -78,7 +78,7 @@ def test_bad_armhole_is_a_geometry_error():
 
 def _opening(case):
     q = bs.solve_cap(*case)
-    return Seg.cubic(q[0], q[3], q[1], q[2], relative=False).reversed()
+    return Edge.cubic(q[0], q[3], q[1], q[2], relative=False).reversed()
 
 
 def test_evening_moves_the_front_top_to_the_back():

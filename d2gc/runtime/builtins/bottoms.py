@@ -51,20 +51,20 @@ def _curve_from_tangents(ctx, a, b, start_tangent=None, end_tangent=None, guess=
     if tan0 is None and tan1 is None:
         raise BuiltinError("curve_from_tangents needs a start_tangent, an end_tangent or both")
     seg = ops.curve_from_tangents(a, b, tan0, tan1, (float(guess[0]), float(guess[1])))
-    return v.Edge.from_seg(seg, ctx.location)
+    return seg.made_at(ctx.location)
 
 
 def _cut(ctx, edge, shape, offset, right, strict):
     edges = flat_edges(shape)
     if not edges:
         raise BuiltinError("the shape to cut in has no edges")
-    chain = [e.seg() for e in edges]
+    chain = list(edges)
     for k, (first, second) in enumerate(zip(chain, chain[1:])):
         if first.end != second.start and not _close(first.end, second.start):
             raise BuiltinError(f"the shape to cut in is not a chain: edge {k + 1} does not start where "
                                f"edge {k} ends")
     try:
-        cut = ops.cut_into_edge(chain, edge.seg(), float(offset), bool(right))
+        cut = ops.cut_into_edge(chain, edge, float(offset), bool(right))
     except GeometryError:
         if strict:
             raise
@@ -76,12 +76,12 @@ def _cut(ctx, edge, shape, offset, right, strict):
     # Where the opening snapped to an end of the base edge, GarmentCode uses the base's own
     # vertex as the shape's end (the shape is not scaled, so its own end can be up to 1 % of
     # the edge away): the loop stays closed.
-    base = edge.seg()
+    base = edge
     if n_before == 0:
         segs[0] = segs[0].with_ends(base.start, segs[0].end)
     if n_after == 0:
         segs[-1] = segs[-1].with_ends(segs[-1].start, base.end)
-    new = [v.Edge.from_seg(s, ctx.location) for s in segs]
+    new = [s.made_at(ctx.location) for s in segs]
     shape_edges = new[n_before:n_before + len(cut.shape)]
     leftovers = new[:n_before] + new[n_before + len(cut.shape):]
     return [new, shape_edges, leftovers]
@@ -108,10 +108,10 @@ def _cut_into(ctx, e, shape, offset, right=True, strict=True):
 def _cut_panel(ctx, p, e, shape, offset, right=True):
     if not isinstance(p, v.Panel):
         raise BuiltinError("cut_panel cuts into a panel")
-    if not any(edge is e for edge in p.edges):
+    if not p.holds(e):
         raise BuiltinError(f"the edge to cut is not in the outline of panel {p.name!r}")
     new, shape_edges, leftovers = _cut(ctx, e, shape, offset, right, strict=True)
-    v._replace_in_loop(p, e, new)
+    p.splice(e, new)
     return [new, shape_edges, leftovers]
 
 
@@ -130,7 +130,7 @@ def _iface_of(ctx, p, edges, ruffle=1.0):
         raise BuiltinError("iface_of takes a panel")
     edges = flat_edges(edges)
     for e in edges:
-        if not any(edge is e for edge in p.edges):
+        if not p.holds(e):
             raise BuiltinError(f"an edge of the interface is not in the outline of panel {p.name!r}")
     return v.Interface.make(p, edges, ruffle)
 

@@ -12,6 +12,7 @@ from d2gc.runtime import geometry as g
 from d2gc.runtime import values as v
 from d2gc.runtime.builtins.registry import BuiltinError, ProgramFailure, builtin
 from d2gc.runtime.geometry import Curvature
+from d2gc.runtime.operators import Edge
 
 
 # --- numbers -------------------------------------------------------------------------------
@@ -186,7 +187,7 @@ def _rotation(ctx, x, y, z):
 # --- edges -----------------------------------------------------------------------------------
 
 def _edge(ctx, a, b, curvature=None):
-    return v.Edge(a, b, curvature, None, ctx.location)
+    return Edge(a, b, curvature, None, ctx.location)
 
 
 @builtin("line", ["a: point", "b: point"], "edge", doc="a straight edge")
@@ -247,7 +248,7 @@ def _polygon(ctx, *points):
 @builtin("split", ["e: edge", "fractions: [ratio]"], "[edge]",
          doc="an edge cut into pieces of the given fractions of its length (they sum to 1)")
 def _split(ctx, e, fractions):
-    return [_respan(piece, ctx) for piece in v.subdivide_by_length(e, fractions)]
+    return [piece.made_at(ctx.location) for piece in v.subdivide_by_length(e, fractions)]
 
 
 @builtin("split_at", ["e: edge", "at: length"], "[edge]", doc="an edge cut in two at a length from its start")
@@ -258,19 +259,12 @@ def _split_at(ctx, e, at):
     return _split(ctx, e, [at / total, 1 - at / total])
 
 
-def _respan(edge, ctx):
-    edge.span = ctx.location
-    return edge
-
-
 @builtin("reversed", ["x: any", "flip: bool = true"], "=1",
          doc="edge: the same curve run backwards; list: reversed order, each edge reversed; "
              "interface: entries in reverse order (flip marks them reversed for matching)")
 def _reversed(ctx, x, flip=True):
-    if isinstance(x, v.Edge):
-        twin = x.copy()
-        twin.reverse()
-        return twin
+    if isinstance(x, Edge):
+        return x.copied().reversed()
     if isinstance(x, v.Interface):
         return x.reversed(flip)
     if isinstance(x, list):
@@ -294,30 +288,18 @@ def _reflect(ctx, edges, a, b):
     def mirror(p):
         q = (p[0] - a[0], p[1] - a[1])
         return (a[0] + m[0][0] * q[0] + m[0][1] * q[1], a[1] + m[1][0] * q[0] + m[1][1] * q[1])
-    out = []
-    for e in flat_edges(edges):
-        twin = e.copy()
-        twin.move(mirror)
-        twin.reflect_features()
-        twin.span = ctx.location
-        out.append(twin)
-    return out
+    return [e.copied(ctx.location).mirrored(mirror) for e in flat_edges(edges)]
 
 
 @builtin("shifted", ["edges: edges", "by: point"], "[edge]", doc="copies of the edges moved by a vector")
 def _shifted(ctx, edges, by):
-    out = []
-    for e in flat_edges(edges):
-        twin = e.copy()
-        twin.move(lambda p: (p[0] + by[0], p[1] + by[1]))
-        out.append(twin)
-    return out
+    return [e.copied().moved(lambda p: (p[0] + by[0], p[1] + by[1])) for e in flat_edges(edges)]
 
 
 @builtin("length", ["x: any"], "length",
          doc="edge: its arc length; list of edges: the sum; panel: its height; component: its length")
 def _length(ctx, x):
-    if isinstance(x, v.Edge):
+    if isinstance(x, Edge):
         return x.length()
     if isinstance(x, list):
         return sum(e.length() for e in flat_edges(x))
@@ -329,7 +311,7 @@ def _length(ctx, x):
 
 
 def flat_edges(x) -> list:
-    if isinstance(x, v.Edge):
+    if isinstance(x, Edge):
         return [x]
     out = []
     for item in x:
@@ -439,7 +421,7 @@ def _label(ctx, x, label, overwrite=False):
 def _label_edges(ctx, edges, label):
     targets = edges.edges() if isinstance(edges, v.Interface) else flat_edges(edges)
     for e in targets:
-        e.label = label
+        ctx.evaluator.edges.relabel(e, label)
 
 
 @builtin("join", ["a: interface"], "interface", varargs="interface",

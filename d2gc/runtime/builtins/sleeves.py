@@ -27,11 +27,10 @@ from functools import lru_cache
 
 import numpy as np
 
-from d2gc.runtime import values as v
 from d2gc.runtime.builtins.core import flat_edges
 from d2gc.runtime.builtins.registry import BuiltinError, builtin
 from d2gc.runtime.geometry import GeometryError
-from d2gc.runtime.operators import Seg, extend_chain
+from d2gc.runtime.operators import Edge, extend_chain
 
 #: the curvature norm the cap minimises (even, so that κ⁸ is smooth through inflections)
 CAP_NORM = 8
@@ -197,7 +196,7 @@ def solve_cap(incl: float, depth: float, rest: float, mix: float) -> tuple[tuple
 
 # --- evening of the front and back openings (sleeves.md §5) ---------------------------------------
 
-def _line_hits(seg: Seg, a: np.ndarray, b: np.ndarray) -> list[float]:
+def _line_hits(seg: Edge, a: np.ndarray, b: np.ndarray) -> list[float]:
     """Curve parameters in [0, 1] where the cubic crosses the segment a→b (real cubic roots)."""
     q = np.array(seg.controls())
     direction = b - a
@@ -216,12 +215,12 @@ def _line_hits(seg: Seg, a: np.ndarray, b: np.ndarray) -> list[float]:
     return sorted(hits)
 
 
-def _rotate_about_first(chain: tuple[Seg, ...], angle: float) -> tuple[Seg, ...]:
+def _rotate_about_first(chain: tuple[Edge, ...], angle: float) -> tuple[Edge, ...]:
     origin = chain[0].start
     return tuple(s.rotated(angle, origin) for s in chain)
 
 
-def even_openings(front: Seg, back: Seg) -> tuple[tuple[Seg, ...], tuple[Seg, ...]]:
+def even_openings(front: Edge, back: Edge) -> tuple[tuple[Edge, ...], tuple[Edge, ...]]:
     """Move the top of the front opening to the back so that both get the same chord, then turn
     both so that the line between their bottom points is vertical (sleeves.md §5)."""
     bf, tf = np.array(front.start), np.array(front.end)
@@ -262,22 +261,22 @@ def _sleeve_cap(ctx, incl, depth, rest, mix):
         raise BuiltinError(f"a sleeve cap needs a positive armhole width and depth, got {incl:.6g} cm "
                            f"× {depth:.6g} cm")
     q = _geometry(solve_cap, float(incl), float(depth), math.radians(rest), float(mix))
-    cap = Seg.cubic(q[0], q[3], q[1], q[2], relative=False).reversed()
-    return v.Edge.from_seg(cap, ctx.location)
+    cap = Edge.cubic(q[0], q[3], q[1], q[2], relative=False).reversed()
+    return cap.made_at(ctx.location)
 
 
 @builtin("even_openings", ["front: edge", "back: edge"], "[any]",
          doc="[front opening edges, back opening edges] with the same chord (sleeves.md §5)")
 def _even_openings(ctx, front, back):
-    fronts, backs = _geometry(even_openings, front.seg(), back.seg())
-    return [[v.Edge.from_seg(s, ctx.location) for s in side] for side in (fronts, backs)]
+    fronts, backs = _geometry(even_openings, front, back)
+    return [[s.made_at(ctx.location) for s in side] for side in (fronts, backs)]
 
 
 @builtin("stretch_chord", ["edges: edges", "factor: ratio"], "[edge]",
          doc="copies of a chain stretched along its chord by a factor (the cap ruffle, sleeves.md §7.2)")
 def _stretch_chord(ctx, edges, factor):
-    chain = tuple(e.seg() for e in flat_edges(edges))
-    return [v.Edge.from_seg(s, ctx.location) for s in _geometry(extend_chain, chain, float(factor))]
+    chain = tuple(flat_edges(edges))
+    return [s.made_at(ctx.location) for s in _geometry(extend_chain, chain, float(factor))]
 
 
 @builtin("chord", ["edges: edges"], "point", doc="end of the chain minus its start")

@@ -15,7 +15,6 @@ import math
 
 from d2gc.runtime import geometry as g
 from d2gc.runtime import operators as ops
-from d2gc.runtime import values as v
 from d2gc.runtime.builtins.core import flat_edges
 from d2gc.runtime.builtins.registry import BuiltinError, builtin
 from d2gc.runtime.geometry import GeometryError
@@ -29,28 +28,28 @@ _HANDLE_MAX = 50.0
 @builtin("arc_by_angle", ["a: point", "b: point", "angle: angle", "right: bool = true"], "edge",
          doc="circular arc a→b that turns through `angle` (GarmentCode's from_points_angle)")
 def _arc_by_angle(ctx, a, b, angle, right=True):
-    return v.Edge.from_seg(ops.Seg.arc_from_angle(a, b, math.radians(angle), right), ctx.location)
+    return ops.Edge.arc_from_angle(a, b, math.radians(angle), right).made_at(ctx.location)
 
 
 @builtin("with_ends", ["e: edge", "a: point", "b: point"], "edge",
          doc="the same relative curve between new end points (a moved panel corner)")
 def _with_ends(ctx, e, a, b):
-    return v.Edge.from_seg(e.seg().with_ends(a, b), ctx.location)
+    return e.with_ends(a, b).made_at(ctx.location)
 
 
 @builtin("quad_from_tangent", ["a: point", "b: point", "tangent: point"], "edge",
          doc="quadratic a→b whose start tangent has the given direction (GarmentCode's "
              "curve_from_tangents, BFGS as GarmentCode runs it)")
 def _quad_from_tangent(ctx, a, b, tangent):
-    return v.Edge.from_seg(ops.curve_from_tangents(a, b, tangent), ctx.location)
+    return ops.curve_from_tangents(a, b, tangent).made_at(ctx.location)
 
 
 @builtin("dart_into", ["e: edge", "width: length", "leg: length", "offset: length"], "[edge]",
          doc="the edge with a dart cut into it (tip on its right, centre `offset` cm along it): "
              "[piece before, leg, leg, piece after]; `leg` is the dart side length")
 def _dart_into(ctx, e, width, leg, offset):
-    dart = ops.add_dart(ops.dart_shape_side(width, leg), e.seg(), offset, right=True)
-    return [v.Edge.from_seg(s, ctx.location) for s in dart.cut.edges]
+    dart = ops.add_dart(ops.dart_shape_side(width, leg), e, offset, right=True)
+    return [s.made_at(ctx.location) for s in dart.cut.edges]
 
 
 @builtin("cut_corner", ["shape: [edge]", "first: edge", "second: edge", "what: text = \"shape\""], "[edge]",
@@ -58,9 +57,9 @@ def _dart_into(ctx, e, width, leg, offset):
              "shape, translated so its ends land on the two edges: [kept part of first, shape edges "
              "in loop order, kept part of second]")
 def _cut_corner(ctx, shape, first, second, what="shape"):
-    segs = [e.seg() for e in flat_edges(shape)]
+    segs = flat_edges(shape)
     try:
-        cut = ops.cut_corner(segs, (first.seg(), second.seg()))
+        cut = ops.cut_corner(segs, (first, second))
     except GeometryError as error:
         if error.reason == "corner-cut-does-not-fit":
             error.args = (f"the {what} does not fit into its panel corner: it would meet the edges at "
@@ -68,7 +67,7 @@ def _cut_corner(ctx, shape, first, second, what="shape"):
                           f"{error.numbers['upper_param']:.4g} (upper edge), outside 0..1 "
                           "(GarmentCode crashes on this design too)",)
         raise
-    return [v.Edge.from_seg(s, ctx.location) for s in cut.edges]
+    return [s.made_at(ctx.location) for s in cut.edges]
 
 
 @builtin("arc_radius", ["e: edge"], "length", doc="the radius of a circular-arc edge")
@@ -92,10 +91,10 @@ def _arc_turn(ctx, e):
          "edge", doc="cubic a→b leaving along tan0 and arriving along tan1, with equal handles "
                      "chosen so that its arc length is `length`")
 def _cubic_of_length_builtin(ctx, a, b, tan0, tan1, length):
-    return v.Edge.from_seg(_cubic_of_length(a, b, tan0, tan1, length), ctx.location)
+    return _cubic_of_length(a, b, tan0, tan1, length).made_at(ctx.location)
 
 
-def _cubic_of_length(a, b, tan0, tan1, target: float) -> ops.Seg:
+def _cubic_of_length(a, b, tan0, tan1, target: float) -> ops.Edge:
     """The hood's bottom curve by its design intent (upper.md §2.6/§7.4, docs/deviations.md).
 
     GarmentCode asks L-BFGS-B for a cubic with the given end tangents and arc length (plus a
@@ -126,7 +125,7 @@ def _cubic_of_length(a, b, tan0, tan1, target: float) -> ops.Seg:
         if hi - lo < 1e-13:
             break
     q = curve((lo + hi) / 2)
-    return ops.Seg(a, b, Curvature.cubic(g.rel_point(a, b, q[1]), g.rel_point(a, b, q[2])))
+    return ops.Edge(a, b, Curvature.cubic(g.rel_point(a, b, q[1]), g.rel_point(a, b, q[2])))
 
 
 def _unit(p) -> tuple[float, float]:
