@@ -36,13 +36,26 @@ from d2gc.inputs.params import BY_PATH, GROUP_PATHS
 
 @dataclass(frozen=True)
 class Limits:
-    steps: int = 500_000
-    depth: int = 64
-    list_size: int = 10_000
-    iterations: int = 100_000
+    """The resource model (docs/language.md, "Limits"): every limit is checked before the work or
+    the memory it bounds is spent, and reported as a diagnostic."""
+
+    steps: int = 500_000  # expressions evaluated, plus what built-in calls cost (registry.Builtin.cost)
+    depth: int = 64  # nested function and builder calls
+    list_size: int = 10_000  # items of one list
+    text_size: int = 10_000  # characters of one text
+    integer: int = 2 ** 63  # whole numbers lie strictly between -integer and integer
+    iterations: int = 100_000  # of one loop
     edges_per_panel: int = 5_000
     panels: int = 2_000
+    edges: int = 20_000  # of all panels together, counting edges split or cut out of an outline
     stitches: int = 20_000
+
+
+#: building a list or a text costs a step per this many items or characters
+ITEMS_PER_STEP = 16
+#: what a built-in is charged per edge of a panel or component it is given (placing one visits
+#: every edge and samples its curves) and per interface entry
+EDGE_STEPS = 2
 
 
 class EvalAbort(Exception):
@@ -251,7 +264,29 @@ class Evaluator:
         return self._expr[type(node)](node, frame)
 
     def _number(self, node: ast.Number, frame):
-        return int(node.value) if node.is_integer and node.unit is None else node.value
+        value = node.value
+        if not math.isfinite(value):
+            raise self.abort("eval-number-limit", "a number too large to be represented (it reads as infinity)",
+                             self.loc(node, frame), max=float(self.limits.integer))
+        if node.is_integer and node.unit is None:
+            whole = int(value)
+            return whole if -self.limits.integer < whole < self.limits.integer else \
+                self.whole(whole, self.loc(node, frame))
+        return value
+
+    def whole(self, value: int, location: Location) -> int:
+        """``value``, a whole number, if it is within the integer limit."""
+        if -self.limits.integer < value < self.limits.integer:
+            return value
+        raise self.abort("eval-number-limit", f"a whole number of {abs(value).bit_length()} bits: whole numbers "
+                         f"lie between ±{self.limits.integer:,} (2**63)", location, max=self.limits.integer)
+
+    def charge(self, steps: int, location: Location) -> None:
+        """Count work done in one go (a built-in call, a list or a text built) as evaluation steps."""
+        self.steps += steps
+        if self.steps > self.max_steps:
+            raise self.abort("eval-step-limit", f"evaluation took more than {self.limits.steps} steps",
+                             location, max=self.limits.steps)
 
     def _name(self, node: ast.Name, frame: Frame):
         found, value = frame.lookup(node.name)
@@ -365,19 +400,51 @@ class Evaluator:
         if node.op == "or":
             return bool(self.eval(node.left, frame)) or bool(self.eval(node.right, frame))
         a, b = self.eval(node.left, frame), self.eval(node.right, frame)
+        if node.op in _SIZED_OPS:
+            self._check_size(node, a, b, frame)
         try:
             result = _OPS[node.op](a, b)
         except ZeroDivisionError:
             raise self.abort("eval-error", "division by zero", self.loc(node, frame)) from None
+        except OverflowError:
+            raise self.abort("eval-number-limit", f"{_describe(a)} {node.op} {_describe(b)} is too large to "
+                             "compute", self.loc(node, frame), max=self.limits.integer) from None
         except (TypeError, ValueError) as error:
             raise self.abort("eval-error", f"cannot compute {_describe(a)} {node.op} {_describe(b)}",
                              self.loc(node, frame), detail=str(error)) from None
-        if isinstance(result, float) and not math.isfinite(result):
-            raise self.abort("eval-error", "the result is not a finite number", self.loc(node, frame))
-        if isinstance(result, list) and len(result) > self.limits.list_size:
-            raise self.abort("eval-size-limit", f"a list of more than {self.limits.list_size} items",
-                             self.loc(node, frame), max=self.limits.list_size)
+        kind = type(result)
+        if kind is float:
+            if not math.isfinite(result):
+                raise self.abort("eval-error", "the result is not a finite number", self.loc(node, frame))
+        elif kind is int:
+            if not -self.limits.integer < result < self.limits.integer:
+                return self.whole(result, self.loc(node, frame))
+        elif kind is tuple:
+            if not all(math.isfinite(c) for c in result):
+                raise self.abort("eval-error", "the result is not a finite point", self.loc(node, frame))
         return result
+
+    def _check_size(self, node: ast.Binary, a, b, frame: Frame) -> None:
+        """Refuse a list or a text that ``a op b`` would make too long, before it is made, and
+        charge the steps of making it."""
+        sized = a if type(a) in (list, str) else b if type(b) in (list, str) else None
+        if sized is None:
+            return
+        if node.op == "+":
+            if type(a) is not type(b):
+                return  # a type error, reported as such
+            size = len(a) + len(b)
+        else:
+            count = b if sized is a else a
+            if type(count) is not int:
+                return
+            size = len(sized) * max(count, 0)
+        limit, what = (self.limits.list_size, "items") if type(sized) is list else (self.limits.text_size, "characters")
+        if size > limit:
+            noun = "list" if type(sized) is list else "text"
+            raise self.abort("eval-size-limit", f"a {noun} of {size:,} {what} (the limit is {limit:,})",
+                             self.loc(node, frame), max=limit, size=size)
+        self.charge(size // ITEMS_PER_STEP, self.loc(node, frame))
 
     def _if_expr(self, node: ast.IfExpr, frame):
         return self.eval(node.then if self.eval(node.cond, frame) else node.otherwise, frame)
@@ -424,13 +491,37 @@ class Evaluator:
         raise self.abort("eval-error", f"{_describe(target)} is not callable", location)
 
     def call_builtin(self, fn: bi.Builtin, args, kwargs, frame: Frame, location: Location):
+        budget = self.max_steps - self.steps
+        size = _weight(args, budget) + (_weight(list(kwargs.values()), budget) if kwargs else 0)
+        if fn.context == "panel" and isinstance(frame.owner, v.Panel):
+            size += EDGE_STEPS * len(frame.owner.edges)  # pivots and centring move the whole outline
+        self.charge(size, location)
         if self.edges.current:  # a built-in sees every edge as it is now (moved by a pivot, ...)
             resolved = self.edges.resolved
             args = [resolved(a) for a in args]
             if kwargs:
                 kwargs = {k: resolved(x) for k, x in kwargs.items()}
+        self.charge(fn.extra_steps(args, kwargs), location)
+        result = self._run_builtin(fn, args, kwargs, frame, location)
+        kind = type(result)
+        if kind is int and not -self.limits.integer < result < self.limits.integer:
+            return self.whole(result, location)
+        if kind is str and len(result) > self.limits.text_size:
+            raise self.abort("eval-size-limit", f"{fn.name}: a text of {len(result):,} characters (the limit is "
+                             f"{self.limits.text_size:,})", location, max=self.limits.text_size)
+        if len(self.edges.current) > self.limits.edges:
+            raise self.abort("eval-size-limit", f"more than {self.limits.edges:,} edges in all panels together",
+                             location, max=self.limits.edges)
+        return result
+
+    def _run_builtin(self, fn: bi.Builtin, args, kwargs, frame: Frame, location: Location):
         try:
             return fn.impl(CallContext(self, frame, location), *args, **kwargs)
+        except bi.BuiltinLimit as error:
+            raise self.abort("eval-size-limit", f"{fn.name}: {error}", location, max=error.limit) from None
+        except OverflowError as error:
+            raise self.abort("eval-number-limit", f"{fn.name}: a number too large ({error})", location,
+                             max=self.limits.integer) from None
         except GeometryError as error:
             raise self.abort("geometry-error", f"{fn.name}: {error}", location, reason=error.reason,
                              **_json_numbers(error.numbers)) from None
@@ -609,6 +700,9 @@ class Evaluator:
 
 _TUPLE_FIELDS = {"x": 0, "y": 1, "z": 2, "u": 0, "w": 1}
 
+#: the operators that can make a list or a text longer than their operands
+_SIZED_OPS = frozenset({"+", "*"})
+
 _PLAIN_TYPES = (int, float, str, bool, type(None))
 
 
@@ -672,8 +766,14 @@ def _div(a, b):
     return a / b
 
 
+def _mod(a, b):
+    if isinstance(a, str):  # Python's printf formatting is not the language's
+        raise TypeError("text has no remainder")
+    return a % b
+
+
 _OPS: dict[str, Callable[[Any, Any], Any]] = {
-    "+": _add, "-": _sub, "*": _mul, "/": _div, "%": lambda a, b: a % b,
+    "+": _add, "-": _sub, "*": _mul, "/": _div, "%": _mod,
     "==": lambda a, b: a == b, "!=": lambda a, b: a != b, "<": lambda a, b: a < b,
     "<=": lambda a, b: a <= b, ">": lambda a, b: a > b, ">=": lambda a, b: a >= b,
 }
@@ -691,6 +791,29 @@ def _matches(patterns, subject) -> bool:
         if isinstance(p.value, bool) and isinstance(subject, bool) and p.value == subject:
             return True
     return False
+
+
+def _weight(value, budget: int) -> int:
+    """What handing ``value`` to a built-in costs in steps: one per list item (at any depth),
+    EDGE_STEPS per edge of a panel or component and per interface entry; counted up to ``budget``
+    only, so that the count itself is bounded by the steps left."""
+    total, stack = 0, [value]
+    while stack and total <= budget:
+        item = stack.pop()
+        kind = type(item)
+        if kind is list:
+            total += len(item)
+            stack.extend(x for x in item if type(x) in _WEIGHED)
+        elif kind is v.Panel:
+            total += EDGE_STEPS * len(item.edges)
+        elif kind is v.Component:
+            total += EDGE_STEPS * sum(len(p.edges) for p in item.panels())
+        elif kind is v.Interface:
+            total += EDGE_STEPS * len(item.entries)
+    return total
+
+
+_WEIGHED = (list, v.Panel, v.Component, v.Interface)
 
 
 def _describe(x) -> str:

@@ -104,18 +104,30 @@ CODES = (
          "Define `component Garment() { ... }` in the entry program."),
     # --- evaluation ----------------------------------------------------------------------
     code("eval-step-limit", "error", "Evaluation took too many steps",
-         """Evaluation is bounded: a program may evaluate at most ctx.max expressions. A real
-         garment needs a few thousand; hitting the limit means a loop or a recursion that
-         does far more work than any pattern needs.""",
+         """Evaluation is bounded: a program may take at most ctx.max steps. Every expression
+         evaluated is a step; a built-in call costs the size of its arguments (list items,
+         panel edges) and, for curve fits, cuts and splits of curves, what its geometry costs
+         (docs/language.md, "Limits"), charged before it runs. A real garment needs about ten
+         thousand; hitting the limit means a loop or a recursion that does far more work than
+         any pattern needs.""",
          "Reduce the loop bounds or the recursion."),
     code("eval-recursion-limit", "error", "Calls nest too deeply",
          """Function and builder calls may nest at most ctx.max levels; deeper nesting is a
          runaway recursion (a function that calls itself without reaching its base case).""",
          "Check the recursion's base case."),
     code("eval-size-limit", "error", "A value grew too large",
-         """Lists, loops, panels (edges) and patterns (panels, stitches) have size limits
-         (ctx.max) so that no program can exhaust memory.""",
+         """Lists, texts, loops, panels (edges), all panels' edges together and patterns (panels,
+         stitches) have size limits (ctx.max; docs/language.md, "Limits") so that no program can
+         exhaust memory. A list or text that would pass its limit is refused before it is made
+         (ctx.size is the size it would have had).""",
          "Build fewer elements; real garments have tens of panels and hundreds of edges."),
+    code("eval-number-limit", "error", "A number is too large",
+         """Whole numbers lie strictly between -2**63 and 2**63 (ctx.max), and every number is
+         finite: a literal that reads as infinity (1e999), a product of whole numbers past the
+         limit, or a built-in whose result overflows (to_count(1e300), floor of infinity) stops
+         the evaluation here, before any work is spent on a huge number.""",
+         "Garment numbers are centimetres, degrees and small counts: look for a runaway product "
+         "or a misplaced exponent."),
     code("eval-failed", "error", "The program reported a failure",
          """The program called fail(message): a combination of parameters it cannot build.
          The message is the program's own.""",

@@ -10,7 +10,7 @@ this package loads every row, so ``REGISTRY`` here is complete.
 from __future__ import annotations
 
 from d2gc.runtime.builtins import bottoms, core, garment, sleeves, upper  # noqa: F401  (each registers its rows)
-from d2gc.runtime.builtins.registry import REGISTRY, Builtin, BuiltinError, ProgramFailure
+from d2gc.runtime.builtins.registry import REGISTRY, Builtin, BuiltinError, BuiltinLimit, ProgramFailure
 from d2gc.runtime.geometry import GeometryError
 
-__all__ = ["REGISTRY", "Builtin", "BuiltinError", "ProgramFailure", "GeometryError"]
+__all__ = ["REGISTRY", "Builtin", "BuiltinError", "BuiltinLimit", "ProgramFailure", "GeometryError"]

@@ -26,7 +26,7 @@ import math
 from d2gc.runtime import operators as ops
 from d2gc.runtime import values as v
 from d2gc.runtime.builtins.core import flat_edges
-from d2gc.runtime.builtins.registry import BuiltinError, builtin
+from d2gc.runtime.builtins.registry import CUT_STEPS, FIT_STEPS, BuiltinError, builtin, stitch_steps
 from d2gc.runtime.geometry import GeometryError
 
 
@@ -44,7 +44,7 @@ def _direction(x, what: str):
                                  "guess: pair = (0.5, 0)"], "edge",
          doc="quadratic Bézier a→b whose ends follow the given directions (either may be none); "
              "guess: the starting control point (u, w), which decides the curve when only one "
-             "direction is given (GarmentCode's BFGS fit, bottoms.md §2.9)")
+             "direction is given (GarmentCode's BFGS fit, bottoms.md §2.9)", cost=FIT_STEPS)
 def _curve_from_tangents(ctx, a, b, start_tangent=None, end_tangent=None, guess=(0.5, 0.0)):
     tan0 = _direction(start_tangent, "start_tangent")
     tan1 = _direction(end_tangent, "end_tangent")
@@ -95,7 +95,8 @@ def _close(p, q, tol=1e-9):
          "[[edge]]",
          doc="cut an open chain of edges into an edge, the middle of its opening `offset` along "
              "the edge, on its right (or left) side; gives [new edges, shape edges, leftover pieces]. "
-             "strict: false gives [] instead of failing when the shape does not fit")
+             "strict: false gives [] instead of failing when the shape does not fit",
+         cost=CUT_STEPS)
 def _cut_into(ctx, e, shape, offset, right=True, strict=True):
     result = _cut(ctx, e, shape, offset, right, strict)
     return [] if result is None else result
@@ -104,7 +105,7 @@ def _cut_into(ctx, e, shape, offset, right=True, strict=True):
 @builtin("cut_panel", ["p: panel", "e: edge", "shape: [edge]", "offset: length", "right: bool = true"],
          "[[edge]]", context="component",
          doc="cut_into on an edge of a built panel (in its current direction): the panel's outline "
-             "gets the new edges in place of e")
+             "gets the new edges in place of e", cost=CUT_STEPS)
 def _cut_panel(ctx, p, e, shape, offset, right=True):
     if not isinstance(p, v.Panel):
         raise BuiltinError("cut_panel cuts into a panel")
@@ -116,7 +117,8 @@ def _cut_panel(ctx, p, e, shape, offset, right=True):
 
 
 @builtin("stitch_inside", ["a: interface", "b: interface"], "none", context="panel",
-         doc="an internal stitch of the panel being built (a dart's two sides)")
+         doc="an internal stitch of the panel being built (a dart's two sides)",
+         cost=stitch_steps)
 def _stitch_inside(ctx, a, b):
     panel = ctx.current_panel()
     ctx.evaluator.count_stitch(ctx.location)

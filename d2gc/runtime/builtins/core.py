@@ -10,7 +10,8 @@ import math
 
 from d2gc.runtime import geometry as g
 from d2gc.runtime import values as v
-from d2gc.runtime.builtins.registry import BuiltinError, ProgramFailure, builtin
+from d2gc.runtime.builtins.registry import (BuiltinError, BuiltinLimit, ProgramFailure, builtin, split_at_steps,
+                                            split_steps, stitch_steps)
 from d2gc.runtime.geometry import Curvature
 from d2gc.runtime.operators import Edge
 
@@ -120,11 +121,40 @@ def _to_count(ctx, x):
     return int(math.floor(x))
 
 
-@builtin("text", ["x: any"], "text", doc="a value written as text (for panel names)")
+@builtin("text", ["x: any"], "text", doc="a value written as text (for panel names): a number, text, "
+         "a point, or a list of them")
 def _text(ctx, x):
+    if isinstance(x, str):
+        return x
+    limit = ctx.evaluator.limits.text_size
+    if _text_size(x, limit) > limit:
+        raise BuiltinLimit(f"text() of this value would be longer than {limit} characters", limit)
     if isinstance(x, float) and x.is_integer():
         return str(int(x))
     return str(x)
+
+
+#: the most characters str() writes for a number, a truth value or none
+_NUMBER_TEXT = 32
+
+
+def _text_size(x, limit: int) -> int:
+    """An upper bound of len(str(x)), found without writing it (given up past ``limit``);
+    refuses values that are not plain data (their Python text says nothing to a reader)."""
+    size, stack = 0, [x]
+    while stack and size <= limit:
+        item = stack.pop()
+        if isinstance(item, str):
+            size += 2 + 4 * len(item)  # quotes, and an escape for every character at most
+        elif isinstance(item, (list, tuple)):
+            size += 2 + 2 * len(item)
+            stack.extend(item)
+        elif item is None or isinstance(item, (int, float)):
+            size += _NUMBER_TEXT
+        else:
+            raise BuiltinError("text() writes numbers, text, points and lists of them, not "
+                               f"{getattr(item, 'kind', None) or type(item).__name__}")
+    return size
 
 
 @builtin("fail", ["message: text"], "any", doc="stop: this design cannot be built (eval-failed)",
@@ -246,12 +276,13 @@ def _polygon(ctx, *points):
 
 
 @builtin("split", ["e: edge", "fractions: [ratio]"], "[edge]",
-         doc="an edge cut into pieces of the given fractions of its length (they sum to 1)")
+         doc="an edge cut into pieces of the given fractions of its length (they sum to 1)", cost=split_steps)
 def _split(ctx, e, fractions):
     return [piece.made_at(ctx.location) for piece in v.subdivide_by_length(e, fractions)]
 
 
-@builtin("split_at", ["e: edge", "at: length"], "[edge]", doc="an edge cut in two at a length from its start")
+@builtin("split_at", ["e: edge", "at: length"], "[edge]", doc="an edge cut in two at a length from its start",
+         cost=split_at_steps)
 def _split_at(ctx, e, at):
     total = e.length()
     if not 0 < at < total:
@@ -405,7 +436,8 @@ def _place_below(ctx, x, other, gap=2.0):
 
 
 @builtin("stitch", ["a: interface", "b: interface"], "none", context="component",
-         doc="sew two interfaces together (edges are subdivided to match, as GarmentCode does)")
+         doc="sew two interfaces together (edges are subdivided to match, as GarmentCode does)",
+         cost=stitch_steps)
 def _stitch(ctx, a, b):
     ctx.add_rule(a, b)
 

@@ -28,7 +28,7 @@ from functools import lru_cache
 import numpy as np
 
 from d2gc.runtime.builtins.core import flat_edges
-from d2gc.runtime.builtins.registry import BuiltinError, builtin
+from d2gc.runtime.builtins.registry import CAP_STEPS, FIT_STEPS, BuiltinError, builtin
 from d2gc.runtime.geometry import GeometryError
 from d2gc.runtime.operators import Edge, extend_chain
 
@@ -255,7 +255,8 @@ def _geometry(fn, *args):
 
 @builtin("sleeve_cap", ["incl: length", "depth: length", "rest: angle", "mix: ratio"], "edge",
          doc="the sleeve cap (opening) from its bottom point to the shoulder point (incl, depth): "
-             "exact armhole length and end tangents, least curvature (d2gc's rule, sleeves.md §4)")
+             "exact armhole length and end tangents, least curvature (d2gc's rule, sleeves.md §4)",
+         cost=CAP_STEPS)
 def _sleeve_cap(ctx, incl, depth, rest, mix):
     if not (incl > 0 and depth > 0):
         raise BuiltinError(f"a sleeve cap needs a positive armhole width and depth, got {incl:.6g} cm "
@@ -266,7 +267,7 @@ def _sleeve_cap(ctx, incl, depth, rest, mix):
 
 
 @builtin("even_openings", ["front: edge", "back: edge"], "[any]",
-         doc="[front opening edges, back opening edges] with the same chord (sleeves.md §5)")
+         doc="[front opening edges, back opening edges] with the same chord (sleeves.md §5)", cost=FIT_STEPS // 2)
 def _even_openings(ctx, front, back):
     fronts, backs = _geometry(even_openings, front, back)
     return [[s.made_at(ctx.location) for s in side] for side in (fronts, backs)]

@@ -16,7 +16,7 @@ import math
 from d2gc.runtime import geometry as g
 from d2gc.runtime import operators as ops
 from d2gc.runtime.builtins.core import flat_edges
-from d2gc.runtime.builtins.registry import BuiltinError, builtin
+from d2gc.runtime.builtins.registry import CUT_STEPS, FIT_STEPS, BuiltinError, builtin
 from d2gc.runtime.geometry import GeometryError
 from d2gc.runtime.geometry import Curvature
 
@@ -39,14 +39,14 @@ def _with_ends(ctx, e, a, b):
 
 @builtin("quad_from_tangent", ["a: point", "b: point", "tangent: point"], "edge",
          doc="quadratic a→b whose start tangent has the given direction (GarmentCode's "
-             "curve_from_tangents, BFGS as GarmentCode runs it)")
+             "curve_from_tangents, BFGS as GarmentCode runs it)", cost=FIT_STEPS)
 def _quad_from_tangent(ctx, a, b, tangent):
     return ops.curve_from_tangents(a, b, tangent).made_at(ctx.location)
 
 
 @builtin("dart_into", ["e: edge", "width: length", "leg: length", "offset: length"], "[edge]",
          doc="the edge with a dart cut into it (tip on its right, centre `offset` cm along it): "
-             "[piece before, leg, leg, piece after]; `leg` is the dart side length")
+             "[piece before, leg, leg, piece after]; `leg` is the dart side length", cost=CUT_STEPS)
 def _dart_into(ctx, e, width, leg, offset):
     dart = ops.add_dart(ops.dart_shape_side(width, leg), e, offset, right=True)
     return [s.made_at(ctx.location) for s in dart.cut.edges]
@@ -55,7 +55,7 @@ def _dart_into(ctx, e, width, leg, offset):
 @builtin("cut_corner", ["shape: [edge]", "first: edge", "second: edge", "what: text = \"shape\""], "[edge]",
          doc="replace the panel corner first→second (consecutive straight edges in loop order) by the "
              "shape, translated so its ends land on the two edges: [kept part of first, shape edges "
-             "in loop order, kept part of second]")
+             "in loop order, kept part of second]", cost=CUT_STEPS)
 def _cut_corner(ctx, shape, first, second, what="shape"):
     segs = flat_edges(shape)
     try:
@@ -89,7 +89,7 @@ def _arc_turn(ctx, e):
 
 @builtin("cubic_of_length", ["a: point", "b: point", "tan0: point", "tan1: point", "length: length"],
          "edge", doc="cubic a→b leaving along tan0 and arriving along tan1, with equal handles "
-                     "chosen so that its arc length is `length`")
+                     "chosen so that its arc length is `length`", cost=FIT_STEPS)
 def _cubic_of_length_builtin(ctx, a, b, tan0, tan1, length):
     return _cubic_of_length(a, b, tan0, tan1, length).made_at(ctx.location)
 
