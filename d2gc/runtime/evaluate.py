@@ -379,7 +379,7 @@ class Evaluator:
 
     def _index(self, node: ast.Index, frame):
         obj, index = self.eval(node.obj, frame), self.eval(node.index, frame)
-        if not isinstance(obj, (list, tuple)) or not isinstance(index, int):
+        if not isinstance(obj, (list, tuple)) or type(index) is not int:
             raise self.abort("eval-error", "only lists are indexed, by a count", self.loc(node, frame))
         if not -len(obj) <= index < len(obj):
             raise self.abort("eval-error", f"index {index} is outside the list (length {len(obj)})",
@@ -392,7 +392,9 @@ class Evaluator:
             return not x
         if isinstance(x, tuple):
             return tuple(-c for c in x)
-        return -x
+        if isinstance(x, (int, float)) and not isinstance(x, bool):
+            return -x
+        raise self.abort("eval-error", f"cannot negate {_describe(x)}", self.loc(node, frame))
 
     def _binary(self, node: ast.Binary, frame):
         if node.op == "and":
@@ -458,7 +460,12 @@ class Evaluator:
                          missing=[subject])
 
     def _tuple(self, node: ast.TupleExpr, frame):
-        return tuple([float(self.eval(x, frame)) for x in node.items])
+        items = [self.eval(x, frame) for x in node.items]
+        for item, expr in zip(items, node.items):
+            if not isinstance(item, (int, float)):  # text would pass float() as a number, "inf" too
+                raise self.abort("type-mismatch", f"a coordinate must be a number, got {_describe(item)}",
+                                 self.loc(expr, frame), expected="number", found=_describe(item))
+        return tuple([float(x) for x in items])
 
     def _list(self, node: ast.ListExpr, frame):
         if len(node.items) > self.limits.list_size:

@@ -4,7 +4,8 @@ would exhaust time or memory, or overflow a number, stop with a diagnostic of th
 Each program here hung, took gigabytes or exited 3 (an internal error) before the limits were
 checked before the work: the whole numbers of `sq`, the texts of `dbl`, the list `[1] * 300000000`,
 curve fits and curve splits not charged as steps, 2,000 panels of 4,098 edges, infinities and
-huge whole numbers reaching `math` (OverflowError)."""
+huge whole numbers reaching `math` (OverflowError), values of type `any` reaching Python's
+operators (TypeError)."""
 
 from __future__ import annotations
 
@@ -74,6 +75,9 @@ component Garment() {
 }"""
 
 
+_ANY = "fn same(x: any) -> any = x\n"
+
+
 def _garment(body: str) -> str:
     return "component Garment() {\n" + body + "\n}"
 
@@ -94,6 +98,11 @@ PROGRAMS = {
     "text-format": ('fn rem(s: any) -> any = s % 1\n' + _garment('  fail(rem("%0999999999d"))'), "eval-error"),
     "text-of-a-long-list": ('fn many(x: any) -> any = x * 1000\n' + _garment('  fail(text(many(["' + "x" * 100
                                                                              + '"])))'), "eval-size-limit"),
+    # values of `any` type that reached Python's operators unchecked (TypeError: exit 3)
+    "negated-text": (_ANY + _garment('  fail(text(-same("a")))'), "eval-error"),
+    "list-as-coordinate": (_ANY + _garment('  fail(text((same([1]), 0 cm)))'), "type-mismatch"),
+    "text-as-coordinate": (_ANY + _garment('  fail(text((same("inf"), 0 cm)))'), "type-mismatch"),
+    "truth-as-index": (_ANY + _garment('  fail(text([1, 2][same(true)]))'), "eval-error"),
 }
 
 
