@@ -178,6 +178,7 @@ class Evaluator:
         self.design, self.body = design, body
         self.limits = limits or Limits()
         self.max_steps = self.limits.steps
+        self.int_limit = self.limits.integer
         self.design_members: dict[tuple[str, str], Any] = {}
         self.steps = 0
         self.depth = 0
@@ -402,7 +403,7 @@ class Evaluator:
         if node.op == "or":
             return bool(self.eval(node.left, frame)) or bool(self.eval(node.right, frame))
         a, b = self.eval(node.left, frame), self.eval(node.right, frame)
-        if node.op in _SIZED_OPS:
+        if (type(a) in _SIZED_TYPES or type(b) in _SIZED_TYPES) and node.op in _SIZED_OPS:
             self._check_size(node, a, b, frame)
         try:
             result = _OPS[node.op](a, b)
@@ -429,7 +430,7 @@ class Evaluator:
     def _check_size(self, node: ast.Binary, a, b, frame: Frame) -> None:
         """Refuse a list or a text that ``a op b`` would make too long, before it is made, and
         charge the steps of making it."""
-        sized = a if type(a) in (list, str) else b if type(b) in (list, str) else None
+        sized = a if type(a) in _SIZED_TYPES else b if type(b) in _SIZED_TYPES else None
         if sized is None:
             return
         if node.op == "+":
@@ -497,26 +498,35 @@ class Evaluator:
             return self.call_decl(target[0], target[1], args, kwargs, frame, location)
         raise self.abort("eval-error", f"{_describe(target)} is not callable", location)
 
-    def call_builtin(self, fn: bi.Builtin, args, kwargs, frame: Frame, location: Location):
-        budget = self.max_steps - self.steps
-        size = _weight(args, budget) + (_weight(list(kwargs.values()), budget) if kwargs else 0)
-        if fn.context == "panel" and isinstance(frame.owner, v.Panel):
+    def call_builtin(self, fn: bi.Builtin, args: list, kwargs, frame: Frame, location: Location):
+        """Charge the call's steps (its arguments' size and its own cost) before it runs, hand it
+        every edge as it is now (moved by a pivot, ...), and check what it made against the limits."""
+        current = self.edges.current
+        size = len(args)
+        for k, a in enumerate(args):
+            kind = type(a)
+            if kind in _WEIGHED:
+                size += _weight(a, self.max_steps - self.steps)
+            if current and (kind is list or kind is Edge):
+                args[k] = self.edges.resolved(a)
+        if kwargs:
+            size += _weight(list(kwargs.values()), self.max_steps - self.steps)
+            if current:
+                kwargs = {k: self.edges.resolved(x) for k, x in kwargs.items()}
+        if fn.context == "panel" and type(frame.owner) is v.Panel:
             size += EDGE_STEPS * len(frame.owner.edges)  # pivots and centring move the whole outline
+        if fn.cost:
+            size += fn.extra_steps(args, kwargs)
         self.charge(size, location)
-        if self.edges.current:  # a built-in sees every edge as it is now (moved by a pivot, ...)
-            resolved = self.edges.resolved
-            args = [resolved(a) for a in args]
-            if kwargs:
-                kwargs = {k: resolved(x) for k, x in kwargs.items()}
-        self.charge(fn.extra_steps(args, kwargs), location)
         result = self._run_builtin(fn, args, kwargs, frame, location)
         kind = type(result)
-        if kind is int and not -self.limits.integer < result < self.limits.integer:
-            return self.whole(result, location)
-        if kind is str and len(result) > self.limits.text_size:
+        if kind is int:
+            if not -self.int_limit < result < self.int_limit:
+                return self.whole(result, location)
+        elif kind is str and len(result) > self.limits.text_size:
             raise self.abort("eval-size-limit", f"{fn.name}: a text of {len(result):,} characters (the limit is "
                              f"{self.limits.text_size:,})", location, max=self.limits.text_size)
-        if len(self.edges.current) > self.limits.edges:
+        if len(current) > self.limits.edges:
             raise self.abort("eval-size-limit", f"more than {self.limits.edges:,} edges in all panels together",
                              location, max=self.limits.edges)
         return result
@@ -707,8 +717,9 @@ class Evaluator:
 
 _TUPLE_FIELDS = {"x": 0, "y": 1, "z": 2, "u": 0, "w": 1}
 
-#: the operators that can make a list or a text longer than their operands
+#: the operators that can make a list or a text longer than their operands, and those values
 _SIZED_OPS = frozenset({"+", "*"})
+_SIZED_TYPES = frozenset({list, str})
 
 _PLAIN_TYPES = (int, float, str, bool, type(None))
 
@@ -820,7 +831,7 @@ def _weight(value, budget: int) -> int:
     return total
 
 
-_WEIGHED = (list, v.Panel, v.Component, v.Interface)
+_WEIGHED = frozenset({list, v.Panel, v.Component, v.Interface})
 
 
 def _describe(x) -> str:

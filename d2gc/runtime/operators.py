@@ -33,7 +33,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any, Callable, Literal, Sequence
 
@@ -96,7 +96,7 @@ def _pt(p: Sequence[float]) -> Point2:
 # Edge: one immutable edge
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, init=False)
 class Edge:
     """An edge from ``start`` to ``end``; ``curvature`` in the IR's (GarmentCode JSON) encoding;
     ``label`` the name a program gave it, ``span`` the program location that made it, ``key``
@@ -111,13 +111,15 @@ class Edge:
     curvature: Curvature | None = None
     label: str | None = None
     span: Any = field(default=None, compare=False, repr=False)
-    key: int = field(default_factory=lambda: next(_KEYS), compare=False, repr=False)
+    key: int = field(default=0, compare=False, repr=False)
 
-    def __post_init__(self):
-        object.__setattr__(self, "start", _pt(self.start))
-        object.__setattr__(self, "end", _pt(self.end))
-        if same_point(self.start, self.end):
-            raise GeometryError("edge-ends-coincide", x=self.start[0], y=self.start[1])
+    def __init__(self, start: Point2, end: Point2, curvature: Curvature | None = None, label: str | None = None,
+                 span: Any = None, key: int | None = None):
+        start, end = _pt(start), _pt(end)
+        if same_point(start, end):
+            raise GeometryError("edge-ends-coincide", x=start[0], y=start[1])
+        self.__dict__.update(start=start, end=end, curvature=curvature, label=label, span=span,
+                             key=next(_KEYS) if key is None else key)
 
     def _same_edge(self, start: Point2, end: Point2, curvature: Curvature | None,
                    label: str | None) -> "Edge":
@@ -250,13 +252,16 @@ class Edge:
         reflected (bottoms.md §2.2)."""
         return self._same_edge(fn(self.start), fn(self.end), reflected_curvature(self.curvature), self.label)
 
+    def _moved_to(self, start: Point2, end: Point2, curvature: Curvature | None) -> "Edge":
+        """This edge (same key, label and span) between new ends, checked as a new edge is."""
+        return Edge(start, end, curvature, self.label, self.span, self.key)
+
     def with_ends(self, start: Point2, end: Point2) -> "Edge":
         """Same relative curve between new end points (GarmentCode moving the end cells):
         Bézier controls stay relative, an arc keeps its control y c."""
         if self.kind == "circle":
-            return replace(self, start=start, end=end,
-                           curvature=Curvature.circle(*arc_radius_from_c(start, end, self.arc_c())))
-        return replace(self, start=start, end=end)
+            return self._moved_to(start, end, Curvature.circle(*arc_radius_from_c(start, end, self.arc_c())))
+        return self._moved_to(start, end, self.curvature)
 
     def reversed(self) -> "Edge":
         """Swap start and end (bottoms.md §2.2): arc flips ``right``; Bézier controls reversed, (u, w) -> (1-u, -w)."""
@@ -264,16 +269,16 @@ class Edge:
 
     def reflected(self, a: Point2, b: Point2) -> "Edge":
         """Mirror about the line through a and b: vertices mirrored and features reflected (bottoms.md §2.2)."""
-        return replace(self, start=reflect_point(self.start, a, b), end=reflect_point(self.end, a, b),
-                       curvature=reflected_curvature(self.curvature))
+        return self._moved_to(reflect_point(self.start, a, b), reflect_point(self.end, a, b),
+                              reflected_curvature(self.curvature))
 
     def translated(self, v: Point2) -> "Edge":
-        return replace(self, start=add(self.start, v), end=add(self.end, v))
+        return self._moved_to(add(self.start, v), add(self.end, v), self.curvature)
 
     def rotated(self, angle: float, about: Point2 = (0.0, 0.0)) -> "Edge":
         """Rigid rotation by ``angle`` radians (counter-clockwise) about ``about``."""
-        return replace(self, start=rotate_point(self.start, angle, about),
-                       end=rotate_point(self.end, angle, about))
+        return self._moved_to(rotate_point(self.start, angle, about), rotate_point(self.end, angle, about),
+                              self.curvature)
 
     # ------------------------------------------------------------------ subdivision
 
