@@ -423,8 +423,9 @@ class Evaluator:
             if not -self.limits.integer < result < self.limits.integer:
                 return self.whole(result, self.loc(node, frame))
         elif kind is tuple:
-            if not all(math.isfinite(c) for c in result):
-                raise self.abort("eval-error", "the result is not a finite point", self.loc(node, frame))
+            for c in result:
+                if not math.isfinite(c):
+                    raise self.abort("eval-error", "the result is not a finite point", self.loc(node, frame))
         return result
 
     def _check_size(self, node: ast.Binary, a, b, frame: Frame) -> None:
@@ -517,8 +518,14 @@ class Evaluator:
             size += EDGE_STEPS * len(frame.owner.edges)  # pivots and centring move the whole outline
         if fn.cost:
             size += fn.extra_steps(args, kwargs)
-        self.charge(size, location)
-        result = self._run_builtin(fn, args, kwargs, frame, location)
+        self.steps += size
+        if self.steps > self.max_steps:
+            raise self.abort("eval-step-limit", f"evaluation took more than {self.limits.steps} steps",
+                             location, max=self.limits.steps)
+        try:
+            result = fn.impl(CallContext(self, frame, location), *args, **kwargs)
+        except _BUILTIN_FAILURES as error:
+            raise self.builtin_failure(fn, error, location) from None
         kind = type(result)
         if kind is int:
             if not -self.int_limit < result < self.int_limit:
@@ -531,23 +538,21 @@ class Evaluator:
                              location, max=self.limits.edges)
         return result
 
-    def _run_builtin(self, fn: bi.Builtin, args, kwargs, frame: Frame, location: Location):
-        try:
-            return fn.impl(CallContext(self, frame, location), *args, **kwargs)
-        except bi.BuiltinLimit as error:
-            raise self.abort("eval-size-limit", f"{fn.name}: {error}", location, max=error.limit) from None
-        except OverflowError as error:
-            raise self.abort("eval-number-limit", f"{fn.name}: a number too large ({error})", location,
-                             max=self.limits.integer) from None
-        except GeometryError as error:
-            raise self.abort("geometry-error", f"{fn.name}: {error}", location, reason=error.reason,
-                             **_json_numbers(error.numbers)) from None
-        except bi.ProgramFailure as failure:
-            raise self.abort("eval-failed", str(failure), location, failure=str(failure)) from None
-        except bi.BuiltinError as error:
-            raise self.abort("eval-error", f"{fn.name}: {error}", location) from None
-        except (TypeError, ValueError, ZeroDivisionError, IndexError) as error:
-            raise self.abort("eval-error", f"{fn.name}: cannot use these values ({error})", location) from None
+    def builtin_failure(self, fn: bi.Builtin, error: Exception, location: Location) -> EvalAbort:
+        """The diagnostic of a built-in that raised ``error`` (one of _BUILTIN_FAILURES)."""
+        if isinstance(error, bi.BuiltinLimit):
+            return self.abort("eval-size-limit", f"{fn.name}: {error}", location, max=error.limit)
+        if isinstance(error, OverflowError):
+            return self.abort("eval-number-limit", f"{fn.name}: a number too large ({error})", location,
+                              max=self.limits.integer)
+        if isinstance(error, GeometryError):
+            return self.abort("geometry-error", f"{fn.name}: {error}", location, reason=error.reason,
+                              **_json_numbers(error.numbers))
+        if isinstance(error, bi.ProgramFailure):
+            return self.abort("eval-failed", str(error), location, failure=str(error))
+        if isinstance(error, bi.BuiltinError):
+            return self.abort("eval-error", f"{fn.name}: {error}", location)
+        return self.abort("eval-error", f"{fn.name}: cannot use these values ({error})", location)
 
     def call_decl(self, decl, module: Module, args, kwargs, frame: Frame, location: Location):
         self.depth += 1
@@ -832,6 +837,10 @@ def _weight(value, budget: int) -> int:
 
 
 _WEIGHED = frozenset({list, v.Panel, v.Component, v.Interface})
+
+#: what a built-in may raise for a program's values (anything else is a bug in d2gc)
+_BUILTIN_FAILURES = (GeometryError, bi.ProgramFailure, bi.BuiltinError, OverflowError, TypeError, ValueError,
+                     ZeroDivisionError, IndexError)
 
 
 def _describe(x) -> str:

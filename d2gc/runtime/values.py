@@ -59,13 +59,20 @@ class EdgeTable:
     def resolved(self, value):
         """``value`` with every edge in it (it, or in lists, at any depth) at its current value;
         the same object when nothing changed."""
+        current = self.current
         if type(value) is Edge:
-            return self.current.get(value.key, value)
+            return current.get(value.key, value)
         if type(value) is not list:
             return value
         out = None
         for k, item in enumerate(value):
-            now = self.resolved(item)
+            kind = type(item)
+            if kind is Edge:
+                now = current.get(item.key, item)
+            elif kind is list:
+                now = self.resolved(item)
+            else:
+                continue
             if now is not item:
                 if out is None:
                     out = list(value)
@@ -132,14 +139,15 @@ class Panel:
         following the panel."""
         new = tuple(edges)
         current, home = self.table.current, self.table.home
-        if len(new) != len(self.edges) or any(a.key != b.key for a, b in zip(new, self.edges)):
+        if [e.key for e in new] != [e.key for e in self.edges]:
             kept = {e.key for e in new}
             for e in self.edges:
                 if e.key not in kept and home.get(e.key) is self:
                     del home[e.key]
         for e in new:
-            current[e.key] = e
-            home[e.key] = self
+            key = e.key
+            current[key] = e
+            home[key] = self
         self.edges = new
 
     def holds(self, edge: Edge) -> bool:

@@ -103,6 +103,7 @@ PROGRAMS = {
     "list-as-coordinate": (_ANY + _garment('  fail(text((same([1]), 0 cm)))'), "type-mismatch"),
     "text-as-coordinate": (_ANY + _garment('  fail(text((same("inf"), 0 cm)))'), "type-mismatch"),
     "truth-as-index": (_ANY + _garment('  fail(text([1, 2][same(true)]))'), "eval-error"),
+    "text-of-an-edge": (_garment('  fail(text(line((0 cm, 0 cm), (1 cm, 0 cm))))'), "eval-error"),
 }
 
 

@@ -152,8 +152,8 @@ def _text_size(x, limit: int) -> int:
         elif item is None or isinstance(item, (int, float)):
             size += _NUMBER_TEXT
         else:
-            raise BuiltinError("text() writes numbers, text, points and lists of them, not "
-                               f"{getattr(item, 'kind', None) or type(item).__name__}")
+            what = "an edge" if isinstance(item, Edge) else getattr(item, "kind", None) or type(item).__name__
+            raise BuiltinError(f"text() writes numbers, text, points and lists of them, not {what}")
     return size
 
 
