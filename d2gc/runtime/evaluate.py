@@ -282,6 +282,10 @@ class Evaluator:
         raise self.abort("eval-number-limit", f"a whole number of {abs(value).bit_length()} bits: whole numbers "
                          f"lie between ±{self.limits.integer:,} (2**63)", location, max=self.limits.integer)
 
+    def charge_outlines(self, panels, location: Location) -> None:
+        """Charge rebuilding these panels' outlines (EDGE_STEPS per edge)."""
+        self.charge(EDGE_STEPS * sum(len(p.edges) for p in panels), location)
+
     def charge(self, steps: int, location: Location) -> None:
         """Count work done in one go (a built-in call, a list or a text built) as evaluation steps."""
         self.steps += steps

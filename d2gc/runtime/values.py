@@ -79,14 +79,24 @@ class EdgeTable:
                 out[k] = now
         return value if out is None else out
 
-    def relabel(self, edge: Edge, label: str) -> None:
-        """Give the edge (wherever it is held) a label."""
-        now = self.resolve(edge).with_label(label)
-        panel = self.home.get(edge.key)
-        if panel is None:
-            self.current[edge.key] = now
-        else:
-            panel.splice(edge, [now])
+    def outlines_of(self, edges: Iterable[Edge]) -> list["Panel"]:
+        """The panels whose outlines hold some of these edges now (each once)."""
+        found: dict[int, Panel] = {}
+        for edge in edges:
+            panel = self.home.get(edge.key)
+            if panel is not None:
+                found.setdefault(id(panel), panel)
+        return list(found.values())
+
+    def relabel(self, edges: Sequence[Edge], label: str) -> None:
+        """Give the edges (wherever they are held) a label: each outline that holds some of them
+        is replaced once."""
+        changed: dict[int, Edge] = {}
+        for edge in edges:
+            changed[edge.key] = self.resolve(edge).with_label(label)
+        for panel in self.outlines_of(edges):
+            panel.replace_edges(changed.get(e.key, e) for e in panel.edges)
+        self.current.update(changed)
 
 
 def chain_gap(edges: Sequence[Edge]) -> tuple[int, float] | None:

@@ -107,5 +107,5 @@ def test_an_edge_split_out_of_the_outline_keeps_its_last_value():
 def test_a_label_reaches_the_outline_through_any_holder():
     table = values.EdgeTable()
     panel = _square(table)
-    table.relabel(panel.edges[2], "top")
+    table.relabel([panel.edges[2]], "top")
     assert [e.label for e in panel.edges] == [None, None, "top", None]

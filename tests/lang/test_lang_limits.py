@@ -78,6 +78,38 @@ component Garment() {
 _ANY = "fn same(x: any) -> any = x\n"
 
 
+_RELABEL = """fn parts(x: any) -> any = x * 4000
+panel p(name: text, fr: any) {
+  let pieces = split(line((0 cm, 0 cm), (10 cm, 0 cm)), fr)
+  outline(pieces, line((10 cm, 0 cm), (5 cm, 5 cm)), line((5 cm, 5 cm), (0 cm, 0 cm)))
+  for i in 0..1000 {
+    for j in 0..100 {
+      label_edges([pieces[0]], "x")
+    }
+  }
+}
+component Garment() {
+  let q = p("p", parts([1 / 4000]))
+}"""
+
+_STITCH_MANY = """fn parts(x: any) -> any = x * 4000
+panel p(name: text, fr: any) {
+  let pieces = split(line((0 cm, 0 cm), (10 cm, 0 cm)), fr)
+  outline(pieces, line((10 cm, 0 cm), (5 cm, 5 cm)), line((5 cm, 5 cm), (0 cm, 0 cm)))
+  interface a = iface(pieces)
+}
+panel q(name: text) {
+  let e = line((0 cm, 0 cm), (10 cm, 0 cm))
+  outline(e, line((10 cm, 0 cm), (5 cm, 5 cm)), line((5 cm, 5 cm), (0 cm, 0 cm)))
+  interface b = iface(e)
+}
+component Garment() {
+  let x = p("p", parts([1 / 4000]))
+  let y = q("q")
+  stitch(x.a, y.b)
+}"""
+
+
 def _garment(body: str) -> str:
     return "component Garment() {\n" + body + "\n}"
 
@@ -98,6 +130,10 @@ PROGRAMS = {
     "text-format": ('fn rem(s: any) -> any = s % 1\n' + _garment('  fail(rem("%0999999999d"))'), "eval-error"),
     "text-of-a-long-list": ('fn many(x: any) -> any = x * 1000\n' + _garment('  fail(text(many(["' + "x" * 100
                                                                              + '"])))'), "eval-size-limit"),
+    # each label rebuilds the outline (4,002 edges): 100,000 of them took 39 s uncharged
+    "labels-in-a-loop": (_RELABEL, "eval-step-limit"),
+    # 3,999 splits, each recomputing 4,000 fractions: 4.8 s for one stitch, uncharged
+    "stitch-of-many-entries": (_STITCH_MANY, "eval-step-limit"),
     # values of `any` type that reached Python's operators unchecked (TypeError: exit 3)
     "negated-text": (_ANY + _garment('  fail(text(-same("a")))'), "eval-error"),
     "list-as-coordinate": (_ANY + _garment('  fail(text((same([1]), 0 cm)))'), "type-mismatch"),
@@ -138,11 +174,12 @@ def test_every_limit_has_a_registered_code():
 
 
 def test_the_limits_are_far_above_what_the_library_uses():
-    # measured over the reference corpus (685 designs): at most 44,869 steps (built-in costs
+    # measured over the reference corpus (685 designs): at most 45,135 steps (built-in costs
     # included), 30 panels, 180 edges of all panels, 37 edges in one panel, a text of 281
     # characters, a list of 13 items, |n| <= 252, calls nested 16 deep
     limits = Limits()
-    assert limits.steps >= 10 * 44_869 and limits.depth >= 4 * 16 and limits.edges >= 100 * 180 and limits.panels >= 60 * 30
+    assert limits.steps >= 10 * 45_135 and limits.depth >= 4 * 16
+    assert limits.edges >= 100 * 180 and limits.panels >= 60 * 30 and limits.edges_per_panel >= 100 * 37
     assert limits.text_size >= 30 * 281 and limits.list_size >= 700 * 13 and limits.integer > 2 ** 62
 
 

@@ -452,8 +452,9 @@ def _label(ctx, x, label, overwrite=False):
          doc="label edges (an interface's or a list): lower_interface, armholes, collars ...")
 def _label_edges(ctx, edges, label):
     targets = edges.edges() if isinstance(edges, v.Interface) else flat_edges(edges)
-    for e in targets:
-        ctx.evaluator.edges.relabel(e, label)
+    table = ctx.evaluator.edges
+    ctx.evaluator.charge_outlines(table.outlines_of(targets), ctx.location)  # each is rebuilt
+    table.relabel(targets, label)
 
 
 @builtin("join", ["a: interface"], "interface", varargs="interface",

@@ -87,7 +87,9 @@ def split_at_steps(e, *rest) -> int:
 
 
 def stitch_steps(a, b) -> int:
-    return STITCH_ENTRY_STEPS * (len(a.entries) + len(b.entries))
+    # matching may split an edge for every entry, and each split recomputes the fractions of all
+    n = len(a.entries) + len(b.entries)
+    return STITCH_ENTRY_STEPS * n + n * n // 32
 
 
 def builtin(name: str, params: list[str], result: str, context: str = "pure", varargs: str | None = None,
