@@ -139,6 +139,7 @@ class Panel:
     interfaces: dict[str, "Interface"] = field(default_factory=dict)
     members: dict[str, object] = field(default_factory=dict)
     rules: list["Rule"] = field(default_factory=list)
+    _keys: tuple | None = field(default=None, repr=False)  # (outline, its keys), made by holds()
 
     kind = "panel"
 
@@ -162,7 +163,10 @@ class Panel:
 
     def holds(self, edge: Edge) -> bool:
         """Whether the outline has this edge (by key) now."""
-        return any(e.key == edge.key for e in self.edges)
+        keys = self._keys
+        if keys is None or keys[0] is not self.edges:
+            keys = self._keys = (self.edges, frozenset(e.key for e in self.edges))
+        return edge.key in keys[1]
 
     def splice(self, old: Edge, new: Sequence[Edge]) -> None:
         """Put ``new`` in the outline where ``old`` (by key) is."""
