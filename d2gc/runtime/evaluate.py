@@ -24,6 +24,7 @@ from typing import Any, Callable
 from d2gc.runtime import builtins as bi
 from d2gc.runtime import values as v
 from d2gc.runtime.geometry import GeometryError
+from d2gc.runtime.operators import Edge
 from d2gc.diagnostics import Diagnostic, Location, make
 from d2gc.lang import ast
 from d2gc.lang.modules import Module
@@ -35,13 +36,26 @@ from d2gc.inputs.params import BY_PATH, GROUP_PATHS
 
 @dataclass(frozen=True)
 class Limits:
-    steps: int = 500_000
-    depth: int = 64
-    list_size: int = 10_000
-    iterations: int = 100_000
+    """The resource model (docs/language.md, "Limits"): every limit is checked before the work or
+    the memory it bounds is spent, and reported as a diagnostic."""
+
+    steps: int = 500_000  # expressions evaluated, plus what built-in calls cost (registry.Builtin.cost)
+    depth: int = 64  # nested function and builder calls
+    list_size: int = 10_000  # items of one list
+    text_size: int = 10_000  # characters of one text
+    integer: int = 2 ** 63  # whole numbers lie strictly between -integer and integer
+    iterations: int = 100_000  # of one loop
     edges_per_panel: int = 5_000
     panels: int = 2_000
+    edges: int = 20_000  # of all panels together, counting edges split or cut out of an outline
     stitches: int = 20_000
+
+
+#: building a list or a text costs a step per this many items or characters
+ITEMS_PER_STEP = 16
+#: what a built-in is charged per edge of a panel or component it is given (placing one visits
+#: every edge and samples its curves) and per interface entry
+EDGE_STEPS = 2
 
 
 class EvalAbort(Exception):
@@ -114,7 +128,7 @@ class CallContext:
     def current_panel(self) -> v.Panel:
         return self.frame.owner
 
-    def set_outline(self, edges: list[v.Edge]) -> None:
+    def set_outline(self, edges: list[Edge]) -> None:
         panel: v.Panel = self.frame.owner
         limit = self.evaluator.limits.edges_per_panel
         if len(edges) > limit:
@@ -133,7 +147,7 @@ class CallContext:
         if panel.edges:
             raise self.evaluator.abort("outline-not-closed", f"panel {panel.name!r} has two outlines",
                                        self.location, panel=panel.name)
-        panel.edges[:] = edges
+        panel.replace_edges(edges)
 
     def add_rule(self, a: v.Interface, b: v.Interface) -> None:
         component: v.Component = self.frame.owner
@@ -164,11 +178,13 @@ class Evaluator:
         self.design, self.body = design, body
         self.limits = limits or Limits()
         self.max_steps = self.limits.steps
+        self.int_limit = self.limits.integer
         self.design_members: dict[tuple[str, str], Any] = {}
         self.steps = 0
         self.depth = 0
         self.panel_count = 0
         self.stitch_count = 0
+        self.edges = v.EdgeTable()  # the current value of every edge in (or once in) an outline
         self.deepest = 0  # the deepest call nesting reached (for replaying memoised calls)
         self.const_steps = 0  # steps spent evaluating constants (each is evaluated once)
         self.fn_memo: dict[tuple, tuple[Any, int, int]] = {}
@@ -249,7 +265,33 @@ class Evaluator:
         return self._expr[type(node)](node, frame)
 
     def _number(self, node: ast.Number, frame):
-        return int(node.value) if node.is_integer and node.unit is None else node.value
+        value = node.value
+        if not math.isfinite(value):
+            raise self.abort("eval-number-limit", "a number too large to be represented (it reads as infinity)",
+                             self.loc(node, frame), max=float(self.limits.integer))
+        if node.is_integer and node.unit is None:
+            whole = int(value)
+            return whole if -self.limits.integer < whole < self.limits.integer else \
+                self.whole(whole, self.loc(node, frame))
+        return value
+
+    def whole(self, value: int, location: Location) -> int:
+        """``value``, a whole number, if it is within the integer limit."""
+        if -self.limits.integer < value < self.limits.integer:
+            return value
+        raise self.abort("eval-number-limit", f"a whole number of {abs(value).bit_length()} bits: whole numbers "
+                         f"lie between ±{self.limits.integer:,} (2**63)", location, max=self.limits.integer)
+
+    def charge_outlines(self, panels, location: Location) -> None:
+        """Charge rebuilding these panels' outlines (EDGE_STEPS per edge)."""
+        self.charge(EDGE_STEPS * sum(len(p.edges) for p in panels), location)
+
+    def charge(self, steps: int, location: Location) -> None:
+        """Count work done in one go (a built-in call, a list or a text built) as evaluation steps."""
+        self.steps += steps
+        if self.steps > self.max_steps:
+            raise self.abort("eval-step-limit", f"evaluation took more than {self.limits.steps} steps",
+                             location, max=self.limits.steps)
 
     def _name(self, node: ast.Name, frame: Frame):
         found, value = frame.lookup(node.name)
@@ -333,8 +375,8 @@ class Evaluator:
                 return obj.name
         elif isinstance(obj, tuple) and name in _TUPLE_FIELDS and _TUPLE_FIELDS[name] < len(obj):
             return obj[_TUPLE_FIELDS[name]]
-        elif isinstance(obj, v.Edge) and name in ("start", "end"):
-            return getattr(obj, name)
+        elif isinstance(obj, Edge) and name in ("start", "end"):
+            return getattr(self.edges.resolve(obj), name)
         elif obj is None:
             raise self.abort("eval-error", f"`.{name}` of none: the value is missing", location, member=name)
         raise self.abort("unknown-member", f"{_describe(obj)} has no member {name!r}", location,
@@ -342,7 +384,7 @@ class Evaluator:
 
     def _index(self, node: ast.Index, frame):
         obj, index = self.eval(node.obj, frame), self.eval(node.index, frame)
-        if not isinstance(obj, (list, tuple)) or not isinstance(index, int):
+        if not isinstance(obj, (list, tuple)) or type(index) is not int:
             raise self.abort("eval-error", "only lists are indexed, by a count", self.loc(node, frame))
         if not -len(obj) <= index < len(obj):
             raise self.abort("eval-error", f"index {index} is outside the list (length {len(obj)})",
@@ -355,7 +397,9 @@ class Evaluator:
             return not x
         if isinstance(x, tuple):
             return tuple(-c for c in x)
-        return -x
+        if isinstance(x, (int, float)) and not isinstance(x, bool):
+            return -x
+        raise self.abort("eval-error", f"cannot negate {_describe(x)}", self.loc(node, frame))
 
     def _binary(self, node: ast.Binary, frame):
         if node.op == "and":
@@ -363,19 +407,52 @@ class Evaluator:
         if node.op == "or":
             return bool(self.eval(node.left, frame)) or bool(self.eval(node.right, frame))
         a, b = self.eval(node.left, frame), self.eval(node.right, frame)
+        if (type(a) in _SIZED_TYPES or type(b) in _SIZED_TYPES) and node.op in _SIZED_OPS:
+            self._check_size(node, a, b, frame)
         try:
             result = _OPS[node.op](a, b)
         except ZeroDivisionError:
             raise self.abort("eval-error", "division by zero", self.loc(node, frame)) from None
+        except OverflowError:
+            raise self.abort("eval-number-limit", f"{_describe(a)} {node.op} {_describe(b)} is too large to "
+                             "compute", self.loc(node, frame), max=self.limits.integer) from None
         except (TypeError, ValueError) as error:
             raise self.abort("eval-error", f"cannot compute {_describe(a)} {node.op} {_describe(b)}",
                              self.loc(node, frame), detail=str(error)) from None
-        if isinstance(result, float) and not math.isfinite(result):
-            raise self.abort("eval-error", "the result is not a finite number", self.loc(node, frame))
-        if isinstance(result, list) and len(result) > self.limits.list_size:
-            raise self.abort("eval-size-limit", f"a list of more than {self.limits.list_size} items",
-                             self.loc(node, frame), max=self.limits.list_size)
+        kind = type(result)
+        if kind is float:
+            if not math.isfinite(result):
+                raise self.abort("eval-error", "the result is not a finite number", self.loc(node, frame))
+        elif kind is int:
+            if not -self.limits.integer < result < self.limits.integer:
+                return self.whole(result, self.loc(node, frame))
+        elif kind is tuple:
+            for c in result:
+                if not math.isfinite(c):
+                    raise self.abort("eval-error", "the result is not a finite point", self.loc(node, frame))
         return result
+
+    def _check_size(self, node: ast.Binary, a, b, frame: Frame) -> None:
+        """Refuse a list or a text that ``a op b`` would make too long, before it is made, and
+        charge the steps of making it."""
+        sized = a if type(a) in _SIZED_TYPES else b if type(b) in _SIZED_TYPES else None
+        if sized is None:
+            return
+        if node.op == "+":
+            if type(a) is not type(b):
+                return  # a type error, reported as such
+            size = len(a) + len(b)
+        else:
+            count = b if sized is a else a
+            if type(count) is not int:
+                return
+            size = len(sized) * max(count, 0)
+        limit, what = (self.limits.list_size, "items") if type(sized) is list else (self.limits.text_size, "characters")
+        if size > limit:
+            noun = "list" if type(sized) is list else "text"
+            raise self.abort("eval-size-limit", f"a {noun} of {size:,} {what} (the limit is {limit:,})",
+                             self.loc(node, frame), max=limit, size=size)
+        self.charge(size // ITEMS_PER_STEP, self.loc(node, frame))
 
     def _if_expr(self, node: ast.IfExpr, frame):
         return self.eval(node.then if self.eval(node.cond, frame) else node.otherwise, frame)
@@ -389,7 +466,12 @@ class Evaluator:
                          missing=[subject])
 
     def _tuple(self, node: ast.TupleExpr, frame):
-        return tuple([float(self.eval(x, frame)) for x in node.items])
+        items = [self.eval(x, frame) for x in node.items]
+        for item, expr in zip(items, node.items):
+            if not isinstance(item, (int, float)):  # text would pass float() as a number, "inf" too
+                raise self.abort("type-mismatch", f"a coordinate must be a number, got {_describe(item)}",
+                                 self.loc(expr, frame), expected="number", found=_describe(item))
+        return tuple([float(x) for x in items])
 
     def _list(self, node: ast.ListExpr, frame):
         if len(node.items) > self.limits.list_size:
@@ -421,18 +503,60 @@ class Evaluator:
             return self.call_decl(target[0], target[1], args, kwargs, frame, location)
         raise self.abort("eval-error", f"{_describe(target)} is not callable", location)
 
-    def call_builtin(self, fn: bi.Builtin, args, kwargs, frame: Frame, location: Location):
+    def call_builtin(self, fn: bi.Builtin, args: list, kwargs, frame: Frame, location: Location):
+        """Charge the call's steps (its arguments' size and its own cost) before it runs, hand it
+        every edge as it is now (moved by a pivot, ...), and check what it made against the limits."""
+        current = self.edges.current
+        size = len(args)
+        for k, a in enumerate(args):
+            kind = type(a)
+            if kind in _WEIGHED:
+                size += _weight(a, self.max_steps - self.steps)
+            if current and (kind is list or kind is Edge):
+                args[k] = self.edges.resolved(a)
+        if kwargs:
+            size += _weight(list(kwargs.values()), self.max_steps - self.steps)
+            if current:
+                kwargs = {k: self.edges.resolved(x) for k, x in kwargs.items()}
+        if fn.context == "panel" and type(frame.owner) is v.Panel:
+            size += EDGE_STEPS * len(frame.owner.edges)  # pivots and centring move the whole outline
+        if fn.cost:
+            size += fn.extra_steps(args, kwargs)
+        self.steps += size
+        if self.steps > self.max_steps:
+            raise self.abort("eval-step-limit", f"evaluation took more than {self.limits.steps} steps",
+                             location, max=self.limits.steps)
         try:
-            return fn.impl(CallContext(self, frame, location), *args, **kwargs)
-        except GeometryError as error:
-            raise self.abort("geometry-error", f"{fn.name}: {error}", location, reason=error.reason,
-                             **_json_numbers(error.numbers)) from None
-        except bi.ProgramFailure as failure:
-            raise self.abort("eval-failed", str(failure), location, failure=str(failure)) from None
-        except bi.BuiltinError as error:
-            raise self.abort("eval-error", f"{fn.name}: {error}", location) from None
-        except (TypeError, ValueError, ZeroDivisionError, IndexError) as error:
-            raise self.abort("eval-error", f"{fn.name}: cannot use these values ({error})", location) from None
+            result = fn.impl(CallContext(self, frame, location), *args, **kwargs)
+        except _BUILTIN_FAILURES as error:
+            raise self.builtin_failure(fn, error, location) from None
+        kind = type(result)
+        if kind is int:
+            if not -self.int_limit < result < self.int_limit:
+                return self.whole(result, location)
+        elif kind is str and len(result) > self.limits.text_size:
+            raise self.abort("eval-size-limit", f"{fn.name}: a text of {len(result):,} characters (the limit is "
+                             f"{self.limits.text_size:,})", location, max=self.limits.text_size)
+        if len(current) > self.limits.edges:
+            raise self.abort("eval-size-limit", f"more than {self.limits.edges:,} edges in all panels together",
+                             location, max=self.limits.edges)
+        return result
+
+    def builtin_failure(self, fn: bi.Builtin, error: Exception, location: Location) -> EvalAbort:
+        """The diagnostic of a built-in that raised ``error`` (one of _BUILTIN_FAILURES)."""
+        if isinstance(error, bi.BuiltinLimit):
+            return self.abort("eval-size-limit", f"{fn.name}: {error}", location, max=error.limit)
+        if isinstance(error, OverflowError):
+            return self.abort("eval-number-limit", f"{fn.name}: a number too large ({error})", location,
+                              max=self.limits.integer)
+        if isinstance(error, GeometryError):
+            return self.abort("geometry-error", f"{fn.name}: {error}", location, reason=error.reason,
+                              **_json_numbers(error.numbers))
+        if isinstance(error, bi.ProgramFailure):
+            return self.abort("eval-failed", str(error), location, failure=str(error))
+        if isinstance(error, bi.BuiltinError):
+            return self.abort("eval-error", f"{fn.name}: {error}", location)
+        return self.abort("eval-error", f"{fn.name}: cannot use these values ({error})", location)
 
     def call_decl(self, decl, module: Module, args, kwargs, frame: Frame, location: Location):
         self.depth += 1
@@ -509,7 +633,7 @@ class Evaluator:
                          decl.span.location(module.file))
 
     def build_panel(self, decl: ast.PanelDecl, module: Module, args, kwargs, caller: Frame, location):
-        panel = v.Panel(name="", edges=[], span=location, file=module.file)
+        panel = v.Panel(name="", table=self.edges, span=location, file=module.file)
         frame = Frame(module, "panel", panel)
         self.bind(decl, module, args, kwargs, frame, location)
         panel.name = str(frame.vars.get(decl.params[0].name, "")) if decl.params else ""
@@ -602,6 +726,10 @@ class Evaluator:
 
 _TUPLE_FIELDS = {"x": 0, "y": 1, "z": 2, "u": 0, "w": 1}
 
+#: the operators that can make a list or a text longer than their operands, and those values
+_SIZED_OPS = frozenset({"+", "*"})
+_SIZED_TYPES = frozenset({list, str})
+
 _PLAIN_TYPES = (int, float, str, bool, type(None))
 
 
@@ -665,8 +793,14 @@ def _div(a, b):
     return a / b
 
 
+def _mod(a, b):
+    if isinstance(a, str):  # Python's printf formatting is not the language's
+        raise TypeError("text has no remainder")
+    return a % b
+
+
 _OPS: dict[str, Callable[[Any, Any], Any]] = {
-    "+": _add, "-": _sub, "*": _mul, "/": _div, "%": lambda a, b: a % b,
+    "+": _add, "-": _sub, "*": _mul, "/": _div, "%": _mod,
     "==": lambda a, b: a == b, "!=": lambda a, b: a != b, "<": lambda a, b: a < b,
     "<=": lambda a, b: a <= b, ">": lambda a, b: a > b, ">=": lambda a, b: a >= b,
 }
@@ -686,13 +820,40 @@ def _matches(patterns, subject) -> bool:
     return False
 
 
+def _weight(value, budget: int) -> int:
+    """What handing ``value`` to a built-in costs in steps: one per list item (at any depth),
+    EDGE_STEPS per edge of a panel or component and per interface entry; counted up to ``budget``
+    only, so that the count itself is bounded by the steps left."""
+    total, stack = 0, [value]
+    while stack and total <= budget:
+        item = stack.pop()
+        kind = type(item)
+        if kind is list:
+            total += len(item)
+            stack.extend(x for x in item if type(x) in _WEIGHED)
+        elif kind is v.Panel:
+            total += EDGE_STEPS * len(item.edges)
+        elif kind is v.Component:
+            total += EDGE_STEPS * sum(len(p.edges) for p in item.panels())
+        elif kind is v.Interface:
+            total += EDGE_STEPS * len(item.entries)
+    return total
+
+
+_WEIGHED = frozenset({list, v.Panel, v.Component, v.Interface})
+
+#: what a built-in may raise for a program's values (anything else is a bug in d2gc)
+_BUILTIN_FAILURES = (GeometryError, bi.ProgramFailure, bi.BuiltinError, OverflowError, TypeError, ValueError,
+                     ZeroDivisionError, IndexError)
+
+
 def _describe(x) -> str:
     kind = getattr(x, "kind", None)
     if kind in ("panel", "component"):
         return f"{kind} {x.name!r}"
     if isinstance(x, v.Interface):
         return "an interface"
-    if isinstance(x, v.Edge):
+    if isinstance(x, Edge):
         return "an edge"
     if x is None:
         return "none"

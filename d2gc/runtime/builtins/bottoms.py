@@ -26,7 +26,7 @@ import math
 from d2gc.runtime import operators as ops
 from d2gc.runtime import values as v
 from d2gc.runtime.builtins.core import flat_edges
-from d2gc.runtime.builtins.registry import BuiltinError, builtin
+from d2gc.runtime.builtins.registry import CUT_STEPS, FIT_STEPS, BuiltinError, builtin, stitch_steps
 from d2gc.runtime.geometry import GeometryError
 
 
@@ -44,27 +44,27 @@ def _direction(x, what: str):
                                  "guess: pair = (0.5, 0)"], "edge",
          doc="quadratic Bézier a→b whose ends follow the given directions (either may be none); "
              "guess: the starting control point (u, w), which decides the curve when only one "
-             "direction is given (GarmentCode's BFGS fit, bottoms.md §2.9)")
+             "direction is given (GarmentCode's BFGS fit, bottoms.md §2.9)", cost=FIT_STEPS)
 def _curve_from_tangents(ctx, a, b, start_tangent=None, end_tangent=None, guess=(0.5, 0.0)):
     tan0 = _direction(start_tangent, "start_tangent")
     tan1 = _direction(end_tangent, "end_tangent")
     if tan0 is None and tan1 is None:
         raise BuiltinError("curve_from_tangents needs a start_tangent, an end_tangent or both")
     seg = ops.curve_from_tangents(a, b, tan0, tan1, (float(guess[0]), float(guess[1])))
-    return v.Edge.from_seg(seg, ctx.location)
+    return seg.made_at(ctx.location)
 
 
 def _cut(ctx, edge, shape, offset, right, strict):
     edges = flat_edges(shape)
     if not edges:
         raise BuiltinError("the shape to cut in has no edges")
-    chain = [e.seg() for e in edges]
+    chain = list(edges)
     for k, (first, second) in enumerate(zip(chain, chain[1:])):
         if first.end != second.start and not _close(first.end, second.start):
             raise BuiltinError(f"the shape to cut in is not a chain: edge {k + 1} does not start where "
                                f"edge {k} ends")
     try:
-        cut = ops.cut_into_edge(chain, edge.seg(), float(offset), bool(right))
+        cut = ops.cut_into_edge(chain, edge, float(offset), bool(right))
     except GeometryError:
         if strict:
             raise
@@ -76,12 +76,12 @@ def _cut(ctx, edge, shape, offset, right, strict):
     # Where the opening snapped to an end of the base edge, GarmentCode uses the base's own
     # vertex as the shape's end (the shape is not scaled, so its own end can be up to 1 % of
     # the edge away): the loop stays closed.
-    base = edge.seg()
+    base = edge
     if n_before == 0:
         segs[0] = segs[0].with_ends(base.start, segs[0].end)
     if n_after == 0:
         segs[-1] = segs[-1].with_ends(segs[-1].start, base.end)
-    new = [v.Edge.from_seg(s, ctx.location) for s in segs]
+    new = [s.made_at(ctx.location) for s in segs]
     shape_edges = new[n_before:n_before + len(cut.shape)]
     leftovers = new[:n_before] + new[n_before + len(cut.shape):]
     return [new, shape_edges, leftovers]
@@ -95,7 +95,8 @@ def _close(p, q, tol=1e-9):
          "[[edge]]",
          doc="cut an open chain of edges into an edge, the middle of its opening `offset` along "
              "the edge, on its right (or left) side; gives [new edges, shape edges, leftover pieces]. "
-             "strict: false gives [] instead of failing when the shape does not fit")
+             "strict: false gives [] instead of failing when the shape does not fit",
+         cost=CUT_STEPS)
 def _cut_into(ctx, e, shape, offset, right=True, strict=True):
     result = _cut(ctx, e, shape, offset, right, strict)
     return [] if result is None else result
@@ -104,19 +105,20 @@ def _cut_into(ctx, e, shape, offset, right=True, strict=True):
 @builtin("cut_panel", ["p: panel", "e: edge", "shape: [edge]", "offset: length", "right: bool = true"],
          "[[edge]]", context="component",
          doc="cut_into on an edge of a built panel (in its current direction): the panel's outline "
-             "gets the new edges in place of e")
+             "gets the new edges in place of e", cost=CUT_STEPS)
 def _cut_panel(ctx, p, e, shape, offset, right=True):
     if not isinstance(p, v.Panel):
         raise BuiltinError("cut_panel cuts into a panel")
-    if not any(edge is e for edge in p.edges):
+    if not p.holds(e):
         raise BuiltinError(f"the edge to cut is not in the outline of panel {p.name!r}")
     new, shape_edges, leftovers = _cut(ctx, e, shape, offset, right, strict=True)
-    v._replace_in_loop(p, e, new)
+    p.splice(e, new)
     return [new, shape_edges, leftovers]
 
 
 @builtin("stitch_inside", ["a: interface", "b: interface"], "none", context="panel",
-         doc="an internal stitch of the panel being built (a dart's two sides)")
+         doc="an internal stitch of the panel being built (a dart's two sides)",
+         cost=stitch_steps)
 def _stitch_inside(ctx, a, b):
     panel = ctx.current_panel()
     ctx.evaluator.count_stitch(ctx.location)
@@ -130,7 +132,7 @@ def _iface_of(ctx, p, edges, ruffle=1.0):
         raise BuiltinError("iface_of takes a panel")
     edges = flat_edges(edges)
     for e in edges:
-        if not any(edge is e for edge in p.edges):
+        if not p.holds(e):
             raise BuiltinError(f"an edge of the interface is not in the outline of panel {p.name!r}")
     return v.Interface.make(p, edges, ruffle)
 

@@ -10,8 +10,10 @@ import math
 
 from d2gc.runtime import geometry as g
 from d2gc.runtime import values as v
-from d2gc.runtime.builtins.registry import BuiltinError, ProgramFailure, builtin
+from d2gc.runtime.builtins.registry import (BuiltinError, BuiltinLimit, ProgramFailure, builtin, split_at_steps,
+                                            split_steps, stitch_steps)
 from d2gc.runtime.geometry import Curvature
+from d2gc.runtime.operators import Edge
 
 
 # --- numbers -------------------------------------------------------------------------------
@@ -119,11 +121,40 @@ def _to_count(ctx, x):
     return int(math.floor(x))
 
 
-@builtin("text", ["x: any"], "text", doc="a value written as text (for panel names)")
+@builtin("text", ["x: any"], "text", doc="a value written as text (for panel names): a number, text, "
+         "a point, or a list of them")
 def _text(ctx, x):
+    if isinstance(x, str):
+        return x
+    limit = ctx.evaluator.limits.text_size
+    if _text_size(x, limit) > limit:
+        raise BuiltinLimit(f"text() of this value would be longer than {limit} characters", limit)
     if isinstance(x, float) and x.is_integer():
         return str(int(x))
     return str(x)
+
+
+#: the most characters str() writes for a number, a truth value or none
+_NUMBER_TEXT = 32
+
+
+def _text_size(x, limit: int) -> int:
+    """An upper bound of len(str(x)), found without writing it (given up past ``limit``);
+    refuses values that are not plain data (their Python text says nothing to a reader)."""
+    size, stack = 0, [x]
+    while stack and size <= limit:
+        item = stack.pop()
+        if isinstance(item, str):
+            size += 2 + 4 * len(item)  # quotes, and an escape for every character at most
+        elif isinstance(item, (list, tuple)):
+            size += 2 + 2 * len(item)
+            stack.extend(item)
+        elif item is None or isinstance(item, (int, float)):
+            size += _NUMBER_TEXT
+        else:
+            what = "an edge" if isinstance(item, Edge) else getattr(item, "kind", None) or type(item).__name__
+            raise BuiltinError(f"text() writes numbers, text, points and lists of them, not {what}")
+    return size
 
 
 @builtin("fail", ["message: text"], "any", doc="stop: this design cannot be built (eval-failed)",
@@ -186,7 +217,7 @@ def _rotation(ctx, x, y, z):
 # --- edges -----------------------------------------------------------------------------------
 
 def _edge(ctx, a, b, curvature=None):
-    return v.Edge(a, b, curvature, None, ctx.location)
+    return Edge(a, b, curvature, None, ctx.location)
 
 
 @builtin("line", ["a: point", "b: point"], "edge", doc="a straight edge")
@@ -245,12 +276,13 @@ def _polygon(ctx, *points):
 
 
 @builtin("split", ["e: edge", "fractions: [ratio]"], "[edge]",
-         doc="an edge cut into pieces of the given fractions of its length (they sum to 1)")
+         doc="an edge cut into pieces of the given fractions of its length (they sum to 1)", cost=split_steps)
 def _split(ctx, e, fractions):
-    return [_respan(piece, ctx) for piece in v.subdivide_by_length(e, fractions)]
+    return [piece.made_at(ctx.location) for piece in v.subdivide_by_length(e, fractions)]
 
 
-@builtin("split_at", ["e: edge", "at: length"], "[edge]", doc="an edge cut in two at a length from its start")
+@builtin("split_at", ["e: edge", "at: length"], "[edge]", doc="an edge cut in two at a length from its start",
+         cost=split_at_steps)
 def _split_at(ctx, e, at):
     total = e.length()
     if not 0 < at < total:
@@ -258,19 +290,12 @@ def _split_at(ctx, e, at):
     return _split(ctx, e, [at / total, 1 - at / total])
 
 
-def _respan(edge, ctx):
-    edge.span = ctx.location
-    return edge
-
-
 @builtin("reversed", ["x: any", "flip: bool = true"], "=1",
          doc="edge: the same curve run backwards; list: reversed order, each edge reversed; "
              "interface: entries in reverse order (flip marks them reversed for matching)")
 def _reversed(ctx, x, flip=True):
-    if isinstance(x, v.Edge):
-        twin = x.copy()
-        twin.reverse()
-        return twin
+    if isinstance(x, Edge):
+        return x.copied().reversed()
     if isinstance(x, v.Interface):
         return x.reversed(flip)
     if isinstance(x, list):
@@ -294,30 +319,18 @@ def _reflect(ctx, edges, a, b):
     def mirror(p):
         q = (p[0] - a[0], p[1] - a[1])
         return (a[0] + m[0][0] * q[0] + m[0][1] * q[1], a[1] + m[1][0] * q[0] + m[1][1] * q[1])
-    out = []
-    for e in flat_edges(edges):
-        twin = e.copy()
-        twin.move(mirror)
-        twin.reflect_features()
-        twin.span = ctx.location
-        out.append(twin)
-    return out
+    return [e.copied(ctx.location).mirrored(mirror) for e in flat_edges(edges)]
 
 
 @builtin("shifted", ["edges: edges", "by: point"], "[edge]", doc="copies of the edges moved by a vector")
 def _shifted(ctx, edges, by):
-    out = []
-    for e in flat_edges(edges):
-        twin = e.copy()
-        twin.move(lambda p: (p[0] + by[0], p[1] + by[1]))
-        out.append(twin)
-    return out
+    return [e.copied().moved(lambda p: (p[0] + by[0], p[1] + by[1])) for e in flat_edges(edges)]
 
 
 @builtin("length", ["x: any"], "length",
          doc="edge: its arc length; list of edges: the sum; panel: its height; component: its length")
 def _length(ctx, x):
-    if isinstance(x, v.Edge):
+    if isinstance(x, Edge):
         return x.length()
     if isinstance(x, list):
         return sum(e.length() for e in flat_edges(x))
@@ -329,7 +342,7 @@ def _length(ctx, x):
 
 
 def flat_edges(x) -> list:
-    if isinstance(x, v.Edge):
+    if isinstance(x, Edge):
         return [x]
     out = []
     for item in x:
@@ -423,7 +436,8 @@ def _place_below(ctx, x, other, gap=2.0):
 
 
 @builtin("stitch", ["a: interface", "b: interface"], "none", context="component",
-         doc="sew two interfaces together (edges are subdivided to match, as GarmentCode does)")
+         doc="sew two interfaces together (edges are subdivided to match, as GarmentCode does)",
+         cost=stitch_steps)
 def _stitch(ctx, a, b):
     ctx.add_rule(a, b)
 
@@ -438,8 +452,9 @@ def _label(ctx, x, label, overwrite=False):
          doc="label edges (an interface's or a list): lower_interface, armholes, collars ...")
 def _label_edges(ctx, edges, label):
     targets = edges.edges() if isinstance(edges, v.Interface) else flat_edges(edges)
-    for e in targets:
-        e.label = label
+    table = ctx.evaluator.edges
+    ctx.evaluator.charge_outlines(table.outlines_of(targets), ctx.location)  # each is rebuilt
+    table.relabel(targets, label)
 
 
 @builtin("join", ["a: interface"], "interface", varargs="interface",
