@@ -107,9 +107,9 @@ def held_out(args, projector) -> dict:
 
 
 def _values(ids) -> dict:
-    from d2gc.agents.projector.infer import _tidy
+    from d2gc.agents.projector.infer import tidy
 
-    return _tidy(tokens.decode_design([int(t) for t in ids]))
+    return tidy(tokens.decode_design([int(t) for t in ids]))
 
 
 def hand_prompts(path: Path, projector) -> dict:

@@ -14,11 +14,11 @@ body:
   armscye_depth: 12.8679
   # Back part of the bust circumference, between the side lines. cm, plausible 20 to 100.
   back_width: 47.6761
-  # Distance between the two fullest points of the buttocks. cm, plausible 5 to 40.
+  # Distance between the two fullest points of the buttocks. cm, plausible 5 to 30.
   bum_points: 18.2342
   # Bust circumference through the bust points, level with the floor. cm, plausible 50 to 200.
   bust: 99.8407
-  # From the shoulder at the neck side down to the bust point, along the body. cm, plausible 10
+  # From the shoulder at the neck side down to the bust point, along the body. cm, plausible 13
   # to 50.
   bust_line: 25.6947
   # Distance between the two bust points. cm, plausible 5 to 40.
@@ -38,25 +38,25 @@ body:
   hips: 103.478
   # Vertical distance from the waist down to the hip line. cm, plausible 8 to 45.
   hips_line: 23.4837
-  # Thigh circumference at its fullest, one leg. cm, plausible 25 to 120.
+  # Thigh circumference at its fullest, one leg. cm, plausible 32 to 120.
   leg_circ: 60.2039
-  # Width of the base of the neck, seen from the back. cm, plausible 6 to 35.
+  # Width of the base of the neck, seen from the back. cm, plausible 6 to 34.
   neck_w: 18.9328
   # Slope of the shoulder from the neck to the shoulder point, against the horizontal. deg,
-  # plausible 0 to 50.
+  # plausible 1 to 46.
   shoulder_incl: 21.6777
-  # Shoulder point to shoulder point, across the back. cm, plausible 20 to 70.
+  # Shoulder point to shoulder point, across the back. cm, plausible 22 to 49.
   shoulder_w: 36.4568
   # Circumference just below the bust. cm, plausible 45 to 190.
   underbust: 86.2455
   # Vertical distance from the nape down to the bust line (GarmentCode uses bust_line when it is
-  # absent). cm, plausible 8 to 45.
+  # absent). cm, plausible 15 to 37.
   vert_bust_line: 21.1388
   # Waist circumference, between the ribs and the hip bones. cm, plausible 40 to 200.
   waist: 84.3338
   # Back part of the waist circumference, between the side lines. cm, plausible 15 to 100.
   waist_back_width: 39.1358
-  # From the nape down to the waist, along the back. cm, plausible 20 to 65.
+  # From the nape down to the waist, along the back. cm, plausible 27 to 65.
   waist_line: 36.8913
   # From the neck side over the bust down to the waist, along the front. cm, plausible 20 to 75.
   waist_over_bust_line: 40.5603

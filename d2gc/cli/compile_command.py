@@ -90,7 +90,9 @@ def _design_files(folder: Path) -> Iterator[Path | Diagnostic]:
     found, refused = scan(folder, DOCUMENT_SUFFIXES)
     yield from refused
     for f in found:
-        doc, _ = load_path(str(f))
+        doc, problems = load_path(str(f))
+        # a file that cannot be read may be a design: reported, never silently left out
+        yield from [d for d in problems if d.code in FILE_IO_CODES][:1]
         if doc is not None and document_kind(doc) == "design":
             yield f
 

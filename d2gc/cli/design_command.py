@@ -19,7 +19,9 @@ from pathlib import Path
 
 from d2gc.cli.app import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, Streams, UsageError, write_atomic
 
-DEFAULT_BACKENDS = ("projector", "local")  # the first of these that loads is the default
+# the first of these that loads is the default; the lookup needs no model, so `d2gc design` works on
+# the core install (the line `backend: ...` says which answered and why the others were skipped)
+DEFAULT_BACKENDS = ("projector", "local", "lookup")
 IMAGE_TYPES = {".png": "image/png", ".jpg": "image/jpeg", ".jpeg": "image/jpeg", ".webp": "image/webp"}
 MAX_IMAGE_BYTES = 20 * 1024 * 1024
 TRANSCRIPT_SUFFIX = ".transcript.jsonl"
@@ -156,7 +158,7 @@ def run_design(args: argparse.Namespace, streams: Streams) -> int:
     header = f"d2gc design (backend {getattr(backend, 'name', args.backend)}, seed {args.seed}): {args.prompt}"
     write_atomic(output, design_yaml(document, " ".join(header.split())), protect=_inputs(args))
     written = _write_transcript(output, run.transcript, _inputs(args))
-    _print(streams, [*run.diagnostics, *notes, *result.diagnostics], args.format)
+    _print(streams, [*_images_ignored(images, backend), *run.diagnostics, *notes, *result.diagnostics], args.format)
     streams.stderr.write(f"design: {output}\ntranscript: {written}\n")
     if not result.ok:
         streams.stderr.write("pattern: not written (the design has errors)\n")
@@ -164,6 +166,16 @@ def run_design(args: argparse.Namespace, streams: Streams) -> int:
     for path in _write_pattern(output, result.pattern, _inputs(args)):
         streams.stderr.write(f"pattern: {path}\n")
     return EXIT_OK
+
+
+def _images_ignored(images, backend) -> list:
+    """A warning when images were given to a backend that answers from words alone."""
+    if not images or getattr(backend, "accepts_images", False):
+        return []
+    from d2gc.diagnostics import make
+
+    return [make("agent-images-ignored", f"{len(images)} image(s) left out: the backend "
+                 f"{getattr(backend, 'name', '?')} takes words only", count=len(images))]
 
 
 def _refined(args, backend, run, brief, body):

@@ -41,9 +41,9 @@ MEASUREMENTS: tuple[Measurement, ...] = (
     _m("arm_pose_angle", "deg", 0, 90, "Angle of the body model's arms from horizontal (0 = T-pose, about 45 = A-pose); sleeves are rotated to it."),
     _m("armscye_depth", "cm", 6, 35, "Shoulder to the bottom of the armpit, measured on the back."),
     _m("back_width", "cm", 20, 100, "Back part of the bust circumference, between the side lines."),
-    _m("bum_points", "cm", 5, 40, "Distance between the two fullest points of the buttocks."),
+    _m("bum_points", "cm", 5, 30, "Distance between the two fullest points of the buttocks."),
     _m("bust", "cm", 50, 200, "Bust circumference through the bust points, level with the floor."),
-    _m("bust_line", "cm", 10, 50, "From the shoulder at the neck side down to the bust point, along the body."),
+    _m("bust_line", "cm", 13, 50, "From the shoulder at the neck side down to the bust point, along the body."),
     _m("bust_points", "cm", 5, 40, "Distance between the two bust points."),
     _m("crotch_hip_diff", "cm", 2, 30, "Vertical distance from the hip line down to the crotch."),
     _m("head_l", "cm", 12, 40, "From the nape of the neck to the top of the head."),
@@ -52,16 +52,16 @@ MEASUREMENTS: tuple[Measurement, ...] = (
     _m("hip_inclination", "deg", -15, 40, "Slope of the side from the waist to the hips (0 = vertical)."),
     _m("hips", "cm", 50, 200, "Hip circumference through the fullest point of the buttocks, level with the floor."),
     _m("hips_line", "cm", 8, 45, "Vertical distance from the waist down to the hip line."),
-    _m("leg_circ", "cm", 25, 120, "Thigh circumference at its fullest, one leg."),
-    _m("neck_w", "cm", 6, 35, "Width of the base of the neck, seen from the back."),
-    _m("shoulder_incl", "deg", 0, 50, "Slope of the shoulder from the neck to the shoulder point, against the horizontal."),
-    _m("shoulder_w", "cm", 20, 70, "Shoulder point to shoulder point, across the back."),
+    _m("leg_circ", "cm", 32, 120, "Thigh circumference at its fullest, one leg."),
+    _m("neck_w", "cm", 6, 34, "Width of the base of the neck, seen from the back."),
+    _m("shoulder_incl", "deg", 1, 46, "Slope of the shoulder from the neck to the shoulder point, against the horizontal."),
+    _m("shoulder_w", "cm", 22, 49, "Shoulder point to shoulder point, across the back."),
     _m("underbust", "cm", 45, 190, "Circumference just below the bust."),
-    _m("vert_bust_line", "cm", 8, 45, "Vertical distance from the nape down to the bust line (GarmentCode uses bust_line when it is absent).",
+    _m("vert_bust_line", "cm", 15, 37, "Vertical distance from the nape down to the bust line (GarmentCode uses bust_line when it is absent).",
        required=False),
     _m("waist", "cm", 40, 200, "Waist circumference, between the ribs and the hip bones."),
     _m("waist_back_width", "cm", 15, 100, "Back part of the waist circumference, between the side lines."),
-    _m("waist_line", "cm", 20, 65, "From the nape down to the waist, along the back."),
+    _m("waist_line", "cm", 27, 65, "From the nape down to the waist, along the back."),
     _m("waist_over_bust_line", "cm", 20, 75, "From the neck side over the bust down to the waist, along the front."),
     _m("wrist", "cm", 8, 35, "Wrist circumference."),
 )
@@ -146,6 +146,14 @@ def default_body() -> Body:
 
 # --- reading body documents -------------------------------------------------------------
 
+def _back_share(part: str, whole: str, low: float, high: float
+                ) -> tuple[tuple[str, ...], Callable[[Mapping[str, float]], bool], str]:
+    """A rule: the back part of a girth, between the side lines, is ``low``..``high`` of it (a
+    part as large as the whole is the part-of-whole rule's, reported once)."""
+    return ((part, whole), lambda v: v[part] >= v[whole] or low * v[whole] <= v[part] <= high * v[whole],
+            f"{part} must be {low:.0%} to {high:.0%} of {whole} (the back part is about half of it)")
+
+
 _CONSISTENCY: tuple[tuple[tuple[str, ...], Callable[[Mapping[str, float]], bool], str], ...] = (
     (("waist_back_width", "waist"), lambda v: v["waist_back_width"] < v["waist"],
      "waist_back_width must be smaller than the whole waist"),
@@ -153,8 +161,21 @@ _CONSISTENCY: tuple[tuple[tuple[str, ...], Callable[[Mapping[str, float]], bool]
      "hip_back_width must be smaller than the whole hip circumference"),
     (("back_width", "bust"), lambda v: v["back_width"] < v["bust"],
      "back_width must be smaller than the whole bust circumference"),
+    # every body of GarmentCode's data has the back 46 to 54 % of each girth; the drafts split each
+    # girth at the side lines, and with one side far narrower than the other the armhole corners,
+    # the waistband and the darts have no room (bench/body_range_sweep.py finds where)
+    _back_share("back_width", "bust", 0.36, 0.64),
+    _back_share("hip_back_width", "hips", 0.40, 0.60),
+    _back_share("waist_back_width", "waist", 0.36, 0.64),
     (("neck_w", "shoulder_w"), lambda v: v["neck_w"] < v["shoulder_w"],
      "the neck must be narrower than the shoulders"),
+    (("underbust", "bust"), lambda v: v["underbust"] < v["bust"],
+     "underbust must be smaller than the bust circumference (it is measured just below the bust)"),
+    # the front length runs from the neck side over the bust, the back length straight down the
+    # back: every body of GarmentCode's data has the front 3 to 5 cm longer, and the bodice's
+    # side and bust darts have no room without it
+    (("waist_line", "waist_over_bust_line"), lambda v: v["waist_line"] < v["waist_over_bust_line"],
+     "waist_over_bust_line (the front length over the bust) must be longer than waist_line (the back length)"),
     (("height", "head_l", "waist_line", "hips_line"),
      lambda v: v["height"] - v["head_l"] - v["waist_line"] - v["hips_line"] > 20,
      "the leg length (height - head_l - waist_line - hips_line) must be more than 20 cm"),

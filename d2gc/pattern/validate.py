@@ -57,6 +57,12 @@ TWIST_RATIO = 1.5
 TWIST_SLACK_CM = 5.0
 #: At most this many crossing pairs are reported per panel.
 MAX_CROSSINGS_PER_PANEL = 20
+#: the largest coordinate (vertex or translation, cm) a pattern may have: 100 m, far beyond any
+#: garment, while squares and sums of such numbers stay exact enough for every later stage
+MAX_COORDINATE_CM = 1e4
+#: errors whose numbers no emitter can write (bare NaN is not JSON; a 1e300 cm outline cannot be
+#: laid out or meshed): such a pattern is refused even where invalid patterns may be written
+UNWRITABLE_CODES = frozenset({"pattern-not-finite", "pattern-too-large"})
 
 
 #: the last pattern validated and what was found: a compile validates the pattern at the written
@@ -165,9 +171,26 @@ def _check_numbers(panel: Panel) -> Iterator[Diagnostic]:
     bad = [i for i, v in enumerate(panel.vertices) if not _finite(v)]
     if bad:
         yield _panel_diag(panel, "pattern-not-finite", f"vertices {bad} are not finite", vertices=bad)
+    yield from _check_extent(panel)
     if _finite(panel.rotation) and not rotation_in_range(panel.rotation):
         yield _panel_diag(panel, "pattern-rotation-range", f"rotation {list(panel.rotation)} is outside "
                           "GarmentCode's Euler ranges", value=list(panel.rotation))
+
+
+def _too_far(values: Iterable[float]) -> bool:
+    return _finite(values) and any(abs(v) > MAX_COORDINATE_CM for v in values)
+
+
+def _check_extent(panel: Panel) -> Iterator[Diagnostic]:
+    far = [i for i, v in enumerate(panel.vertices) if _too_far(v)]
+    if far:
+        worst = max(abs(c) for i in far for c in panel.vertices[i])
+        yield _panel_diag(panel, "pattern-too-large", f"vertices {far[:10]}{' ...' * (len(far) > 10)} lie "
+                          f"{worst:.6g} cm from the origin, beyond {MAX_COORDINATE_CM:g} cm",
+                          vertices=far, value=worst, max=MAX_COORDINATE_CM, unit="cm")
+    if _too_far(panel.translation):
+        yield _panel_diag(panel, "pattern-too-large", f"translation {list(panel.translation)} is beyond "
+                          f"{MAX_COORDINATE_CM:g} cm", what="translation", max=MAX_COORDINATE_CM, unit="cm")
 
 
 def _check_structure(panel: Panel) -> Iterator[Diagnostic]:

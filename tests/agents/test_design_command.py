@@ -106,6 +106,22 @@ def test_the_lookup_backend_designs_offline(cli, tmp_path):
     assert written["sleeve"]["sleeveless"] is False and written["sleeve"]["length"] == 1.0
 
 
+def test_images_a_backend_cannot_see_are_reported_not_dropped_silently(cli, tmp_path):
+    picture = tmp_path / "hoodie.png"
+    picture.write_bytes(b"\x89PNG\r\n\x1a\n" + b"\0" * 64)
+    out = tmp_path / "hoodie.yaml"
+    result = cli("design", "a hoodie with long sleeves", "--backend", "lookup", "--image", str(picture),
+                 "-o", str(out))
+    assert result.code == 0, result.out
+    assert "agent-images-ignored" in result.out and "1 image(s) left out" in result.out
+
+
+def test_the_default_ends_with_a_backend_that_needs_no_model():
+    from d2gc.cli.design_command import DEFAULT_BACKENDS
+
+    assert DEFAULT_BACKENDS[-1] == "lookup"
+
+
 def test_the_default_backend_is_the_first_that_loads_and_says_so():
     err = io.StringIO()
     args = Namespace(backend=None, model=None, base_url=None, script=None)

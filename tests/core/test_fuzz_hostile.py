@@ -132,3 +132,69 @@ def test_the_fuzz_targets_see_the_limits():
     assert [d.code for d in problems] == ["program-too-deep"]
     _, problems = load_text("design: &a [*a, *a]\n", "bomb.yaml")
     assert [d.code for d in problems] == ["input-too-many-nodes"]
+
+
+# --- evaluating programs that pass the checker -----------------------------------------------
+# Values of type `any` pass the checker, so these programs reach the evaluator with whatever a
+# stranger can build: values grown by repeated doubling, squaring or nesting, huge and infinite
+# numbers fed to built-ins, loops around costly geometry. The evaluator's limits (docs/language.md,
+# "Limits") must answer each with a registered diagnostic.
+
+_SEEDS = st.sampled_from(["1", "3", "1.5", "1e300", "1e999", "-0", "2 cm", '"ab"', "[1]", "[[1, 2]]",
+                          "(1 cm, 2 cm)", "none", "true", "10 ** 18", "1 / 3"])
+_GROW = st.sampled_from(["x + x", "x * x", "x * 1000", "x * 1.5", "[x, x]", "x + [x]", "-x", "x % 7",
+                         "text(x)", "text(x) + text(x)", "len(x)", "x[0]", "(x, x)", "if x then x else x"])
+_APPLY = st.sampled_from(["floor(x)", "sqrt(x)", "to_count(x)", "fmt(x)", "abs(x)", "text(x)",
+                          "pivot(x)", "len(x)", "max(x, x)", "hypot(x, x)", "x",
+                          "split(cubic((0 cm, 0 cm), (10 cm, 0 cm), (3 cm, 5 cm), (7 cm, -4 cm)), x)"])
+_BODY = st.sampled_from([
+    "  fail(text(use(grow(SEED, N))))",
+    "  for i in 0..N {\n    let y = use(grow(SEED, 3))\n  }",
+    "  let p = sq(\"p\", use(grow(SEED, N)))",
+])
+
+
+@st.composite
+def evaluated_programs(draw) -> str:
+    body = draw(_BODY).replace("SEED", draw(_SEEDS)).replace("N", str(draw(st.integers(0, 200))))
+    return (
+        "fn same(x: any) -> any = x\n"
+        f"fn step(x: any) -> any = {draw(_GROW)}\n"
+        "fn grow(x: any, n: count) -> any = if n == 0 then x else grow(step(x), n - 1)\n"
+        f"fn use(x: any) -> any = {draw(_APPLY)}\n"
+        "panel sq(name: text, a: any) {\n"
+        "  outline(polygon((0 cm, 0 cm), (10 cm, 0 cm), (10 cm, 10 cm)))\n"
+        "  pivot(same(a))\n"
+        "}\n"
+        f"component Garment() {{\n{body}\n}}\n"
+    )
+
+
+@FUZZ
+@given(evaluated_programs())
+def test_the_evaluator_answers_every_checked_program_with_registered_diagnostics(text):
+    from d2gc.inputs.body import default_body
+    from d2gc.inputs.design import default_design
+    from d2gc.pipeline import compile_design
+
+    result = compile_design(default_design(), default_body(), program=ProgramText(text, "fuzz.d2g"))
+    assert {d.code for d in result.diagnostics} <= CODES
+    assert result.ok or any(d.is_error for d in result.diagnostics)
+
+
+def test_the_evaluator_fuzz_target_reaches_the_limits():
+    """The strategy reaches what the runtime limits guard: a whole number squared past 2**63 and a
+    text doubled past its size."""
+    from d2gc.inputs.body import default_body
+    from d2gc.inputs.design import default_design
+    from d2gc.pipeline import compile_design
+
+    def codes(step: str, seed: str) -> set[str]:
+        source = (f"fn step(x: any) -> any = {step}\n"
+                  "fn grow(x: any, n: count) -> any = if n == 0 then x else grow(step(x), n - 1)\n"
+                  f"component Garment() {{\n  fail(text(grow({seed}, 60)))\n}}\n")
+        result = compile_design(default_design(), default_body(), program=ProgramText(source, "f.d2g"))
+        return {d.code for d in result.diagnostics if d.is_error}
+
+    assert codes("x * x", "3") == {"eval-number-limit"}
+    assert codes("x + x", '"ab"') == {"eval-size-limit"}

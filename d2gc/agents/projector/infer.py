@@ -74,7 +74,7 @@ class TextProjector:
 
     def values(self, text: str) -> dict[str, Value]:
         """All 122 values for a description (those the garment does not read at their defaults)."""
-        return _tidy(tokens.decode_design(self.ids(text), self.params))
+        return tidy(tokens.decode_design(self.ids(text), self.params))
 
     def values_from_answers(self, text: str, answers: Mapping[str, str], body=None) -> dict[str, Value]:
         """Precise values from label answers (``{path: label name}``; ``unsure`` leaves the
@@ -95,7 +95,7 @@ class TextProjector:
                 forced[index] = tokens.encode(param, value)
             else:
                 allowed[index] = {tokens.encode(param, value)}
-        return _tidy(tokens.decode_design(self.ids(text, forced, allowed), self.params))
+        return tidy(tokens.decode_design(self.ids(text, forced, allowed), self.params))
 
 
 def _label_share(param, marks: list[float], value: float) -> set[int]:
@@ -109,7 +109,8 @@ def _label_share(param, marks: list[float], value: float) -> set[int]:
     return ids or {tokens.encode(param, value)}
 
 
-def _tidy(values: dict[str, Value]) -> dict[str, Value]:
+def tidy(values: dict[str, Value]) -> dict[str, Value]:
+    """The values with every parameter the garment does not read back at its default."""
     from d2gc.agents.vocabulary import active_parameters
 
     active = set(active_parameters(values))

@@ -6,8 +6,16 @@ the held-out designs, and write the weights and the figures.
         --encoder ENCODER_DIR --out OUT --variants cross,prefix --train-s 150,150
 
 (``--designs FILE`` continues a design file written before: the new designs start where its
-indices stopped.) The run on the GPU machine that made the shipped weights is written in the
-model card (``MODEL_CARD.md``).
+indices stopped.) It writes ``designs-seed{S}.npz`` (the valid designs: indices, bodies, active
+masks), ``projector-{variant}.safetensors`` and ``report.json`` (the held-out figures of each
+variant). The better variant's file is shipped as ``weights/projector.safetensors`` with a
+``MODEL_CARD.md`` written from ``report.json`` (data, seed, figures, the encoder's Apache-2.0
+licence).
+
+On the GPU machine (no network there): d2gc's compile needs lark and shapely, carried as wheels,
+and the encoder is carried as an fp16 copy of the package's weights (45 MB), e.g. in
+``build/projector_device/{wheels,encoder}``; ``--workers 16`` samples and compiles on all its
+cores (one design is left out after ``DESIGN_TIMEOUT_S``).
 """
 
 from __future__ import annotations

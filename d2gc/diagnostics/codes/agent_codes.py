@@ -23,6 +23,11 @@ CODES = (
          """A reply script is a list of entries, each with a reply (``text`` or ``value``) and a
          way to match requests (``key``, ``contains``, ``schema_name``); this one is not.""",
          "Give each entry `reply` and at least one of `key`, `contains`, `schema_name`."),
+    code("agent-images-ignored", "warning", "The backend cannot see the images given",
+         """Images were given (``--image``), but the backend that answers takes words only (the
+         local model, the projector, the lookup), so the design comes from the description alone.
+         ctx.count is the number of images left out.""",
+         "Choose a backend that takes images (an OpenAI-compatible vision model: --backend openai), or describe the garment in words."),
     code("agent-prompt-too-long", "error", "The prompt does not fit the model's context",
          """The local model reads a bounded number of tokens (its context), prompt and reply
          together; this prompt with the reply's token budget is longer. Nothing is cut off

@@ -36,11 +36,22 @@ CODES = (
          "Check the unit (centimetres, degrees) and which measurement the value belongs to."),
     code("body-inconsistent", "error", "Body measurements contradict each other",
          """Two or more measurements cannot belong to one body: a part larger than the whole
-         (waist_back_width >= waist), or a leg length (height - head_l - waist_line -
-         hips_line) of 20 cm or less. The message names the measurements, and says which of
+         (waist_back_width >= waist, underbust >= bust), a back part outside 36 to 64 % of its
+         girth (40 to 60 % for the hips; GarmentCode's bodies have 46 to 54 %), a front length
+         over the bust (waist_over_bust_line) not longer than the back length (waist_line), or
+         a leg length (height - head_l - waist_line - hips_line) of 20 cm or less. The message names the measurements, and says which of
          them were estimated rather than given (an estimate can only be as consistent as the
          measurements it comes from: give it too).""",
          "Check the measurements named in the message."),
+    code("body-not-buildable", "error", "The garment cannot be drafted on these body proportions",
+         """Every measurement lies inside its plausible range, but together they leave a part of
+         the garment without room: a dart wider than the length it is drafted along, a side
+         shorter than the dart it must hold. GarmentCode's drafts assume proportions near its
+         mean bodies; far from them (a bust much larger than the waist-over-bust length, hips
+         far larger than the waist) a construction has no solution. The message says which part
+         failed, and ctx.measurements names the measurements it is drafted from.""",
+         "Check the measurements the message names (a unit mistake, a swapped value); "
+         "if they are right, the design's fit needs a pattern drafted for these proportions."),
     code("body-derived-ignored", "warning", "Derived body value given in the file",
          """Values starting with `_` are derived from the measurements by GarmentCode's formulas
          and are always recomputed; the value in the file is ignored. ctx.effective is the

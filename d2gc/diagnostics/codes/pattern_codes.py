@@ -23,8 +23,17 @@ _READ = (
     code("pattern-not-finite", "error", "A number in the pattern is NaN or infinite",
          """Coordinates, angles and curvature parameters must be finite numbers. NaN or
          infinity usually comes from a division by zero while the pattern was constructed
-         (GarmentCode writes NaN as the bare word NaN).""",
+         (GarmentCode writes NaN as the bare word NaN, which is not JSON). Such a pattern
+         is never written, even with --allow-invalid.""",
          "Find where the pattern's construction divided by zero (often a zero-length edge)."),
+    code("pattern-too-large", "error", "A coordinate of the pattern is beyond 100 m",
+         """A vertex or a panel translation lies more than 10,000 cm (100 m) from the origin:
+         far beyond any garment, and so large that the layout, the meshing and the checks
+         lose their precision (a 1e300 cm outline overflows). It usually comes from a unit
+         mistake or a runaway computation in the garment program (a value multiplied instead
+         of added). ctx.vertices lists the vertices, ctx.value the largest coordinate and
+         ctx.max the bound. Such a pattern is never written, even with --allow-invalid.""",
+         "Find where the program computes such a coordinate (the panel's source line)."),
     code("pattern-unknown-key", "warning", "Unknown key in the pattern file is ignored",
          """The key (ctx.key) is not part of GarmentCode's specification format; it is ignored on
          reading and not written back.""",

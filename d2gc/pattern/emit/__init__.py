@@ -25,7 +25,7 @@ from d2gc.files.writing import Protected, protected, safe_name, write_file
 from d2gc.pattern import gcjson
 from d2gc.pattern.ir import Pattern
 from d2gc.pattern.precision import emitted_pattern
-from d2gc.pattern.validate import validate_pattern
+from d2gc.pattern.validate import UNWRITABLE_CODES, validate_pattern
 from d2gc.diagnostics import Diagnostic, Location, has_errors, make
 
 
@@ -155,10 +155,13 @@ def write_outputs(pattern: Pattern, out_dir: str | os.PathLike, formats: Iterabl
         return WriteResult(diagnostics=unavailable)
     diagnostics = validate_pattern(emitted_pattern(pattern))  # what is written, as written
     invalid = has_errors(diagnostics)
-    if invalid and not allow_invalid:
+    unwritable = sorted({d.code for d in diagnostics if d.code in UNWRITABLE_CODES})
+    if invalid and (unwritable or not allow_invalid):
+        why = f" ({', '.join(unwritable)}: no file can hold these numbers)" if unwritable and allow_invalid else ""
         return WriteResult(diagnostics=diagnostics + [make(
-            "output-invalid-pattern", f"pattern {pattern.name!r} has errors; nothing was written",
-            errors=sorted({d.code for d in diagnostics if d.is_error}))])
+            "output-invalid-pattern", f"pattern {pattern.name!r} has errors; nothing was written{why}",
+            hint="Fix the listed errors: even --allow-invalid writes only finite numbers within the bounds."
+            if why else None, errors=sorted({d.code for d in diagnostics if d.is_error}))])
     options = {f: dict(given) for f, given in (options or {}).items()}
     if invalid:
         marker = _invalid_marker(diagnostics)
