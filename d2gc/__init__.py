@@ -36,6 +36,9 @@ class Pattern:
 
     ir: "PatternIR"
     errors: tuple[str, ...] = ()  # the error codes of a pattern built with errors; its JSON says so
+    #: the design's ``allowance:`` section (:class:`d2gc.inputs.allowance.Allowance`): the print
+    #: outputs' allowances where a ``to_*`` call gives none
+    allowance: Any = field(default=None, compare=False)
 
     @property
     def name(self) -> str:
@@ -52,7 +55,7 @@ class Pattern:
         """The flat drawing at 1:1 scale (cm), with stitch marks (UTF-8 SVG); with ``markings`` (or an
         allowance given) the drawing ready to cut (docs/print.md). An invalid pattern is marked so."""
         marked = markings or seam_allowance is not None or hem_allowance is not None
-        allowances = {"seam_allowance": seam_allowance, "hem_allowance": hem_allowance} if marked else {}
+        allowances = self._allowances(seam_allowance, hem_allowance) if marked else {}
         return self._emit("svg", markings=marked or None, invalid=self.errors or None, **allowances)
 
     def to_dxf(self) -> bytes:
@@ -81,7 +84,18 @@ class Pattern:
         return json.loads(self._emit("cutlist", **self._print(seam_allowance, hem_allowance)))
 
     def _print(self, seam_allowance, hem_allowance) -> dict:
-        return {"seam_allowance": seam_allowance, "hem_allowance": hem_allowance, "invalid": self.errors or None}
+        return {**self._allowances(seam_allowance, hem_allowance), "invalid": self.errors or None}
+
+    def _allowances(self, seam_allowance, hem_allowance) -> dict:
+        """The allowances given, else the design's own (its ``allowance:`` section, docs/print.md)."""
+        own = self.allowance
+        out = {"seam_allowance": seam_allowance if seam_allowance is not None else getattr(own, "seam", None),
+               "hem_allowance": hem_allowance if hem_allowance is not None else getattr(own, "hem", None)}
+        if own is not None and own.edges:
+            from d2gc.pattern.emit.printing import resolve_edge_allowances
+
+            out["edge_allowances"] = resolve_edge_allowances(self.ir, [(e.panel, e.edge, e.cm) for e in own.edges])[0]
+        return out
 
     def _emit(self, fmt: str, **options: Any) -> bytes:
         from d2gc.pattern.emit import EMITTERS
@@ -188,10 +202,15 @@ def _compiled(checked, problems, library, program, name: str, repair: bool) -> R
 
     result = compile_document(checked, repair=repair_step("full", limits={}) if repair else None,
                               library_dirs=_library_dirs(library), program=_program(program), name=name)
-    diagnostics = _sorted(list(problems) + list(result.diagnostics))
+    diagnostics = list(problems) + list(result.diagnostics)
     if result.pattern is None:
-        return Result(None, diagnostics)
-    return Result(Pattern(result.pattern, tuple(sorted({d.code for d in diagnostics if d.is_error}))), diagnostics)
+        return Result(None, _sorted(diagnostics))
+    if checked.allowance is not None and checked.allowance.edges:
+        from d2gc.pattern.emit.printing import design_edge_allowances
+
+        diagnostics += design_edge_allowances(result.pattern, checked)[1]
+    errors = tuple(sorted({d.code for d in diagnostics if d.is_error}))
+    return Result(Pattern(result.pattern, errors, checked.allowance), _sorted(diagnostics))
 
 
 def _program(program):

@@ -145,6 +145,8 @@ def _normalize(args: argparse.Namespace, streams: Streams) -> int:
     data = design.to_gc() if args.to == "garmentcode" else design.to_plain(sparse=args.sparse)
     if checked.body is not None:
         data["body"] = dict(checked.body.to_gc()["body"])
+    if checked.allowance is not None:
+        data["allowance"] = checked.allowance.to_data()
     text = _dump_document(data, args.json)
     for d in checked.diagnostics:
         streams.stderr.write(format_text(d, checked.source) + "\n")

@@ -30,6 +30,7 @@ from d2gc.cli.app import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, STDIN_ARG, STDIN_NAME
 from d2gc.cli.pool import available_cores, ordered_map
 from d2gc.diagnostics import Diagnostic, Location, has_errors, make, sorted_diagnostics
 from d2gc.diagnostics.render import format_summary, format_text, json_report, summary_counts
+from d2gc.inputs.allowance import MAX_ALLOWANCE_CM
 from d2gc.inputs.body import Body
 from d2gc.inputs.design import Design
 from d2gc.inputs.documents import DOCUMENT_SUFFIXES, document_kind, point_at_design, sibling_body
@@ -44,7 +45,6 @@ if TYPE_CHECKING:
 DEFAULT_FORMATS = ("json", "svg")
 KNOWN_FORMATS = ("json", "svg", "dxf", "pdf", "aama", "cutlist")  # the emitter registry's keys; kept here so --help needs no emitters
 PAPERS = ("a4", "letter", "a0", "roll91")  # d2gc.pattern.pieces.tiling.PAPERS' keys, for the same reason
-MAX_ALLOWANCE_CM = 10.0  # d2gc.pattern.emit.printing.MAX_ALLOWANCE_CM
 STDIN_PATTERN = "stdin"  # the subfolder and pattern name of a design read from standard input
 OUTPUT_CODES = "output-"
 # Codes about the file system, not the design: exit code 2, like any other I/O or usage error.
@@ -145,7 +145,7 @@ def run_inputs(jobs: Sequence[Job], args: argparse.Namespace) -> list[Path]:
     return files + [Path(f) for f in (args.body, args.program) if f]
 
 
-def design_record(name: str, design: Design, body: Body) -> Emitted:
+def design_record(name: str, design: Design, body: Body, allowance=None) -> Emitted:
     """``<name>_design.yaml`` beside the pattern: every design parameter (the plain format) and
     the body measurements it was compiled with, headed by the d2gc version. It is itself a
     design file: ``d2gc compile`` on it rebuilds the same pattern. The specification JSON
@@ -157,6 +157,8 @@ def design_record(name: str, design: Design, body: Body) -> Emitted:
     measurements = body.to_gc()["body"]
     data = {**design.to_plain(),
             "body": {key: round(float(value), RECORD_DIGITS) for key, value in measurements.items()}}
+    if allowance is not None:  # the design's own allowance section, as given
+        data["allowance"] = allowance.to_data()
     header = (f"# d2gc {__version__}: the design and body the pattern beside this file was compiled from;\n"
               "# `d2gc compile` on this file rebuilds it.\n")
     text = header + record_yaml(data)
@@ -237,13 +239,15 @@ class _Writer:
         from d2gc.pattern.emit import write_outputs
 
         job, args = self.job, self.args
+        edges, unknown = _edge_allowances(pattern, self.checked)
         outcome = write_outputs(pattern, Path(args.output) / job.subfolder, args.formats, within=args.output,
                                 allow_invalid=args.allow_invalid, inputs=protected(self.inputs).plus([job.path]),
-                                records=[design_record(job.name, self.checked.design, self.checked.compile_body)],
-                                options=print_options(args))
+                                records=[design_record(job.name, self.checked.design, self.checked.compile_body,
+                                                       self.checked.allowance)],
+                                options=print_options(args, self.checked.allowance, edges))
         self.diagnostics = [d for d in outcome.diagnostics if d.code.startswith(OUTPUT_CODES)]
         self.written = outcome.written
-        return [d for d in outcome.diagnostics if not d.code.startswith(OUTPUT_CODES)]
+        return unknown + [d for d in outcome.diagnostics if not d.code.startswith(OUTPUT_CODES)]
 
 
 class Progress:
@@ -284,16 +288,30 @@ def _allowance(value: str) -> float:
     return cm
 
 
-def print_options(args: argparse.Namespace) -> dict[str, dict]:
-    """The render options of the print formats (docs/print.md) from the command line; the SVG
-    gets its markings with --markings or an allowance given."""
-    allowances = {key: getattr(args, key, None) for key in ("seam_allowance", "hem_allowance")}
-    allowances = {key: value for key, value in allowances.items() if value is not None}
+def print_options(args: argparse.Namespace, allowance=None, edges: tuple = ()) -> dict[str, dict]:
+    """The render options of the print formats (docs/print.md): the design's ``allowance:``
+    section (a :class:`d2gc.inputs.allowance.Allowance`; ``edges``, its edge overrides resolved
+    on the pattern), with --seam-allowance and --hem-allowance taking precedence over its seam
+    and hem. The SVG gets its markings with --markings or an allowance given on the command line."""
+    given = {key: getattr(args, key, None) for key in ("seam_allowance", "hem_allowance")}
+    given = {key: value for key, value in given.items() if value is not None}
+    from_file = {"seam_allowance": getattr(allowance, "seam", None), "hem_allowance": getattr(allowance, "hem", None)}
+    allowances = {**{k: v for k, v in from_file.items() if v is not None}, **given}
+    if edges:
+        allowances["edge_allowances"] = tuple(edges)
     options = {fmt: dict(allowances) for fmt in ("aama", "cutlist")}
     options["pdf"] = {**allowances, "paper": getattr(args, "paper", "a4")}
-    if getattr(args, "markings", False) or allowances:
+    if getattr(args, "markings", False) or given:
         options["svg"] = {"markings": True, **allowances}
     return options
+
+
+def _edge_allowances(pattern, checked) -> tuple[tuple, list[Diagnostic]]:
+    if checked.allowance is None or not checked.allowance.edges:
+        return (), []  # the print modules load only when a design names edges
+    from d2gc.pattern.emit.printing import design_edge_allowances
+
+    return design_edge_allowances(pattern, checked)
 
 
 def _add_print_arguments(p: argparse.ArgumentParser) -> None:

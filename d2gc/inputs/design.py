@@ -20,7 +20,7 @@ from d2gc.inputs.source import Document
 from d2gc.inputs.value_checks import check_param, describe, suggest
 
 GC_LEAF_KEYS = frozenset({"v", "range", "type", "default_prob"})
-DESIGN_TOP_KEYS = frozenset({"design", "body"})
+DESIGN_TOP_KEYS = frozenset({"design", "body", "allowance"})
 
 
 @dataclass(frozen=True)
@@ -158,7 +158,7 @@ def read_design(doc: Document) -> tuple[Design | None, list[Diagnostic]]:
         if key not in DESIGN_TOP_KEYS:
             reader.diagnostics.append(make(
                 "unknown-key", f"unknown top-level key {key!r}", doc.location(pointer_join("", key), key=True),
-                hint="a design file has `design:` (and optionally `body:`) at the top", key=key,
+                hint="a design file has `design:` (and optionally `body:` and `allowance:`) at the top", key=key,
                 candidates=suggest(key, DESIGN_TOP_KEYS)))
     if data["design"] is None:
         data_design: Any = {}

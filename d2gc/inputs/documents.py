@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Iterable, Iterator
 
 from d2gc.diagnostics import Diagnostic, Location, has_errors, make, sorted_diagnostics
+from d2gc.inputs.allowance import Allowance, read_allowance
 from d2gc.inputs.body import Body, read_body
 from d2gc.inputs.body import default_body as mean_body
 from d2gc.inputs.design import Design, read_design
@@ -52,6 +53,8 @@ class Checked:
     document: Document | None = None
     # a design's: the body its rules ran with and that it is compiled on (see resolve_body)
     compile_body: Body | None = None
+    # a design's `allowance:` section (d2gc.inputs.allowance), None when it has none
+    allowance: Allowance | None = None
 
     @property
     def ok(self) -> bool:
@@ -97,7 +100,7 @@ def check_document(doc: Document, load_problems: Iterable[Diagnostic] = (), defa
     ``beside``, as ``d2gc compile`` does), so that they see the body it is compiled on."""
     problems = list(load_problems)
     kind = document_kind(doc)
-    design = body = compile_body = None
+    design = body = compile_body = allowance = None
     found_beside: list[Diagnostic] = []
     if kind is None:
         problems.append(make("document-kind-unknown", "the document has neither a `design:` nor a `body:` key",
@@ -107,6 +110,8 @@ def check_document(doc: Document, load_problems: Iterable[Diagnostic] = (), defa
         problems += found
     else:
         design, found = read_design(doc)
+        problems += found
+        allowance, found = read_allowance(doc)
         problems += found
         if isinstance(doc.data, dict) and doc.data.get("body") is not None:
             body, found = read_body(doc)
@@ -118,7 +123,7 @@ def check_document(doc: Document, load_problems: Iterable[Diagnostic] = (), defa
             problems += _about_valid_values(rules, problems)
     problems = [with_params(d) for d in _without_tag_followups(problems) + found_beside]
     return Checked(doc.path, kind, tuple(sorted_diagnostics(problems)), doc.text, design, body, document=doc,
-                   compile_body=compile_body)
+                   compile_body=compile_body, allowance=allowance)
 
 
 def point_at_design(diagnostics: Iterable[Diagnostic], checked: Checked) -> list[Diagnostic]:

@@ -15,6 +15,7 @@ import json
 from typing import Any
 
 from d2gc.diagnostics.report_schema import diagnostics_schema
+from d2gc.inputs.allowance import MAX_ALLOWANCE_CM as ALLOWANCE_MAX_CM
 from d2gc.inputs.body import ANCHOR, DERIVED, MEASUREMENTS
 from d2gc.inputs.params import PARAMS, Kind, Param
 
@@ -130,8 +131,27 @@ def design_schema(profile: str = "standard") -> dict[str, Any]:
     }
     if profile == "standard":
         schema["properties"]["body"] = {"$ref": "#/$defs/body"}
+        schema["properties"]["allowance"] = allowance_schema_object()
         schema["$defs"] = {"body": body_schema_object(profile)}
     return schema
+
+
+def allowance_schema_object() -> dict[str, Any]:
+    """The optional ``allowance:`` section of a design (d2gc.inputs.allowance, docs/print.md)."""
+    cm = {"type": "number", "minimum": 0, "maximum": ALLOWANCE_MAX_CM}
+    return {
+        "type": "object",
+        "description": "Seam allowances of the printed pattern (pdf, aama, cutlist, marked svg), in cm. "
+                       "--seam-allowance and --hem-allowance take precedence over seam and hem.",
+        "properties": {
+            "seam": {**cm, "description": "every seam's allowance (default 1 cm)"},
+            "hem": {**cm, "description": "every hem's allowance (default 3 cm)"},
+            "edges": {"type": "object", "description": "single edges: \"panel/edge\" (the edge's index in the "
+                                                       "pattern JSON's edges list, from 0, or its label) -> cm",
+                      "propertyNames": {"pattern": "^.+/[^/]+$"}, "additionalProperties": cm},
+        },
+        "additionalProperties": False,
+    }
 
 
 def body_schema(profile: str = "standard") -> dict[str, Any]:

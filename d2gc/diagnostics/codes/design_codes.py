@@ -94,4 +94,17 @@ CODES = (
          by more than 5 degrees; otherwise GarmentCode ignores sleeve.standing_shoulder.""",
          "Raise sleeve.sleeve_angle more than 5 degrees above the body's shoulder slope, or turn the standing "
          "shoulder off."),
+    code("allowance-invalid", "error", "Seam allowance section not understood",
+         """The design's `allowance:` section (docs/print.md) gives the seam allowances of the
+         printed pattern: `seam` and `hem` in cm, and `edges` mapping `panel/edge` (the panel's
+         name and the edge's index in the pattern JSON's `edges` list, from 0, or the edge's label)
+         to cm. A value that is not a number from 0 to 10 cm (ctx.max), a key other than these, or
+         an edge key without a `/` is refused: nothing of the section is used.""",
+         "Write `allowance: {seam: 1, hem: 3, edges: {\"panel_name/2\": 1.5}}` with numbers of cm from 0 to 10."),
+    code("allowance-edge-unknown", "warning", "Allowance for an edge the pattern does not have",
+         """An `allowance.edges` key names a panel the compiled pattern does not have, or an edge
+         index or label that panel does not have (ctx.panels lists the panels, ctx.edges the
+         panel's edge count and labels). The override is ignored; the other allowances apply.""",
+         "Use a panel name and an edge index (or label) of the pattern JSON; `d2gc compile --format json` "
+         "writes it."),
 )

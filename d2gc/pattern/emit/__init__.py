@@ -67,7 +67,7 @@ def _render_svg(pattern: Pattern, *, markings: bool = False, **options: Any) -> 
 
 
 #: the options of the print emitters (d2gc.pattern.emit.printing) that a plain drawing ignores
-PRINT_OPTIONS = ("seam_allowance", "hem_allowance", "paper")
+PRINT_OPTIONS = ("seam_allowance", "hem_allowance", "edge_allowances", "paper")
 
 
 def _render_pdf(pattern: Pattern, **options: Any) -> bytes:
