@@ -36,7 +36,7 @@ class Pattern:
 
     ir: "PatternIR"
     errors: tuple[str, ...] = ()  # the error codes of a pattern built with errors; its JSON says so
-    #: the design's ``allowance:`` section (:class:`d2gc.inputs.allowance.Allowance`): the print
+    #: the design's ``allowance:`` section (:class:`d2gc.inputs.allowance_section.Allowance`): the print
     #: outputs' allowances where a ``to_*`` call gives none
     allowance: Any = field(default=None, compare=False)
 

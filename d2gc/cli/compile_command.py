@@ -30,7 +30,7 @@ from d2gc.cli.app import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, STDIN_ARG, STDIN_NAME
 from d2gc.cli.pool import available_cores, ordered_map
 from d2gc.diagnostics import Diagnostic, Location, has_errors, make, sorted_diagnostics
 from d2gc.diagnostics.render import format_summary, format_text, json_report, summary_counts
-from d2gc.inputs.allowance import MAX_ALLOWANCE_CM
+from d2gc.inputs.allowance_section import MAX_ALLOWANCE_CM
 from d2gc.inputs.body import Body
 from d2gc.inputs.design import Design
 from d2gc.inputs.documents import DOCUMENT_SUFFIXES, document_kind, point_at_design, sibling_body
@@ -290,7 +290,7 @@ def _allowance(value: str) -> float:
 
 def print_options(args: argparse.Namespace, allowance=None, edges: tuple = ()) -> dict[str, dict]:
     """The render options of the print formats (docs/print.md): the design's ``allowance:``
-    section (a :class:`d2gc.inputs.allowance.Allowance`; ``edges``, its edge overrides resolved
+    section (a :class:`d2gc.inputs.allowance_section.Allowance`; ``edges``, its edge overrides resolved
     on the pattern), with --seam-allowance and --hem-allowance taking precedence over its seam
     and hem. The SVG gets its markings with --markings or an allowance given on the command line."""
     given = {key: getattr(args, key, None) for key in ("seam_allowance", "hem_allowance")}

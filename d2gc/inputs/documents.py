@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Iterable, Iterator
 
 from d2gc.diagnostics import Diagnostic, Location, has_errors, make, sorted_diagnostics
-from d2gc.inputs.allowance import Allowance, read_allowance
+from d2gc.inputs.allowance_section import Allowance, read_allowance
 from d2gc.inputs.body import Body, read_body
 from d2gc.inputs.body import default_body as mean_body
 from d2gc.inputs.design import Design, read_design
@@ -53,7 +53,7 @@ class Checked:
     document: Document | None = None
     # a design's: the body its rules ran with and that it is compiled on (see resolve_body)
     compile_body: Body | None = None
-    # a design's `allowance:` section (d2gc.inputs.allowance), None when it has none
+    # a design's `allowance:` section (d2gc.inputs.allowance_section), None when it has none
     allowance: Allowance | None = None
 
     @property

@@ -15,7 +15,7 @@ import json
 from typing import Any
 
 from d2gc.diagnostics.report_schema import diagnostics_schema
-from d2gc.inputs.allowance import MAX_ALLOWANCE_CM as ALLOWANCE_MAX_CM
+from d2gc.inputs.allowance_section import MAX_ALLOWANCE_CM as ALLOWANCE_MAX_CM
 from d2gc.inputs.body import ANCHOR, DERIVED, MEASUREMENTS
 from d2gc.inputs.params import PARAMS, Kind, Param
 
@@ -137,7 +137,7 @@ def design_schema(profile: str = "standard") -> dict[str, Any]:
 
 
 def allowance_schema_object() -> dict[str, Any]:
-    """The optional ``allowance:`` section of a design (d2gc.inputs.allowance, docs/print.md)."""
+    """The optional ``allowance:`` section of a design (d2gc.inputs.allowance_section, docs/print.md)."""
     cm = {"type": "number", "minimum": 0, "maximum": ALLOWANCE_MAX_CM}
     return {
         "type": "object",

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 from d2gc.diagnostics import Diagnostic, Location, make
 # the largest allowance accepted, one bound for the design file and the options (re-exported)
-from d2gc.inputs.allowance import MAX_ALLOWANCE_CM
+from d2gc.inputs.allowance_section import MAX_ALLOWANCE_CM
 from d2gc.inputs.value_checks import suggest
 from d2gc.pattern.ir import Panel, Pattern
 from d2gc.pattern.pieces import CutPlan, PrintOptions, build_cut_plan
