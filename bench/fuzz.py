@@ -80,20 +80,10 @@ def design_values(seed: int, index: int) -> dict:
 
 
 def _scaled_body(rng: random.Random):
-    from d2gc.inputs.body import BY_NAME, read_body
-    from d2gc.inputs.source import load_text
-    from d2gc.inputs.strategies import GARMENTCODE_BODIES
+    from d2gc.inputs.strategies import GARMENTCODE_BODIES, scaled_body
 
     base = GARMENTCODE_BODIES[rng.choice(sorted(GARMENTCODE_BODIES))]
-    factor = rng.uniform(0.75, 1.3)
-    values = {}
-    for name, value in base.items():
-        spec = BY_NAME[name]
-        scale = 1.0 if spec.unit == "deg" else factor * (1 + rng.uniform(-0.03, 0.03))
-        values[name] = round(min(max(value * scale, spec.low), spec.high), 4)
-    doc, _ = load_text(json.dumps({"body": values}), "<fuzz body>.json")
-    body, problems = read_body(doc)
-    return body if body is not None and not any(d.is_error for d in problems) else None
+    return scaled_body(base, rng, (0.75, 1.3))
 
 
 @functools.lru_cache(maxsize=4)

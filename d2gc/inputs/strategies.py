@@ -18,6 +18,7 @@ Hypothesis is imported inside the functions, so that importing d2gc never needs 
 from __future__ import annotations
 
 import math
+import random
 from dataclasses import dataclass
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, Callable, Mapping
@@ -335,3 +336,23 @@ __all__ = [
     "FORMATS", "GARMENTCODE_BODIES", "MUTATIONS", "Broken", "bodies", "body_documents", "body_measurements",
     "broken_designs", "design_objects", "design_values", "designs", "param_values", "to_document",
 ]
+
+
+def scaled_body(base: Mapping[str, float], rng: "random.Random", factor_range: tuple[float, float]) -> Body | None:
+    """A body scaled from ``base`` (a mean body's measurements): every length by one factor drawn from
+    ``factor_range`` with 3 % jitter each, angles kept, clamped to the plausible ranges; ``None`` when it
+    does not read back without error (the sampled designs must see only bodies a user could give)."""
+    import json
+
+    from d2gc.inputs.body import read_body
+    from d2gc.inputs.source import load_text
+
+    factor = rng.uniform(*factor_range)
+    values = {}
+    for name, value in base.items():
+        spec = BY_NAME[name]
+        scale = 1.0 if spec.unit == "deg" else factor * (1 + rng.uniform(-0.03, 0.03))
+        values[name] = round(min(max(value * scale, spec.low), spec.high), 4)
+    document, _ = load_text(json.dumps({"body": values}), "<scaled body>.json")
+    body, problems = read_body(document)
+    return body if body is not None and not any(d.is_error for d in problems) else None

@@ -76,20 +76,9 @@ def design_values(seed: int, index: int) -> dict[str, Value]:
 
 def _scaled_body(base: dict, rng: random.Random):
     """A body scaled from a mean one, or None when it does not read back without error."""
-    import json
+    from d2gc.inputs.strategies import scaled_body
 
-    from d2gc.inputs.body import BY_NAME, read_body
-    from d2gc.inputs.source import load_text
-
-    factor = rng.uniform(0.8, 1.25)
-    values = {}
-    for name, value in base.items():
-        spec = BY_NAME[name]
-        scale = 1.0 if spec.unit == "deg" else factor * (1 + rng.uniform(-0.03, 0.03))
-        values[name] = round(min(max(value * scale, spec.low), spec.high), 4)
-    document, _ = load_text(json.dumps({"body": values}), "<projector body>.json")
-    body, problems = read_body(document)
-    return body if body is not None and not any(d.is_error for d in problems) else None
+    return scaled_body(base, rng, (0.8, 1.25))
 
 
 def body_pool(seed: int):
