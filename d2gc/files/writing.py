@@ -153,7 +153,7 @@ def write_file(target: str | os.PathLike, data: bytes, *, folder: str | os.PathL
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
         check_target(target, folder, inputs, named_by_user=named_by_user)  # a link may have raced the mkdir
-        _replace_with(target, data)
+        replace_atomically(target, data, mode=output_mode(target))
     except OSError as exc:
         raise FileRefused("output-write-failed", f"cannot write {target}: {exc.strerror or exc}", target) from None
     return target
@@ -168,15 +168,19 @@ def output_mode(target: Path) -> int:
         return OUTPUT_MODE & ~_umask()
 
 
-def _replace_with(target: Path, data: bytes) -> None:
-    mode = output_mode(target)
+def replace_atomically(target: Path, data: bytes, *, mode: int, durable: bool = True) -> None:
+    """Write ``data`` beside ``target`` under a name no other writer picks, then rename it over
+    ``target``: a reader sees the old file or the new one, never a part. ``durable`` syncs the
+    bytes to disk before the rename (outputs); a cache that can be rebuilt skips it. No checks
+    of the target: callers check first (:func:`write_file`)."""
     fd, tmp = _create_temporary(target)
     try:
         with os.fdopen(fd, "wb") as f:
             os.fchmod(f.fileno(), mode)
             f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
+            if durable:
+                f.flush()
+                os.fsync(f.fileno())
         os.replace(tmp, target)
     except BaseException:
         tmp.unlink(missing_ok=True)

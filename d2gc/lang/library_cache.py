@@ -32,7 +32,6 @@ import hashlib
 import io
 import os
 import pickle
-import secrets
 import sys
 import time
 from pathlib import Path
@@ -40,6 +39,7 @@ from typing import Any, Iterable
 
 import d2gc
 from d2gc.diagnostics import Diagnostic
+from d2gc.files.writing import replace_atomically
 
 MAGIC = b"d2gc-library-cache 1\n"
 CHECKSUM_BYTES = 32
@@ -184,7 +184,8 @@ def write(entry: Path, roots: tuple[Path, ...], loaded: Any, problems: Iterable[
         folder.mkdir(parents=True, exist_ok=True, mode=0o700)
         if not _private(folder):
             return
-        _replace_atomically(entry_path(folder, entry, roots), MAGIC + hashlib.sha256(payload).digest() + payload)
+        replace_atomically(entry_path(folder, entry, roots), MAGIC + hashlib.sha256(payload).digest() + payload,
+                           mode=0o600, durable=False)  # private (see _private); rebuilt when lost
         _prune(folder)
     except OSError:
         return
@@ -199,27 +200,10 @@ def _private(path: Path) -> bool:
     return st.st_uid == os.getuid() and not st.st_mode & 0o022
 
 
-def _replace_atomically(target: Path, data: bytes) -> None:
-    """Write beside the target under a name no other writer picks, then rename over it: a
-    reader sees the old entry or the new one, never a part."""
-    temporary = target.with_name(f".{target.stem}-{os.getpid()}-{secrets.token_hex(4)}.part")
-    handle = os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
-    try:
-        with os.fdopen(handle, "wb") as out:
-            out.write(data)
-        os.replace(temporary, target)
-    except BaseException:
-        try:
-            os.unlink(temporary)
-        except OSError:
-            pass
-        raise
-
-
 def _prune(folder: Path) -> None:
     """Keep the newest MAX_ENTRIES cache files (a file per library folder and d2gc build), and
     remove what interrupted writers left (parts older than an hour)."""
-    for part in folder.glob(".*.part"):
+    for part in folder.glob(".*.tmp"):  # replace_atomically's temporary names
         try:
             if time.time() - part.stat().st_mtime > 3600:
                 part.unlink()
