@@ -256,9 +256,9 @@ def _read_measurements(doc: Document, node: dict, pointer: str) -> tuple[dict[st
     values: dict[str, float] = {}
     problems: list[Diagnostic] = []
     for key, value in node.items():
-        child = pointer_join(pointer, key)
         if key in DERIVED_BY_NAME:
             continue  # reported once all measurements are known (needs them to recompute)
+        child = pointer_join(pointer, key)
         spec = BY_NAME.get(key)
         if spec is None:
             close = suggest(key, list(BY_NAME) + list(DERIVED_BY_NAME))
@@ -267,13 +267,22 @@ def _read_measurements(doc: Document, node: dict, pointer: str) -> tuple[dict[st
                                  hint=f"did you mean {' or '.join(close)}?" if close else
                                  "see `d2gc schema body` for the 26 measurement names"))
             continue
-        low = spec.low
-        number, found = check_number(value, name=f"body.{key}", low=low, high=spec.high, unit=spec.unit,
-                                     integer=False, loc=doc.location(child), range_code="body-implausible")
-        problems += [_plausibility_hint(d, spec) for d in found]
+        number, found = _checked(spec, value, _UNPLACED)
+        if found:  # checked again where the value is, to place what it reports
+            number, found = _checked(spec, value, doc.location(child))
+            problems += [_plausibility_hint(d, spec) for d in found]
         if number is not None:
             values[key] = float(number)
     return values, problems
+
+
+#: a location for checking a measurement that is placed only when the check finds a problem
+_UNPLACED = Location()
+
+
+def _checked(spec: Measurement, value: object, loc: Location) -> tuple[float | int | None, list[Diagnostic]]:
+    return check_number(value, name=f"body.{spec.name}", low=spec.low, high=spec.high, unit=spec.unit,
+                        integer=False, loc=loc, range_code="body-implausible")
 
 
 def _plausibility_hint(diag: Diagnostic, spec: Measurement) -> Diagnostic:

@@ -21,6 +21,8 @@ from d2gc.inputs.value_checks import check_param, describe, suggest
 
 GC_LEAF_KEYS = frozenset({"v", "range", "type", "default_prob"})
 DESIGN_TOP_KEYS = frozenset({"design", "body", "allowance"})
+#: BY_PATH as a plain dict, which the reader looks each key up in (faster than a read-only view)
+_PARAMS: dict[str, Param] = dict(BY_PATH)
 
 
 @dataclass(frozen=True)
@@ -89,10 +91,37 @@ def default_design() -> Design:
     return Design(defaults())
 
 
+#: every parameter's default, made once: a reader starts from a copy
+_DEFAULTS: Mapping[str, Value] = MappingProxyType(defaults())
+#: a location for checking a value that is placed only when the check finds a problem
+_UNPLACED = Location()
+#: (parameter, type, value) -> the value kept, for values that passed their check: a check is
+#: a pure function of the value, and designs give the same few values to most parameters
+_PASSED: dict[tuple[str, type, Value], Value] = {}
+_PASSED_MAX, _PASSED_TEXT_MAX = 20_000, 80
+_UNCHECKED = object()
+
+
+def _passed_key(param: Param, value: Any) -> tuple[str, type, Value] | None:
+    """The key of ``value`` in _PASSED, None for a value not remembered: one that is not a plain
+    scalar, a long text, and a float that equals a float it is not (0.0 and -0.0, whose sign
+    the check keeps; NaN, which equals nothing)."""
+    kind = type(value)
+    if kind is float:
+        if value == 0 or value != value:
+            return None
+    elif kind is str:
+        if len(value) > _PASSED_TEXT_MAX:
+            return None
+    elif kind is not int and kind is not bool and value is not None:
+        return None
+    return param.path, kind, value
+
+
 @dataclass
 class _Reader:
     doc: Document
-    values: dict[str, Value] = field(default_factory=defaults)
+    values: dict[str, Value] = field(default_factory=lambda: dict(_DEFAULTS))
     given: set[str] = field(default_factory=set)
     pointers: dict[str, str] = field(default_factory=dict)
     diagnostics: list[Diagnostic] = field(default_factory=list)
@@ -108,17 +137,19 @@ class _Reader:
                 self.loc(pointer), value=describe(node)))
             return
         for key, value in node.items():
-            path, child = prefix + key, pointer_join(pointer, key)
-            if path in BY_PATH:
-                self.leaf(BY_PATH[path], value, child)
+            path = prefix + key
+            param = _PARAMS.get(path)
+            # a parameter's or group's name has no `~` or `/` to escape in a pointer
+            if param is not None:
+                self.leaf(param, value, pointer + "/" + key)
             elif path in GROUP_PATHS:
-                self.walk(value, path + ".", child)
+                self.walk(value, path + ".", pointer + "/" + key)
             else:
-                self.unknown(path, child)
+                self.unknown(path, pointer_join(pointer, key))
 
     def leaf(self, param: Param, value: Any, pointer: str) -> None:
         if isinstance(value, dict):
-            if "v" not in value or set(value) - GC_LEAF_KEYS:
+            if "v" not in value or not GC_LEAF_KEYS.issuperset(value):
                 extra = sorted(set(value) - GC_LEAF_KEYS)
                 self.diagnostics.append(make(
                     "gc-leaf-malformed",
@@ -129,11 +160,25 @@ class _Reader:
                     return
             self.gc_leaves += 1
             value, pointer = value["v"], pointer + "/v"
-        checked, problems = check_param(param, value, self.loc(pointer))
-        self.diagnostics.extend(problems)
-        self.values[param.path] = checked
+        self.values[param.path] = self.checked(param, value, pointer)
         self.given.add(param.path)
         self.pointers[param.path] = pointer
+
+    def checked(self, param: Param, value: Any, pointer: str) -> Value:
+        """The value kept for a parameter (its default where the value is refused, reported)."""
+        key = _passed_key(param, value)
+        checked = _PASSED.get(key, _UNCHECKED) if key is not None else _UNCHECKED
+        if checked is not _UNCHECKED:
+            return checked
+        checked, problems = check_param(param, value, _UNPLACED)
+        if problems:  # checked again where the value is, to place what it reports
+            checked, problems = check_param(param, value, self.loc(pointer))
+            self.diagnostics.extend(problems)
+        elif key is not None:
+            if len(_PASSED) >= _PASSED_MAX:
+                _PASSED.clear()
+            _PASSED[key] = checked
+        return checked
 
     def unknown(self, path: str, pointer: str) -> None:
         last = path.rsplit(".", 1)[-1]

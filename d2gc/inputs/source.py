@@ -11,12 +11,14 @@ JSON is checked by the JSON parser first (its syntax is stricter), then read the
 
 from __future__ import annotations
 
+import gc
+import itertools
 import json
 import math
 import re
+from contextlib import contextmanager
 from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Iterator, Mapping
 
 import yaml
 
@@ -28,29 +30,34 @@ MAX_DEPTH = 64
 MAX_NODES = 200_000
 
 _BaseLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
-#: (node kind, scalar text, implicit flags) -> tag, for the loader's resolver: a document's keys
-#: (and most of its values) are the same words in every design, and resolving one tries a list
-#: of regular expressions
-_RESOLVED: dict[tuple, str] = {}
-_RESOLVED_MAX, _RESOLVED_TEXT_MAX = 50_000, 80
+_ScalarNode, _SequenceNode, _MappingNode = yaml.ScalarNode, yaml.SequenceNode, yaml.MappingNode
 
 
 class _Loader(_BaseLoader):
-    """The safe loader (libyaml's where installed) with its tag resolution memoised: a pure
-    function of the node kind, the text and the implicit flags while no path resolver is
-    registered (PyYAML's safe loader has none)."""
+    """The safe loader (libyaml's where installed), leaving the tag of an untagged plain scalar
+    unresolved (None): the composer asks for a tag per node, and a plain scalar's (``1e-3``,
+    ``true``, a word) is found by trying a list of regular expressions, where the builder reads
+    such a scalar's tag and value together from one table by its text (:func:`_plain_scalar`).
+    Every other node's tag follows from its kind, as PyYAML's resolver gives it: no path
+    resolver is registered for this class (its own empty table), so the resolver's path
+    bookkeeping is skipped too."""
+
+    yaml_path_resolvers: dict = {}
 
     def resolve(self, kind, value, implicit):
-        if self.yaml_path_resolvers or (value is not None and len(value) > _RESOLVED_TEXT_MAX):
-            return super().resolve(kind, value, implicit)
-        key = (kind, value, implicit)
-        tag = _RESOLVED.get(key)
-        if tag is None:
-            tag = super().resolve(kind, value, implicit)
-            if len(_RESOLVED) >= _RESOLVED_MAX:
-                _RESOLVED.clear()
-            _RESOLVED[key] = tag
-        return tag
+        if kind is _ScalarNode:
+            return None if implicit[0] else _STR
+        return _SEQ if kind is _SequenceNode else _MAP
+
+    def descend_resolver(self, current_node, current_index):
+        return None
+
+    def ascend_resolver(self):
+        return None
+
+
+#: a resolver for plain scalars' tags (the one PyYAML's safe loaders use)
+_RESOLVER = yaml.resolver.Resolver()
 
 _TAG = "tag:yaml.org,2002:"
 _SCALAR_TAGS = {_TAG + t for t in ("str", "int", "float", "bool", "null")}
@@ -111,7 +118,9 @@ class _Budget(Exception):
 class _Builder:
     """Turns a composed node graph into plain data, recording problems. Spans are not recorded:
     :class:`NodeSpans` finds them in the node graph when a diagnostic asks for one. The path
-    of the node being built is kept as a list of tokens, made a pointer only for a problem."""
+    of the node being built is kept as a list of tokens, made a pointer only for a problem.
+    A container reads its plain scalar children itself (the bulk of a document), with the node
+    count and depth checks :meth:`build` makes, from the table of plain values seen before."""
 
     def __init__(self, path: str | None, is_json: bool = False):
         self.path = path
@@ -119,6 +128,7 @@ class _Builder:
         self.diagnostics: list[Diagnostic] = []
         self.nodes = 0
         self._tokens: list[str | int] = []
+        self._plain = _PLAIN_VALUES[is_json]
 
     def pointer(self) -> str:
         pointer = ""
@@ -136,69 +146,154 @@ class _Builder:
             raise _Budget("input-too-many-nodes", node, MAX_NODES)
         if depth > MAX_DEPTH:
             raise _Budget("input-too-deep", node, MAX_DEPTH)
-        if isinstance(node, yaml.MappingNode):
+        kind = type(node)
+        if kind is _MappingNode:
             return self._mapping(node, depth)
-        if isinstance(node, yaml.SequenceNode):
-            if node.tag != _SEQ:
-                self._check_tag(node, _SEQ)
-            out = []
-            tokens = self._tokens
-            for index, item in enumerate(node.value):
-                tokens.append(index)
-                out.append(self.build(item, depth + 1))
-                tokens.pop()
-            return out
+        if kind is _SequenceNode:
+            return self._sequence(node, depth)
         return self._scalar(node)
+
+    def _sequence(self, node: yaml.SequenceNode, depth: int) -> list:
+        if node.tag != _SEQ:
+            self._check_tag(node, _SEQ)
+        out = []
+        append, plain, nodes = out.append, self._plain, self.nodes
+        tokens = self._tokens
+        tokens.append(0)
+        shallow = depth < MAX_DEPTH
+        for index, item in enumerate(node.value):
+            tokens[-1] = index
+            if shallow and item.tag is None and nodes < MAX_NODES:  # what build() would check
+                nodes += 1
+                value = plain.get(item.value, _UNSEEN)
+                append(self._scalar(item) if value is _UNSEEN else value)
+            else:
+                self.nodes = nodes
+                append(self.build(item, depth + 1))
+                nodes = self.nodes
+        self.nodes = nodes
+        tokens.pop()
+        return out
 
     def _check_tag(self, node: yaml.Node, expected: str) -> None:
         if node.tag != expected:
-            self.diagnostics.append(make(
-                "yaml-unsupported-tag", f"tag {node.tag!r} is not allowed here",
-                self._loc(node, self.pointer()), tag=node.tag))
+            self._refuse_tag(node, node.tag)
+
+    def _refuse_tag(self, node: yaml.Node, tag: str) -> None:
+        self.diagnostics.append(make(
+            "yaml-unsupported-tag", f"tag {tag!r} is not allowed here",
+            self._loc(node, self.pointer()), tag=tag))
 
     def _mapping(self, node: yaml.MappingNode, depth: int) -> dict:
         if node.tag != _MAP:
             self._check_tag(node, _MAP)
         out: dict[str, Any] = {}
-        key_nodes: dict[str, yaml.Node] = {}
+        plain = self._plain
+        repeats: dict[str, int] | None = None  # key -> its places so far, for keys given twice
         tokens = self._tokens
+        tokens.append("")
+        shallow, nodes = depth < MAX_DEPTH, self.nodes
         for key_node, value_node in node.value:
-            if not isinstance(key_node, yaml.ScalarNode):
-                kind = "a list" if isinstance(key_node, yaml.SequenceNode) else "a mapping"
-                self.diagnostics.append(make(
-                    "key-not-string", f"a mapping key is {kind}, not a name",
-                    self._loc(key_node, self.pointer()), key=kind))
-                continue
-            key = self._scalar(key_node)
-            if not isinstance(key, str):
-                self.diagnostics.append(make(
-                    "key-not-string", f"mapping key {key!r} is not a name",
-                    self._loc(key_node, self.pointer()), key=repr(key)))
-                continue
-            tokens.append(key)
+            key = plain.get(key_node.value, _UNSEEN) if key_node.tag is None else _UNSEEN
+            if type(key) is not str:
+                tokens.pop()  # a key's own problems are placed at its mapping
+                key = self._key(key_node)
+                tokens.append("")
+                if key is _UNSEEN:
+                    continue
+            tokens[-1] = key
             if key in out:
-                first = _span(key_nodes[key])
-                self.diagnostics.append(make(
-                    "duplicate-key", f"key {key!r} is given twice (first on line {first.line})",
-                    self._loc(key_node, self.pointer()), key=key, first_line=first.line))
-            key_nodes[key] = key_node
-            out[key] = self.build(value_node, depth + 1)
-            tokens.pop()
+                repeats = repeats or {}
+                repeats[key] = repeats.get(key, 1) + 1
+                self._duplicate(node, key_node, key, repeats[key] - 1)
+            if shallow and value_node.tag is None and nodes < MAX_NODES:  # what build() would check
+                nodes += 1
+                value = plain.get(value_node.value, _UNSEEN)
+                out[key] = self._scalar(value_node) if value is _UNSEEN else value
+            else:
+                self.nodes = nodes
+                out[key] = self.build(value_node, depth + 1)
+                nodes = self.nodes
+        self.nodes = nodes
+        tokens.pop()
         return out
 
+    def _key(self, key_node: yaml.Node) -> Any:
+        """A mapping key's name, or _UNSEEN (reported) where it is not a name."""
+        if not isinstance(key_node, yaml.ScalarNode):
+            kind = "a list" if isinstance(key_node, yaml.SequenceNode) else "a mapping"
+            self.diagnostics.append(make(
+                "key-not-string", f"a mapping key is {kind}, not a name",
+                self._loc(key_node, self.pointer()), key=kind))
+            return _UNSEEN
+        key = self._scalar(key_node)
+        if not isinstance(key, str):
+            self.diagnostics.append(make(
+                "key-not-string", f"mapping key {key!r} is not a name",
+                self._loc(key_node, self.pointer()), key=repr(key)))
+            return _UNSEEN
+        return key
+
+    def _duplicate(self, node: yaml.MappingNode, key_node: yaml.Node, key: str, before: int) -> None:
+        """duplicate-key, naming the line of the key's previous place (its ``before``-th) in the mapping."""
+        places = (other for other, _ in node.value
+                  if isinstance(other, yaml.ScalarNode) and _scalar_value(other, self.is_json) == key)
+        first = _span(next(itertools.islice(places, before - 1, None)))
+        self.diagnostics.append(make(
+            "duplicate-key", f"key {key!r} is given twice (first on line {first.line})",
+            self._loc(key_node, self.pointer()), key=key, first_line=first.line))
+
     def _scalar(self, node: yaml.ScalarNode) -> Any:
-        if node.tag not in _SCALAR_TAGS:
-            self._check_tag(node, _STR)
-        return _scalar_value(node, self.is_json)
+        tag, text = node.tag, node.value
+        if tag is None:
+            refused, value = _plain_scalar(text, self.is_json)
+            if refused is not None:
+                self._refuse_tag(node, refused)
+            return value
+        if tag not in _SCALAR_TAGS:
+            self._refuse_tag(node, tag)
+            return text
+        return _tagged_value(tag, text, node.style in (None, ""), self.is_json)
+
+
+_UNSEEN = object()
+#: plain scalar text -> its value, for YAML and for JSON (which reads NaN and Infinity as
+#: numbers): a document's keys and most of its values are the same words in every design
+_PLAIN_VALUES: tuple[dict[str, Any], dict[str, Any]] = ({}, {})
+_PLAIN_VALUES_MAX, _PLAIN_TEXT_MAX = 50_000, 80
+
+
+def _plain_scalar(text: str, is_json: bool) -> tuple[str | None, Any]:
+    """(None, value) of an untagged plain scalar, remembered by its text; (tag, text) where
+    its resolved tag (a timestamp, ``<<``) is not one d2gc reads."""
+    values = _PLAIN_VALUES[is_json]
+    value = values.get(text, _UNSEEN)
+    if value is not _UNSEEN:
+        return None, value
+    tag = _RESOLVER.resolve(_ScalarNode, text, (True, False))
+    if tag not in _SCALAR_TAGS:
+        return tag, text
+    value = _tagged_value(tag, text, True, is_json)
+    if len(text) <= _PLAIN_TEXT_MAX:
+        if len(values) >= _PLAIN_VALUES_MAX:
+            values.clear()
+        values[text] = value
+    return None, value
 
 
 def _scalar_value(node: yaml.ScalarNode, is_json: bool) -> Any:
     """The plain value of a scalar node, as YAML 1.2 reads it (a tag not allowed keeps the text)."""
     tag, text = node.tag, node.value
+    if tag is None:
+        return _plain_scalar(text, is_json)[1]
     if tag not in _SCALAR_TAGS:
         return text
+    return _tagged_value(tag, text, node.style in (None, ""), is_json)
+
+
+def _tagged_value(tag: str, text: str, plain: bool, is_json: bool) -> Any:
+    """The value of a scalar's text under an allowed tag (``plain``: written without quotes)."""
     if tag == _STR:
-        plain = node.style in (None, "")  # libyaml writes '' for plain, PyYAML None
         if plain and _NUMBER_12.match(text):
             return _number(text)
         if plain and is_json and text in _JSON_CONSTANTS:
@@ -451,6 +546,28 @@ def _json_syntax(text: str, path: str | None) -> Diagnostic | None:
 
 
 def _load_yaml(text: str, path: str | None, is_json: bool) -> tuple[Document | None, list[Diagnostic]]:
+    with _collection_paused():
+        return _read_yaml(text, path, is_json)
+
+
+@contextmanager
+def _collection_paused() -> Iterator[None]:
+    """Python's cyclic garbage collection paused (where it runs) while a document is composed and
+    built: that allocates a few objects per character, and the collector, run every 700 of
+    them, walks more and more of a warm process's objects the more often it runs, to find no
+    cycle (nodes and plain data hold none, but for an alias inside its anchor), a third of the
+    loading time. Once resumed, it looks at what was allocated meanwhile in one pass."""
+    if not gc.isenabled():
+        yield
+        return
+    gc.disable()
+    try:
+        yield
+    finally:
+        gc.enable()
+
+
+def _read_yaml(text: str, path: str | None, is_json: bool) -> tuple[Document | None, list[Diagnostic]]:
     crowded = _crowded(text, path, is_json)
     if crowded is not None:
         return None, [crowded]
