@@ -17,6 +17,7 @@ members other code reads as ``x.name``.
 from __future__ import annotations
 
 import math
+import operator
 import sys
 from dataclasses import dataclass, replace
 from typing import Any, Callable
@@ -88,6 +89,16 @@ _MISSING = object()
 #: The entry keeps the node alive, so its id cannot be reused while the entry exists.
 _LOCATIONS: dict[int, tuple[Any, str, Location]] = {}
 _LOCATION_LIMIT = 200_000
+#: What a Name node that is not a local names where that is not a constant (a declaration, an
+#: import, design/body/pi, a built-in: the same in every evaluation of its module), by id(node):
+#: (node, module, value). Constants depend on the design and are kept per evaluation. An entry
+#: keeps its module alive: the limit bounds that to some tens of programs given as text (the
+#: built-in library has a few thousand names).
+_STATIC_NAMES: dict[int, tuple[Any, Module, Any]] = {}
+_STATIC_NAMES_LIMIT = 20_000
+#: The value of each Number literal evaluated, by id(node): (node, the integer limit it was
+#: checked against, value).
+_NUMBERS: dict[int, tuple[Any, int, int | float]] = {}
 
 
 class Frame:
@@ -189,6 +200,9 @@ class Evaluator:
         self.const_steps = 0  # steps spent evaluating constants (each is evaluated once)
         self.fn_memo: dict[tuple, tuple[Any, int, int]] = {}
         self.const_cache: dict[tuple[int, str], Any] = {}
+        # the constant a Name node that is not a local names, by id(node): (its module, the value)
+        # (the module's nodes live as long as the evaluator, so their ids are not reused meanwhile)
+        self.global_consts: dict[int, tuple[Module, Any]] = {}
         self.const_busy: set[tuple[int, str]] = set()
         # warnings a program reports and goes on (warn(...)), each once: a memoised call that
         # replays a function does not report again, and needs not, for it was reported the first time
@@ -253,7 +267,7 @@ class Evaluator:
         if steps > self.max_steps:
             raise self.abort("eval-step-limit", f"evaluation took more than {self.limits.steps} steps",
                              self.loc(node, frame), max=self.limits.steps)
-        if type(node) is ast.Name:  # a third of all nodes: looked up here, without a dispatch
+        if type(node) is _NAME:  # a third of all nodes: looked up here, without a dispatch
             name = node.name
             scope = frame
             while scope is not None:
@@ -265,6 +279,16 @@ class Evaluator:
         return self._expr[type(node)](node, frame)
 
     def _number(self, node: ast.Number, frame):
+        known = _NUMBERS.get(id(node))
+        if known is not None and known[0] is node and known[1] == self.int_limit:
+            return known[2]
+        value = self._number_value(node, frame)
+        if len(_NUMBERS) >= _LOCATION_LIMIT:
+            _NUMBERS.clear()
+        _NUMBERS[id(node)] = (node, self.int_limit, value)
+        return value
+
+    def _number_value(self, node: ast.Number, frame):
         value = node.value
         if not math.isfinite(value):
             raise self.abort("eval-number-limit", "a number too large to be represented (it reads as infinity)",
@@ -298,10 +322,23 @@ class Evaluator:
         return value if found else self._global_of(node, frame)
 
     def _global_of(self, node: ast.Name, frame: Frame):
-        value = self._global(node.name, frame.module)
+        module = frame.module
+        known = _STATIC_NAMES.get(id(node))
+        if known is not None and known[0] is node and known[1] is module:
+            return known[2]
+        known = self.global_consts.get(id(node))
+        if known is not None and known[0] is module:
+            return known[1]
+        value = self._global(node.name, module)
         if value is _MISSING:
             raise self.abort("unknown-name", f"unknown name {node.name!r}", self.loc(node, frame),
                              name=node.name, candidates=[])
+        if isinstance(module.defs.get(node.name), ast.Const):  # its value depends on the design
+            self.global_consts[id(node)] = (module, value)
+        else:
+            if len(_STATIC_NAMES) >= _STATIC_NAMES_LIMIT:
+                _STATIC_NAMES.clear()
+            _STATIC_NAMES[id(node)] = (node, module, value)
         return value
 
     def global_name(self, name: str, module: Module, location: Location):
@@ -341,6 +378,18 @@ class Evaluator:
 
     def _member(self, node: ast.Member, frame: Frame):
         obj = self.eval(node.obj, frame)
+        kind = type(obj)
+        # the common members found without building the node's location (only an error needs it)
+        if kind is DesignGroup:
+            known = self.design_members.get((obj.prefix, node.name), _MISSING)
+            if known is not _MISSING:
+                return known
+        elif kind is v.Panel or kind is v.Component:
+            name = node.name
+            if name in obj.interfaces:
+                return obj.interfaces[name]
+            if name in obj.members:
+                return obj.members[name]
         return self.member(obj, node.name, self.loc(node, frame))
 
     def member(self, obj, name: str, location: Location):
@@ -402,11 +451,25 @@ class Evaluator:
         raise self.abort("eval-error", f"cannot negate {_describe(x)}", self.loc(node, frame))
 
     def _binary(self, node: ast.Binary, frame):
-        if node.op == "and":
+        op = node.op
+        if op == "and":
             return bool(self.eval(node.left, frame)) and bool(self.eval(node.right, frame))
-        if node.op == "or":
+        if op == "or":
             return bool(self.eval(node.left, frame)) or bool(self.eval(node.right, frame))
         a, b = self.eval(node.left, frame), self.eval(node.right, frame)
+        if type(a) in _NUMBER_TYPES and type(b) in _NUMBER_TYPES:
+            # most operations are on plain numbers: the operator itself, where it cannot fail and
+            # gives a finite number or a truth value; anything else takes the checks below
+            plain = _PLAIN_OPS.get(op)
+            if plain is not None:
+                try:
+                    result = plain(a, b)
+                except OverflowError:  # a whole number too large for a float: reported below
+                    result = None
+                kind = type(result)
+                if kind is bool or (kind is float and math.isfinite(result)) or \
+                        (kind is int and -self.int_limit < result < self.int_limit):
+                    return result
         if (type(a) in _SIZED_TYPES or type(b) in _SIZED_TYPES) and node.op in _SIZED_OPS:
             self._check_size(node, a, b, frame)
         try:
@@ -466,7 +529,13 @@ class Evaluator:
                          missing=[subject])
 
     def _tuple(self, node: ast.TupleExpr, frame):
-        items = [self.eval(x, frame) for x in node.items]
+        if len(node.items) == 2:  # a point: both coordinates evaluated, then checked, as below
+            x, y = self.eval(node.items[0], frame), self.eval(node.items[1], frame)
+            if type(x) is float and type(y) is float:
+                return (x, y)
+            items = [x, y]
+        else:
+            items = [self.eval(x, frame) for x in node.items]
         for item, expr in zip(items, node.items):
             if not isinstance(item, (int, float)):  # text would pass float() as a number, "inf" too
                 raise self.abort("type-mismatch", f"a coordinate must be a number, got {_describe(item)}",
@@ -494,10 +563,11 @@ class Evaluator:
                 target = self.member(obj, func.name, location)
         else:
             target = self.eval(func, frame)
+        evaluate = self.eval
         for a in node.args:
-            args.append(self.eval(a, frame))
-        kwargs = {k.name: self.eval(k.value, frame) for k in node.kwargs} if node.kwargs else {}
-        if isinstance(target, bi.Builtin):
+            args.append(evaluate(a, frame))
+        kwargs = {k.name: evaluate(k.value, frame) for k in node.kwargs} if node.kwargs else {}
+        if type(target) is _BUILTIN or isinstance(target, bi.Builtin):
             return self.call_builtin(target, args, kwargs, frame, location)
         if isinstance(target, tuple) and len(target) == 2 and isinstance(target[1], Module):
             return self.call_decl(target[0], target[1], args, kwargs, frame, location)
@@ -510,10 +580,20 @@ class Evaluator:
         size = len(args)
         for k, a in enumerate(args):
             kind = type(a)
-            if kind in _WEIGHED:
+            if kind is list:
+                flat = _resolved_flat(a, current)
+                if flat is not None:  # a list of edges and plain values: its weight is its length
+                    size += len(a)
+                    args[k] = flat
+                    continue
                 size += _weight(a, self.max_steps - self.steps)
-            if current and (kind is list or kind is Edge):
-                args[k] = self.edges.resolved(a)
+                if current:
+                    args[k] = self.edges.resolved(a)
+            elif kind is Edge:
+                if current:
+                    args[k] = current.get(a.key, a)
+            elif kind in _WEIGHED:
+                size += _weight(a, self.max_steps - self.steps)
         if kwargs:
             size += _weight(list(kwargs.values()), self.max_steps - self.steps)
             if current:
@@ -668,10 +748,14 @@ class Evaluator:
 
     # statements
     def exec_block(self, block: ast.Block, frame: Frame, members: dict | None = None) -> None:
+        run, names = self._stmt, frame.vars
         for stmt in block.stmts:
-            self._stmt[type(stmt)](stmt, frame)
-            if members is not None and isinstance(stmt, ast.Let):
-                members[stmt.name] = frame.vars[stmt.name]
+            if type(stmt) is _LET:  # most statements: bound here, without a dispatch
+                names[stmt.name] = value = self.eval(stmt.value, frame)
+                if members is not None:
+                    members[stmt.name] = value
+            else:
+                run[type(stmt)](stmt, frame)
 
     def _let(self, stmt: ast.Let, frame: Frame):
         frame.vars[stmt.name] = self.eval(stmt.value, frame)
@@ -725,6 +809,7 @@ class Evaluator:
 
 
 _TUPLE_FIELDS = {"x": 0, "y": 1, "z": 2, "u": 0, "w": 1}
+_NAME, _LET, _BUILTIN = ast.Name, ast.Let, bi.Builtin
 
 #: the operators that can make a list or a text longer than their operands, and those values
 _SIZED_OPS = frozenset({"+", "*"})
@@ -755,13 +840,20 @@ def _memo_key_part(value):
 
 
 def _memo_key(decl_id: int, args, kwargs):
-    parts = [_memo_key_part(a) for a in args]
-    if kwargs:
-        parts += [(name, _memo_key_part(value)) for name, value in sorted(kwargs.items())]
-        if any(p[1] is None for p in parts[len(args):]):
+    parts = []
+    for a in args:
+        if type(a) is float and a != 0.0:  # most arguments: a float is its own key part
+            parts.append(a)
+            continue
+        part = _memo_key_part(a)
+        if part is None:
             return None
-    if None in parts[:len(args)]:
-        return None
+        parts.append(part)
+    if kwargs:
+        named = [(name, _memo_key_part(value)) for name, value in sorted(kwargs.items())]
+        if any(p[1] is None for p in named):
+            return None
+        parts += named
     return (decl_id, tuple(parts))
 
 
@@ -799,6 +891,14 @@ def _mod(a, b):
     return a % b
 
 
+_NUMBER_TYPES = frozenset({int, float})
+#: the operators that, on two numbers (int or float, not bool), are Python's own
+_PLAIN_OPS: dict[str, Callable[[Any, Any], Any]] = {
+    "+": operator.add, "-": operator.sub, "*": operator.mul, "==": operator.eq, "!=": operator.ne,
+    "<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge,
+    "/": lambda a, b: a / b if (type(a) is float or type(b) is float) and b != 0 else None,  # _div's float case
+}
+
 _OPS: dict[str, Callable[[Any, Any], Any]] = {
     "+": _add, "-": _sub, "*": _mul, "/": _div, "%": _mod,
     "==": lambda a, b: a == b, "!=": lambda a, b: a != b, "<": lambda a, b: a < b,
@@ -830,7 +930,9 @@ def _weight(value, budget: int) -> int:
         kind = type(item)
         if kind is list:
             total += len(item)
-            stack.extend(x for x in item if type(x) in _WEIGHED)
+            for x in item:
+                if type(x) in _WEIGHED:
+                    stack.append(x)
         elif kind is v.Panel:
             total += EDGE_STEPS * len(item.edges)
         elif kind is v.Component:
@@ -841,6 +943,24 @@ def _weight(value, budget: int) -> int:
 
 
 _WEIGHED = frozenset({list, v.Panel, v.Component, v.Interface})
+
+
+def _resolved_flat(items: list, current: dict):
+    """``EdgeTable.resolved(items)`` of a list none of whose items is weighed (a list, a panel,
+    a component, an interface: what :func:`_weight` looks into), found in the one pass that
+    checks it; None for any other list."""
+    out = None
+    for k, item in enumerate(items):
+        kind = type(item)
+        if kind is Edge:
+            now = current.get(item.key, item)
+            if now is not item:
+                if out is None:
+                    out = list(items)
+                out[k] = now
+        elif kind in _WEIGHED:
+            return None
+    return items if out is None else out
 
 #: what a built-in may raise for a program's values (anything else is a bug in d2gc)
 _BUILTIN_FAILURES = (GeometryError, bi.ProgramFailure, bi.BuiltinError, OverflowError, TypeError, ValueError,

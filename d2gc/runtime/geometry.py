@@ -197,7 +197,7 @@ def rel_vector(start: Point2, end: Point2, v: Point2) -> tuple[float, float]:
     ox, oy = vx - dx * u, vy - dy * u
     w = math.sqrt(ox * ox + oy * oy) / chord
     c = dx * vy - dy * vx
-    w *= float(np.sign(c))
+    w *= 1.0 if c > 0 else -1.0 if c < 0 else 0.0 if c == 0 else c  # numpy.sign(c), without the call
     return (u, w)
 
 
@@ -334,7 +334,12 @@ def arc_from_three_points(start: Point2, end: Point2, q: Point2) -> Curvature:
 
 def bezier_controls(start: Point2, end: Point2, curvature: Curvature) -> tuple[Point2, ...]:
     """Absolute control polygon [start, c1, (c2,) end] of a Bézier edge."""
-    return (start, *(abs_point(start, end, p) for p in curvature.params), end)
+    params = curvature.params
+    if len(params) == 1:
+        return (start, abs_point(start, end, params[0]), end)
+    if len(params) == 2:
+        return (start, abs_point(start, end, params[0]), abs_point(start, end, params[1]), end)
+    return (start, *(abs_point(start, end, p) for p in params), end)
 
 
 def bezier_point(ctrl: Sequence[Point2], t: float) -> Point2:
@@ -443,11 +448,16 @@ def _cubic_gauss(d: tuple[float, ...], a: float, b: float) -> float:
     hypot = _hypot
     half, mid = (b - a) / 2, (a + b) / 2
     values = []
+    append = values.append
     for x, w in _GL_NODES:
         t = mid + half * x
         s = 1.0 - t
-        p, q, r = 3 * s * s, 6 * s * t, 3 * t * t
-        values.append(w * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y))
+        # 3.0, not 3: the same product (the int is converted exactly), by the interpreter's
+        # float-by-float fast path
+        p = 3.0 * s * s
+        q = 6.0 * s * t
+        r = 3.0 * t * t
+        append(w * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y))
     return half * sum(values)
 
 
@@ -544,12 +554,27 @@ _CUSPS: dict[tuple, tuple[float, ...]] = {}
 _CACHE_LIMIT = 200_000
 
 
+#: Memos of other runtime modules that live for one compile, as this module's do
+#: (:func:`per_compile_memo`).
+_MEMOS: list[dict] = []
+
+
+def per_compile_memo() -> dict:
+    """A dict that :func:`clear_caches` empties with this module's memos: results of pure
+    functions are kept for one compile only, so memory stays bounded by what one compile makes."""
+    memo: dict = {}
+    _MEMOS.append(memo)
+    return memo
+
+
 def clear_caches() -> None:
     """Forget memoised lengths and samples (the compiler calls this once per compile)."""
     _LENGTHS.clear()
     _SAMPLES.clear()
     _PARAMS.clear()
     _CUSPS.clear()
+    for memo in _MEMOS:
+        memo.clear()
 
 
 def _cubic_length(ctrl: Sequence[Point2], t0: float, t1: float) -> float:
@@ -662,13 +687,14 @@ def _inverse_length(start: Point2, end: Point2, curvature: Curvature | None, s: 
     return _invert_length(ctrl, s, total)
 
 
-def _invert_length(ctrl: Sequence[Point2], s: float, total: float) -> float:
-    """Safeguarded Newton on L(t) − s = 0 (monotone L), bracketed by bisection."""
-    speed_at = _cubic_speed(ctrl) if len(ctrl) == 4 else (lambda t: norm(bezier_derivative(ctrl, t)))
+def _invert_length(ctrl: Sequence[Point2], s: float, total: float, curve: tuple | None = None) -> float:
+    """Safeguarded Newton on L(t) − s = 0 (monotone L), bracketed by bisection. ``curve`` is
+    :func:`_length_functions` of ``ctrl`` where the caller inverts the same curve again."""
+    length_to, speed_at = _length_functions(ctrl) if curve is None else curve
     lo, hi = 0.0, 1.0
     t = s / total
     for _ in range(100):
-        err = bezier_length(ctrl, 0.0, t) - s
+        err = length_to(t) - s
         if abs(err) <= ILENGTH_TOL:
             return t
         if err > 0:
@@ -683,13 +709,90 @@ def _invert_length(ctrl: Sequence[Point2], s: float, total: float) -> float:
     return t
 
 
+def _length_functions(ctrl: Sequence[Point2]) -> tuple[Callable[[float], float], Callable[[float], float]]:
+    """``t -> bezier_length(ctrl, 0.0, t)`` and ``t -> norm(bezier_derivative(ctrl, t))`` of a
+    quadratic or cubic, with what does not depend on t computed once (the same operations on
+    the same numbers, so the same bits): Newton asks for both at every iterate."""
+    if len(ctrl) == 4:
+        return _cubic_length_to(ctrl), _cubic_speed(ctrl)
+    return _quadratic_length_to(ctrl), _quadratic_speed(ctrl)
+
+
+def _cubic_length_to(ctrl: Sequence[Point2]) -> Callable[[float], float]:
+    """:func:`bezier_length` ``(ctrl, 0.0, t)`` of a cubic (the branches of :func:`_cubic_length`,
+    unmemoised: Newton's iterates are new parameters)."""
+    d = _cubic_differences(ctrl)
+    cusps = _cubic_cusps(d)
+
+    def length_to(t: float) -> float:
+        if t == 0.0:
+            return 0.0
+        inside = [c for c in cusps if 0.0 < c < t]
+        if not inside:
+            return _cubic_integrate(d, 0.0, t, LENGTH_TOL)
+        knots = [0.0, *inside, t]
+        return sum(_cubic_integrate(d, a, b, LENGTH_TOL) for a, b in zip(knots, knots[1:]))
+
+    return length_to
+
+
+def _quadratic_length_to(ctrl: Sequence[Point2]) -> Callable[[float], float]:
+    """:func:`quadratic_length` ``(ctrl, 0.0, t)`` with the terms of t0 = 0 computed once; where the
+    closed form does not apply the integral is :func:`quadratic_length`'s own."""
+    p0, p1, p2 = ctrl
+    a = (p0[0] - 2 * p1[0] + p2[0], p0[1] - 2 * p1[1] + p2[1])
+    b = (2 * (p1[0] - p0[0]), 2 * (p1[1] - p0[1]))
+    if norm(a) < 1e-12:
+        chord_speed = norm(b)
+        return lambda t: 0.0 if t == 0.0 else chord_speed * (t - 0.0)
+    c2 = 4 * dot(a, a)
+    c1 = 4 * dot(a, b)
+    c0 = dot(b, b)
+    beta = c1 / (2 * c2)
+    gamma = c0 / c2 - beta * beta
+    q0 = math.sqrt(max(c2 * 0.0 * 0.0 + c1 * 0.0 + c0, 0.0))
+    sc = math.sqrt(c2)
+    den = sc * (0.0 + beta) + q0
+    start_term = (0.0 + beta) * q0
+    gamma_sc = gamma * sc
+    closed = den > 0 and abs(gamma) > 1e-15
+    sqrt, log, isfinite = math.sqrt, math.log, math.isfinite
+
+    def length_to(t: float) -> float:
+        if t == 0.0:
+            return 0.0
+        q1 = sqrt(max(c2 * t * t + c1 * t + c0, 0.0))
+        num = sc * (t + beta) + q1
+        if closed and num > 0:
+            value = 0.5 * ((t + beta) * q1 - start_term + gamma_sc * log(num / den))
+            if isfinite(value):
+                return value
+        return quadratic_length(ctrl, 0.0, t)
+
+    return length_to
+
+
+def _quadratic_speed(ctrl: Sequence[Point2]) -> Callable[[float], float]:
+    """``norm(bezier_derivative(ctrl, t))`` of a quadratic with the differences taken once."""
+    d0x, d0y = ctrl[1][0] - ctrl[0][0], ctrl[1][1] - ctrl[0][1]
+    d1x, d1y = ctrl[2][0] - ctrl[1][0], ctrl[2][1] - ctrl[1][1]
+
+    def speed(t: float) -> float:
+        s = 1.0 - t
+        return _hypot(2 * (s * d0x + t * d1x), 2 * (s * d0y + t * d1y))
+
+    return speed
+
+
 def _cubic_speed(ctrl: Sequence[Point2]) -> Callable[[float], float]:
     """``norm(bezier_derivative(ctrl, t))`` of a cubic with the differences taken once."""
     d0x, d0y, d1x, d1y, d2x, d2y = _cubic_differences(ctrl)
 
     def speed(t: float) -> float:
         s = 1.0 - t
-        a, b, c = 3 * s * s, 6 * s * t, 3 * t * t
+        a = 3.0 * s * s
+        b = 6.0 * s * t
+        c = 3.0 * t * t
         return _hypot(a * d0x + b * d1x + c * d2x, a * d0y + b * d1y + c * d2y)
 
     return speed
@@ -774,22 +877,24 @@ def _length_params(ctrl: Sequence[Point2], n: int) -> list[float]:
     cached = _PARAMS.get(key)
     if cached is None:
         total = bezier_length(ctrl)
-        cached = (0.0, *(_ctrl_inverse_length(ctrl, total * k / n, total) for k in range(1, n)), 1.0)
+        curve = _length_functions(ctrl)
+        cached = (0.0, *(_ctrl_inverse_length(ctrl, total * k / n, total, curve) for k in range(1, n)), 1.0)
         if len(_PARAMS) >= _CACHE_LIMIT:
             _PARAMS.clear()
         _PARAMS[key] = cached
     return list(cached)
 
 
-def _ctrl_inverse_length(ctrl: Sequence[Point2], s: float, total: float) -> float:
-    """:func:`_inverse_length` of a Bézier given by its controls (same branches)."""
+def _ctrl_inverse_length(ctrl: Sequence[Point2], s: float, total: float, curve: tuple | None = None) -> float:
+    """:func:`_inverse_length` of a Bézier given by its controls (same branches); ``curve`` as
+    for :func:`_invert_length`."""
     if s == 0:
         return 0.0
     if s == total:
         return 1.0
     if s < 0 or s > total:
         raise GeometryError("length-outside-edge", length=s, edge_length=total)
-    return _invert_length(ctrl, s, total)
+    return _invert_length(ctrl, s, total, curve)
 
 
 # --------------------------------------------------------------------------------------

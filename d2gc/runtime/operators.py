@@ -34,10 +34,10 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import dataclass, field
-from functools import cached_property
 from typing import Any, Callable, Literal, Sequence
 
 from d2gc.runtime.geometry import (
+    SAME_POINT_TOL,
     Curvature,
     GeometryError,
     Point2,
@@ -59,6 +59,7 @@ from d2gc.runtime.geometry import (
     edge_point,
     edge_tangent,
     norm,
+    per_compile_memo,
     reflected_curvature,
     rel_point,
     sample_edge,
@@ -115,8 +116,8 @@ class Edge:
 
     def __init__(self, start: Point2, end: Point2, curvature: Curvature | None = None, label: str | None = None,
                  span: Any = None, key: int | None = None):
-        start, end = _pt(start), _pt(end)
-        if same_point(start, end):
+        start, end = (float(start[0]), float(start[1])), (float(end[0]), float(end[1]))
+        if abs(start[0] - end[0]) < SAME_POINT_TOL and abs(start[1] - end[1]) < SAME_POINT_TOL:  # same_point
             raise GeometryError("edge-ends-coincide", x=start[0], y=start[1])
         self.__dict__.update(start=start, end=end, curvature=curvature, label=label, span=span,
                              key=next(_KEYS) if key is None else key)
@@ -193,13 +194,13 @@ class Edge:
     def kind(self) -> str:
         return "line" if self.curvature is None else self.curvature.kind
 
-    @cached_property
-    def _length(self) -> float:
-        return edge_length(self.start, self.end, self.curvature)
-
     def length(self) -> float:
-        """Arc length (chord, r·θ, or Bézier arc length)."""
-        return self._length
+        """Arc length (chord, r·θ, or Bézier arc length), measured once per edge value (kept in
+        the instance dict as ``_length``, as a cached property would be, without its lock)."""
+        known = self.__dict__.get("_length")
+        if known is None:
+            known = self.__dict__["_length"] = edge_length(self.start, self.end, self.curvature)
+        return known
 
     def point(self, t: float) -> Point2:
         """Point at curve parameter t (extrapolates outside [0, 1])."""
@@ -231,7 +232,11 @@ class Edge:
     # ------------------------------------------------------------------ transforms
 
     def with_label(self, label: str | None) -> "Edge":
-        return self._same_edge(self.start, self.end, self.curvature, label)
+        twin = self._same_edge(self.start, self.end, self.curvature, label)
+        for known in ("_length", "_interiors"):  # the same geometry: what was measured still holds
+            if known in self.__dict__:
+                twin.__dict__[known] = self.__dict__[known]
+        return twin
 
     def made_at(self, span: Any) -> "Edge":
         """A new edge (fresh key, no label) with this geometry, made by the program at ``span``:
@@ -754,8 +759,27 @@ def curve_from_tangents(start: Point2, end: Point2, target_tan0: Point2 | None =
             total += abs(unit - complex(*tau1)) ** 2
         return total
 
-    result = bfgs(objective, initial_guess)
-    return Edge(start, end, Curvature.quadratic(*result.x))
+    key = _fit_key(tau0, tau1, initial_guess)
+    control = _FITS.get(key) if key is not None else None
+    if control is None:
+        control = bfgs(objective, initial_guess).x
+        if key is not None:
+            _FITS[key] = control
+    return Edge(start, end, Curvature.quadratic(*control))
+
+
+#: Fitted relative controls of :func:`curve_from_tangents` by :func:`_fit_key`, for one compile:
+#: the fit depends on the unit tangents in the edge frame and the initial guess only, and mirrored
+#: or repeated panels ask for the same fit again.
+_FITS: dict[str, tuple[float, ...]] = per_compile_memo()
+
+
+def _fit_key(tau0: Point2 | None, tau1: Point2 | None, guess) -> str | None:
+    """The exact inputs of a fit (``repr`` keeps the sign of a zero), or None where the guess is
+    not plain numbers (the fit then runs and reports as it does)."""
+    if not isinstance(guess, (tuple, list)) or any(type(x) not in (int, float) for x in guess):
+        return None
+    return repr((tau0, tau1, tuple(guess)))
 
 
 def _unit_rel(start: Point2, end: Point2, v: Point2 | None) -> Point2 | None:

@@ -53,9 +53,13 @@ class _Counted:
 _SQRT_MACHINE_EPS = 2.0 ** -26  # sqrt(float64 epsilon), exactly
 
 
-# ---- vector algebra in a fixed operation order (see the module docstring)
+# ---- vector algebra in a fixed operation order (see the module docstring); list
+# comprehensions rather than generators, and the 2-vectors of a curve fit written out: the
+# same operations in the same order, without the calls (a fit is mostly this bookkeeping)
 
 def _dot(a: Sequence[float], b: Sequence[float]) -> float:
+    if len(a) == 2 == len(b):
+        return 0.0 + a[0] * b[0] + a[1] * b[1]  # the loop below: 0.0, then each product in turn
     total = 0.0
     for x, y in zip(a, b):
         total += x * y
@@ -64,16 +68,16 @@ def _dot(a: Sequence[float], b: Sequence[float]) -> float:
 
 def _axpy(x: Vector, alpha: float, p: Vector) -> Vector:
     """x + alpha·p, element by element."""
-    return tuple(xi + alpha * pi for xi, pi in zip(x, p))
+    return tuple([xi + alpha * pi for xi, pi in zip(x, p)])
 
 
 def _matvec(m: Matrix, v: Vector) -> Vector:
-    return tuple(_dot(row, v) for row in m)
+    return tuple([_dot(row, v) for row in m])
 
 
 def _matmul(a: Matrix, b: Matrix) -> Matrix:
     columns = tuple(zip(*b))
-    return tuple(tuple(_dot(row, col) for col in columns) for row in a)
+    return tuple([tuple([_dot(row, col) for col in columns]) for row in a])
 
 
 def _identity(n: int) -> Matrix:
@@ -82,11 +86,31 @@ def _identity(n: int) -> Matrix:
 
 def _inverse_hessian_update(hk: Matrix, sk: Vector, yk: Vector, rho: float) -> Matrix:
     """scipy's BFGS update H ← (I − ρ s yᵀ) H (I − ρ y sᵀ) + ρ s sᵀ, its products in its order."""
-    n = len(sk)
-    a1 = tuple(tuple((i == j) - sk[i] * yk[j] * rho for j in range(n)) for i in range(n))
-    a2 = tuple(tuple((i == j) - yk[i] * sk[j] * rho for j in range(n)) for i in range(n))
+    if len(sk) == 2:
+        return _inverse_hessian_update_2(hk, sk, yk, rho)
+    n = range(len(sk))
+    a1 = tuple([tuple([(i == j) - sk[i] * yk[j] * rho for j in n]) for i in n])
+    a2 = tuple([tuple([(i == j) - yk[i] * sk[j] * rho for j in n]) for i in n])
     product = _matmul(a1, _matmul(hk, a2))
-    return tuple(tuple(product[i][j] + rho * sk[i] * sk[j] for j in range(n)) for i in range(n))
+    return tuple([tuple([product[i][j] + rho * sk[i] * sk[j] for j in n]) for i in n])
+
+
+def _inverse_hessian_update_2(hk: Matrix, sk: Vector, yk: Vector, rho: float) -> Matrix:
+    """:func:`_inverse_hessian_update` of two variables (a curve fit's), its loops written out:
+    ``(i == j) - x`` is ``1.0 - x`` or ``0.0 - x`` (not ``-x``: the sign of a zero differs), and
+    each :func:`_dot` of :func:`_matmul` starts from 0.0."""
+    s0, s1 = sk
+    y0, y1 = yk
+    (h00, h01), (h10, h11) = hk
+    a00, a01 = 1.0 - s0 * y0 * rho, 0.0 - s0 * y1 * rho  # I − ρ s yᵀ
+    a10, a11 = 0.0 - s1 * y0 * rho, 1.0 - s1 * y1 * rho
+    b00, b01 = 1.0 - y0 * s0 * rho, 0.0 - y0 * s1 * rho  # I − ρ y sᵀ
+    b10, b11 = 0.0 - y1 * s0 * rho, 1.0 - y1 * s1 * rho
+    m00, m01 = 0.0 + h00 * b00 + h01 * b10, 0.0 + h00 * b01 + h01 * b11  # H (I − ρ y sᵀ)
+    m10, m11 = 0.0 + h10 * b00 + h11 * b10, 0.0 + h10 * b01 + h11 * b11
+    p00, p01 = 0.0 + a00 * m00 + a01 * m10, 0.0 + a00 * m01 + a01 * m11
+    p10, p11 = 0.0 + a10 * m00 + a11 * m10, 0.0 + a10 * m01 + a11 * m11
+    return ((p00 + rho * s0 * s0, p01 + rho * s0 * s1), (p10 + rho * s1 * s0, p11 + rho * s1 * s1))
 
 
 def _gradient(fun: _Counted, x0: Vector, f0: float, step: float) -> Vector:
@@ -118,15 +142,15 @@ def bfgs(fun: Callable[[Vector], float], x0: Sequence[float], *, gtol: float = 1
     k, success = 0, True
     gnorm = max(abs(g) for g in gk)
     while gnorm > gtol and k < maxiter:
-        pk = tuple(-v for v in _matvec(hk, gk))
+        pk = tuple([-v for v in _matvec(hk, gk)])
         search = _line_search(f, xk, pk, gk, fk, f_prev, step)
         if search is None:
             success = False
             break
         alpha, f_new, g_new = search
-        sk = tuple(alpha * p for p in pk)
-        xk = tuple(x + s for x, s in zip(xk, sk))
-        yk = tuple(a - b for a, b in zip(g_new, gk))
+        sk = tuple([alpha * p for p in pk])
+        xk = tuple([x + s for x, s in zip(xk, sk)])
+        yk = tuple([a - b for a, b in zip(g_new, gk)])
         gk = g_new
         f_prev, fk = fk, f_new
         k += 1

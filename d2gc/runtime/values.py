@@ -140,6 +140,7 @@ class Panel:
     members: dict[str, object] = field(default_factory=dict)
     rules: list["Rule"] = field(default_factory=list)
     _keys: tuple | None = field(default=None, repr=False)  # (outline, its keys), made by holds()
+    _box_points: tuple | None = field(default=None, repr=False)  # (outline, its _bpoints)
 
     kind = "panel"
 
@@ -182,6 +183,13 @@ class Panel:
         t = self.translation
         return (x + t[0], y + t[1], z + t[2])
 
+    def to_world_all(self, points: Iterable[Point2]) -> list[Vec3]:
+        """:meth:`to_world` of each point (the same operations, the matrix unpacked once)."""
+        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = self.rotation
+        tx, ty, tz = self.translation
+        return [(r00 * x + r01 * y + r02 * 0.0 + tx, r10 * x + r11 * y + r12 * 0.0 + ty,
+                 r20 * x + r21 * y + r22 * 0.0 + tz) for x, y in points]
+
     def linearised(self, n: int | None = None) -> list[Point2]:
         points: list[Point2] = []
         for edge in self.edges:
@@ -203,7 +211,7 @@ class Panel:
         return y1 - y0
 
     def bbox3d(self) -> tuple[Vec3, Vec3]:
-        return _bbox([self.to_world(p) for p in self.linearised()])
+        return _bbox(self.to_world_all(self.linearised()))
 
     def pivot3d(self) -> Vec3:
         return self.translation
@@ -212,7 +220,18 @@ class Panel:
         return [self]
 
     # orientation
-    def _bpoints(self) -> list[Point2]:
+    def _bpoints(self) -> tuple[Point2, ...]:
+        """The points of the outline that the normal is computed from. They lie in the panel's
+        plane, so they depend on the outline only: autonorm, which runs after every placement,
+        reuses them until the outline is replaced."""
+        known = self._box_points
+        if known is not None and known[0] is self.edges:
+            return known[1]
+        kept = tuple(self._outline_bpoints())
+        self._box_points = (self.edges, kept)
+        return kept
+
+    def _outline_bpoints(self) -> list[Point2]:
         pts = self._extreme_candidates()
         xs, ys = [p[0] for p in pts], [p[1] for p in pts]
         x0, x1, y0, y1 = min(xs), max(xs), min(ys), max(ys)
@@ -264,7 +283,7 @@ class Panel:
         return points
 
     def normal(self) -> Vec3:
-        world = [self.to_world(p) for p in self._bpoints()]
+        world = self.to_world_all(self._bpoints())
         c = tuple(sum(p[i] for p in world) / len(world) for i in range(3))
         normals = []
         for k, p in enumerate(world):
@@ -504,8 +523,7 @@ class Interface:
         pts = []
         for e in self.entries:
             edge = e.edge
-            for q in [edge.start, *edge.interior(), edge.end]:
-                pts.append(e.panel.to_world(q))
+            pts += e.panel.to_world_all([edge.start, *edge.interior(), edge.end])
         return _bbox(pts)
 
     def substitute(self, index: int, new_edges: Sequence[Edge]) -> None:
@@ -589,6 +607,5 @@ def _normalise(a: Sequence[float]) -> Vec3:
 
 
 def _bbox(points: Sequence[Vec3]) -> tuple[Vec3, Vec3]:
-    lo = tuple(min(p[i] for p in points) for i in range(3))
-    hi = tuple(max(p[i] for p in points) for i in range(3))
-    return lo, hi  # type: ignore[return-value]
+    xs, ys, zs = [p[0] for p in points], [p[1] for p in points], [p[2] for p in points]
+    return (min(xs), min(ys), min(zs)), (max(xs), max(ys), max(zs))
