@@ -91,8 +91,20 @@ def _check(loaded: library.LoadedProgram) -> list[Diagnostic]:
     return checker.check_modules(loaded.modules, builtins.REGISTRY)
 
 
+#: the last key made, for the loaded program it was made for: a warm compile loads the same
+#: (remembered) program again, and its key needs no second resolution of the entry's path
+_LAST_KEY: tuple | None = None
+
+
 def _checked_key(entry: Path, roots: tuple[Path, ...], loaded: library.LoadedProgram) -> tuple:
-    return (str(entry.resolve()), roots, tuple((name, id(m.program)) for name, m in sorted(loaded.modules.items())))
+    global _LAST_KEY
+    last = _LAST_KEY
+    if last is not None and last[2] is loaded and last[0] == entry and last[1] == roots:
+        # the same modules as last time: whatever the entry resolves to now, they check alike
+        return last[3]
+    key = (str(entry.resolve()), roots, tuple((name, id(m.program)) for name, m in sorted(loaded.modules.items())))
+    _LAST_KEY = (entry, roots, loaded, key)
+    return key
 
 
 def _keep_checked(key: tuple, loaded: library.LoadedProgram, problems) -> None:

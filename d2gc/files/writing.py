@@ -29,13 +29,17 @@ OUTPUT_MODE = 0o644
 NAME_MAX = 200
 #: characters Windows refuses in file names, beside the separators
 _RESERVED = set('<>:"|?*\\/')
+_RESERVED_TO_UNDERSCORE = str.maketrans({ch: "_" for ch in _RESERVED})
 
 
 def safe_name(text: str, fallback: str = "pattern") -> str:
     """``text`` as one file name: separators, control and reserved characters replaced by
     ``_``, no leading dots or spaces (no ``..``, no hidden files), at most NAME_MAX bytes;
     ``fallback`` when nothing is left."""
-    cleaned = "".join("_" if ch in _RESERVED or unicodedata.category(ch)[0] == "C" else ch for ch in text)
+    if text.isascii() and text.isprintable():  # no control characters: only the reserved ones to replace
+        cleaned = text.translate(_RESERVED_TO_UNDERSCORE) if not _RESERVED.isdisjoint(text) else text
+    else:
+        cleaned = "".join("_" if ch in _RESERVED or unicodedata.category(ch)[0] == "C" else ch for ch in text)
     cleaned = cleaned.lstrip(". ").rstrip(". ")
     while len(cleaned.encode("utf-8")) > NAME_MAX:
         cleaned = cleaned[:-1]
@@ -151,8 +155,9 @@ def write_file(target: str | os.PathLike, data: bytes, *, folder: str | os.PathL
     target, folder, inputs = Path(target), Path(folder), protected(inputs)
     check_target(target, folder, inputs, named_by_user=named_by_user)
     try:
-        target.parent.mkdir(parents=True, exist_ok=True)
-        check_target(target, folder, inputs, named_by_user=named_by_user)  # a link may have raced the mkdir
+        if not target.parent.is_dir():
+            target.parent.mkdir(parents=True, exist_ok=True)
+            check_target(target, folder, inputs, named_by_user=named_by_user)  # a link may have raced the mkdir
         replace_atomically(target, data, mode=output_mode(target))
     except OSError as exc:
         raise FileRefused("output-write-failed", f"cannot write {target}: {exc.strerror or exc}", target) from None
@@ -175,16 +180,25 @@ def replace_atomically(target: Path, data: bytes, *, mode: int, durable: bool = 
     of the target: callers check first (:func:`write_file`)."""
     fd, tmp = _create_temporary(target)
     try:
-        with os.fdopen(fd, "wb") as f:
-            os.fchmod(f.fileno(), mode)
-            f.write(data)
+        try:
+            os.fchmod(fd, mode)
+            _write_all(fd, data)
             if durable:
-                f.flush()
-                os.fsync(f.fileno())
+                os.fsync(fd)
+        finally:
+            os.close(fd)
         os.replace(tmp, target)
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
+
+
+def _write_all(fd: int, data: bytes) -> None:
+    """All of ``data`` to ``fd`` (a write may take only part of it), unbuffered: one system call
+    for a pattern's file."""
+    view = memoryview(data)
+    while view:
+        view = view[os.write(fd, view):]
 
 
 def _umask() -> int:

@@ -18,6 +18,8 @@ import json
 import math
 import os
 import re
+import struct
+from itertools import chain
 from pathlib import PurePath
 from typing import Any, Callable
 
@@ -46,10 +48,18 @@ PANEL_ORDER_TOLERANCE_CM = 10.0
 
 def dumps(pattern: Pattern, *, marker: dict | None = None) -> str:
     """The specification JSON text of ``pattern`` (no trailing newline, as json.dump)."""
+    try:
+        return _direct_text(pattern, marker)
+    except (_Unusual, TypeError, ValueError):
+        # the general path writes whatever the direct one does not cover, or raises its error
+        return dumps_indented(_spec_with_marker(pattern, marker))
+
+
+def _spec_with_marker(pattern: Pattern, marker: dict | None) -> dict[str, Any]:
     spec = to_spec(pattern)
     if marker is not None:
         spec[MARKER_KEY] = marker
-    return dumps_indented(spec)
+    return spec
 
 
 # json.dumps(..., indent=2) runs json's pure-Python encoder (the C one cannot indent); this
@@ -133,6 +143,143 @@ def _key_text(key: Any) -> str:
     raise TypeError(f"keys must be str, int, float, bool or None, not {key.__class__.__name__}")
 
 
+# The direct writer: the bytes ``dumps_indented(to_spec(pattern))`` gives, written from the IR
+# in one pass, without the intermediate dicts and lists (a fifth of the time). It covers every
+# pattern whose numbers are finite and whose panel names differ; any other pattern raises
+# _Unusual (or the TypeError / ValueError the general path raises too), and ``dumps`` writes
+# it through the general path. tests/compiler/test_gcjson_direct.py checks the two agree.
+
+
+class _Unusual(Exception):
+    """A pattern the direct writer leaves to the general path."""
+
+
+def _indent(depth: int) -> str:
+    return "\n" + "  " * depth
+
+
+# the nesting depths of the specification: panels' keys sit at 4, a panel's at 8 (etc.)
+_PANEL_KEY, _PANEL_FIELD, _FIELD_ITEM, _ITEM_VALUE = _indent(3), _indent(4), _indent(5), _indent(6)
+_EDGE_CURVE, _CURVE_ITEM, _CURVE_VALUE = _indent(7), _indent(8), _indent(9)
+_STITCH, _SIDE, _SIDE_FIELD = _indent(3), _indent(4), _indent(5)
+_EDGE_START = "{" + _ITEM_VALUE + '"endpoints": [' + _EDGE_CURVE + "%d," + _EDGE_CURVE + "%d" + _ITEM_VALUE + "]"
+_EDGE_LABEL = "," + _ITEM_VALUE + '"label": '
+_EDGE_CURVATURE = "," + _ITEM_VALUE + '"curvature": {' + _EDGE_CURVE + '"type": %s,' + _EDGE_CURVE + '"params": '
+_CURVATURE_END = _ITEM_VALUE + "}"
+_CIRCLE_PARAMS = "[" + _CURVE_ITEM + "%s," + _CURVE_ITEM + "%d," + _CURVE_ITEM + "%d" + _EDGE_CURVE + "]"
+_SIDE_TEXT = "{" + _SIDE_FIELD + '"panel": %s,' + _SIDE_FIELD + '"edge": %d' + _SIDE + "}"
+_RIGHT_WRONG = "," + _SIDE + '"right_wrong"'
+_FLOAT_TEXT = float.__repr__
+
+
+def _direct_text(pattern: Pattern, marker: dict | None) -> str:
+    panels = pattern.panels
+    if len({p.name for p in panels}) != len(panels):  # a dict keeps one panel of each name
+        raise _Unusual
+    out = ['{\n  "pattern": {\n    "panels": ']
+    if panels:
+        out.append("{")
+        for k, panel in enumerate(panels):
+            out.append(("," if k else "") + _PANEL_KEY + _ENCODE_STRING(panel.name) + ": ")
+            _panel_text(panel, out)
+        out.append("\n    }")
+    else:
+        out.append("{}")
+    out.append(',\n    "stitches": ')
+    out.append(_list_text([_stitch_text(s) for s in pattern.stitches], _PANEL_KEY, "\n    "))
+    out.append(',\n    "panel_order": ')
+    out.append(_list_text(list(map(_ENCODE_STRING, panel_order(pattern))), _PANEL_KEY, "\n    "))
+    out.append("\n  }" + _spec_tail())
+    if marker is not None:
+        out.append(",\n  " + _ENCODE_STRING(MARKER_KEY) + ": ")
+        _write(marker, out, "\n  ")
+    out.append("\n}")
+    return "".join(out)
+
+
+def _list_text(items: list[str], inner: str, outer: str) -> str:
+    """A JSON list of items already written, one per line."""
+    if not items:
+        return "[]"
+    return "[" + inner + ("," + inner).join(items) + outer + "]"
+
+
+def _floats_text(values, inner: str, outer: str) -> str:
+    numbers = tuple(map(float, values))
+    if not math.isfinite(sum(numbers)):  # NaN or an infinity among them (or an overflowing sum)
+        raise _Unusual
+    return _list_text(list(map(_FLOAT_TEXT, numbers)), inner, outer)
+
+
+def _points_text(points, depth: int) -> str:
+    """A list of [x, y] pairs whose opening bracket sits at ``depth``."""
+    if not points:
+        return "[]"
+    numbers = tuple(map(float, chain.from_iterable(points)))
+    if len(numbers) != 2 * len(points):
+        raise _Unusual  # a point that is not a pair: the general path raises its error
+    if not math.isfinite(sum(numbers)):
+        raise _Unusual
+    texts = list(map(_FLOAT_TEXT, numbers))
+    item, value = _indent(depth + 1), _indent(depth + 2)
+    pairs = map(("," + value).join, zip(texts[0::2], texts[1::2]))
+    return "[" + item + "[" + value + (item + "]," + item + "[" + value).join(pairs) + item + "]" + _indent(depth) + "]"
+
+
+def _panel_text(panel: Panel, out: list[str]) -> None:
+    out.append("{" + _PANEL_FIELD + '"translation": ')
+    out.append(_floats_text(panel.translation, _FIELD_ITEM, _PANEL_FIELD))
+    out.append("," + _PANEL_FIELD + '"rotation": ')
+    out.append(_floats_text(_canonical_rotation(panel.rotation), _FIELD_ITEM, _PANEL_FIELD))
+    out.append("," + _PANEL_FIELD + '"vertices": ')
+    out.append(_points_text(panel.vertices, 4))
+    out.append("," + _PANEL_FIELD + '"edges": ')
+    out.append(_list_text([_edge_text(e) for e in panel.edges], _FIELD_ITEM, _PANEL_FIELD))
+    if panel.label:
+        out.append("," + _PANEL_FIELD + '"label": ' + _ENCODE_STRING(panel.label))
+    out.append(_PANEL_KEY + "}")
+
+
+def _edge_text(edge: Edge) -> str:
+    text = _EDGE_START % (int(edge.start), int(edge.end))
+    if edge.label:
+        text += _EDGE_LABEL + _ENCODE_STRING(edge.label)
+    curvature = edge.curvature
+    if curvature is not None:
+        text += _EDGE_CURVATURE % _ENCODE_STRING(curvature.kind) + _params_text(curvature) + _CURVATURE_END
+    return text + _FIELD_ITEM + "}"
+
+
+def _params_text(curvature: Curvature) -> str:
+    if curvature.kind == "circle":
+        radius, large_arc, right = curvature.params
+        radius = float(radius)
+        if not math.isfinite(radius):
+            raise _Unusual
+        return _CIRCLE_PARAMS % (_FLOAT_TEXT(radius), bool(large_arc), bool(right))
+    return _points_text(curvature.params, 7)
+
+
+def _stitch_text(stitch: Stitch) -> str:
+    a, b = stitch.a, stitch.b
+    text = ("[" + _SIDE + _SIDE_TEXT % (_ENCODE_STRING(a.panel), int(a.edge)) + "," + _SIDE
+            + _SIDE_TEXT % (_ENCODE_STRING(b.panel), int(b.edge)))
+    return text + (_RIGHT_WRONG if stitch.right_wrong else "") + _STITCH + "]"
+
+
+_TAIL: tuple[tuple, str] | None = None
+
+
+def _spec_tail() -> str:
+    """The text after the pattern: the empty parameters and the properties (written once)."""
+    global _TAIL
+    key = tuple(PROPERTIES.items())
+    if _TAIL is None or _TAIL[0] != key:
+        text = dumps_indented({"parameters": {}, "parameter_order": [], "properties": dict(PROPERTIES)})
+        _TAIL = (key, "," + text[1:-2])  # the keys of the top-level object, without its braces
+    return _TAIL[1]
+
+
 def to_spec(pattern: Pattern) -> dict[str, Any]:
     """The specification as plain data, keys in GarmentCode's order."""
     return {
@@ -186,7 +333,8 @@ def _stitch_spec(stitch: Stitch) -> list:
 
 def rotation_in_range(rotation: tuple[float, float, float]) -> bool:
     a, b, c = rotation
-    return all(math.isfinite(v) for v in rotation) and abs(a) <= 180 and abs(b) <= 90 and abs(c) <= 180
+    isfinite = math.isfinite
+    return isfinite(a) and isfinite(b) and isfinite(c) and abs(a) <= 180 and abs(b) <= 90 and abs(c) <= 180
 
 
 def _canonical_rotation(rotation: tuple[float, float, float]) -> tuple[float, float, float]:
@@ -229,18 +377,38 @@ def _universal_translation(panel: Panel) -> tuple[float, float, float]:
         return tuple(float(v) for v in panel.translation)
     xs = [v[0] for v in panel.vertices]
     ys = [v[1] for v in panel.vertices]
-    mid_x, mid_y = (max(xs) + min(xs)) / 2, (max(ys) + min(ys)) / 2
-    sides = ((mid_x, max(ys)), (mid_x, min(ys)), (max(xs), mid_y), (min(xs), mid_y))
+    high_x, low_x, high_y, low_y = max(xs), min(xs), max(ys), min(ys)
+    mid_x, mid_y = (high_x + low_x) / 2, (high_y + low_y) / 2
+    sides = ((mid_x, high_y), (mid_x, low_y), (high_x, mid_y), (low_x, mid_y))
     rot = reader_rotation(panel.rotation)
-    points = [_to_world(rot, panel.translation, s) for s in sides]
-    best = max(range(len(points)), key=lambda i: (points[i][1], -i))  # first maximum
-    return points[best]
+    (r10, r11, _), t1 = rot[1], panel.translation[1]
+    heights = [float(r10 * x + r11 * y + t1) for x, y in sides]  # the world y of each, as _to_world gives it
+    best = max(range(len(sides)), key=lambda i: (heights[i], -i))  # first maximum
+    return _to_world(rot, panel.translation, sides[best])
+
+
+#: reader rotations by the bits of their Euler triple (-0.0 and 0.0 apart); panels share a few
+_READER_ROTATIONS: dict[bytes, tuple] = {}
+_TRIPLE_BITS = struct.Struct("<3d").pack
 
 
 def reader_rotation(rotation: tuple[float, float, float]):
     """The rotation matrix GarmentCode's *readers* use for an Euler triple: Rz(c) Ry(b) Rx(a)
     (bottoms.md §10.3 [bug]); panel_order is defined with it, so it is reproduced here."""
     a, b, c = rotation
+    try:
+        key = _TRIPLE_BITS(a, b, c)
+    except struct.error:  # not numbers: the matrix code raises its own error
+        return _reader_rotation(a, b, c)
+    found = _READER_ROTATIONS.get(key)
+    if found is None:
+        if len(_READER_ROTATIONS) >= 4096:
+            _READER_ROTATIONS.clear()
+        found = _READER_ROTATIONS[key] = _reader_rotation(a, b, c)
+    return found
+
+
+def _reader_rotation(a: float, b: float, c: float):
     rz = geometry.euler_xyz_to_matrix(0.0, 0.0, c)
     ry = geometry.euler_xyz_to_matrix(0.0, b, 0.0)
     rx = geometry.euler_xyz_to_matrix(a, 0.0, 0.0)

@@ -12,6 +12,7 @@ the program location that made it.
 from __future__ import annotations
 
 import math
+import struct
 
 from d2gc.runtime import geometry as g
 from d2gc.runtime import values as v
@@ -71,7 +72,7 @@ def _panel(runtime: v.Panel, ids: dict[int, tuple[str, int]]) -> Panel | None:
         vertices.pop()
         endpoints[-1] = (endpoints[-1][0], 0)
     values = [c for p in vertices for c in p] + list(runtime.translation)
-    if not all(math.isfinite(x) for x in values):
+    if not _all_finite(values):
         return None
     edges = []
     for k, (edge, (a, b)) in enumerate(zip(runtime.edges, endpoints)):
@@ -81,11 +82,37 @@ def _panel(runtime: v.Panel, ids: dict[int, tuple[str, int]]) -> Panel | None:
         name=runtime.name,
         vertices=tuple(vertices),
         edges=tuple(edges),
-        translation=tuple(float(x) for x in runtime.translation),
-        rotation=g.matrix_to_euler_xyz(runtime.rotation),
+        translation=tuple(map(float, runtime.translation)),
+        rotation=_euler_angles(runtime.rotation),
         label=runtime.label or None,
         provenance=runtime.span,
     )
+
+
+def _all_finite(values: list[float]) -> bool:
+    try:
+        if math.isfinite(sum(values)):  # no NaN or infinity among them (the common case, one call)
+            return True
+    except OverflowError:
+        pass
+    return all(math.isfinite(x) for x in values)  # an infinite sum of finite numbers, or one that is not
+
+
+#: Euler angles by the bits of the rotation matrix: a garment's panels share a few rotations
+_EULER: dict[bytes, tuple[float, float, float]] = {}
+_MATRIX_BITS = struct.Struct("<9d").pack
+
+
+def _euler_angles(rotation: g.Matrix3) -> tuple[float, float, float]:
+    """``g.matrix_to_euler_xyz(rotation)``, each distinct matrix converted once."""
+    (a, b, c), (d, e, f), (h, i, j) = rotation
+    key = _MATRIX_BITS(a, b, c, d, e, f, h, i, j)
+    found = _EULER.get(key)
+    if found is None:
+        if len(_EULER) >= 4096:
+            _EULER.clear()
+        found = _EULER[key] = g.matrix_to_euler_xyz(rotation)
+    return found
 
 
 def _rules(part) -> list[v.Rule]:

@@ -39,7 +39,8 @@ def rounded(value: float, places: int) -> float:
 
 
 def _points(points, places: int) -> tuple:
-    return tuple(tuple(rounded(c, places) for c in p) for p in points)
+    isfinite = math.isfinite  # rounded(c, places), inline: a pattern has a few hundred coordinates
+    return tuple([tuple([round(float(c), places) + 0.0 if isfinite(c) else float(c) for c in p]) for p in points])
 
 
 def _curvature(curvature: Curvature | None) -> Curvature | None:
@@ -52,6 +53,8 @@ def _curvature(curvature: Curvature | None) -> Curvature | None:
 
 
 def _edge(edge: Edge) -> Edge:
+    if edge.curvature is None:  # a straight edge has no number to round: the (frozen) edge itself
+        return edge
     return replace(edge, curvature=_curvature(edge.curvature))
 
 

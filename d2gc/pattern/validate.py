@@ -24,7 +24,10 @@ node's ``provenance`` when it has one, else at its JSON pointer in the written f
 from __future__ import annotations
 
 import math
+import struct
 from dataclasses import dataclass
+from itertools import chain
+from operator import itemgetter, mul, sub
 from typing import Any, Iterable, Iterator
 
 import numpy as np
@@ -55,6 +58,8 @@ GATHER_ERROR_RATIO = 3.0
 #: in the initial 3D placement: chosen > ratio * other + slack (corpus: chosen <= 1.11 * other).
 TWIST_RATIO = 1.5
 TWIST_SLACK_CM = 5.0
+#: Relative slack of the Bézier length bounds that spare the stitch check the exact lengths.
+_LENGTH_MARGIN = 1e-6
 #: At most this many crossing pairs are reported per panel.
 MAX_CROSSINGS_PER_PANEL = 20
 #: the largest coordinate (vertex or translation, cm) a pattern may have: 100 m, far beyond any
@@ -133,11 +138,23 @@ def _edge_diag(panel: Panel, index: int, code: str, message: str, **ctx: Any) ->
 
 @dataclass(frozen=True)
 class _Outline:
-    """A structurally sound panel's sampled edges (panel frame) and signed area."""
+    """A structurally sound panel's sampled edges (panel frame), the closed ring they make (each
+    edge's points but its last) with its coordinates, and its signed area: sampled once, read by
+    every check."""
 
     panel: Panel
     polylines: tuple[tuple[geometry.Point2, ...], ...]
+    ring: list[geometry.Point2]
+    xs: list[float]
+    ys: list[float]
     area: float
+    rotation: Any  # the panel's rotation matrix
+
+    def world_ends(self, index: int) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+        """The edge's ends in the initial 3D placement."""
+        start, end = self.edge_ends(index)
+        translation = self.panel.translation
+        return _to_world(self.rotation, translation, start), _to_world(self.rotation, translation, end)
 
     def edge_ends(self, index: int) -> tuple[geometry.Point2, geometry.Point2]:
         edge = self.panel.edges[index]
@@ -145,7 +162,25 @@ class _Outline:
 
     def edge_length(self, index: int) -> float:
         edge = self.panel.edges[index]
-        return geometry.edge_length(*self.edge_ends(index), edge.curvature)
+        start, end = self.panel.vertices[edge.start], self.panel.vertices[edge.end]
+        if edge.curvature is None:  # geometry.edge_length's chord, without its calls
+            return math.hypot(end[0] - start[0], end[1] - start[1])
+        return geometry.edge_length(start, end, edge.curvature)
+
+    def length_bounds(self, index: int) -> tuple[float, float]:
+        """Bounds on :meth:`edge_length` that hold for the computed length too: lines and arcs
+        are measured exactly, a Bézier is no shorter than its chord and no longer than its
+        control polygon (the margin covers the quadrature's error many times over)."""
+        edge = self.panel.edges[index]
+        curvature = edge.curvature
+        if curvature is None or curvature.kind == "circle":
+            length = self.edge_length(index)
+            return length, length
+        start, end = self.panel.vertices[edge.start], self.panel.vertices[edge.end]
+        ctrl = geometry.bezier_controls(start, end, curvature)
+        chord = math.hypot(end[0] - start[0], end[1] - start[1])
+        polygon = sum([math.hypot(q[0] - p[0], q[1] - p[1]) for p, q in zip(ctrl, ctrl[1:])])
+        return chord * (1 - _LENGTH_MARGIN), polygon * (1 + _LENGTH_MARGIN)
 
 
 def _check_panel(panel: Panel) -> tuple[list[Diagnostic], _Outline | None]:
@@ -164,7 +199,29 @@ def _finite(values: Iterable[float]) -> bool:
     return all(isinstance(v, (int, float)) and math.isfinite(v) for v in values)
 
 
+_PLAIN_NUMBER_TYPES = frozenset({float, int})
+
+
+def _plain_numbers(panel: Panel) -> bool:
+    """True when :func:`_check_numbers` has nothing to say, told with a few calls: every number a
+    float or int, all finite (their sum is), none beyond MAX_COORDINATE_CM, the rotation in range."""
+    try:
+        values = [*panel.translation, *chain.from_iterable(panel.vertices)]
+    except TypeError:
+        return False
+    rotation = panel.rotation
+    if len(rotation) != 3 or not {*map(type, values), *map(type, rotation)} <= _PLAIN_NUMBER_TYPES:
+        return False
+    try:
+        finite = math.isfinite(sum(values))
+    except OverflowError:  # an int too large for a float
+        return False
+    return finite and (not values or max(map(abs, values)) <= MAX_COORDINATE_CM) and rotation_in_range(rotation)
+
+
 def _check_numbers(panel: Panel) -> Iterator[Diagnostic]:
+    if _plain_numbers(panel):
+        return
     for what, values in (("translation", panel.translation), ("rotation", panel.rotation)):
         if not _finite(values):
             yield _panel_diag(panel, "pattern-not-finite", f"{what} {list(values)} is not finite", what=what)
@@ -259,15 +316,63 @@ def _curvature_problem(panel: Panel, edge: Edge) -> tuple[str, dict] | None:
     return None
 
 
+#: the curve parameters of CURVE_SAMPLES + 1 points, k / n as Python divides them (correctly rounded)
+_SAMPLE_TS = np.arange(CURVE_SAMPLES + 1) / CURVE_SAMPLES
+_BERNSTEIN: dict[int, tuple[np.ndarray, ...]] = {}
+
+
+def _bernstein(order: int) -> tuple[np.ndarray, ...]:
+    """The Bernstein weights of ``geometry.bezier_point`` at the sample parameters, element by
+    element the same operations in the same order (so the same bits)."""
+    weights = _BERNSTEIN.get(order)
+    if weights is None:
+        t = _SAMPLE_TS
+        s = 1.0 - t
+        if order == 2:
+            weights = (s * s, 2 * s * t, t * t)
+        else:
+            weights = (s * s * s, 3 * s * s * t, 3 * s * t * t, t * t * t)
+        _BERNSTEIN[order] = weights
+    return weights
+
+
+def _sample_curve(start, end, curvature) -> tuple[geometry.Point2, ...]:
+    """``geometry.sample_edge(start, end, curvature, CURVE_SAMPLES)``, bit for bit: Béziers are
+    evaluated at all the parameters at once (numpy's products and sums are IEEE's, one operation
+    at a time, as Python's), arcs and anything else by the geometry kernel."""
+    if curvature.kind not in ("quadratic", "cubic"):
+        return geometry.sample_edge(start, end, curvature, CURVE_SAMPLES)
+    ctrl = geometry.bezier_controls(start, end, curvature)
+    if len(ctrl) not in (3, 4):
+        return geometry.sample_edge(start, end, curvature, CURVE_SAMPLES)
+    weights = _bernstein(len(ctrl) - 1)
+    xs, ys = weights[0] * ctrl[0][0], weights[0] * ctrl[0][1]
+    for weight, point in zip(weights[1:], ctrl[1:]):
+        xs = xs + weight * point[0]
+        ys = ys + weight * point[1]
+    points = list(zip(xs.tolist(), ys.tolist()))
+    points[0], points[-1] = (float(start[0]), float(start[1])), (float(end[0]), float(end[1]))
+    return tuple(points)
+
+
+_ALL_BUT_LAST = itemgetter(slice(None, -1))
+_X, _Y = itemgetter(0), itemgetter(1)
+
+
 def _sample_outline(panel: Panel) -> _Outline:
+    vertices = panel.vertices
+    points = [(float(p[0]), float(p[1])) for p in vertices]  # a straight edge's samples: its ends
     polylines = []
     for edge in panel.edges:
-        start, end = panel.vertices[edge.start], panel.vertices[edge.end]
-        n = 1 if edge.curvature is None else CURVE_SAMPLES
-        polylines.append(geometry.sample_edge(start, end, edge.curvature, n))
-    ring = [p for line in polylines for p in line[:-1]]
-    area = 0.5 * sum([a[0] * b[1] - a[1] * b[0] for a, b in zip(ring, ring[1:] + ring[:1])])  # cross(a, b)
-    return _Outline(panel, tuple(polylines), area)
+        if edge.curvature is None:  # geometry.sample_edge(start, end, None, 1)
+            polylines.append((points[edge.start], points[edge.end]))
+        else:
+            polylines.append(_sample_curve(vertices[edge.start], vertices[edge.end], edge.curvature))
+    ring = list(chain.from_iterable(map(_ALL_BUT_LAST, polylines)))
+    xs, ys = list(map(_X, ring)), list(map(_Y, ring))
+    # the sum of cross(a, b) over the ring's sides, term by term as a[0] * b[1] - a[1] * b[0]
+    area = 0.5 * sum(map(sub, map(mul, xs, ys[1:] + ys[:1]), map(mul, ys, xs[1:] + xs[:1])))
+    return _Outline(panel, tuple(polylines), ring, xs, ys, area, _rotation_matrix(panel.rotation))
 
 
 def _check_outline(outline: _Outline) -> Iterator[Diagnostic]:
@@ -287,23 +392,49 @@ def _check_outline(outline: _Outline) -> Iterator[Diagnostic]:
 
 
 def _crossings(outline: _Outline) -> Iterator[tuple[int, int, tuple[float, float]]]:
-    ring = [p for line in outline.polylines for p in line[:-1]]
-    # a float array goes to GEOS as it is (a list of tuples is converted point by point)
-    if len(ring) >= 3 and LinearRing(np.array(ring, dtype=float)).is_simple:
+    ring = outline.ring
+    if len(ring) >= 3 and LinearRing(_coordinates(outline)).is_simple:
         return
-    lines = [LineString(p) for p in outline.polylines]
+    lines = [_line(p) for p in outline.polylines]
+    boxes = [_bounds(p) for p in outline.polylines]
     found = False
     for i, line in enumerate(lines):
         if not line.is_simple:
             found = True
             yield i, i, _representative(_self_crossing_point(line))
         for j in range(i + 1, len(lines)):
+            if not _boxes_meet(boxes[i], boxes[j]):  # what the envelope test below would say
+                continue
             point = _pair_crossing(outline, lines, i, j)
             if point is not None:
                 found = True
                 yield i, j, point
     if not found:  # e.g. fewer than 3 distinct points: report what GEOS sees
         yield 0, 0, _representative(_validity_point(ring))
+
+
+def _line(points) -> LineString:
+    """A polyline for GEOS, through a float array (shapely converts a tuple point by point)."""
+    return LineString(np.array(points, dtype=float))
+
+
+def _coordinates(outline: _Outline) -> np.ndarray:
+    """The ring as an (n, 2) float array: GEOS takes it as it is (a list of tuples is converted
+    point by point)."""
+    coordinates = np.empty((len(outline.ring), 2))
+    coordinates[:, 0] = outline.xs
+    coordinates[:, 1] = outline.ys
+    return coordinates
+
+
+def _bounds(points) -> tuple[float, float, float, float]:
+    xs, ys = list(map(_X, points)), list(map(_Y, points))
+    return min(xs), min(ys), max(xs), max(ys)
+
+
+def _boxes_meet(a: tuple[float, float, float, float], b: tuple[float, float, float, float]) -> bool:
+    """Closed bounding boxes that overlap or touch, as shapely's envelope intersection says."""
+    return a[0] <= b[2] and b[0] <= a[2] and a[1] <= b[3] and b[1] <= a[3]
 
 
 def _is_corner_fold(outline: _Outline, i: int, j: int) -> bool:
@@ -313,7 +444,7 @@ def _is_corner_fold(outline: _Outline, i: int, j: int) -> bool:
     warning, because GarmentCode accepts such patterns (2 of its 492 valid corpus cases)."""
     if i == j or not _shared_joins(outline, i, j):
         return False
-    coarse = [LineString(_coarse_polyline(outline.panel, k)) for k in (i, j)]
+    coarse = [_line(_coarse_polyline(outline.panel, k)) for k in (i, j)]
     return _pair_crossing(outline, coarse, 0, 1, pair=(i, j)) is None
 
 
@@ -338,13 +469,15 @@ def _pair_crossing(outline: _Outline, lines: list[LineString], i: int, j: int,
     overlap = a.intersection(b)
     joins = _shared_joins(outline, *(pair or (i, j)))
     if joins:
-        overlap = overlap.difference(joins.buffer(JOIN_TOLERANCE_CM))
+        if overlap.geom_type == "Point" and not overlap.is_empty and (overlap.x, overlap.y) in joins:
+            return None  # exactly the corner they share: the centre of what the difference removes
+        overlap = overlap.difference(MultiPoint(joins).buffer(JOIN_TOLERANCE_CM))
     if overlap.is_empty:
         return None
     return _representative(overlap)
 
 
-def _shared_joins(outline: _Outline, i: int, j: int):
+def _shared_joins(outline: _Outline, i: int, j: int) -> list[geometry.Point2]:
     """The vertices where edges i and j legitimately meet (consecutive in the loop)."""
     n = len(outline.polylines)
     points = []
@@ -352,9 +485,7 @@ def _shared_joins(outline: _Outline, i: int, j: int):
         points.append(outline.polylines[i][-1])
     if (j + 1) % n == i:
         points.append(outline.polylines[j][-1])
-    if not points:
-        return None
-    return MultiPoint(points)
+    return points
 
 
 def _self_crossing_point(line: LineString):
@@ -382,11 +513,11 @@ def _representative(geom: Any) -> tuple[float, float]:
 
 def _check_winding(outline: _Outline) -> Iterator[Diagnostic]:
     panel = outline.panel
-    rot = geometry.euler_xyz_to_matrix(*panel.rotation)
+    rot = outline.rotation
     normal = geometry.apply3(rot, (0.0, 0.0, math.copysign(1.0, outline.area)))
-    ring = [p for line in outline.polylines for p in line[:-1]]
-    cx = sum(p[0] for p in ring) / len(ring)
-    cy = sum(p[1] for p in ring) / len(ring)
+    ring = outline.ring
+    cx = sum(outline.xs) / len(ring)
+    cy = sum(outline.ys) / len(ring)
     centre = geometry.apply3(rot, (cx, cy, 0.0))
     radial = (centre[0] + panel.translation[0], centre[2] + panel.translation[2])
     distance = math.hypot(*radial)
@@ -399,6 +530,22 @@ def _check_winding(outline: _Outline) -> Iterator[Diagnostic]:
                           area=outline.area)
 
 
+#: rotation matrices by the bits of their Euler triple (-0.0 and 0.0 apart): panels share a few
+_ROTATIONS: dict[bytes, Any] = {}
+_TRIPLE_BITS = struct.Struct("<3d").pack
+
+
+def _rotation_matrix(rotation: tuple[float, float, float]):
+    """``geometry.euler_xyz_to_matrix(*rotation)``, each distinct rotation computed once."""
+    key = _TRIPLE_BITS(*rotation)
+    found = _ROTATIONS.get(key)
+    if found is None:
+        if len(_ROTATIONS) >= 4096:
+            _ROTATIONS.clear()
+        found = _ROTATIONS[key] = geometry.euler_xyz_to_matrix(*rotation)
+    return found
+
+
 # ----------------------------------------------------------------------------- stitches
 
 
@@ -406,21 +553,22 @@ def _check_stitches(pattern: Pattern, outlines: dict[str, _Outline | None]) -> l
     out: list[Diagnostic] = []
     panels = {p.name: p for p in pattern.panels}
     users: dict[tuple[str, int], list[int]] = {}
-    rotations: dict[str, Any] = {}  # each panel's rotation matrix, made once
     for s, stitch in enumerate(pattern.stitches):
-        problems = [d for ref in (stitch.a, stitch.b) for d in _check_side(stitch, s, ref, panels)]
-        out += problems
+        a, b = stitch.a, stitch.b
+        problems = _check_side(stitch, s, a, panels) + _check_side(stitch, s, b, panels)
         if problems:
+            out += problems
             continue
-        if stitch.a == stitch.b:
-            out.append(_stitch_diag(stitch, s, "pattern-stitch-same-edge", f"sews edge {stitch.a.edge} of "
-                                    f"{stitch.a.panel!r} to itself", panel=stitch.a.panel, edge=stitch.a.edge))
+        if a == b:
+            out.append(_stitch_diag(stitch, s, "pattern-stitch-same-edge", f"sews edge {a.edge} of "
+                                    f"{a.panel!r} to itself", panel=a.panel, edge=a.edge))
             continue
-        for ref in (stitch.a, stitch.b):
-            users.setdefault((ref.panel, ref.edge), []).append(s)
-        sides = (outlines.get(stitch.a.panel), outlines.get(stitch.b.panel))
-        if None not in sides:
-            out += _check_lengths(stitch, s, *sides) + _check_twist(stitch, s, *sides, rotations)
+        users.setdefault((a.panel, a.edge), []).append(s)
+        users.setdefault((b.panel, b.edge), []).append(s)
+        side_a, side_b = outlines.get(a.panel), outlines.get(b.panel)
+        if side_a is not None and side_b is not None:
+            out += _check_lengths(stitch, s, side_a, side_b)
+            out += _check_twist(stitch, s, side_a, side_b)
     for (panel, edge), stitches in users.items():
         if len(stitches) > 1:
             out.append(_edge_diag(panels[panel], edge, "pattern-edge-multiply-stitched",
@@ -449,6 +597,9 @@ def _check_side(stitch: Stitch, index: int, ref: EdgeRef, panels: dict[str, Pane
 
 
 def _check_lengths(stitch: Stitch, index: int, a: _Outline, b: _Outline) -> list[Diagnostic]:
+    (low_a, high_a), (low_b, high_b) = a.length_bounds(stitch.a.edge), b.length_bounds(stitch.b.edge)
+    if max(high_a, high_b) <= GATHER_WARNING_RATIO * min(low_a, low_b):
+        return []  # the ratio is surely within, whatever the exact lengths: they are not computed
     la, lb = a.edge_length(stitch.a.edge), b.edge_length(stitch.b.edge)
     ratio = max(la, lb) / min(la, lb)
     if not ratio > GATHER_WARNING_RATIO:  # the common case: nothing to say (NaN falls through)
@@ -466,21 +617,16 @@ def _side(ref: EdgeRef) -> dict[str, Any]:
     return {"panel": ref.panel, "edge": ref.edge}
 
 
-def _world_ends(outline: _Outline, edge: int, rotations: dict) -> tuple[tuple[float, ...], tuple[float, ...]]:
-    panel = outline.panel
-    rot = rotations.get(panel.name)
-    if rot is None:
-        rot = rotations[panel.name] = geometry.euler_xyz_to_matrix(*panel.rotation)
-    return tuple(_to_world(rot, panel.translation, p) for p in outline.edge_ends(edge))
-
-
 def _to_world(rot, translation, point) -> tuple[float, float, float]:
-    local = geometry.apply3(rot, (point[0], point[1], 0.0))
-    return tuple(local[i] + translation[i] for i in range(3))
+    """``geometry.apply3(rot, (x, y, 0.0))`` plus the translation, the same operations inline."""
+    x, y = point[0], point[1]
+    (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = rot
+    return (m00 * x + m01 * y + m02 * 0.0 + translation[0], m10 * x + m11 * y + m12 * 0.0 + translation[1],
+            m20 * x + m21 * y + m22 * 0.0 + translation[2])
 
 
-def _check_twist(stitch: Stitch, index: int, a: _Outline, b: _Outline, rotations: dict) -> list[Diagnostic]:
-    (a0, a1), (b0, b1) = _world_ends(a, stitch.a.edge, rotations), _world_ends(b, stitch.b.edge, rotations)
+def _check_twist(stitch: Stitch, index: int, a: _Outline, b: _Outline) -> list[Diagnostic]:
+    (a0, a1), (b0, b1) = a.world_ends(stitch.a.edge), b.world_ends(stitch.b.edge)
     start_to_end = math.dist(a0, b1) + math.dist(a1, b0)
     start_to_start = math.dist(a0, b0) + math.dist(a1, b1)
     chosen, other = (start_to_start, start_to_end) if stitch.right_wrong else (start_to_end, start_to_start)

@@ -104,6 +104,24 @@ def test_a_write_is_atomic_and_leaves_no_temporary_file(tmp_path, monkeypatch):
     assert target.read_bytes() == b"old" and sorted(p.name for p in target.parent.iterdir()) == ["x.json"]
 
 
+def test_a_write_the_system_takes_in_parts_still_writes_every_byte(tmp_path, monkeypatch):
+    real_write = os.write
+    monkeypatch.setattr(writing.os, "write", lambda fd, data: real_write(fd, bytes(data[:7])))
+    data = bytes(range(256)) * 40
+    target = writing.write_file(tmp_path / "out" / "x.json", data, folder=tmp_path / "out")
+    assert target.read_bytes() == data and sorted(p.name for p in target.parent.iterdir()) == ["x.json"]
+
+
+def test_a_folder_made_for_an_output_is_checked_again_once_made(tmp_path, monkeypatch):
+    checked = []
+    real_check = writing.check_target
+    monkeypatch.setattr(writing, "check_target", lambda *a, **k: checked.append(a[0]) or real_check(*a, **k))
+    writing.write_file(tmp_path / "new" / "deeper" / "x.json", b"{}", folder=tmp_path)
+    assert len(checked) == 2  # before the folders existed and after: a link may have raced their making
+    writing.write_file(tmp_path / "new" / "deeper" / "y.json", b"{}", folder=tmp_path)
+    assert len(checked) == 3  # an existing folder: nothing made, nothing to check twice
+
+
 def test_an_input_is_recognised_through_another_name(tmp_path):
     data = tmp_path / "d.yaml"
     data.write_text("design: {}")

@@ -17,6 +17,8 @@ from __future__ import annotations
 import os
 import re
 from dataclasses import dataclass, field
+from itertools import chain
+from operator import attrgetter
 from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping
 
@@ -194,8 +196,12 @@ def _invalid_marker(diagnostics: list[Diagnostic]) -> dict:
 
 
 def _provenance_files(pattern: Pattern) -> list[str]:
-    nodes = [*pattern.panels, *(e for p in pattern.panels for e in p.edges), *pattern.stitches]
-    return sorted({n.provenance.file for n in nodes if n.provenance is not None and n.provenance.file})
+    nodes = chain(pattern.panels, chain.from_iterable(p.edges for p in pattern.panels), pattern.stitches)
+    files = {where.file for where in map(_PROVENANCE, nodes) if where is not None}
+    return sorted(f for f in files if f)
+
+
+_PROVENANCE = attrgetter("provenance")
 
 
 def _input_clashes(targets: list[Path], inputs: Protected) -> list[Diagnostic]:

@@ -1,0 +1,119 @@
+"""Validation's shortcuts say what the long way says: each is switched off (monkeypatched to the
+long way) and the diagnostics compared, on random panels and stitches that hit every check."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from d2gc.runtime import geometry
+from d2gc.pattern import validate
+from d2gc.pattern.ir import Curvature, Edge, EdgeRef, Panel, Pattern, Stitch
+
+
+def _summary(diagnostics) -> list:
+    return [(d.code, d.message, d.location, repr(d.ctx)) for d in diagnostics]
+
+
+_coordinate = st.floats(-60, 60, allow_nan=False)
+_control = st.tuples(st.floats(-1.5, 2.5), st.floats(-1.5, 1.5))
+_curvature = st.one_of(
+    st.none(), st.none(),
+    _control.map(lambda c: Curvature.quadratic(*c)),
+    st.tuples(_control, _control).map(lambda cs: Curvature.cubic(*cs)),
+    st.tuples(st.floats(5, 80), st.booleans(), st.booleans()).map(lambda a: Curvature.circle(*a)),
+)
+
+
+@st.composite
+def _panels(draw, name: str = "p") -> Panel:
+    """A loop of 3..7 edges over random vertices: simple or crossing, either winding."""
+    n = draw(st.integers(3, 7))
+    vertices = tuple(draw(st.tuples(_coordinate, _coordinate)) for _ in range(n))
+    edges = tuple(Edge(k, (k + 1) % n, draw(_curvature)) for k in range(n))
+    translation = draw(st.tuples(st.floats(-40, 40), st.floats(-40, 120), st.floats(-40, 40)))
+    rotation = draw(st.sampled_from([(0.0, 0.0, 0.0), (0.0, 180.0, 0.0), (-0.0, 90.0, 0.0), (10.0, -30.0, 5.0)]))
+    return Panel(name, vertices, edges, translation, rotation)
+
+
+@st.composite
+def _patterns(draw) -> Pattern:
+    panels = (draw(_panels("a")), draw(_panels("b")))
+    stitches = tuple(Stitch(EdgeRef("a", draw(st.integers(0, 2))), EdgeRef("b", draw(st.integers(0, 2))),
+                            draw(st.booleans())) for _ in range(draw(st.integers(0, 3))))
+    return Pattern("random", panels, stitches)
+
+
+def _validate(pattern: Pattern) -> list:
+    return _summary(validate._validate(pattern))
+
+
+@settings(max_examples=150, deadline=None)
+@given(_patterns())
+def test_bezier_samples_and_length_bounds_change_no_diagnostic(pattern):
+    fast = _validate(pattern)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(validate, "_sample_curve", lambda s, e, c: geometry.sample_edge(s, e, c, validate.CURVE_SAMPLES))
+        mp.setattr(validate._Outline, "length_bounds", lambda self, i: (0.0, math.inf))  # always measure
+        mp.setattr(validate, "_boxes_meet", lambda a, b: True)  # always ask GEOS
+        assert _validate(pattern) == fast
+
+
+_number = st.one_of(st.floats(), st.integers(-10**400, 10**400), st.booleans(), st.floats(-1e4, 1e4).map(np.float64),
+                    st.sampled_from([1e4, -1e4, 1e4 + 1e-9, 1e308, -1e308]))
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.tuples(_number, _number), max_size=4), st.tuples(_number, _number, _number),
+       st.tuples(_number, _number, _number))
+def test_plain_number_shortcut_says_what_every_check_says(vertices, translation, rotation):
+    panel = Panel("p", tuple(vertices), (), translation, rotation)
+
+    def checked():
+        try:
+            return _summary(validate._check_numbers(panel))
+        except (OverflowError, ValueError, TypeError) as error:  # what the long way raises, raised alike
+            return type(error)
+
+    fast = checked()
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(validate, "_plain_numbers", lambda p: False)
+        assert checked() == fast
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.tuples(_coordinate, _coordinate), st.tuples(_coordinate, _coordinate), _curvature.filter(bool))
+def test_vectorised_curve_samples_are_the_kernels_bit_for_bit(start, end, curvature):
+    if geometry.same_point(start, end):  # a degenerate edge: validation refuses it before sampling
+        return
+    try:
+        expected = geometry.sample_edge(start, end, curvature, validate.CURVE_SAMPLES)
+    except geometry.GeometryError:
+        return
+    assert repr(validate._sample_curve(start, end, curvature)) == repr(expected)
+
+
+def _gathered(curve_w: float) -> Pattern:
+    """A 10 cm straight edge sewn to a 19 cm chord bulging by ``curve_w`` (its control polygon
+    is longer than 20 cm, so only the exact length tells gathered from not)."""
+    line = Panel("line", ((0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0)),
+                 tuple(Edge(k, (k + 1) % 4) for k in range(4)), (0.0, 0.0, 30.0))
+    curve = Panel("curve", ((0.0, 0.0), (19.0, 0.0), (19.0, -20.0), (0.0, -20.0)),
+                  (Edge(0, 1, Curvature.quadratic(0.5, curve_w)), Edge(1, 2), Edge(2, 3), Edge(3, 0)),
+                  (0.0, 0.0, 30.0))
+    return Pattern("g", (line, curve), (Stitch(EdgeRef("line", 0), EdgeRef("curve", 0)),))
+
+
+@pytest.mark.parametrize("curve_w, gathered", [(0.25, False), (0.3, True)])
+def test_a_stitch_near_the_gathering_ratio_is_measured_exactly(curve_w, gathered):
+    pattern = _gathered(curve_w)
+    length = geometry.edge_length((0.0, 0.0), (19.0, 0.0), Curvature.quadratic(0.5, curve_w))
+    polygon = 2 * math.hypot(9.5, 19.0 * curve_w)
+    assert 19.0 < 20.0 < polygon  # the bounds straddle the ratio: the exact lengths decide
+    found = [d for d in validate._validate(pattern) if d.code == "pattern-stitch-gathered"]
+    assert bool(found) == gathered == (length > 20.0)
+    if gathered:
+        assert list(found[0].ctx["lengths"]) == [10.0, length]
