@@ -53,30 +53,42 @@ WALL_FACTOR = 30  # the wall-clock bound per design, in CPU time bounds (a niced
 
 # --- generation ----------------------------------------------------------------------------
 
-def _param_value(param, rng: random.Random):
-    from d2gc.inputs.params import Kind
-
-    if param.kind is Kind.BOOL:
-        return rng.random() < 0.5
+def _sampler(param, kind):
+    """A function rng -> a value of ``param``: every parameter at its minimum, maximum or
+    default often and anywhere in its range otherwise (one roll, then a uniform draw)."""
+    if param.kind is kind.BOOL:
+        return lambda rng: rng.random() < 0.5
     if param.is_select:
-        return rng.choice(param.allowed)
-    roll = rng.random()
-    if roll < 0.15:
-        value = param.low
-    elif roll < 0.30:
-        value = param.high
-    elif roll < 0.45:
-        value = param.default
-    else:
-        value = rng.uniform(param.low, param.high)
-    return int(round(value)) if param.kind is Kind.INT else float(value)
+        allowed = param.allowed
+        return lambda rng: rng.choice(allowed)
+    low, high, default = param.low, param.high, param.default
+    whole = param.kind is kind.INT
+
+    def value(rng: random.Random):
+        roll = rng.random()
+        if roll < 0.15:
+            drawn = low
+        elif roll < 0.30:
+            drawn = high
+        elif roll < 0.45:
+            drawn = default
+        else:
+            drawn = rng.uniform(low, high)
+        return int(round(drawn)) if whole else float(drawn)
+    return value
+
+
+@functools.lru_cache(maxsize=1)
+def _samplers() -> tuple:
+    """(path, sampler) of every parameter, in the table's order (made once per process)."""
+    from d2gc.inputs.params import PARAMS, Kind
+
+    return tuple((p.path, _sampler(p, Kind)) for p in PARAMS)
 
 
 def design_values(seed: int, index: int) -> dict:
-    from d2gc.inputs.params import PARAMS
-
     rng = random.Random(f"design:{seed}:{index}")
-    return {p.path: _param_value(p, rng) for p in PARAMS}
+    return {path: sample(rng) for path, sample in _samplers()}
 
 
 def _scaled_body(rng: random.Random):
@@ -181,20 +193,31 @@ def suggestion_builds(ctx: "_Context", design, body, suggestion: dict) -> bool:
     return again.pattern is not None and not any(d.is_error for d in again.diagnostics)
 
 
-def _worker(conn, seed, library, program, determinism_every, repair) -> None:
+def _worker(conn, progress, seed, library, program, determinism_every, repair) -> None:
+    """Compile the chunks the parent sends; the records go back a batch at a time (at the end of
+    a chunk, or sooner when a chunk runs long), and the design in progress is posted in
+    ``progress`` (a :class:`_Progress`) for the parent's time bounds, instead of a message per design."""
     ctx = _Context(seed, library, program, determinism_every, repair)
-    conn.send(("ready", None))
+    conn.send(("idle", []))
     while True:
         chunk = conn.recv()
         if chunk is None:
             return
+        batch, flushed = [], time.monotonic()
         for index in chunk:
-            conn.send(("start", index))
-            conn.send(("done", run_one(ctx, index)))
-        conn.send(("idle", None))
+            progress.post(index)
+            batch.append(run_one(ctx, index))
+            if time.monotonic() - flushed > FLUSH_S:
+                conn.send(("done", batch))
+                batch, flushed = [], time.monotonic()
+        progress.post(None)
+        conn.send(("idle", batch))
 
 
 # --- the pool with per-design time bounds --------------------------------------------------
+
+FLUSH_S = 1.0  # a worker sends its records at least this often (seconds), whatever the chunk size
+
 
 def cpu_seconds(pid: int) -> float | None:
     """CPU time (user + system) the process has used, from /proc/PID/stat; None without /proc."""
@@ -205,38 +228,69 @@ def cpu_seconds(pid: int) -> float | None:
         return None
 
 
+def own_cpu_seconds() -> float:
+    """This process's CPU time (user + system), by the kernel's accounting that /proc reports."""
+    times = os.times()
+    return times.user + times.system
+
+
+class _Progress:
+    """The design a worker is on, when it started it (monotonic wall clock) and its CPU time
+    then, in memory shared with the parent. The worker writes the index last and clears it
+    first, so the parent, reading the index before and after the times, never pairs a design
+    with another design's start."""
+
+    IDLE = -1.0
+
+    def __init__(self, mp_ctx):
+        self.cells = mp_ctx.RawArray("d", [self.IDLE, 0.0, 0.0])
+
+    def post(self, index: int | None) -> None:
+        self.cells[0] = self.IDLE
+        if index is not None:
+            self.cells[1], self.cells[2] = time.monotonic(), own_cpu_seconds()
+            self.cells[0] = float(index)
+
+    def read(self) -> tuple[int, float, float] | None:
+        """(index, wall-clock start, CPU time at the start) of the design in progress, or None."""
+        index, since, cpu_since = self.cells[0], self.cells[1], self.cells[2]
+        if index == self.IDLE or self.cells[0] != index:
+            return None
+        return int(index), since, cpu_since
+
+
 class _Slot:
     def __init__(self, spawn):
         self.spawn = spawn
-        self.process, self.conn = spawn()
+        self.process, self.conn, self.progress = spawn()
         self.chunk: list[int] = []
-        self.current: int | None = None
-        self.since = 0.0
-        self.cpu_since: float | None = None
         self.ready = False
 
-    def started(self, index: int) -> None:
-        self.current, self.since = index, time.perf_counter()
-        self.cpu_since = cpu_seconds(self.process.pid)
+    def current(self) -> tuple[int, float, float] | None:
+        return self.progress.read()
 
-    def overrun(self, now: float, timeout: float, wall_timeout: float) -> str | None:
+    def overrun(self, timeout: float, wall_timeout: float) -> str | None:
         """Why the current design counts as a hang, or None."""
-        if self.current is None:
+        current = self.current()
+        if current is None:
             return None
-        wall = now - self.since
-        cpu = cpu_seconds(self.process.pid) if self.cpu_since is not None else None
+        _, since, cpu_since = current
+        wall = time.monotonic() - since
+        cpu = cpu_seconds(self.process.pid)
         if cpu is None:
             return f"no result within {timeout:g} s" if wall > timeout else None
-        if cpu - self.cpu_since > timeout:
+        if cpu - cpu_since > timeout:
             return f"no result within {timeout:g} s of CPU time"
         return f"no result within {wall_timeout:g} s of wall-clock time" if wall > wall_timeout else None
 
-    def restart(self) -> None:
+    def stop(self) -> None:
         self.process.kill()
         self.process.join()
         self.conn.close()
-        self.process, self.conn = self.spawn()
-        self.current, self.ready = None, False
+
+    def start(self) -> None:
+        self.process, self.conn, self.progress = self.spawn()
+        self.ready = False
 
 
 def warm_parent(seed: int, library, program) -> None:
@@ -263,11 +317,12 @@ def fuzz(n: int, seed: int = 0, workers: int = 2, timeout: float = 10.0, chunk_s
 
     def spawn():
         parent, child = mp_ctx.Pipe()
-        process = mp_ctx.Process(target=_worker, args=(child, seed, list(library), program, determinism_every, repair),
-                                 daemon=True)
+        posted = _Progress(mp_ctx)
+        process = mp_ctx.Process(target=_worker, daemon=True,
+                                 args=(child, posted, seed, list(library), program, determinism_every, repair))
         process.start()
         child.close()
-        return process, parent
+        return process, parent, posted
 
     pending = [list(range(start, min(start + chunk_size, n))) for start in range(0, n, chunk_size)]
     pending.reverse()
@@ -283,14 +338,13 @@ def fuzz(n: int, seed: int = 0, workers: int = 2, timeout: float = 10.0, chunk_s
         for conn in wait([s.conn for s in slots], timeout=0.2):
             slot = next(s for s in slots if s.conn is conn)
             try:
-                kind, payload = conn.recv()
+                kind, batch = conn.recv()
             except (EOFError, OSError):
                 _lost(slot, records, CRASH, "the worker process died")
                 continue
-            _handle(slot, kind, payload, records, progress)
-        now = time.perf_counter()
+            _handle(slot, kind, batch, records, progress)
         for slot in slots:
-            reason = slot.overrun(now, timeout, wall_timeout)
+            reason = slot.overrun(timeout, wall_timeout)
             if reason:
                 _lost(slot, records, HANG, reason)
     for slot in slots:
@@ -302,33 +356,35 @@ def fuzz(n: int, seed: int = 0, workers: int = 2, timeout: float = 10.0, chunk_s
     return report
 
 
-def _handle(slot: _Slot, kind: str, payload, records: list[dict], progress) -> None:
-    if kind == "ready" or kind == "idle":
-        slot.ready = True
-        slot.chunk = []
-    elif kind == "start":
-        slot.started(payload)
-    elif kind == "done":
-        records.append(payload)
-        slot.chunk.remove(payload["i"])
-        slot.current = None
+def _handle(slot: _Slot, kind: str, batch: list[dict], records: list[dict], progress) -> None:
+    done = {record["i"] for record in batch}
+    slot.chunk = [index for index in slot.chunk if index not in done]
+    for record in batch:
+        records.append(record)
         if progress:
             progress(len(records))
+    if kind == "idle":
+        slot.ready = True
 
 
 def _lost(slot: _Slot, records: list[dict], outcome: str, reason: str) -> None:
-    """Record the design the worker was on, restart it, and hand its other designs back."""
-    if slot.current is not None:
-        records.append({"i": slot.current, "outcome": outcome, "codes": [], "params": [], "reason": reason,
-                        "seconds": time.perf_counter() - slot.since})
-        slot.chunk.remove(slot.current)
+    """Record the design the worker was on, restart it, and hand the rest of its chunk back
+    (the designs it compiled but had not yet sent again too: a design's record depends on
+    the design alone)."""
+    slot.stop()  # first: what it posted no longer changes
+    current = slot.current()
+    if current is not None and current[0] in slot.chunk:
+        index, since, _ = current
+        records.append({"i": index, "outcome": outcome, "codes": [], "params": [], "reason": reason,
+                        "seconds": time.monotonic() - since})
+        slot.chunk.remove(index)
     rest = list(slot.chunk)
     slot.chunk = []
-    slot.restart()
+    slot.start()
     if rest:
         # the restarted worker takes the rest of the chunk as soon as it is ready
         slot.chunk = rest
-        kind, _ = slot.conn.recv()
+        slot.conn.recv()
         slot.conn.send(rest)
 
 

@@ -35,7 +35,7 @@ import itertools
 import math
 import time
 from dataclasses import dataclass, field, replace
-from typing import Any, Callable, Iterable, Mapping
+from typing import Any, Callable, Iterable, Mapping, NamedTuple
 
 from d2gc.diagnostics import Diagnostic, Location
 from d2gc.inputs.body import Body
@@ -52,9 +52,9 @@ PAIR_COMPILES = 30  # compiles a pair search may spend beyond the single search'
 
 # --- recording which parameters are read, and where ------------------------------------------
 
-@dataclass(frozen=True, order=True)
-class Scope:
-    """A declaration of a garment program (component, panel, function, constant) by its span."""
+class Scope(NamedTuple):
+    """A declaration of a garment program (component, panel, function, constant) by its span.
+    A named tuple: the relevance ordering compares and hashes scopes many times per error."""
 
     file: str
     line: int
@@ -66,23 +66,33 @@ class Scope:
             self.line <= location.line <= self.end_line
 
 
-@dataclass(frozen=True)
-class Read:
+class Read(NamedTuple):
     """A parameter read, and the declarations being evaluated at the time (outermost first)."""
 
     path: str
     scopes: tuple[Scope, ...]
 
 
-def _scopes(declarations) -> tuple[Scope, ...]:
-    """The evaluator's declaration stack (``Evaluator.declarations``) as scopes, outermost first."""
+def _scope_of(decl, module) -> Scope | None:
+    span, file = getattr(decl, "span", None), getattr(module, "file", None)
+    if span is None or not isinstance(file, str):
+        return None
+    return Scope(file, span.line, span.end_line, str(getattr(decl, "name", "")))
+
+
+def _scopes(declarations, known: dict) -> tuple[Scope, ...]:
+    """The evaluator's declaration stack (``Evaluator.declarations``) as scopes, outermost first.
+    ``known`` keeps each (declaration, module)'s scope by identity, with the pair itself (so
+    that the identities stay taken while the cache lives)."""
     chain: list[Scope] = []
     for decl, module in declarations:
-        span, file = getattr(decl, "span", None), getattr(module, "file", None)
-        if span is not None and isinstance(file, str):
-            scope = Scope(file, span.line, span.end_line, str(getattr(decl, "name", "")))
-            if not chain or chain[-1] != scope:
-                chain.append(scope)
+        key = (id(decl), id(module))
+        entry = known.get(key)
+        if entry is None:
+            entry = known[key] = (_scope_of(decl, module), decl, module)
+        scope = entry[0]
+        if scope is not None and (not chain or chain[-1] != scope):
+            chain.append(scope)
     return tuple(chain)
 
 
@@ -94,6 +104,7 @@ class ReadRecorder(Design):
         object.__setattr__(self, "reads", [])
         object.__setattr__(self, "_seen", set())
         object.__setattr__(self, "_declarations", ())
+        object.__setattr__(self, "_known_scopes", {})
 
     def attach_evaluator(self, evaluator) -> None:
         """Called by the evaluator this design is handed to: its declaration stack says where
@@ -106,7 +117,7 @@ class ReadRecorder(Design):
 
     def __getitem__(self, path: str) -> Value:
         value = self.values[path]
-        scopes = _scopes(self._declarations)
+        scopes = _scopes(self._declarations, self._known_scopes)
         key = (path, scopes[-1] if scopes else None)
         if key not in self._seen:
             self._seen.add(key)
@@ -134,12 +145,13 @@ def failing_scopes(errors: Iterable[Diagnostic], reads: Iterable[Read]) -> list[
 def relevance_tiers(reads: list[Read], failing: list[Scope]) -> list[list[str]]:
     """The read parameters in tiers: read inside a failing declaration; read directly by one
     of its callers (the arguments it was given); every other read; garment-type switches."""
-    inside = [r for r in reads if any(s in r.scopes for s in failing)]
+    failing_set = set(failing)
+    inside = [r for r in reads if not failing_set.isdisjoint(r.scopes)]
     # each caller's distance from the failing declaration: the nearest caller's reads first
     nearness: dict[Scope, int] = {}
     for r in inside:
-        above = r.scopes[:min(r.scopes.index(f) for f in failing if f in r.scopes)]
-        for depth, scope in enumerate(above):
+        outermost_failing = next(k for k, scope in enumerate(r.scopes) if scope in failing_set)
+        for depth, scope in enumerate(r.scopes[:outermost_failing]):
             nearness[scope] = max(nearness.get(scope, 0), depth)
     by_caller = sorted((r for r in reads if r.scopes and r.scopes[-1] in nearness),
                        key=lambda r: -nearness[r.scopes[-1]])
@@ -150,7 +162,8 @@ def relevance_tiers(reads: list[Read], failing: list[Scope]) -> list[list[str]]:
         fresh = [p for p in dict.fromkeys(tier) if p not in placed]
         placed.update(fresh)
         ordered.append(fresh)
-    ordered.append([p for p in GARMENT_TYPE_PARAMS if any(r.path == p for r in reads)])
+    read = {r.path for r in reads}
+    ordered.append([p for p in GARMENT_TYPE_PARAMS if p in read])
     return ordered
 
 
@@ -495,5 +508,6 @@ def _read_params(tiers: list[list[str]]) -> list[str]:
 
 
 def _enrich_unnamed(diagnostics, params, suggestions, hint, report) -> list[Diagnostic]:
-    return [_enriched(d, params, suggestions, hint, report) if d.is_error and not _names_a_parameter(d) else d
-            for d in diagnostics]
+    """Every error enriched: called only where :func:`needs_attribution` holds, so none of
+    them names a parameter (asking each again would repeat the scan of its message and ctx)."""
+    return [_enriched(d, params, suggestions, hint, report) if d.is_error else d for d in diagnostics]

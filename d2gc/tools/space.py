@@ -152,8 +152,9 @@ def _repairing(design: Design, step: Attribution):
 def classify(result, *, revalidate: bool = True) -> tuple[str, tuple[str, ...], tuple[str, ...], str | None]:
     """(outcome, error codes, parameters named, reason) of a :class:`CompileResult`.
 
-    * valid: a pattern, no error, and re-checking it independently (validation again, and a
-      JSON round trip that reads back equal) finds nothing. Without ``revalidate`` the
+    * valid: a pattern, no error, and re-checking it independently (validation again, of the
+      pattern as the emitters write it, and a JSON round trip that reads back equal) finds
+      nothing. Without ``revalidate`` the
       validation is not run again (the result is from a compile that validated, so it would
       repeat the same check; the fuzz run re-validates a sample); the round trip always runs;
     * infeasible-with-diagnostic: errors with registered codes, at least one naming parameters;
@@ -163,6 +164,7 @@ def classify(result, *, revalidate: bool = True) -> tuple[str, tuple[str, ...], 
     """
     from d2gc.diagnostics.codes import registry
     from d2gc.pattern import gcjson
+    from d2gc.pattern.precision import emitted_pattern
     from d2gc.pattern.validate import validate_pattern
 
     errors = [d for d in result.diagnostics if d.is_error]
@@ -175,7 +177,8 @@ def classify(result, *, revalidate: bool = True) -> tuple[str, tuple[str, ...], 
     pattern = result.pattern
     if pattern is None:
         return UNEXPLAINED, codes, (), "no pattern and no error"
-    recheck = [d for d in validate_pattern(pattern) if d.is_error] if revalidate else []
+    # the compile's verdict is on the pattern at the written precision: the re-check's too
+    recheck = [d for d in validate_pattern(emitted_pattern(pattern)) if d.is_error] if revalidate else []
     if recheck:
         return INVALID_AS_VALID, tuple(sorted({d.code for d in recheck})), (), "validation fails on re-check"
     back, problems = gcjson.read_pattern(gcjson.dumps(pattern), name=pattern.name)

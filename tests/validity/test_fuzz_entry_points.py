@@ -42,6 +42,54 @@ def test_generated_designs_are_valid_and_reproducible(fuzz):
     assert min(heights) < 150 < 190 < max(heights)  # small and large bodies, not just the means
 
 
+def _reference_design_values(seed: int, index: int) -> dict:
+    """The sampling rule as the module states it, written plainly: one roll per parameter
+    (minimum, maximum, default, else uniform), a coin for a bool, a choice for a select."""
+    import random
+
+    from d2gc.inputs.params import PARAMS, Kind
+
+    rng = random.Random(f"design:{seed}:{index}")
+    values = {}
+    for param in PARAMS:
+        if param.kind is Kind.BOOL:
+            values[param.path] = rng.random() < 0.5
+            continue
+        if param.is_select:
+            values[param.path] = rng.choice(param.allowed)
+            continue
+        roll = rng.random()
+        value = param.low if roll < 0.15 else param.high if roll < 0.30 else param.default if roll < 0.45 \
+            else rng.uniform(param.low, param.high)
+        values[param.path] = int(round(value)) if param.kind is Kind.INT else float(value)
+    return values
+
+
+def test_the_sampler_draws_what_the_plain_rule_draws(fuzz):
+    """A design of an earlier run's table (``--show I``) is rebuilt value for value."""
+    for seed, index in [(0, 0), (0, 1), (0, 977), (3, 5), (11, 12345)]:
+        drawn, reference = fuzz.design_values(seed, index), _reference_design_values(seed, index)
+        assert list(drawn) == list(reference)
+        assert all(drawn[p] == reference[p] and type(drawn[p]) is type(reference[p]) for p in drawn)
+
+
+def _recording_summaries(fuzz, monkeypatch) -> list:
+    """The records each fuzz run summarises (fuzz.summarize sees every design's record)."""
+    kept = []
+    real = fuzz.summarize
+
+    def capture(records, *args, **kwargs):
+        kept.append(list(records))
+        return real(records, *args, **kwargs)
+
+    monkeypatch.setattr(fuzz, "summarize", capture)
+    return kept
+
+
+def _rows(records) -> dict:
+    return {r["i"]: (r["outcome"], r["codes"], r["params"]) for r in records}
+
+
 def test_fuzz_run_counts_every_design(fuzz):
     report = fuzz.fuzz(60, seed=3, workers=2, timeout=20, chunk_size=7, program=TUBE_PROGRAM,
                        determinism_every=5)
@@ -75,6 +123,41 @@ def test_a_hang_and_a_dying_worker_are_rows_of_the_table(fuzz, monkeypatch):
     assert report["outcomes"][HANG] == 2 and report["outcomes"][CRASH] == 1
     assert sum(report["outcomes"].values()) == 20
     assert report["examples"][HANG]["i"] == 5 and report["examples"][CRASH]["i"] == 11
+
+
+def test_a_lost_worker_s_unsent_records_are_compiled_again_once(fuzz, monkeypatch):
+    """A worker sends its records a chunk at a time: when it dies (or hangs), the designs it
+    compiled but had not sent go to its replacement, and every design is one row, with the
+    row a run without failures gives."""
+    real = fuzz.run_one
+
+    def flaky(ctx, index):
+        if index in (6, 13):  # late in their chunks: designs before them were compiled, not yet sent
+            os._exit(3)
+        return real(ctx, index)
+
+    kept = _recording_summaries(fuzz, monkeypatch)
+    fuzz.fuzz(16, seed=2, workers=2, timeout=20, chunk_size=8, program=TUBE_PROGRAM, determinism_every=0)
+    monkeypatch.setattr(fuzz, "run_one", flaky)
+    fuzz.fuzz(16, seed=2, workers=2, timeout=20, chunk_size=8, program=TUBE_PROGRAM, determinism_every=0)
+    clean, lost = kept
+    assert sorted(r["i"] for r in lost) == list(range(16))  # each design once
+    assert {i for i, row in _rows(lost).items() if row[0] == CRASH} == {6, 13}
+    assert {i: row for i, row in _rows(lost).items() if i not in (6, 13)} == \
+        {i: row for i, row in _rows(clean).items() if i not in (6, 13)}
+
+
+def test_the_posted_progress_reads_back_and_clears(fuzz):
+    import multiprocessing
+
+    progress = fuzz._Progress(multiprocessing.get_context("fork"))
+    assert progress.read() is None
+    before = time.monotonic()
+    progress.post(41)
+    index, since, cpu_since = progress.read()
+    assert index == 41 and before <= since <= time.monotonic() and 0 <= cpu_since <= fuzz.own_cpu_seconds()
+    progress.post(None)
+    assert progress.read() is None
 
 
 def test_parser_targets_take_every_seed_and_hostile_input(fuzz_parsers):

@@ -86,6 +86,20 @@ def test_classify_without_revalidation_agrees_on_compiled_results(fuzz):
         assert classify(result, revalidate=False) == classify(result)
 
 
+def test_the_re_check_validates_the_pattern_as_written(fuzz):
+    """Fuzz design 3510 of seed 0 (a fitted shirt over a skirt) compiles with no error: at the
+    written precision its skirt panels' corners meet, unrounded they cross by a hair. The
+    compile's verdict is on the written pattern; the run's re-check once validated the unrounded
+    one and counted the design as invalid-emitted-as-valid."""
+    ctx = fuzz._Context(0, [], None, 1, "attribute")
+    record = fuzz.run_one(ctx, 3510)  # determinism_every=1: this design is re-validated
+    assert record["outcome"] == VALID, record
+    values = fuzz.design_values(0, 3510)
+    body = ctx.bodies[random.Random("body:0:3510").randrange(len(ctx.bodies))]
+    result = compile_checked(Design(values, frozenset(values)), body, repair="attribute")
+    assert classify(result) == classify(result, revalidate=False) == (VALID, (), (), None)
+
+
 def test_the_full_mode_record_carries_a_suggestion_the_run_verifies(fuzz):
     design = default_design().with_values({"meta.upper": "FittedShirt", "collar.fc_depth": 2.0})
     ctx = fuzz._Context(0, [], None, 0, "full")
