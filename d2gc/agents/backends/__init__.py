@@ -16,6 +16,7 @@ BACKENDS: dict[str, str] = {
     "scripted": "d2gc.agents.backends.scripted:scripted_backend",
     "lookup": "d2gc.agents.backends.lookup:lookup_backend",
     "local": "d2gc.agents.backends.local:local_backend",
+    "local-lora": "d2gc.agents.lora.lora_backend:lora_backend",
     "openai": "d2gc.agents.backends.openai:openai_backend",
     "projector": "d2gc.agents.projector.backend:projector_backend",
 }

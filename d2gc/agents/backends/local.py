@@ -94,10 +94,14 @@ class Stats:
 
 @dataclass
 class LocalBackend:
-    """SmolLM2 under llguidance. ``model_file``: the GGUF; ``threads``: torch's CPU threads."""
+    """SmolLM2 under llguidance. ``model_file``: the GGUF; ``threads``: torch's CPU threads;
+    ``adapter``: a LoRA adapter folder (:mod:`d2gc.agents.lora`) merged into the weights;
+    ``device``: where the network runs (``cpu``, ``cuda``)."""
 
     model_file: Path
     threads: int = 1
+    adapter: Path | None = None
+    device: str = "cpu"
     name: str = "local"
     accepts_images: bool = False
     stats: Stats = field(default_factory=Stats)
@@ -126,7 +130,7 @@ class LocalBackend:
     def _model(self) -> "_Model":
         if self._loaded is None:
             started = time.perf_counter()
-            self._loaded = _Model.load(self.model_file, self.threads)
+            self._loaded = _Model.load(self.model_file, self.threads, self.adapter, self.device)
             self.stats.load_s = time.perf_counter() - started
         return self._loaded
 
@@ -141,15 +145,15 @@ def _parsed(text: str) -> Any:
 class _Model:
     """The loaded tokenizer, network and llguidance tokenizer, and the constrained decoder."""
 
-    def __init__(self, torch, llguidance, tokenizer, network, ll_tokenizer):
-        self.torch, self.llguidance = torch, llguidance
+    def __init__(self, torch, llguidance, tokenizer, network, ll_tokenizer, device: str = "cpu"):
+        self.torch, self.llguidance, self.device = torch, llguidance, device
         self.tokenizer, self.network, self.ll_tokenizer = tokenizer, network, ll_tokenizer
         self.context = int(getattr(network.config, "max_position_embeddings", 2048))
         self.vocab = int(network.config.vocab_size)
         self.eos = int(tokenizer.eos_token_id)
 
     @classmethod
-    def load(cls, model_file: Path, threads: int) -> "_Model":
+    def load(cls, model_file: Path, threads: int, adapter: Path | None = None, device: str = "cpu") -> "_Model":
         torch, transformers, llguidance = _libraries()
         torch.set_num_threads(threads)
         transformers.utils.logging.set_verbosity_error()
@@ -163,8 +167,10 @@ class _Model:
         except (OSError, ValueError, RuntimeError) as exc:
             raise BackendError("agent-backend-unavailable", f"cannot load the model {model_file}: {exc}",
                                MODEL_HINT) from exc
-        network.eval()
-        return cls(torch, llguidance, tokenizer, network, llguidance.hf.from_tokenizer(tokenizer))
+        if adapter is not None:
+            network = _adapted(network, adapter)
+        network.to(device).eval()
+        return cls(torch, llguidance, tokenizer, network, llguidance.hf.from_tokenizer(tokenizer), device)
 
     def prompt_ids(self, messages) -> list[int]:
         chat = [{"role": m.role, "content": m.content} for m in messages]
@@ -197,9 +203,9 @@ class _Model:
         step_input, cache = list(prompt), None
         with torch.inference_mode():
             while len(generated) < request.max_tokens and not matcher.is_stopped():
-                out = self.network(input_ids=torch.tensor([step_input]), cache=cache, use_cache=True)
+                out = self.network(input_ids=torch.tensor([step_input], device=self.device), cache=cache, use_cache=True)
                 cache = out.cache
-                token = chooser.pick(self._masked(out.logits[0, -1].float(), matcher))
+                token = chooser.pick(self._masked(out.logits[0, -1].float().cpu(), matcher))
                 if not matcher.consume_token(token):
                     break
                 generated.append(token)
@@ -219,6 +225,19 @@ class _Model:
         return logits.masked_fill(~self.torch.from_numpy(allowed), float("-inf"))
 
 
+def _adapted(network, adapter: Path):
+    """The network with the LoRA adapter of ``adapter`` merged in."""
+    from d2gc.agents.lora.adapter import load
+
+    try:
+        return load(network, adapter)
+    except ImportError as exc:
+        raise BackendError("agent-backend-unavailable", f"a LoRA adapter needs peft: {exc}", EXTRA_HINT) from exc
+    except (OSError, ValueError, RuntimeError, KeyError) as exc:
+        raise BackendError("agent-backend-unavailable", f"cannot load the adapter {adapter}: {exc}",
+                           "give the folder a training run wrote (adapter_model.safetensors, adapter_config.json)") from exc
+
+
 class _Chooser:
     """Greedy at temperature 0, else sampling from a generator seeded once per request."""
 
@@ -231,6 +250,15 @@ class _Chooser:
             return int(logits.argmax())
         probs = self.torch.softmax(logits / self.temperature, dim=-1)
         return int(self.torch.multinomial(probs, 1, generator=self.generator))
+
+
+def loaded_backend(tokenizer, network, device: str = "cpu", name: str = "local") -> LocalBackend:
+    """A backend around a tokenizer and network already in memory (a training run evaluating
+    its model in place); ``network`` is used as it is, on ``device``."""
+    torch, _, llguidance = _libraries()
+    backend = LocalBackend(Path(str(getattr(network, "name_or_path", MODEL_NAME))), name=name, device=device)
+    backend._loaded = _Model(torch, llguidance, tokenizer, network, llguidance.hf.from_tokenizer(tokenizer), device)
+    return backend
 
 
 def local_backend(options: Mapping[str, Any]) -> LocalBackend:
