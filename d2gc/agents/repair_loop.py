@@ -16,6 +16,7 @@ never run.
 from __future__ import annotations
 
 import json
+import re
 from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping, Sequence
 
@@ -99,14 +100,29 @@ def error_feedback(diagnostics: Sequence[Diagnostic]) -> list[dict]:
              "params": params_of(d), "suggestions": suggestions_of(d)} for d in diagnostics if d.is_error]
 
 
+CURRENT_HEADER = "The parameters involved are now:"
+_CURRENT_LINE = re.compile(r"^- ([A-Za-z0-9_.\-]+): .*\(nearest option: ([^()]+)\)$")
+
+
 def repair_text(feedback: list[dict], values: Mapping[str, Value], paths: Sequence[str],
                 vocab: Mapping[str, ParamVocabulary]) -> str:
     current = "\n".join(f"- {path}: {_current_label(path, values[path], vocab)}" for path in paths)
     return ("The design made from your answers does not build. The compiler reports (JSON):\n" +
             json.dumps(feedback, indent=1, ensure_ascii=False, sort_keys=True, default=str) +
-            "\n\nThe parameters involved are now:\n" + current +
+            f"\n\n{CURRENT_HEADER}\n" + current +
             "\n\nChoose new options for them so that the garment still matches the description and builds; "
             f"answer \"{UNSURE}\" to keep a parameter as it is.")
+
+
+def current_labels(message: str) -> dict[str, str]:
+    """``{path: nearest option}`` as :func:`repair_text` listed them in ``message`` ({} when the
+    message is no repair request): what a backend that answers from its own prediction must
+    move away from."""
+    if CURRENT_HEADER not in message:
+        return {}
+    block = message.split(CURRENT_HEADER, 1)[1].strip("\n").split("\n\n", 1)[0]
+    found = (_CURRENT_LINE.match(line) for line in block.splitlines())
+    return {m.group(1): m.group(2) for m in found if m}
 
 
 def _current_label(path: str, value: Value, vocab) -> str:

@@ -6,6 +6,11 @@ description:" block), so it runs wherever a backend does (``d2gc design --backen
 The projector reads the description once per request; the precise values themselves are
 :func:`design_values` (what the label answers round to is the vocabulary's value).
 
+In a repair round (the request lists the failing parameters' current options, see
+:func:`d2gc.agents.repair_loop.current_labels`) answering the same prediction again would
+change nothing, so the projector decodes again with each listed parameter kept off its current
+option and answers its next most likely one, coherent with the rest of the garment.
+
 Options: ``weights`` (a projector safetensors file; default: the shipped one).
 """
 
@@ -67,18 +72,24 @@ class ProjectorBackend:
         return self._last[1]
 
     def complete(self, request: Request) -> Reply:
+        from d2gc.agents.repair_loop import current_labels
         from d2gc.agents.vocabulary import nearest_label
 
         properties = (request.schema or {}).get("properties", {})
-        values = self._values(description_of(request))
+        text = description_of(request)
+        avoid = {path: label for message in request.messages if message.role == "user"
+                 for path, label in current_labels(message.content).items() if path in properties}
+        values = _projector(self.weights).values_avoiding(text, avoid) if avoid else self._values(text)
         answers: dict[str, Any] = {}
         for path in properties:
             try:
                 answers[path] = nearest_label(path, values[path]).name if path in values else "unsure"
             except KeyError:  # the value has no label (an option no label offers)
                 answers[path] = "unsure"
-        text = json.dumps(answers, ensure_ascii=False)
-        return Reply(text, answers, Usage(0, len(answers)), MODEL_NAME)
+            if avoid.get(path) == answers[path]:  # no other option fits: keep it
+                answers[path] = "unsure"
+        reply = json.dumps(answers, ensure_ascii=False)
+        return Reply(reply, answers, Usage(0, len(answers)), MODEL_NAME)
 
 
 def projector_backend(options: Mapping[str, Any]) -> ProjectorBackend:

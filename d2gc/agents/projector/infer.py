@@ -67,10 +67,32 @@ class TextProjector:
         only = model.switch_positions
         first = model.logits(ids, states, mask, pooled, only).masked_fill(restrict[:, only], lowest)
         ids[:, only] = first.argmax(-1)
-        for index, token in forced.items():
-            ids[0, index] = token
+        if forced:
+            self._write_in(ids[0], forced)
         rest = model.logits(ids, states, mask, pooled).masked_fill(restrict, lowest).argmax(-1)
         return torch.where(model.is_switch[None], ids, rest)[0].tolist()
+
+    def _write_in(self, ids: torch.Tensor, forced: Mapping[int, int]) -> None:
+        """Write the answered switches into ``ids``. An unanswered switch that the predicted
+        garment did not read but the answered one does takes its default: pass 1 chose it for a
+        garment that is not the one answered (a shirt's ``shirt.strapless`` under a fitted bodice)."""
+        from d2gc.agents.vocabulary import active_parameters
+
+        only = self.model.switch_positions.tolist()
+        before = set(active_parameters(self._switch_design(ids, only)))
+        for index, token in forced.items():
+            ids[index] = token
+        after = set(active_parameters(self._switch_design(ids, only)))
+        for index in only:
+            param = self.params[index]
+            if index not in forced and param.path in after - before:
+                ids[index] = tokens.encode(param, param.default)
+
+    def _switch_design(self, ids: torch.Tensor, only: list[int]) -> dict[str, Value]:
+        """The defaults with the switches of ``ids`` written in."""
+        values = defaults()
+        values.update({self.params[i].path: tokens.decode(self.params[i], int(ids[i])) for i in only})
+        return values
 
     def values(self, text: str) -> dict[str, Value]:
         """All 122 values for a description (those the garment does not read at their defaults)."""
@@ -96,6 +118,29 @@ class TextProjector:
             else:
                 allowed[index] = {tokens.encode(param, value)}
         return tidy(tokens.decode_design(self.ids(text, forced, allowed), self.params))
+
+
+    def values_avoiding(self, text: str, avoid: Mapping[str, str], body=None) -> dict[str, Value]:
+        """The values decoded with each parameter of ``avoid`` (``{path: label name}``) kept off
+        that label's values (its share of the value range for numbers): the next most likely
+        design that changes them, as a repair round needs."""
+        from d2gc.agents.vocabulary import vocabulary
+
+        vocab = vocabulary(body)
+        position = {p.path: i for i, p in enumerate(self.params)}
+        allowed = {}
+        for path, name in avoid.items():
+            if path not in position or name not in vocab[path].names:
+                continue
+            param, value = BY_PATH[path], vocab[path].label(name).value
+            if param.kind in (Kind.INT, Kind.FLOAT):
+                taken = _label_share(param, [float(l.value) for l in vocab[path].labels], float(value))
+            else:
+                taken = {tokens.encode(param, value)}
+            free = set(range(tokens.size(param))) - taken
+            if free:
+                allowed[position[path]] = free
+        return tidy(tokens.decode_design(self.ids(text, allowed=allowed), self.params))
 
 
 def _label_share(param, marks: list[float], value: float) -> set[int]:
