@@ -190,6 +190,7 @@ class Evaluator:
         self.limits = limits or Limits()
         self.max_steps = self.limits.steps
         self.int_limit = self.limits.integer
+        # design groups, and parameter values unless the design watches its reads, by (group, name)
         self.design_members: dict[tuple[str, str], Any] = {}
         self.steps = 0
         self.depth = 0
@@ -211,6 +212,9 @@ class Evaluator:
         # a design that records where each parameter is read (repair.ReadRecorder)
         self.declarations: list[tuple[Any, Module]] = []
         attach = getattr(design, "attach_evaluator", None)
+        # a design that is told where each read happens (attach_evaluator) must see every read,
+        # so its values are read from it each time instead of being remembered here
+        self.remember_values = attach is None
         if attach is not None:
             attach(self)
         self._expr = {
@@ -400,7 +404,9 @@ class Evaluator:
                 return known
             path = design_path(obj.prefix, name)
             if path in BY_PATH:
-                known = self.design_members[key] = self.design[path]
+                known = self.design[path]
+                if self.remember_values:
+                    self.design_members[key] = known
                 return known
             if path in GROUP_PATHS:
                 known = self.design_members[key] = DesignGroup(path)

@@ -824,20 +824,31 @@ def _sample_curve(start: Point2, end: Point2, curvature: Curvature, n: int, by_l
     """:func:`sample_edge` of a curve: the points :func:`edge_point` gives at the same
     parameters, with the arc (or the control polygon) set up once instead of per point."""
     _check_curvature(curvature)
-    ts = [k / n for k in range(n + 1)]
     if curvature.kind == "circle":
-        if n == 1:  # only the exact ends: edge_point never sets up the arc for them
-            return ((float(start[0]), float(start[1])), (float(end[0]), float(end[1])))
-        centre, r, theta, delta = _svg_arc(start, end, *curvature.params)
-        points = [(r * math.cos(angle) + centre[0], r * math.sin(angle) + centre[1])
-                  for angle in (math.radians(theta + t * delta) for t in ts)]
-    else:
-        ctrl = bezier_controls(start, end, curvature)
-        if by_length:
-            ts = _length_params(ctrl, n)
-        points = [bezier_point(ctrl, t) for t in ts]
+        return _sample_arc(start, end, curvature, n)
+    ctrl = bezier_controls(start, end, curvature)
+    ts = _length_params(ctrl, n) if by_length else [k / n for k in range(n + 1)]
+    points = [bezier_point(ctrl, t) for t in ts]
     points[0], points[-1] = (float(start[0]), float(start[1])), (float(end[0]), float(end[1]))
     return tuple(points)
+
+
+#: ``math.radians(x)`` is ``x * (pi / 180)`` in CPython, the same product bit for bit
+_RADIANS_PER_DEGREE = math.pi / 180.0
+
+
+def _sample_arc(start: Point2, end: Point2, curvature: Curvature, n: int) -> tuple[Point2, ...]:
+    """The n+1 points of an arc at parameters k/n, as :func:`edge_point` computes each one
+    (angle-linear from the same set-up, the same operations in the same order), with the
+    exact ends; the set-up is made once and only the n-1 inner points are computed (an arc
+    of one segment needs no set-up: edge_point never makes it for the ends)."""
+    first, last = (float(start[0]), float(start[1])), (float(end[0]), float(end[1]))
+    if n == 1:
+        return (first, last)
+    (cx, cy), r, theta, delta = _svg_arc(start, end, *curvature.params)
+    cos, sin, per_degree = math.cos, math.sin, _RADIANS_PER_DEGREE
+    angles = [(theta + k / n * delta) * per_degree for k in range(1, n)]
+    return (first, *[(r * cos(a) + cx, r * sin(a) + cy) for a in angles], last)
 
 
 #: Memo of arc-length-uniform parameters by curve shape (see :func:`_shape_key`), per compile.

@@ -204,3 +204,22 @@ def test_points_placed_together_are_placed_as_one_by_one():
         panel.translation = tuple(rng.choice((0.0, -0.0, rng.uniform(-90, 90))) for _ in range(3))
         points = [(rng.uniform(-50, 50), rng.choice((0.0, -0.0, rng.uniform(-50, 50)))) for _ in range(8)]
         assert repr(panel.to_world_all(points)) == repr([panel.to_world(p) for p in points])
+
+
+def test_an_arc_is_sampled_at_the_points_edge_point_gives():
+    """The samples of an arc, set up once, are edge_point's at k/n bit for bit (exact ends),
+    whatever the radius (below half the chord: scaled up), the flags and the count."""
+    rng = random.Random(3)
+    for _ in range(2000):
+        start = (rng.choice((0.0, -0.0, 0, rng.uniform(-80, 80))), rng.uniform(-80, 80))
+        end = (rng.uniform(-80, 80), rng.choice((0.0, rng.uniform(-80, 80))))
+        half_chord = math.dist(start, end) / 2
+        radius = rng.choice((half_chord * rng.uniform(0.3, 1.0), half_chord * rng.uniform(1.0, 30.0), half_chord))
+        if radius <= 0:
+            continue
+        arc = Curvature.circle(radius, rng.random() < 0.5, rng.random() < 0.5)
+        n = rng.choice((1, 2, 7, 10, 64, rng.randint(1, 200)))
+        g.clear_caches()
+        samples = g.sample_edge(start, end, arc, n)
+        expected = tuple(g.edge_point(start, end, arc, k / n) for k in range(n + 1))
+        assert repr(samples) == repr(expected), (start, end, arc, n)
