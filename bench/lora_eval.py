@@ -93,7 +93,9 @@ def held_out(args, models: list) -> dict:
         predicted = np.array(rows, dtype=np.int64)
         figures = metrics.evaluate(predicted, pairs.targets, pairs.active, pairs.mentioned, pairs.body, vocabularies)
         limit = min(args.compile_n, len(predicted))
-        results = [compiled(_compiled_values(predicted[k]), bodies[pairs.body[k]]) for k in range(limit)]
+        backend = getattr(model, "backend", None) or model.name
+        results = [compiled(_compiled_values(predicted[k]), bodies[pairs.body[k]], backend, pairs.texts[k])
+                   for k in range(limit)]
         figures["compile"] = {"n": limit, "first": round(sum(r[0] for r in results) / max(limit, 1), 4),
                               "after_repair": round(sum(r[1] for r in results) / max(limit, 1), 4)}
         figures["s_per_design"] = {"mean": round(float(np.mean(seconds)), 3),

@@ -16,8 +16,9 @@ sampled and compiled here exactly as the training data was
 scored by :func:`d2gc.agents.projector.metrics.evaluate` (type = the meta triple all right;
 bools and selects exact; ints and floats within one label step; over the mentioned and over
 all active parameters; per garment type), and compiled on the design's body: the first compile,
-and after the repair loop's deterministic verified suggestions (:func:`d2gc.agents.repair_loop.repair`
-with no model rounds). The prompt set (bench/prompts/agents.yaml): the projector's values
+and after the repair loop as ``d2gc design`` runs it (:func:`d2gc.agents.repair_loop.repair`: the
+model's own repair rounds -- the projector decodes again off the failing parameters' current
+options, the lookup reads the description again -- then the verified suggestions). The prompt set (bench/prompts/agents.yaml): the projector's values
 against each prompt's predicates; "type right" = every meta.* predicate of the prompt holds.
 """
 
@@ -65,15 +66,17 @@ def lookup_ids(text: str, body, vocab) -> list[int]:
     return tokens.encode_design(flow.values)
 
 
-def compiled(values: dict, body) -> tuple[bool, bool]:
-    """(the first compile builds with no error, it does after the verified repairs)."""
+def compiled(values: dict, body, backend, text: str) -> tuple[bool, bool]:
+    """(the first compile builds with no error, it does after the repair loop as ``d2gc design``
+    runs it: ``backend`` answers the repair rounds about the failing parameters, then the
+    verified suggestions; a backend's name or the backend itself)."""
     from d2gc.agents.backends import get_backend
     from d2gc.agents.flow import Brief, Session
     from d2gc.agents.repair_loop import repair
     from d2gc.agents.vocabulary import vocabulary
 
-    session = Session(get_backend("lookup", {}))
-    outcome = repair(session, Brief(""), values, vocabulary(body), body, max_model_rounds=0)
+    session = Session(get_backend(backend, {}) if isinstance(backend, str) else backend)
+    outcome = repair(session, Brief(text), values, vocabulary(body), body)
     first = next(r for r in session.transcript.records if r.get("step") == "compile")
     return bool(first["ok"]), outcome.ok
 
@@ -99,7 +102,8 @@ def held_out(args, projector) -> dict:
         predicted = np.array(ids)
         figures = metrics.evaluate(predicted, pairs.targets, pairs.active, pairs.mentioned, pairs.body, vocabularies)
         limit = min(args.compile_n, len(predicted))
-        results = [compiled(_values(predicted[k]), bodies[pairs.body[k]]) for k in range(limit)]
+        results = [compiled(_values(predicted[k]), bodies[pairs.body[k]], name, pairs.texts[k])
+                   for k in range(limit)]
         figures["compile"] = {"n": limit, "first": round(sum(r[0] for r in results) / max(limit, 1), 4),
                               "after_repair": round(sum(r[1] for r in results) / max(limit, 1), 4)}
         report[name] = figures

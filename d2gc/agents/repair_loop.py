@@ -8,6 +8,9 @@
 3. Then d2gc's own verified suggestions are applied, deterministically: for each error in
    order, its first suggestion (and the pair value it carries), until the design builds or no
    suggestion is left.
+4. Last, if it still does not build: the parameters the remaining errors name go back to their
+   defaults, kept only when the design then builds (the transcript's ``defaults`` step lists
+   them), so a design that can be made to build is never handed back broken.
 
 Only labels (step 2) and compiled values (step 3) ever become values; the model's words are
 never run.
@@ -25,7 +28,7 @@ from d2gc.agents.vocabulary import ParamVocabulary, active_parameters, nearest_l
 from d2gc.diagnostics import Diagnostic
 from d2gc.inputs.design import nest
 from d2gc.inputs.labels import UNSURE
-from d2gc.inputs.params import BY_PATH, PARAMS, Value
+from d2gc.inputs.params import BY_PATH, PARAMS, Value, defaults
 
 MAX_MODEL_ROUNDS = 2
 MAX_VERIFIED_ROUNDS = 4  # each applies one suggestion per error; a design rarely needs more than two
@@ -162,6 +165,7 @@ def repair(session: Session, brief: Brief, values: Mapping[str, Value], vocab: M
         if not _model_round(session, brief, outcome, vocab, build):
             break
     _apply_verified(session, outcome, build)
+    _reset_named(session, outcome, build)
     return outcome
 
 
@@ -193,6 +197,24 @@ def _apply_verified(session: Session, outcome: RepairOutcome, build) -> None:
         outcome.values.update(fresh)
         outcome.result = build(outcome.values)
         _record(session, f"verified{index + 1}", outcome, changes=fresh)
+
+
+def _reset_named(session: Session, outcome: RepairOutcome, build) -> None:
+    if outcome.ok:
+        return
+    base = defaults()
+    named = (p for d in outcome.result.diagnostics if d.is_error for p in params_of(d))
+    fresh = {p: base[p] for p in dict.fromkeys(named)
+             if p in BY_PATH and p not in ALWAYS_WRITTEN and not _same_value(outcome.values[p], base[p])}
+    if not fresh:
+        return
+    result = build({**outcome.values, **fresh})
+    if not result.ok:
+        return
+    outcome.applied += [{"param": p, "value": v, "from": outcome.values[p]} for p, v in fresh.items()]
+    outcome.values.update(fresh)
+    outcome.result = result
+    _record(session, "defaults", outcome, changes=fresh)
 
 
 def verified_changes(diagnostics: Sequence[Diagnostic]) -> dict[str, Value]:

@@ -7,8 +7,8 @@ beside it, when it builds) and the transcript of every model exchange
 (``<stem>.transcript.jsonl``), and prints the diagnostics. ``d2gc edit DESIGN INSTRUCTION -o
 new.yaml`` changes only the parameters the instruction names and prints the parameter diff.
 
-The default backend is ``projector`` when it is registered and loads here, else ``local``;
-the line ``backend: NAME`` says which ran. The agents' modules are imported only when one of
+The default backend is ``projector`` when it is registered and loads here, else ``local``,
+else ``lookup``; the line ``backend: NAME`` says which ran. The agents' modules are imported only when one of
 these commands runs.
 """
 
@@ -30,8 +30,8 @@ TRANSCRIPT_SUFFIX = ".transcript.jsonl"
 def _backend_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--image", action="append", default=[], metavar="FILE",
                    help="a picture of the garment (PNG, JPEG, WebP); may be repeated")
-    p.add_argument("--backend", help="the model: local, openai, scripted, projector, lookup "
-                   "(default: projector if it loads here, else local)")
+    p.add_argument("--backend", help="the model: projector, local, local-lora, openai, scripted, lookup "
+                   "(default: projector if it loads here, else local, else lookup)")
     p.add_argument("--model", help="the model name (openai backend; default from D2GC_MODEL / OPENAI_MODEL)")
     p.add_argument("--base-url", help="the server (openai backend; default from D2GC_BASE_URL / OPENAI_BASE_URL)")
     p.add_argument("--script", metavar="FILE", help="the reply script of the scripted backend (JSON or YAML)")

@@ -200,3 +200,16 @@ def test_edit_reads_a_design_file_whatever_its_name(cli, tmp_path):
     result = cli("edit", str(source), "add a hood", "-o", str(out))
     assert result.code == 0, result.out
     assert d2gc.read_design(out)[0]["collar.component.style"] == "Hood2Panels"
+
+
+def test_the_backend_help_names_every_registered_backend_and_the_defaults(cli):
+    from d2gc.agents.backends import BACKENDS
+    from d2gc.cli.design_command import DEFAULT_BACKENDS
+
+    result = cli("design", "--help")
+    assert result.code == 0
+    text = " ".join(result.out.split())
+    named = text.split("--backend BACKEND", 1)[1].split("(default:", 1)[0]
+    assert {name for name in BACKENDS if f" {name}," in named or named.rstrip().endswith(f" {name}")} == set(BACKENDS)
+    assert "(default: " + ", else ".join(
+        f"{name} if it loads here" if i == 0 else name for i, name in enumerate(DEFAULT_BACKENDS)) + ")" in text

@@ -220,3 +220,38 @@ def test_a_garment_chosen_in_the_repair_gets_its_questions_asked():
     assert "meta.bottom: pencil-skirt" in log[-1].messages[1].content  # what the repair settled is known
     assert run.flow.sources["meta.bottom"] == "repair" and run.flow.sources["pencil-skirt.length"] == "answer"
     assert run.document["design"]["pencil-skirt"]["length"] == 0.45
+
+
+def test_an_error_no_suggestion_mends_is_mended_by_the_named_parameters_defaults():
+    from d2gc.agents.backends import get_backend
+    from d2gc.agents.flow import Brief, Session
+    from d2gc.agents.repair_loop import compile_values, repair
+    from d2gc.agents.vocabulary import vocabulary
+    from d2gc.inputs.params import defaults
+
+    values = {**defaults(), "meta.bottom": "Pants", "pants.length": 0.2, "pants.cuff.type": "CuffBand"}
+    assert not compile_values(values).ok
+    session = Session(get_backend("lookup", {}))
+    outcome = repair(session, Brief(""), values, vocabulary(), max_model_rounds=0)
+    assert outcome.ok
+    assert outcome.values["pants.length"] == defaults()["pants.length"]
+    assert outcome.values["pants.cuff.type"] == "CuffBand"  # not named by the error: kept
+    steps = [r for r in session.transcript.records if r.get("step") == "defaults"]
+    assert steps and steps[0]["changes"] == {"pants.length": defaults()["pants.length"]}
+
+
+def test_defaults_that_do_not_build_either_are_not_applied():
+    from d2gc.agents.backends import get_backend
+    from d2gc.agents.flow import Brief, Session
+    from d2gc.agents.repair_loop import compile_values, repair
+    from d2gc.agents.vocabulary import vocabulary
+    from d2gc.inputs.params import defaults
+
+    broken = {"pants.length": 0.2, "pants.cuff.type": "CuffBand"}
+    values = {**defaults(), "meta.bottom": "Pants", **broken}
+    session = Session(get_backend("lookup", {}))
+    outcome = repair(session, Brief(""), values, vocabulary(), max_model_rounds=0,
+                     compile=lambda v: compile_values({**v, **broken}))
+    assert not outcome.ok
+    assert outcome.values["pants.length"] == 0.2
+    assert not [r for r in session.transcript.records if r.get("step") == "defaults"]

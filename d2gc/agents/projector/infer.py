@@ -8,7 +8,8 @@ what the garment uses.
 
 :meth:`TextProjector.values_from_answers` is the paper's second use: label answers (from a
 language model's question flow) -> precise values. The answered switches are written in as
-the garment; each answered number stays inside its label's share of the range (the values
+the garment (an unanswered switch that would leave an answered parameter unread goes back to
+its default); each answered number stays inside its label's share of the range (the values
 closer to that label than to its neighbours) and the projector, reading the description,
 chooses where.
 """
@@ -68,30 +69,40 @@ class TextProjector:
         first = model.logits(ids, states, mask, pooled, only).masked_fill(restrict[:, only], lowest)
         ids[:, only] = first.argmax(-1)
         if forced:
-            self._write_in(ids[0], forced)
+            self._write_in(ids[0], forced, allowed)
         rest = model.logits(ids, states, mask, pooled).masked_fill(restrict, lowest).argmax(-1)
         return torch.where(model.is_switch[None], ids, rest)[0].tolist()
 
-    def _write_in(self, ids: torch.Tensor, forced: Mapping[int, int]) -> None:
-        """Write the answered switches into ``ids``. An unanswered switch that the predicted
-        garment did not read but the answered one does takes its default: pass 1 chose it for a
-        garment that is not the one answered (a shirt's ``shirt.strapless`` under a fitted bodice)."""
+    def _write_in(self, ids: torch.Tensor, forced: Mapping[int, int], allowed: Mapping[int, set[int]]) -> None:
+        """Write the answered switches into ``ids``. Pass 1 chose the other switches without
+        the answers; one that leaves an answered parameter unread (``shirt.strapless`` on, when
+        the answers give sleeves and a neckline) goes back to its default if that reads more."""
         from d2gc.agents.vocabulary import active_parameters
 
-        only = self.model.switch_positions.tolist()
-        before = set(active_parameters(self._switch_design(ids, only)))
         for index, token in forced.items():
             ids[index] = token
-        after = set(active_parameters(self._switch_design(ids, only)))
-        for index in only:
-            param = self.params[index]
-            if index not in forced and param.path in after - before:
-                ids[index] = tokens.encode(param, param.default)
+        answered = {self.params[i].path for i in (*forced, *allowed)}
+        fixed = {i: next(iter(ids_)) for i, ids_ in allowed.items() if len(ids_) == 1}
 
-    def _switch_design(self, ids: torch.Tensor, only: list[int]) -> dict[str, Value]:
-        """The defaults with the switches of ``ids`` written in."""
+        def unread() -> int:
+            design = self._design_of({i: int(ids[i]) for i in self.model.switch_positions.tolist()} | fixed)
+            return len(answered - set(active_parameters(design)))
+
+        for index in self.model.switch_positions.tolist():
+            lacking = unread()
+            if not lacking:
+                return
+            if index in forced:
+                continue
+            kept, param = int(ids[index]), self.params[index]
+            ids[index] = tokens.encode(param, param.default)
+            if unread() >= lacking:
+                ids[index] = kept
+
+    def _design_of(self, known: Mapping[int, int]) -> dict[str, Value]:
+        """The defaults with the ids ``known`` (position -> id) written in."""
         values = defaults()
-        values.update({self.params[i].path: tokens.decode(self.params[i], int(ids[i])) for i in only})
+        values.update({self.params[i].path: tokens.decode(self.params[i], token) for i, token in known.items()})
         return values
 
     def values(self, text: str) -> dict[str, Value]:

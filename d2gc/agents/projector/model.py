@@ -13,7 +13,7 @@ Each parameter's logits are masked to its valid ids. Two ways to condition on th
 * ``prefix``: the pooled sentence vector becomes a few tokens in front of the sequence;
 * ``cross``: every layer cross-attends to the encoder's token states.
 
-``tests/agents/test_projector.py`` and the model card (``MODEL_CARD.md``) say which one ships.
+Cross-attention ships: it was better on every held-out figure (``weights/MODEL_CARD.md``).
 """
 
 from __future__ import annotations

@@ -8,9 +8,10 @@ the held-out designs, and write the weights and the figures.
 (``--designs FILE`` continues a design file written before: the new designs start where its
 indices stopped.) It writes ``designs-seed{S}.npz`` (the valid designs: indices, bodies, active
 masks), ``projector-{variant}.safetensors`` and ``report.json`` (the held-out figures of each
-variant). The better variant's file is shipped as ``weights/projector.safetensors`` with a
-``MODEL_CARD.md`` written from ``report.json`` (data, seed, figures, the encoder's Apache-2.0
-licence).
+variant). The better variant's file is shipped as ``weights/projector.safetensors``; its
+``MODEL_CARD.md`` (data, seed, commands, figures, the encoder's Apache-2.0 licence) is written
+by hand from ``report.json`` and ``bench/projector_eval.py``'s results, and
+``tests/agents/test_projector.py`` checks it against the weights' header.
 
 On the GPU machine (no network there): d2gc's compile needs lark and shapely, carried as wheels,
 and the encoder is carried as an fp16 copy of the package's weights (45 MB), e.g. in
