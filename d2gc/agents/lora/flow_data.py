@@ -18,7 +18,6 @@ constrained decoder writes for those answers (compact JSON in the schema's order
 from __future__ import annotations
 
 import json
-import multiprocessing as mp
 from dataclasses import dataclass
 from typing import Mapping, Sequence
 
@@ -26,6 +25,7 @@ import numpy as np
 
 from d2gc.agents.backends.base import Message, Reply, Request
 from d2gc.agents.data import sampling
+from d2gc.agents.data.parallel import map_jobs
 from d2gc.agents.flow import Brief, Session, run_flow
 from d2gc.agents.vocabulary import ParamVocabulary
 from d2gc.inputs.labels import UNSURE
@@ -136,12 +136,7 @@ def examples_from_pairs(pairs, seed: int, workers: int = 1) -> list[Example]:
     paths = [p.path for p in PARAMS]
     jobs = [(text, int(index), int(body), tuple(p for p, on in zip(paths, row) if on))
             for text, index, body, row in zip(pairs.texts, pairs.design, pairs.body, pairs.mentioned)]
-    if workers > 1:
-        with mp.get_context("fork").Pool(workers, initializer=_init, initargs=(seed,)) as pool:
-            chunks = pool.map(_job, jobs, chunksize=64)
-    else:
-        _init(seed)
-        chunks = [_job(job) for job in jobs]
+    chunks = map_jobs(_job, jobs, workers, _init, (seed,), chunksize=64)
     return [example for chunk in chunks for example in chunk]
 
 

@@ -8,7 +8,6 @@ frames. Everything is a function of (seed, index, k): the same file gives the sa
 
 from __future__ import annotations
 
-import multiprocessing as mp
 import random
 from dataclasses import dataclass
 
@@ -16,6 +15,7 @@ import numpy as np
 
 from d2gc.agents.data import describe as describing
 from d2gc.agents.data import sampling
+from d2gc.agents.data.parallel import map_jobs
 from d2gc.agents.projector import tokens
 from d2gc.inputs.params import PARAMS
 
@@ -92,12 +92,7 @@ def build(designs: dict, split: str, per_design: int = 4, workers: int = 1, limi
     position = {int(i): n for n, i in enumerate(designs["index"])}
     _STATE["active"] = active_by_index
     seed = designs["seed"]
-    if workers > 1:
-        with mp.get_context("fork").Pool(workers, initializer=_init, initargs=(seed,)) as pool:
-            rows = pool.map(_describe_job, jobs, chunksize=512)
-    else:
-        _init(seed)
-        rows = [_describe_job(job) for job in jobs]
+    rows = map_jobs(_describe_job, jobs, workers, _init, (seed,), chunksize=512)
     rows_active = np.stack([designs["active"][position[j[0]]] for j in jobs]) if jobs else np.zeros((0, len(PARAMS)), bool)
     return Pairs(
         texts=[r[0] for r in rows],
