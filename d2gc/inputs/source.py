@@ -16,6 +16,7 @@ import itertools
 import json
 import math
 import re
+import sys
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any, Iterator, Mapping
@@ -427,6 +428,23 @@ def _number(text: str) -> int | float:
     return float(text)
 
 
+_LONG_DIGITS = re.compile(r"\d{%d,}" % (sys.get_int_max_str_digits() + 1))
+
+
+def _unreadable_number(text: str, path: str | None, exc: Exception) -> Diagnostic:
+    """A number the reader cannot hold: one longer than Python converts (found by its digits, so
+    the diagnostic points at it), or another conversion the builder refused."""
+    found = _LONG_DIGITS.search(text)
+    if found is None:
+        return make("yaml-syntax", f"cannot read a number: {exc}", Location(file=path))
+    line = text.count("\n", 0, found.start()) + 1
+    column = found.start() - (text.rfind("\n", 0, found.start()) + 1) + 1
+    digits = found.end() - found.start()
+    return make("yaml-syntax", f"a number of {digits} digits: d2gc reads numbers of at most "
+                f"{sys.get_int_max_str_digits()} digits", Location(path, line, column, line, column + digits),
+                hint="Write the value in range (every design parameter and measurement is a small number).")
+
+
 def _yaml_int(text: str) -> int:
     clean = text.replace("_", "")
     for prefix, base in (("0x", 16), ("0o", 8), ("0b", 2)):
@@ -542,6 +560,8 @@ def _json_syntax(text: str, path: str | None) -> Diagnostic | None:
         return make("json-syntax", exc.msg, Location(path, exc.lineno, exc.colno, exc.lineno, exc.colno + 1))
     except RecursionError:
         return _too_deep_at(None, path)
+    except ValueError:  # valid JSON the parser cannot hold (an integer past Python's digit limit):
+        return None     # the YAML reader below reports it at its place
     return None
 
 
@@ -594,7 +614,7 @@ def _read_yaml(text: str, path: str | None, is_json: bool) -> tuple[Document | N
         return None, [make(stop.code, _BUDGET_MESSAGES[stop.code].format(limit=stop.limit),
                            builder._loc(stop.node, ""), max=stop.limit)]
     except (ValueError, OverflowError) as exc:
-        return None, [make("yaml-syntax", f"cannot read a number: {exc}", Location(file=path))]
+        return None, [_unreadable_number(text, path, exc)]
     graph = NodeGraph(node, is_json)
     doc = Document(path, text, data, NodeSpans(graph), NodeSpans(graph, keys=True))
     return doc, builder.diagnostics

@@ -9,7 +9,8 @@ gives the same bytes.
 Reading accepts every file GarmentCode writes (integers where floats are expected, with
 or without ``panel_order``) and turns every malformed input into diagnostics with a JSON
 pointer and a line/column; it never raises. Each panel, edge and stitch read from a file
-carries its JSON location as ``provenance``, so validation points into the file.
+carries its JSON location as ``provenance``, so validation points into the file; its line and
+column are looked up only when something reads them (see :class:`_Provenance`).
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ import math
 import os
 import re
 import struct
+from dataclasses import fields
 from itertools import chain
 from pathlib import PurePath
 from typing import Any, Callable
@@ -473,6 +475,75 @@ def read_pattern_file(path: str | os.PathLike) -> tuple[Pattern | None, list[Dia
     return read_pattern(text, path)
 
 
+# Location's own slot descriptors: _Provenance keeps the looked-up span in them.
+_LOCATION_SLOTS = {f.name: Location.__dict__[f.name] for f in fields(Location)}
+_SPAN_FIELDS = ("line", "column", "end_line", "end_column")
+_FILE_SLOT, _POINTER_SLOT = _LOCATION_SLOTS["file"], _LOCATION_SLOTS["pointer"]
+
+
+def _looked_up(name: str) -> property:
+    """A span field of :class:`_Provenance`: the stored value, after the first look-up."""
+    slot = _LOCATION_SLOTS[name]
+
+    def read(self: "_Provenance"):
+        if self._doc is not None:
+            self._look_up()
+        return slot.__get__(self)
+    return property(read)
+
+
+class _Provenance(Location):
+    """A read node's location whose line and column are looked up the first time they are read.
+
+    Finding a span means building the position mapping of the whole document (most of a read),
+    and a pattern that reads and validates cleanly never needs one; a diagnostic about the node
+    reads them and gets exactly what ``doc.location(pointer)`` gives. It is a :class:`Location`
+    in every other way: equal to (and hashed like) the plain one, pickled and copied as it.
+    """
+
+    __slots__ = ("_doc",)
+
+    def __init__(self, file: str | None = None, line: int | None = None, column: int | None = None,
+                 end_line: int | None = None, end_column: int | None = None, pointer: str | None = None,
+                 *, doc: Document | None = None):
+        for name, value in zip(_LOCATION_SLOTS, (file, line, column, end_line, end_column, pointer)):
+            _LOCATION_SLOTS[name].__set__(self, value)
+        object.__setattr__(self, "_doc", doc)
+
+    @classmethod
+    def deferred(cls, doc: Document, pointer: str) -> "_Provenance":
+        """The location of ``pointer`` in ``doc``, its span left to look up (on every read node:
+        only the three slots that are known are set)."""
+        self = cls.__new__(cls)
+        _FILE_SLOT.__set__(self, doc.path)
+        _POINTER_SLOT.__set__(self, pointer)
+        object.__setattr__(self, "_doc", doc)
+        return self
+
+    line, column, end_line, end_column = (_looked_up(name) for name in _SPAN_FIELDS)
+
+    def _look_up(self) -> None:
+        found = self._doc.location(self.pointer)
+        for name in _SPAN_FIELDS:
+            _LOCATION_SLOTS[name].__set__(self, getattr(found, name))
+        object.__setattr__(self, "_doc", None)
+
+    def plain(self) -> Location:
+        return Location(*(getattr(self, name) for name in _LOCATION_SLOTS))
+
+    def __eq__(self, other: object) -> bool:
+        return self.plain() == other if isinstance(other, Location) else NotImplemented
+
+    def __hash__(self) -> int:
+        return hash(self.plain())
+
+    def __repr__(self) -> str:
+        return repr(self.plain())
+
+    def __reduce__(self):
+        return Location, tuple(getattr(self, name) for name in _LOCATION_SLOTS)
+
+
 class _Reader:
     """Walks the loaded document once, building IR nodes and collecting every problem."""
 
@@ -484,6 +555,10 @@ class _Reader:
 
     def loc(self, pointer: str) -> Location:
         return self.doc.location(pointer)
+
+    def provenance(self, pointer: str) -> Location:
+        """Where a built node is, for diagnostics that may never come: looked up when read."""
+        return _Provenance.deferred(self.doc, pointer)
 
     def report(self, code: str, message: str, pointer: str, **ctx: Any) -> None:
         self.diagnostics.append(make(code, message, self.loc(pointer), **ctx))
@@ -520,10 +595,10 @@ class _Reader:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             self.wrong(pointer, "a number", value)
             return None
-        number = float(value)
-        if not math.isfinite(number):
-            self.report("pattern-not-finite", f"{value!r} is not a finite number", pointer, value=repr(value))
-            return None
+        number = _finite_float(value)
+        if number is None:
+            text = _number_text(value)
+            self.report("pattern-not-finite", f"{text} is not a finite number", pointer, value=text)
         return number
 
     def index(self, value: Any, pointer: str) -> int | None:
@@ -534,12 +609,23 @@ class _Reader:
         return int(value)
 
     def vector(self, value: Any, pointer: str, size: int) -> tuple[float, ...] | None:
+        if type(value) is list and len(value) == size:
+            numbers = _finite_floats(value)
+            if numbers is not None:
+                return numbers
         expected = f"a list of {size} numbers"
         if not isinstance(value, list) or len(value) != size:
             self.wrong(pointer, expected, value)
             return None
         items = [self.number(v, pointer_join(pointer, i)) for i, v in enumerate(value)]
         return None if any(v is None for v in items) else tuple(items)
+
+    def points(self, value: Any, pointer: str) -> list | None:
+        if type(value) is list:
+            points = [_finite_floats(item) if type(item) is list and len(item) == 2 else None for item in value]
+            if None not in points:
+                return points
+        return self.each(value, pointer, "a list of [x, y] vertices", lambda item, q: self.vector(item, q, 2))
 
     def label(self, obj: dict, pointer: str) -> str | None:
         if "label" not in obj:
@@ -625,14 +711,13 @@ class _Reader:
         self.unknown_keys(obj, ("translation", "rotation", "vertices", "edges", "label"), pointer)
         translation = self.field(obj, "translation", pointer, lambda v, p: self.vector(v, p, 3))
         rotation = self.field(obj, "rotation", pointer, lambda v, p: self.vector(v, p, 3))
-        vertices = self.field(obj, "vertices", pointer, lambda v, p: self.each(
-            v, p, "a list of [x, y] vertices", lambda item, q: self.vector(item, q, 2)))
+        vertices = self.field(obj, "vertices", pointer, self.points)
         edges = self.field(obj, "edges", pointer, lambda v, p: self.each(v, p, "a list of edges", self.edge))
         label = self.label(obj, pointer)
         if None in (translation, rotation, vertices, edges) or None in vertices or None in edges:
             return None
         return Panel(name=name, vertices=tuple(vertices), edges=tuple(edges), translation=translation,
-                     rotation=rotation, label=label, provenance=self.loc(pointer))
+                     rotation=rotation, label=label, provenance=self.provenance(pointer))
 
     def edge(self, value: Any, pointer: str) -> Edge | None:
         obj = self.obj(value, pointer, "an edge object")
@@ -645,9 +730,11 @@ class _Reader:
         if ends is None or None in ends or curvature is None:
             return None
         return Edge(start=ends[0], end=ends[1], curvature=curvature or None, label=label,
-                    provenance=self.loc(pointer))
+                    provenance=self.provenance(pointer))
 
     def endpoints(self, value: Any, pointer: str) -> list | None:
+        if type(value) is list and len(value) == 2 and all(type(v) is int and v >= 0 for v in value):
+            return value
         if not isinstance(value, list) or len(value) != 2:
             self.wrong(pointer, "a list of two vertex indices", value)
             return None
@@ -705,7 +792,7 @@ class _Reader:
         sides = [self.stitch_side(v, pointer_join(pointer, i)) for i, v in enumerate(value[:2])]
         if None in sides:
             return None
-        return Stitch(a=sides[0], b=sides[1], right_wrong=len(value) == 3, provenance=self.loc(pointer))
+        return Stitch(a=sides[0], b=sides[1], right_wrong=len(value) == 3, provenance=self.provenance(pointer))
 
     def stitch_side(self, value: Any, pointer: str) -> EdgeRef | None:
         obj = self.obj(value, pointer, "a stitch side {\"panel\": NAME, \"edge\": K}")
@@ -731,6 +818,29 @@ _CURVATURE_READERS: dict[str, Callable[[_Reader, Any, str], Curvature | None]] =
     "cubic": lambda r, params, p: r.bezier(params, p, 2),
     "circle": lambda r, params, p: r.circle(params, p),
 }
+
+
+def _finite_float(value: int | float) -> float | None:
+    try:
+        number = float(value)
+    except OverflowError:  # an integer beyond the largest float
+        return None
+    return number if math.isfinite(number) else None
+
+
+def _finite_floats(values: list) -> tuple[float, ...] | None:
+    """Every value as a float when all are finite JSON numbers: the common case, checked without
+    a pointer per value. None when any is not; the reader's slow path then reports it."""
+    for value in values:
+        if type(value) is not float and type(value) is not int:
+            return None
+    numbers = tuple(map(_finite_float, values))
+    return None if None in numbers else numbers
+
+
+def _number_text(value: int | float) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else f"{text[:12]}... ({len(text)} digits)"
 
 
 def _describe(value: Any) -> str:

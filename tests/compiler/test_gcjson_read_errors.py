@@ -98,6 +98,18 @@ def test_all_problems_are_collected_in_one_pass():
             "/pattern/stitches/0/1/edge"} <= pointers
 
 
+def test_an_integer_beyond_the_largest_float_is_a_diagnostic():
+    # float() of such an integer raises OverflowError: the reader used to let it through
+    huge = "1" + "0" * 400
+    text = json.dumps(_mutated(_FRONT + ["vertices", 1, 0], "HUGE"), indent=1).replace('"HUGE"', huge)
+    pattern, diagnostics = _read(text)
+    assert pattern is None and [d.code for d in diagnostics] == ["pattern-not-finite"]
+    found = diagnostics[0]
+    assert found.location.pointer == "/pattern/panels/front/vertices/1/0"
+    assert found.location.line == text[:text.index(huge)].count("\n") + 1
+    assert "(401 digits)" in found.message and len(found.ctx["value"]) < 40
+
+
 def test_non_finite_numbers_and_syntax_errors():
     text = dumps(two_squares()).replace("100.0", "NaN", 1)
     pattern, diagnostics = _read(text)

@@ -419,3 +419,19 @@ def test_the_drape_never_writes_over_its_input(tmp_path, cli):
     r = _child("drape", str(pattern), "--resolution", "0.01", "--no-pictures", "-o", "dr", cwd=tmp_path)
     assert r.returncode == 2 and "refusing to overwrite the input file" in r.stderr
     assert pattern.read_bytes() == before
+
+
+@pytest.mark.parametrize("name, text", [
+    ("huge.json", '{"design": {"meta": {"bottom": "Pants"}, "pants": {"length": ' + "9" * 5000 + "}}}"),
+    ("huge.yaml", "design:\n  meta: {bottom: Pants}\n  pants: {length: " + "9" * 5000 + "}\n"),
+])
+def test_a_number_longer_than_python_converts_is_a_diagnostic_at_its_place(tmp_path, name, text):
+    (tmp_path / name).write_text(text)
+    done = _child("compile", name, "-o", "out", "--diagnostics", "json", cwd=tmp_path)
+    assert done.returncode == 1, done.stderr
+    report = json.loads(done.stdout)
+    (diagnostic,) = report["files"][0]["diagnostics"]
+    assert diagnostic["code"] == "yaml-syntax"
+    assert "5000 digits" in diagnostic["message"]
+    assert diagnostic["location"]["line"] == text[:text.index("9999")].count("\n") + 1
+    assert diagnostic["location"]["column"] is not None
