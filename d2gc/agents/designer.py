@@ -8,7 +8,7 @@ brief, seed and replies give the same bytes.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import yaml
@@ -52,7 +52,7 @@ def design_from_brief(backend: Backend, brief: Brief, *, body=None, seed: int | 
     until then)."""
     session = Session(backend, transcript or Transcript(), seed)
     vocab = vocabulary(body)
-    flow = run_flow(session, brief, vocab)
+    flow = _precise(session, brief, run_flow(session, brief, vocab), body)
     outcome = repair(session, brief, flow.values, vocab, body, max_model_rounds=repair_rounds)
     if _opened(flow, outcome.values):  # the repair chose another garment: ask about its parts, once
         flow = continue_flow(session, brief, vocab, flow, outcome.values)
@@ -62,6 +62,29 @@ def design_from_brief(backend: Backend, brief: Brief, *, body=None, seed: int | 
         outcome.applied[:0] = earlier.applied
     document = design_document(outcome.values)
     return DesignRun(document, flow, outcome, tuple(session.diagnostics), session.transcript)
+
+
+def _precise(session: Session, brief: Brief, flow: FlowResult, body) -> FlowResult:
+    """A language model's label answers made exact values by the projector (the paper's
+    pipeline: LLM answers -> Ψ): each answered parameter kept within its label's share of the
+    range (selects and switches exactly), the rest read from the description. Only for a
+    backend that says its answers gain from it (``projector_refines``) and where the projector
+    is installed; otherwise the labels' own values stay."""
+    if not getattr(session.backend, "projector_refines", False):
+        return flow
+    try:
+        from d2gc.agents.projector.infer import ProjectorUnavailable, load
+    except ImportError:  # torch or tokenizers missing
+        return flow
+    try:
+        projector = load()
+    except ProjectorUnavailable:
+        return flow
+    answers = {p: label for p, label in flow.labels.items() if flow.sources.get(p) == "answer"}
+    values = projector.values_from_answers(brief.text, answers, body)
+    changes = {p: v for p, v in values.items() if v != flow.values[p] or type(v) is not type(flow.values[p])}
+    session.transcript.event("projector", changes=changes)
+    return replace(flow, values=values)
 
 
 def _opened(flow: FlowResult, values) -> bool:

@@ -104,6 +104,7 @@ class LocalBackend:
     device: str = "cpu"
     name: str = "local"
     accepts_images: bool = False
+    projector_refines = True  # its label answers become exact values through the projector (designer)
     stats: Stats = field(default_factory=Stats)
     _loaded: Any = None
 

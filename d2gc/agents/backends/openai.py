@@ -411,6 +411,7 @@ class OpenAIBackend:
     backoff comes from ``random.Random(settings.retry_seed)``, so a run's waits are repeatable."""
 
     name = "openai"
+    projector_refines = True  # its label answers become exact values through the projector (designer)
 
     def __init__(self, settings: Settings, *, sleep: Callable[[float], None] = time.sleep, opener=None):
         self.settings = settings
