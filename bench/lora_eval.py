@@ -71,9 +71,7 @@ def build(name: str, args):
 
 
 def _compiled_values(ids) -> dict:
-    from d2gc.agents.projector.infer import tidy
-
-    return tidy(tokens.decode_design([int(t) for t in ids]))
+    return tokens.tidy(tokens.decode_design([int(t) for t in ids]))
 
 
 def held_out(args, models: list) -> dict:

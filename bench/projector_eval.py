@@ -111,9 +111,7 @@ def held_out(args, projector) -> dict:
 
 
 def _values(ids) -> dict:
-    from d2gc.agents.projector.infer import tidy
-
-    return tidy(tokens.decode_design([int(t) for t in ids]))
+    return tokens.tidy(tokens.decode_design([int(t) for t in ids]))
 
 
 def hand_prompts(path: Path, projector) -> dict:

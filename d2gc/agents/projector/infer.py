@@ -24,7 +24,7 @@ from typing import Mapping
 import torch
 
 from d2gc.agents.projector import tokens
-from d2gc.inputs.params import BY_PATH, PARAMS, Kind, Value, defaults
+from d2gc.inputs.params import BY_PATH, Kind, Value, defaults
 
 WEIGHTS = Path(__file__).with_name("weights") / "projector.safetensors"
 _LOCK = threading.Lock()
@@ -107,7 +107,7 @@ class TextProjector:
 
     def values(self, text: str) -> dict[str, Value]:
         """All 122 values for a description (those the garment does not read at their defaults)."""
-        return tidy(tokens.decode_design(self.ids(text), self.params))
+        return tokens.tidy(tokens.decode_design(self.ids(text), self.params))
 
     def values_from_answers(self, text: str, answers: Mapping[str, str], body=None) -> dict[str, Value]:
         """Precise values from label answers (``{path: label name}``; ``unsure`` leaves the
@@ -128,7 +128,7 @@ class TextProjector:
                 forced[index] = tokens.encode(param, value)
             else:
                 allowed[index] = {tokens.encode(param, value)}
-        return tidy(tokens.decode_design(self.ids(text, forced, allowed), self.params))
+        return tokens.tidy(tokens.decode_design(self.ids(text, forced, allowed), self.params))
 
 
     def values_avoiding(self, text: str, avoid: Mapping[str, str], body=None) -> dict[str, Value]:
@@ -151,7 +151,7 @@ class TextProjector:
             free = set(range(tokens.size(param))) - taken
             if free:
                 allowed[position[path]] = free
-        return tidy(tokens.decode_design(self.ids(text, allowed=allowed), self.params))
+        return tokens.tidy(tokens.decode_design(self.ids(text, allowed=allowed), self.params))
 
 
 def _label_share(param, marks: list[float], value: float) -> set[int]:
@@ -163,15 +163,6 @@ def _label_share(param, marks: list[float], value: float) -> set[int]:
         if abs(decoded - value) <= nearest + 1e-9:
             ids.add(token)
     return ids or {tokens.encode(param, value)}
-
-
-def tidy(values: dict[str, Value]) -> dict[str, Value]:
-    """The values with every parameter the garment does not read back at its default."""
-    from d2gc.agents.vocabulary import active_parameters
-
-    active = set(active_parameters(values))
-    base = defaults()
-    return {p.path: values[p.path] if p.path in active else base[p.path] for p in PARAMS}
 
 
 @functools.lru_cache(maxsize=2)

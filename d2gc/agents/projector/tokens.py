@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from typing import Mapping, Sequence
 
-from d2gc.inputs.params import PARAMS, Kind, Param, Value
+from d2gc.inputs.params import PARAMS, Kind, Param, Value, defaults
 
 FLOAT_LEVELS = 100
 VOCAB = FLOAT_LEVELS + 1
@@ -69,3 +69,13 @@ def valid_mask(params: Sequence[Param] = PARAMS) -> list[list[bool]]:
 
 def is_continuous(param: Param) -> bool:
     return param.kind is Kind.FLOAT
+
+
+def tidy(values: Mapping[str, Value]) -> dict[str, Value]:
+    """The values with every parameter the garment does not read back at its default (what a
+    decoded design holds for parameters its garment has no use for is noise)."""
+    from d2gc.agents.vocabulary import active_parameters
+
+    active = set(active_parameters(values))
+    base = defaults()
+    return {p.path: values[p.path] if p.path in active else base[p.path] for p in PARAMS}

@@ -36,7 +36,6 @@ from d2gc.agents.data import generate as generating
 from d2gc.agents.projector import dataset, metrics, tokens
 from d2gc.agents.projector.encoder import SentenceEncoder
 from d2gc.agents.projector.model import Projector, ProjectorConfig, loss, save_projector
-from d2gc.inputs.params import PARAMS
 
 
 def log(message: str) -> None:
