@@ -155,7 +155,8 @@ def run_design(args: argparse.Namespace, streams: Streams) -> int:
     except BackendError as error:
         _write_transcript(output, transcript, _inputs(args))
         return _backend_failure(streams, error)
-    header = f"d2gc design (backend {getattr(backend, 'name', args.backend)}, seed {args.seed}): {args.prompt}"
+    seed = "" if args.seed is None else f", seed {args.seed}"
+    header = f"d2gc design (backend {getattr(backend, 'name', args.backend)}{seed}): {args.prompt}"
     write_atomic(output, design_yaml(document, " ".join(header.split())), protect=_inputs(args))
     written = _write_transcript(output, run.transcript, _inputs(args))
     _print(streams, [*_images_ignored(images, backend), *run.diagnostics, *notes, *result.diagnostics], args.format)

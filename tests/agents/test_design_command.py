@@ -213,3 +213,10 @@ def test_the_backend_help_names_every_registered_backend_and_the_defaults(cli):
     assert {name for name in BACKENDS if f" {name}," in named or named.rstrip().endswith(f" {name}")} == set(BACKENDS)
     assert "(default: " + ", else ".join(
         f"{name} if it loads here" if i == 0 else name for i, name in enumerate(DEFAULT_BACKENDS)) + ")" in text
+
+
+def test_a_design_made_without_a_seed_says_no_seed_in_its_header(cli, script, tmp_path):
+    out = tmp_path / "out" / "skirt.yaml"
+    result = cli("design", PROMPT, "--backend", "scripted", "--script", str(script), "-o", str(out))
+    assert result.code == 0, result.err
+    assert out.read_text(encoding="utf-8").startswith("# d2gc design (backend scripted): " + PROMPT)
