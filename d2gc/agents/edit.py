@@ -28,6 +28,7 @@ from d2gc.diagnostics import Diagnostic, Location, make
 from d2gc.inputs.design import Design
 from d2gc.inputs.labels import UNSURE
 from d2gc.inputs.params import BY_PATH, Value
+from d2gc.inputs.value_checks import spelled
 
 _BOTTOM_LENGTHS = ("pencil-skirt.length", "flare-skirt.length", "skirt.length", "levels-skirt.length", "pants.length")
 
@@ -103,7 +104,7 @@ class Change:
 
     def line(self) -> str:
         named = f" ({self.label})" if self.label else ""
-        return f"{self.path}: {_spelled(self.before)} -> {_spelled(self.after)}{named}"
+        return f"{self.path}: {spelled(self.before)} -> {spelled(self.after)}{named}"
 
 
 @dataclass
@@ -242,7 +243,7 @@ def _model_changes(backend, design, instruction, images, changes, vocab, seed, t
     session = Session(backend, transcript, seed)
     current = design.with_values(changes)
     context = ("Edit instruction: " + " ".join(instruction.split()) + "\nThe design's current options:\n" +
-               "\n".join(f"- {p}: {_spelled(current[p])}" for p in candidates) +
+               "\n".join(f"- {p}: {spelled(current[p])}" for p in candidates) +
                f"\nGive each parameter its option after the edit; answer \"{UNSURE}\" to leave it as it is.")
     asked = ask_questions(session, Brief(instruction, tuple(images)), candidates, vocab, "edit", context)
     diagnostics.extend(session.diagnostics)
@@ -266,11 +267,3 @@ def _changes(before: Design, after: Design, changed: Mapping[str, Value], vocab)
                       if label.value == after[path] and type(label.value) is type(after[path])), None)
         out.append(Change(path, before[path], after[path], label))
     return out
-
-
-def _spelled(value: Value) -> str:
-    if value is None:
-        return "null"
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    return f"{value:g}" if isinstance(value, float) else str(value)

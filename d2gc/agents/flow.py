@@ -23,6 +23,7 @@ from d2gc.diagnostics import Diagnostic, Location, make
 from d2gc.inputs.design import Design
 from d2gc.inputs.labels import UNSURE
 from d2gc.inputs.params import BY_PATH, Value, defaults
+from d2gc.inputs.value_checks import spelled
 
 MAX_REASKS = 2  # rounds of re-asking missing or invalid answers, per stage
 MAX_STAGES = 5  # stage 1 (switches) and the detail stages a garment can open in turn
@@ -224,7 +225,7 @@ def _report_defaults(session: Session, step: str, paths: Sequence[str], sources:
     reasons = {p: "unsure" if sources[p] == "unsure" else "no-valid-answer" for p in paths if sources[p] != "answer"}
     if not reasons:
         return
-    listed = ", ".join(f"{p} = {_spelled(BY_PATH[p].default)}" for p in reasons)
+    listed = ", ".join(f"{p} = {spelled(BY_PATH[p].default)}" for p in reasons)
     session.diagnostics.append(make(
         "agent-answer-defaulted", f"{step}: {len(reasons)} parameters keep their defaults ({_shortened(listed)})",
         Location(pointer=_pointer(next(iter(reasons)))), params=list(reasons), reasons=reasons,
@@ -238,11 +239,3 @@ def known_so_far(labels: Mapping[str, str], vocab: Mapping[str, ParamVocabulary]
     lines = [f"- {path}: {label}" + (f" ({vocab[path].label(label).text})" if label != UNSURE else "")
              for path, label in labels.items()]
     return "Already settled about this garment:\n" + "\n".join(lines)
-
-
-def _spelled(value: Value) -> str:
-    if value is None:
-        return "null"
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    return f"{value:g}" if isinstance(value, float) else str(value)

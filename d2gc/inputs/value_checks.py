@@ -29,6 +29,16 @@ def describe(value: Any) -> str:
     return repr(value)
 
 
+def spelled(value: Any) -> str:
+    """A design value as a design file writes it (``null``, ``true``, ``0.45``, ``PencilSkirt``):
+    how messages and prompts quote a value."""
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
 def _json_value(value: Any) -> Any:
     """A value as it can go into ctx (JSON-safe, short)."""
     if isinstance(value, float) and not math.isfinite(value):

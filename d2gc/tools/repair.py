@@ -41,6 +41,7 @@ from d2gc.diagnostics import Diagnostic, Location
 from d2gc.inputs.body import Body
 from d2gc.inputs.design import Design
 from d2gc.inputs.params import BY_PATH, Kind, Param, Value
+from d2gc.inputs.value_checks import spelled
 
 GARMENT_TYPE_PARAMS = ("meta.upper", "meta.wb", "meta.bottom")
 GRID_STEPS = 100  # a numeric suggestion is a multiple of about 1/100 of the parameter's range
@@ -319,18 +320,8 @@ def grid_step(param: Param) -> tuple[float, int]:
 
 # --- enriching the diagnostics ----------------------------------------------------------------
 
-def _spelled(value: Value) -> str:
-    if value is None:
-        return "null"
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, float):
-        return f"{value:g}"
-    return str(value)
-
-
 def _change(suggestion: Mapping[str, Any]) -> str:
-    return f"{suggestion['param']} to {_spelled(suggestion['value'])} (was {_spelled(suggestion['from'])})"
+    return f"{suggestion['param']} to {spelled(suggestion['value'])} (was {spelled(suggestion['from'])})"
 
 
 def repair_hint(suggestions: list[dict]) -> str:
@@ -339,10 +330,10 @@ def repair_hint(suggestions: list[dict]) -> str:
         together = " and ".join(_change(s) for s in first["with"])
         return (f"set {_change(first)} together with {together} — the nearest pair of values that builds "
                 f"(no single parameter's change did)")
-    text = f"set {first['param']} to {_spelled(first['value'])} (was {_spelled(first['from'])}) — " \
+    text = f"set {first['param']} to {spelled(first['value'])} (was {spelled(first['from'])}) — " \
            f"the nearest value that builds"
     if others:
-        text += "; or " + "; or ".join(f"{s['param']} to {_spelled(s['value'])} (was {_spelled(s['from'])})"
+        text += "; or " + "; or ".join(f"{s['param']} to {spelled(s['value'])} (was {spelled(s['from'])})"
                                        for s in others[:3])
     return text
 
