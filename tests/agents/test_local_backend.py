@@ -5,6 +5,7 @@ import builtins
 import json
 
 import pytest
+from llm_support import ByteTokenizer  # tests/ is on sys.path (conftest.py)
 
 from d2gc.agents.backends import get_backend
 from d2gc.agents.backends.base import BackendError, Image, Message, Request
@@ -29,18 +30,6 @@ def test_bounded_schema_caps_the_decimals_of_every_number():
     assert "multipleOf" not in schema["properties"]["a"]  # the request's schema is not changed
 
 
-class _ByteTokenizer:
-    """One token per byte plus an end token: enough to drive the matcher without a model."""
-
-    eos_token_id = 256
-    bos_token_id = None
-    tokens = [bytes([i]) for i in range(256)] + [b"<eos>"]
-    special_token_ids = [256]
-
-    def __call__(self, text):
-        return list(text.encode() if isinstance(text, str) else text)
-
-
 def test_bounded_numbers_refuse_a_third_decimal():
     llguidance = pytest.importorskip("llguidance")
 
@@ -49,7 +38,7 @@ def test_bounded_numbers_refuse_a_third_decimal():
     grammar = llguidance.LLMatcher.grammar_from_json_schema(json.dumps(schema), overrides={"whitespace_flexible": False})
 
     def accepts(text: str) -> bool:
-        tokenizer = llguidance.LLTokenizer(llguidance.TokenizerWrapper(_ByteTokenizer()))
+        tokenizer = llguidance.LLTokenizer(llguidance.TokenizerWrapper(ByteTokenizer()))
         matcher = llguidance.LLMatcher(tokenizer, grammar, log_level=0)
         return matcher.consume_tokens(list(text.encode())) and matcher.is_accepting()
 

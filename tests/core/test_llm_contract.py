@@ -3,6 +3,7 @@
 import json
 
 import pytest
+from llm_support import ByteTokenizer  # tests/ is on sys.path (conftest.py)
 
 from d2gc.inputs.design import default_design
 from d2gc.inputs.schema import design_schema
@@ -10,21 +11,9 @@ from d2gc.inputs.schema import design_schema
 llguidance = pytest.importorskip("llguidance")
 
 
-class _ByteTokenizer:
-    """One token per byte plus an end token: enough to drive the matcher without a model."""
-
-    eos_token_id = 256
-    bos_token_id = None
-    tokens = [bytes([i]) for i in range(256)] + [b"<eos>"]
-    special_token_ids = [256]
-
-    def __call__(self, text):
-        return list(text.encode() if isinstance(text, str) else text)
-
-
 @pytest.fixture(scope="module")
 def matcher_factory():
-    tokenizer = llguidance.LLTokenizer(llguidance.TokenizerWrapper(_ByteTokenizer()))
+    tokenizer = llguidance.LLTokenizer(llguidance.TokenizerWrapper(ByteTokenizer()))
     grammar = llguidance.grammar_from("json_schema", json.dumps(design_schema("llm")))
     is_error, warnings = llguidance.LLMatcher.validate_grammar_with_warnings(grammar)
     assert not is_error and warnings == []
