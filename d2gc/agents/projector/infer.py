@@ -112,46 +112,42 @@ class TextProjector:
     def values_from_answers(self, text: str, answers: Mapping[str, str], body=None) -> dict[str, Value]:
         """Precise values from label answers (``{path: label name}``; ``unsure`` leaves the
         projector free) and the description they answer."""
-        from d2gc.agents.vocabulary import vocabulary
-
-        vocab = vocabulary(body)
-        position = {p.path: i for i, p in enumerate(self.params)}
         forced, allowed = {}, {}
-        for path, name in answers.items():
-            if path not in position or name == "unsure" or name not in vocab[path].names:
-                continue
-            param, value = BY_PATH[path], vocab[path].label(name).value
-            index = position[path]
-            if param.kind in (Kind.INT, Kind.FLOAT):
-                allowed[index] = _label_share(param, [float(l.value) for l in vocab[path].labels], float(value))
-            elif self.model.is_switch[index]:
-                forced[index] = tokens.encode(param, value)
+        for index, param, ids in self._labelled(answers, body):
+            if self.model.is_switch[index] and param.kind not in (Kind.INT, Kind.FLOAT):
+                forced[index] = min(ids)  # a switch's label is one option: its id
             else:
-                allowed[index] = {tokens.encode(param, value)}
+                allowed[index] = ids
         return tokens.tidy(tokens.decode_design(self.ids(text, forced, allowed), self.params))
-
 
     def values_avoiding(self, text: str, avoid: Mapping[str, str], body=None) -> dict[str, Value]:
         """The values decoded with each parameter of ``avoid`` (``{path: label name}``) kept off
         that label's values (its share of the value range for numbers): the next most likely
         design that changes them, as a repair round needs."""
+        allowed = {}
+        for index, param, ids in self._labelled(avoid, body):
+            free = set(range(tokens.size(param))) - ids
+            if free:
+                allowed[index] = free
+        return tokens.tidy(tokens.decode_design(self.ids(text, allowed=allowed), self.params))
+
+    def _labelled(self, labels: Mapping[str, str], body):
+        """(position, parameter, the ids its label stands for) for each ``{path: label name}`` the
+        vocabulary knows (``unsure`` and unknown names skipped): a number's label stands for its
+        share of the range, any other label for its one value."""
         from d2gc.agents.vocabulary import vocabulary
 
         vocab = vocabulary(body)
         position = {p.path: i for i, p in enumerate(self.params)}
-        allowed = {}
-        for path, name in avoid.items():
+        for path, name in labels.items():
             if path not in position or name not in vocab[path].names:
                 continue
             param, value = BY_PATH[path], vocab[path].label(name).value
             if param.kind in (Kind.INT, Kind.FLOAT):
-                taken = _label_share(param, [float(l.value) for l in vocab[path].labels], float(value))
+                ids = _label_share(param, [float(label.value) for label in vocab[path].labels], float(value))
             else:
-                taken = {tokens.encode(param, value)}
-            free = set(range(tokens.size(param))) - taken
-            if free:
-                allowed[position[path]] = free
-        return tokens.tidy(tokens.decode_design(self.ids(text, allowed=allowed), self.params))
+                ids = {tokens.encode(param, value)}
+            yield position[path], param, ids
 
 
 def _label_share(param, marks: list[float], value: float) -> set[int]:
