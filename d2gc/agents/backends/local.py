@@ -151,6 +151,7 @@ class _Model:
         self.tokenizer, self.network, self.ll_tokenizer = tokenizer, network, ll_tokenizer
         self.context = int(getattr(network.config, "max_position_embeddings", 2048))
         self.vocab = int(network.config.vocab_size)
+        self.cache_keyword = _cache_keyword(network)
         self.eos = int(tokenizer.eos_token_id)
 
     @classmethod
@@ -204,8 +205,9 @@ class _Model:
         step_input, cache = list(prompt), None
         with torch.inference_mode():
             while len(generated) < request.max_tokens and not matcher.is_stopped():
-                out = self.network(input_ids=torch.tensor([step_input], device=self.device), cache=cache, use_cache=True)
-                cache = out.cache
+                out = self.network(input_ids=torch.tensor([step_input], device=self.device),
+                                   use_cache=True, **{self.cache_keyword: cache})
+                cache = getattr(out, self.cache_keyword)
                 token = chooser.pick(self._masked(out.logits[0, -1].float().cpu(), matcher))
                 if not matcher.consume_token(token):
                     break
@@ -224,6 +226,15 @@ class _Model:
         matcher.unsafe_compute_mask_ptr(bitmask.ctypes.data, bitmask.nbytes)
         allowed = np.unpackbits(bitmask.view(np.uint8), bitorder="little")[:len(logits)].astype(bool)
         return logits.masked_fill(~self.torch.from_numpy(allowed), float("-inf"))
+
+
+def _cache_keyword(network) -> str:
+    """The name under which the network's forward takes and returns its key/value cache:
+    transformers renamed ``past_key_values`` to ``cache``, and the GPU machines carry an older
+    release than this one."""
+    import inspect
+
+    return "cache" if "cache" in inspect.signature(network.forward).parameters else "past_key_values"
 
 
 def _adapted(network, adapter: Path):
