@@ -43,9 +43,13 @@ class Brief:
     text: str
     images: tuple[Image, ...] = ()
 
+    @property
+    def words(self) -> str:
+        """The description on one line: it never runs into the questions that follow it."""
+        return " ".join(self.text.split())
+
     def user_message(self, body: str) -> Message:
-        # one line: the description never runs into the questions that follow it
-        return Message("user", f"Garment description:\n{' '.join(self.text.split())}\n\n{body}", self.images)
+        return Message("user", f"Garment description:\n{self.words}\n\n{body}", self.images)
 
 
 @dataclass
@@ -58,9 +62,11 @@ class Session:
     diagnostics: list[Diagnostic] = field(default_factory=list)
 
     def ask(self, step: str, messages: Sequence[Message], paths: Sequence[str],
-            vocab: Mapping[str, ParamVocabulary], schema_name: str) -> Reply:
+            vocab: Mapping[str, ParamVocabulary], schema_name: str, *, description: str | None = None,
+            current_values: Mapping[str, Value] | None = None) -> Reply:
         request = Request(tuple(_for_backend(messages, self.backend)), answer_schema(paths, vocab), schema_name,
-                          seed=self.seed, max_tokens=64 + TOKENS_PER_ANSWER * len(paths), temperature=0.0)
+                          seed=self.seed, max_tokens=64 + TOKENS_PER_ANSWER * len(paths), temperature=0.0,
+                          description=description, current_values=current_values)
         try:
             reply = self.backend.complete(request)
         except BackendError as error:
@@ -105,14 +111,17 @@ class Asked:
 
 
 def ask_questions(session: Session, brief: Brief, paths: Sequence[str], vocab: Mapping[str, ParamVocabulary],
-                  step: str, context: str = "") -> Asked:
-    """Ask ``paths`` and re-ask what is missing or invalid, at most :data:`MAX_REASKS` times."""
+                  step: str, context: str = "", current_values: Mapping[str, Value] | None = None) -> Asked:
+    """Ask ``paths`` and re-ask what is missing or invalid, at most :data:`MAX_REASKS` times.
+    ``current_values``: a repair's failing parameters as they are now, sent with every request
+    (:attr:`~d2gc.agents.backends.base.Request.current_values`)."""
     body = (context + "\n\n" if context else "") + "Questions:\n" + questionnaire(paths, vocab)
     messages = [Message("system", SYSTEM_PROMPT), brief.user_message(body)]
     valid: dict[str, str] = {}
     pending, reasks = list(paths), 0
     while True:
-        reply = session.ask(step if not reasks else f"{step}.reask{reasks}", messages, pending, vocab, step)
+        reply = session.ask(step if not reasks else f"{step}.reask{reasks}", messages, pending, vocab, step,
+                            description=brief.words, current_values=current_values)
         checked = _checked(session, reply, pending, vocab, step)
         valid.update(checked.valid)
         pending = [p for p in pending if p in checked.problems]

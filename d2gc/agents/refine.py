@@ -158,7 +158,8 @@ class _Loop:
         """The model's match and edits for the design as rendered."""
         editable = editable_parameters(design)
         request = Request(tuple(self.messages(design, rendering, editable)), edit_schema(editable, self.vocab),
-                          "refine", seed=self.seed, max_tokens=32 + 24 * MAX_EDITS, temperature=0.0)
+                          "refine", seed=self.seed, max_tokens=32 + 24 * MAX_EDITS, temperature=0.0,
+                          description=self.brief.words)
         try:
             reply = self.backend.complete(request)
         except BackendError as error:
@@ -176,7 +177,7 @@ class _Loop:
         return (match if valid_match else None), (list(edits) if isinstance(edits, list) else [])
 
     def messages(self, design: Design, rendering: Rendering, editable: Sequence[str]) -> list[Message]:
-        words = " ".join(self.brief.text.split()) or "(no description: judge the garment as a garment)"
+        words = self.brief.words or "(no description: judge the garment as a garment)"
         current = "\n".join(f"- {p}: {self.label_of(design, p)}" for p in editable)
         options = "\n".join(line for p in editable for line in question_lines(p, self.vocab)[:-1])
         text = (f"Garment description:\n{words}\n\nThe garment made ({rendering.how}), parameter by parameter:\n"

@@ -5,6 +5,9 @@
    as JSON -- code, message, hint, the JSON pointer into the design, the parameters involved
    and the compiler's verified suggestions (``{param, value, from}``: values that were compiled
    and build) -- with the questions of the parameters they name; its new labels are applied.
+   The request carries those parameters' values as data too
+   (:attr:`~d2gc.agents.backends.base.Request.current_values`), for a backend that answers
+   from its own prediction rather than from the words.
 3. Then d2gc's own verified suggestions are applied, deterministically: for each error in
    order, its first suggestion (and the pair value it carries), until the design builds or no
    suggestion is left.
@@ -19,7 +22,6 @@ never run.
 from __future__ import annotations
 
 import json
-import re
 from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping, Sequence
 
@@ -103,29 +105,14 @@ def error_feedback(diagnostics: Sequence[Diagnostic]) -> list[dict]:
              "params": params_of(d), "suggestions": suggestions_of(d)} for d in diagnostics if d.is_error]
 
 
-CURRENT_HEADER = "The parameters involved are now:"
-_CURRENT_LINE = re.compile(r"^- ([A-Za-z0-9_.\-]+): .*\(nearest option: ([^()]+)\)$")
-
-
 def repair_text(feedback: list[dict], values: Mapping[str, Value], paths: Sequence[str],
                 vocab: Mapping[str, ParamVocabulary]) -> str:
     current = "\n".join(f"- {path}: {_current_label(path, values[path], vocab)}" for path in paths)
     return ("The design made from your answers does not build. The compiler reports (JSON):\n" +
             json.dumps(feedback, indent=1, ensure_ascii=False, sort_keys=True, default=str) +
-            f"\n\n{CURRENT_HEADER}\n" + current +
+            "\n\nThe parameters involved are now:\n" + current +
             "\n\nChoose new options for them so that the garment still matches the description and builds; "
             f"answer \"{UNSURE}\" to keep a parameter as it is.")
-
-
-def current_labels(message: str) -> dict[str, str]:
-    """``{path: nearest option}`` as :func:`repair_text` listed them in ``message`` ({} when the
-    message is no repair request): what a backend that answers from its own prediction must
-    move away from."""
-    if CURRENT_HEADER not in message:
-        return {}
-    block = message.split(CURRENT_HEADER, 1)[1].strip("\n").split("\n\n", 1)[0]
-    found = (_CURRENT_LINE.match(line) for line in block.splitlines())
-    return {m.group(1): m.group(2) for m in found if m}
 
 
 def _current_label(path: str, value: Value, vocab) -> str:
@@ -177,7 +164,8 @@ def _model_round(session: Session, brief: Brief, outcome: RepairOutcome, vocab, 
     outcome.model_rounds += 1
     step = f"repair{outcome.model_rounds}"
     context = repair_text(feedback, outcome.values, paths, vocab)
-    asked = ask_questions(session, brief, paths, vocab, step, context)
+    current = {p: outcome.values[p] for p in paths}
+    asked = ask_questions(session, brief, paths, vocab, step, context, current_values=current)
     changes = {p: vocab[p].label(label).value for p, label in asked.valid.items() if label != UNSURE}
     outcome.values.update(changes)
     outcome.result = build(outcome.values)

@@ -19,7 +19,9 @@ from d2gc.agents.backends.scripted import request_key
 
 
 def request_record(request: Request) -> dict:
-    return {
+    """The request as recorded; ``description`` and ``current_values`` only in the requests
+    that carry them (``current_values``: a repair's)."""
+    record = {
         "key": request_key(request),
         "messages": [{"role": m.role, "content": m.content,
                       "images": [{"sha256": hashlib.sha256(i.data).hexdigest(), "media_type": i.media_type}
@@ -27,6 +29,11 @@ def request_record(request: Request) -> dict:
         "schema_name": request.schema_name, "schema": request.schema, "seed": request.seed,
         "max_tokens": request.max_tokens, "temperature": request.temperature,
     }
+    if request.description is not None:
+        record["description"] = request.description
+    if request.current_values is not None:
+        record["current_values"] = dict(request.current_values)
+    return record
 
 
 def reply_record(reply: Reply) -> dict:

@@ -147,6 +147,26 @@ def test_the_diagnostics_go_back_to_the_model_and_its_repair_is_compiled():
     assert "garment-too-long" in shown["request"]["messages"][-1]["content"]
 
 
+def test_a_repair_request_carries_the_failing_parameters_values_as_data():
+    log: list[Request] = []
+    run = design_from_brief(answering(TOO_LONG, log=log), Brief("a long tunic over full-length trousers"))
+    repairs = [r for r in log if r.schema_name.startswith("repair")]
+    assert repairs and all(r.current_values is None for r in log if r not in repairs)
+    first = repairs[0]
+    assert set(first.current_values) == set(first.schema["properties"]) >= {"shirt.length"}
+    assert first.current_values["shirt.length"] == VOCAB["shirt.length"].label("long").value
+    # a language model reads them in the prompt's words
+    long = VOCAB["shirt.length"].label("long").value
+    assert f"- shirt.length: {long!r} (nearest option: long)" in first.messages[-1].content
+    records = [json.loads(line) for line in run.transcript.to_jsonl().decode().splitlines()]
+    exchanges = [r for r in records if r["kind"] == "exchange"]
+    carrying = ["current_values" in r["request"] for r in exchanges]
+    assert carrying == [r["step"].startswith("repair") for r in exchanges]
+    assert all(r["request"]["description"] == "a long tunic over full-length trousers" for r in exchanges)
+    shown = next(r for r in exchanges if r["step"] == "repair1")
+    assert shown["request"]["current_values"] == first.current_values
+
+
 def test_a_model_that_cannot_repair_is_followed_by_the_verified_suggestions():
     backend = answering(TOO_LONG)  # answers the repair questions "unsure": it changes nothing
     run = design_from_brief(backend, Brief("a long tunic over full-length trousers"))

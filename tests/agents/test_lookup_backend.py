@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from d2gc.agents.backends import get_backend
+from d2gc.agents.backends.base import Message, Request
 from d2gc.agents.backends.lookup import best_label
 from d2gc.agents.designer import design_from_brief
 from d2gc.agents.flow import Brief
@@ -44,3 +45,20 @@ def test_the_design_is_read_on_the_body_it_is_made_for():
     mean_width = mean_run.document["design"]["waistband"]["width"]
     assert tall_run.document["design"]["waistband"]["width"] < mean_width  # 8 cm on a longer hip line
     assert mean_width == vocabulary()["waistband.width"].label("wide").value
+
+
+def _asking(words: str, description: str | None) -> Request:
+    from d2gc.agents.questions import answer_schema
+
+    paths = ["meta.bottom", "pencil-skirt.length"]
+    return Request((Message("user", words),), answer_schema(paths, vocabulary()), "stage1", description=description)
+
+
+def test_the_description_is_read_from_the_request_not_from_the_prompts_layout():
+    lookup = get_backend("lookup")
+    # a prompt laid out otherwise (no "Garment description:" line): the description still counts
+    asked = lookup.complete(_asking("Tell me about: a knee-length pencil skirt", "a knee-length pencil skirt"))
+    assert asked.value == {"meta.bottom": "pencil-skirt", "pencil-skirt.length": "knee"}
+    # words elsewhere in the prompt (the questions' option texts) are never taken for the description
+    told = lookup.complete(_asking("Garment description:\na knee-length pencil skirt\n\nQuestions: ...", ""))
+    assert told.value == {"meta.bottom": "unsure", "pencil-skirt.length": "unsure"}

@@ -164,12 +164,25 @@ def test_projector_backend_answers_with_labels(shipped):
     vocab = vocabulary()
     paths = ["meta.upper", "meta.wb", "meta.bottom", "pencil-skirt.length"]
     request = Request((Message("user", "Garment description:\na knee-length pencil skirt\n\nQuestions: ..."),),
-                      answer_schema(paths, vocab))
+                      answer_schema(paths, vocab), description="a knee-length pencil skirt")
     reply = get_backend("projector", {}).complete(request)
     assert set(reply.value) == set(paths)
     assert reply.value["meta.bottom"] == "pencil-skirt"
     for path, name in reply.value.items():
         assert name in (*vocab[path].names, "unsure")
+
+
+def test_a_brief_without_words_is_read_as_no_description_not_as_the_questions(shipped):
+    from d2gc.agents.backends import get_backend
+    from d2gc.agents.flow import Brief, Session, run_flow
+    from d2gc.agents.vocabulary import nearest_label, switches, vocabulary
+
+    session = Session(get_backend("projector", {}))
+    run_flow(session, Brief("  "), vocabulary())
+    first = session.transcript.exchanges()[0]
+    assert first["request"]["description"] == ""
+    unworded = shipped.values("")
+    assert first["reply"]["value"] == {p: nearest_label(p, unworded[p]).name for p in switches()}
 
 
 def test_a_missing_weights_file_is_a_backend_error(tmp_path):

@@ -69,6 +69,16 @@ def test_the_key_hashes_what_is_asked_not_how_it_is_sampled():
     assert request_key(base) != request_key(other_image) != request_key(ask("a dress", "other"))
 
 
+def test_a_repair_requests_current_values_leave_its_key_as_its_words_make_it():
+    import dataclasses
+
+    base = ask("The parameters involved are now:\n- pants.length: 0.2 (nearest option: shorts)", "repair1")
+    repairing = dataclasses.replace(base, current_values={"pants.length": 0.2})
+    # a fixed digest: scripts recorded before requests carried current values replay still
+    assert request_key(repairing) == request_key(base) == \
+        "25fc0fcfe20a760c087a4c335ad4b9a0f48b565ff19dd6730b7a9fd2bc21e09f"
+
+
 @pytest.mark.parametrize("script", [
     [{"reply": {"text": "{}"}}],  # no matcher
     [{"contains": "x"}],  # no reply

@@ -33,7 +33,15 @@ class Message:
 class Request:
     """What is asked of a model. ``schema``: a JSON Schema the reply must follow (structured
     output); ``schema_name``: its name on the wire. ``seed`` makes sampling repeatable where the
-    backend can; ``temperature`` 0 asks for the most likely answer."""
+    backend can; ``temperature`` 0 asks for the most likely answer.
+
+    ``description``: the designer's words about the garment (whitespace collapsed, '' when they
+    gave none), which the messages hold among the questions, for a backend that reads the words
+    alone (the lookup, the projector); ``None`` in a request that has none.
+    ``current_values``: in a repair request, the values the failing parameters have now
+    (``{path: value}``), the data the prompt's words describe them from; ``None`` in any other
+    request. A backend that answers from its own prediction of the design (the projector)
+    needs it to move those parameters elsewhere; a backend that reads the messages ignores it."""
 
     messages: tuple[Message, ...]
     schema: Mapping[str, Any] | None = None
@@ -41,6 +49,8 @@ class Request:
     seed: int | None = None
     max_tokens: int = 1024
     temperature: float = 0.0
+    description: str | None = None
+    current_values: Mapping[str, Any] | None = None
 
 
 @dataclass(frozen=True)

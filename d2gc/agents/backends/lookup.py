@@ -1,7 +1,8 @@
 """The lookup backend: answers the questionnaire by finding the labels' words in the description.
 
 No model: for each question of the answer schema, the label whose name or words (the short
-phrases of its text: "hoodie", "t-shirt", "knee") occur in the garment description wins, the
+phrases of its text: "hoodie", "t-shirt", "knee") occur in the garment description (the
+request's ``description``; the prompt's words are not read) wins, the
 longest phrase first; a phrase right after "no", "not" or "without" (and an article) does not count. Where the
 question is about a part ("sleeve", "skirt"), a phrase counts only where the nearest word for a part
 is a word for that part ("long" in "a hoodie with long sleeves" is the sleeves'), when the
@@ -22,7 +23,6 @@ from typing import Any, Mapping
 from d2gc.agents.backends.base import Reply, Request, Usage
 from d2gc.inputs.labels import LABELS, UNSURE
 
-DESCRIPTION_HEADER = "Garment description:"
 NEAR_WORDS = 4  # how many words apart a label's phrase and its part's word may be
 MAX_PHRASE_WORDS = 3
 NEGATIONS = ("no", "not", "without", "non")
@@ -104,22 +104,13 @@ def _part_owner(words: list[str]) -> list[int | None]:
     return owner
 
 
-def description_of(request: Request) -> str:
-    """The description line of the request's first user message that has one."""
-    for message in request.messages:
-        if message.role == "user" and DESCRIPTION_HEADER in message.content:
-            rest = message.content.split(DESCRIPTION_HEADER, 1)[1].strip()
-            return rest.splitlines()[0] if rest else ""
-    return ""
-
-
 @dataclass
 class LookupBackend:
     name: str = "lookup"
     accepts_images: bool = False
 
     def complete(self, request: Request) -> Reply:
-        description = description_of(request)
+        description = request.description or ""
         properties: Mapping[str, Any] = (request.schema or {}).get("properties", {})
         answers = {path: best_label(path, list(spec.get("enum", [])), description) if path in LABELS else UNSURE
                    for path, spec in properties.items()}

@@ -12,7 +12,9 @@ a JSON value that is sent back as its text) and says which requests it answers:
 An entry answers a request when all its matchers hold; the first such entry with uses left
 answers. A request no entry answers is an error (``agent-script-unexpected-request``), never a
 made-up reply. The key hashes what is asked (the messages, their images, the schema), not the
-sampling settings, so one script serves every seed.
+sampling settings, so one script serves every seed; nor the ``description`` and a repair
+request's ``current_values``, which its words hold already, so that keys recorded before
+requests carried them still replay.
 """
 
 from __future__ import annotations

@@ -1,15 +1,16 @@
 """The ``projector`` backend: the trained projector answers the question flow, offline.
 
 For each question of a request's answer schema it gives the label nearest to the value the
-projector predicts for the garment description (the first user message's "Garment
-description:" block), so it runs wherever a backend does (``d2gc design --backend projector``).
+projector predicts for the garment description
+(:attr:`~d2gc.agents.backends.base.Request.description`), so it runs wherever a backend does
+(``d2gc design --backend projector``).
 The projector reads the description once per request; the precise values themselves are
 :func:`design_values` (what the label answers round to is the vocabulary's value).
 
-In a repair round (the request lists the failing parameters' current options, see
-:func:`d2gc.agents.repair_loop.current_labels`) answering the same prediction again would
-change nothing, so the projector decodes again with each listed parameter kept off its current
-option and answers its next most likely one, coherent with the rest of the garment.
+In a repair round (the request carries the failing parameters' current values,
+:attr:`~d2gc.agents.backends.base.Request.current_values`) answering the same prediction again
+would change nothing, so the projector decodes again with each of them kept off the option its
+value is now and answers its next most likely one, coherent with the rest of the garment.
 
 Options: ``weights`` (a projector safetensors file; default: the shipped one).
 """
@@ -22,18 +23,7 @@ from typing import Any, Mapping
 from d2gc.agents.backends.base import BackendError, Reply, Request, Usage
 from d2gc.inputs.params import Value
 
-DESCRIPTION_HEADER = "Garment description:"
 MODEL_NAME = "d2gc-projector"
-
-
-def description_of(request: Request) -> str:
-    """The garment description the flow put in its user message ('' when there is none)."""
-    for message in request.messages:
-        if message.role != "user" or DESCRIPTION_HEADER not in message.content:
-            continue
-        after = message.content.split(DESCRIPTION_HEADER, 1)[1].lstrip("\n")
-        return after.split("\n\n", 1)[0].strip()
-    return ""
 
 
 def _projector(weights: str | None):
@@ -58,6 +48,22 @@ def values_from_answers(text: str, answers: Mapping[str, str], body=None, weight
     return _projector(weights).values_from_answers(text, answers, body)
 
 
+def current_options(request: Request, asked: Mapping[str, Any]) -> dict[str, str]:
+    """``{path: label name}``: the option each asked parameter of a repair request's current
+    values is at now ({} for any other request); a value no label offers has none to leave."""
+    from d2gc.agents.vocabulary import nearest_label
+
+    options = {}
+    for path, value in (request.current_values or {}).items():
+        if path not in asked:
+            continue
+        try:
+            options[path] = nearest_label(path, value).name
+        except KeyError:
+            continue
+    return options
+
+
 class ProjectorBackend:
     name = "projector"
     accepts_images = False
@@ -72,13 +78,11 @@ class ProjectorBackend:
         return self._last[1]
 
     def complete(self, request: Request) -> Reply:
-        from d2gc.agents.repair_loop import current_labels
         from d2gc.agents.vocabulary import nearest_label
 
         properties = (request.schema or {}).get("properties", {})
-        text = description_of(request)
-        avoid = {path: label for message in request.messages if message.role == "user"
-                 for path, label in current_labels(message.content).items() if path in properties}
+        text = request.description or ""
+        avoid = current_options(request, properties)
         values = _projector(self.weights).values_avoiding(text, avoid) if avoid else self._values(text)
         answers: dict[str, Any] = {}
         for path in properties:
