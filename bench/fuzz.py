@@ -124,13 +124,21 @@ class _Context:
         self.bodies = body_pool(seed)
 
 
+def fuzz_design(seed: int, index: int):
+    """Design ``index`` of ``seed``: every parameter given, as GarmentCode's sampler writes its
+    designs, and so in its format (the design rules do not note each parameter the garment
+    does not read, as they would for a hand-written sparse file)."""
+    from d2gc.inputs.design import Design
+
+    values = design_values(seed, index)
+    return Design(values, frozenset(values), source_format="garmentcode")
+
+
 def run_one(ctx: _Context, index: int) -> dict:
     from d2gc.pattern import gcjson
     from d2gc.tools.space import classify, compile_checked
-    from d2gc.inputs.design import Design
 
-    values = design_values(ctx.seed, index)
-    design = Design(values, frozenset(values))
+    design = fuzz_design(ctx.seed, index)
     body = ctx.bodies[random.Random(f"body:{ctx.seed}:{index}").randrange(len(ctx.bodies))]
     started, cpu_started = time.perf_counter(), time.process_time()
     try:
@@ -293,6 +301,21 @@ class _Slot:
         self.ready = False
 
 
+MIN_CHUNK = 4  # the smallest chunk near the end of a run (a message per chunk each way)
+
+
+def plan_chunks(n: int, chunk_size: int, workers: int) -> list[list[int]]:
+    """Designs 0..n-1 in the chunks handed out in turn: ``chunk_size`` designs, fewer towards the
+    end (a share of what is left), so that the workers finish together instead of one of them
+    compiling a whole last chunk while the others wait."""
+    chunks, start = [], 0
+    while start < n:
+        size = min(chunk_size, max(MIN_CHUNK, -(-(n - start) // (2 * max(1, workers)))))
+        chunks.append(list(range(start, min(start + size, n))))
+        start += size
+    return chunks
+
+
 def warm_parent(seed: int, library, program) -> None:
     """Load the compiler, the checked library and the body pool in this process, before the
     workers fork from it: each one starts with them instead of loading (a fresh library
@@ -324,7 +347,7 @@ def fuzz(n: int, seed: int = 0, workers: int = 2, timeout: float = 10.0, chunk_s
         child.close()
         return process, parent, posted
 
-    pending = [list(range(start, min(start + chunk_size, n))) for start in range(0, n, chunk_size)]
+    pending = plan_chunks(n, chunk_size, workers)
     pending.reverse()
     slots = [_Slot(spawn) for _ in range(workers)]
     records: list[dict] = []
@@ -548,7 +571,8 @@ def main(argv=None) -> int:
                         help="CPU seconds per design before it counts as a hang (default 10)")
     parser.add_argument("--wall-timeout", type=float, default=None,
                         help=f"wall-clock seconds per design before it counts as a hang (default {WALL_FACTOR} x timeout)")
-    parser.add_argument("--chunk", type=int, default=50, help="designs handed to a worker at a time")
+    parser.add_argument("--chunk", type=int, default=50,
+                        help="designs handed to a worker at a time (fewer towards the end of the run)")
     parser.add_argument("--determinism-every", type=int, default=10,
                         help="compile every k-th design twice and compare the bytes (0: never)")
     parser.add_argument("--library", action="append", default=[], metavar="DIR")

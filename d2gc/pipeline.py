@@ -255,13 +255,15 @@ def compile_pattern(design: Design, body: Body, *, rules: Iterable[Diagnostic] |
 
     ``rules``: the design rules' diagnostics when they ran already (a checked document's), else
     they run here, on a plain copy of the design (a recording design records what the program
-    reads, not what the rules read). An error among them stops the compile. ``options`` go to
-    :func:`compile_design` and to the repair step (library_dirs, program, name, limits,
-    validate). ``write``, when given, replaces the validation: it is called with a pattern built
-    without errors and returns its validation diagnostics. The rules' diagnostics are kept with
-    the compiler's."""
+    reads, not what the rules read) in the design's source format (a GarmentCode file gives
+    every parameter: it gets no note for each one its garment does not read, as in
+    :func:`d2gc.inputs.documents.check_path`). An error among them stops the compile.
+    ``options`` go to :func:`compile_design` and to the repair step (library_dirs, program,
+    name, limits, validate). ``write``, when given, replaces the validation: it is called with a
+    pattern built without errors and returns its validation diagnostics. The rules' diagnostics
+    are kept with the compiler's."""
     found = list(rules) if rules is not None else apply_rules(
-        Design(design.values, design.given), body)
+        Design(design.values, design.given, source_format=design.source_format), body)
     if has_errors(found):
         return CompileResult(None, sorted_diagnostics(found), compiled=False)
     result = compile_design(design, body, **({**options, "validate": False} if write is not None else options))

@@ -75,6 +75,19 @@ def test_the_rules_stop_a_compile_before_the_program_runs():
     assert built.compiled and built.ok
 
 
+def test_the_rules_of_compile_pattern_are_those_of_the_checked_file():
+    # a GarmentCode file gives every parameter: neither path tells it which ones its garment ignores
+    corpus = REPO.parent / "shared" / "corpus" / "random" / "dev_1000"
+    checked = check_path(str(corpus / "design.yaml"), default_body(), beside=False)
+    assert checked.design.source_format == "garmentcode"
+    result = compile_pattern(checked.design, default_body())
+    codes = {d.code for d in result.diagnostics}
+    assert "param-inactive" not in codes and "param-inactive" not in {d.code for d in checked.diagnostics}
+    # a plain file is told, on both paths
+    plain = default_design().with_values({"meta.upper": None, "shirt.length": 1.3, "meta.bottom": "Pants"})
+    assert "param-inactive" in {d.code for d in compile_pattern(plain, default_body()).diagnostics}
+
+
 def test_an_entry_program_given_as_text_compiles_as_its_file_does():
     entry = BUILTIN_LIBRARY / "garment.d2g"
     pants = default_design().with_values({"meta.bottom": "Pants"})

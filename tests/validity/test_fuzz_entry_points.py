@@ -186,3 +186,14 @@ def test_atheris_fuzzes_the_parsers_for_20_seconds(tmp_path):
     assert done.returncode == 0, done.stderr[-3000:]
     assert "Done" in done.stderr and "stat::number_of_executed_units" in done.stderr
     assert not list(tmp_path.glob("crash-*")) and not list(tmp_path.glob("timeout-*"))
+
+
+def test_the_chunks_shrink_towards_the_end_and_hold_every_design_once(fuzz):
+    chunks = fuzz.plan_chunks(2000, 50, 2)
+    assert [i for chunk in chunks for i in chunk] == list(range(2000))
+    sizes = [len(chunk) for chunk in chunks]
+    assert max(sizes) == 50 and sizes[0] == 50
+    assert sizes == sorted(sizes, reverse=True)  # never a larger chunk after a smaller one
+    assert sizes[-1] <= fuzz.MIN_CHUNK  # the last chunks are a few designs: the workers end together
+    assert fuzz.plan_chunks(3, 50, 2) == [[0, 1, 2]]
+    assert fuzz.plan_chunks(10, 3, 2) == [[0, 1, 2], [3, 4, 5], [6, 7, 8], [9]]
