@@ -16,6 +16,11 @@ pattern, write its specification JSON into a temporary folder.
 - ``batch``: ``--batch-size`` designs (an equal share of each stratum) in one invocation each:
   one ``d2gc compile`` with every design file (each one's ``body.yaml`` beside it), one
   GarmentCode process looping over them.
+- cold and batch processes run as an installed program does after its first run: each system's
+  modules byte-compiled once, into a cache of its own in the scratch folder
+  (``PYTHONPYCACHEPREFIX``; ``PYTHONDONTWRITEBYTECODE`` dropped), by one untimed run of each
+  command before the timed ones. Neither system then pays for compiling its source on every
+  run, which a wheel install never does and a source checkout does once.
 
 Cases: GarmentCode's reference corpus (``../shared/corpus``, random + sweep, status ``ok``), drawn
 deterministically (``--seed``) per stratum from each design's ``meta`` section:
@@ -354,8 +359,17 @@ def timed_process(command: list[str], env: dict | None = None) -> dict:
             "cpu_s": cpu, "wall_s": wall}
 
 
-def cold_commands(folders: list[Path], out: Path, args) -> dict[str, tuple[list[str], dict | None]]:
-    """Each system's one invocation over ``folders``: d2gc's CLI, GarmentCode's loop."""
+def compiled_env(env: dict | None, system: str, scratch: Path) -> dict:
+    """``env`` (default: this process's) with the system's own bytecode cache under ``scratch``."""
+    env = dict(os.environ if env is None else env)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    env["PYTHONPYCACHEPREFIX"] = str(scratch / "pycache" / system)
+    return env
+
+
+def cold_commands(folders: list[Path], out: Path, args) -> dict[str, tuple[list[str], dict]]:
+    """Each system's one invocation over ``folders``: d2gc's CLI, GarmentCode's loop, each with
+    its bytecode cache (:func:`compiled_env`; ``args.scratch``)."""
     if len(folders) == 1:
         d2gc = [*d2gc_command(), "compile", str(folders[0] / "design.yaml"), "--body", str(folders[0] / "body.yaml"),
                 "-o", str(out / "d2gc"), "--format", "json"]
@@ -364,7 +378,16 @@ def cold_commands(folders: list[Path], out: Path, args) -> dict[str, tuple[list[
                 "-o", str(out / "d2gc"), "--format", "json"]
     pairs = [str(f / name) for f in folders for name in ("design.yaml", "body.yaml")]
     gc = [str(args.gc_python), str(Path(__file__).resolve()), "_garmentcode-run", str(out / "garmentcode"), *pairs]
-    return {"d2gc": (d2gc, None), "garmentcode": (gc, gc_env(args.gc_src))}
+    return {"d2gc": (d2gc, compiled_env(None, "d2gc", args.scratch)),
+            "garmentcode": (gc, compiled_env(gc_env(args.gc_src), "garmentcode", args.scratch))}
+
+
+def compile_bytecode(folder: Path, args, scratch: Path) -> None:
+    """One untimed run of each system's command, so its bytecode cache is written."""
+    for system, command in cold_commands([folder], scratch / "bytecode", args).items():
+        done = timed_process(*command)
+        if not done["ok"]:
+            print(f"  {system}'s bytecode run failed: {done['error']}", file=sys.stderr, flush=True)
 
 
 def run_cold(plan: dict[str, list[Path]], args, scratch: Path) -> dict:
@@ -544,6 +567,10 @@ def main(argv: list[str] | None = None) -> int:
             summary["warm"], venvs = run_warm(plan, args, scratch)
             summary["versions"].update(venvs)
             print_strata("warm, per design in a long-lived worker", summary["warm"], sys.stdout)
+        args.scratch = scratch
+        if args.mode in ("cold", "batch", "all"):
+            compile_bytecode(next(f for folders in plan.values() for f in folders), args, scratch)
+            summary["bytecode"] = "each system's modules byte-compiled once before the timed processes"
         if args.mode in ("cold", "all"):
             summary["cold"] = run_cold(plan, args, scratch)
             summary["cold_settings"] = {"cases_per_stratum": args.cold_cases, "runs": args.cold_runs,
