@@ -63,6 +63,33 @@ class _Parser(argparse.ArgumentParser):
         raise _ParserExit(status, message)
 
 
+class _CommandParser(_Parser):
+    """A subcommand's parser whose arguments are added the first time it parses or formats its usage
+    or help: every command is a choice of the top-level parser (its errors name them all), but only
+    the one invoked imports its module."""
+
+    def __init__(self, *args, command: Command, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._pending: Command | None = command
+
+    def _configured(self) -> None:
+        if self._pending is not None:
+            command, self._pending = self._pending, None
+            command.add_arguments(self)
+
+    def parse_known_args(self, args=None, namespace=None):
+        self._configured()
+        return super().parse_known_args(args, namespace)
+
+    def format_usage(self) -> str:
+        self._configured()
+        return super().format_usage()
+
+    def format_help(self) -> str:
+        self._configured()
+        return super().format_help()
+
+
 class _ParserExit(Exception):
     def __init__(self, status: int, message: str | None):
         self.status, self.message = status, message
@@ -86,12 +113,29 @@ class Streams:
 Handler = Callable[[argparse.Namespace, Streams], int]
 
 
+def resolve(reference: str) -> Callable:
+    """The function a ``"package.module:function"`` reference names, its module imported now."""
+    module, _, name = reference.partition(":")
+    # the import statement's own machinery (not importlib.import_module), so that `python -X importtime`
+    # shows the command module above what it imports
+    return getattr(__import__(module, fromlist=(name,)), name)
+
+
 @dataclass(frozen=True)
 class Command:
+    """A subcommand: its name and one-line help (all that ``d2gc --help`` shows) and ``"module:function"``
+    references to the function that adds its arguments and to its handler, imported when first used,
+    so a run imports only the command it carries out."""
     name: str
     help: str
-    configure: Callable[[argparse.ArgumentParser], None]
-    handler: Handler
+    configure: str
+    handler: str
+
+    def add_arguments(self, parser: argparse.ArgumentParser) -> None:
+        resolve(self.configure)(parser)
+
+    def run(self, args: argparse.Namespace, streams: Streams) -> int:
+        return resolve(self.handler)(args, streams)
 
 
 def stdin_once(args: Sequence[str]) -> None:
@@ -138,12 +182,11 @@ def build_parser(out: TextIO | None = None) -> argparse.ArgumentParser:
     parser = _Parser(prog="d2gc", description="Design concepts to sewing patterns, checked.",
                      epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter, out=out)
     parser.add_argument("--version", action="version", version=f"d2gc {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_CommandParser)
     for command in _commands():
         p = sub.add_parser(command.name, help=command.help, description=command.help, epilog=EPILOG,
-                           formatter_class=argparse.RawDescriptionHelpFormatter, out=out)
-        command.configure(p)
-        p.set_defaults(_handler=command.handler, _parser=p)
+                           formatter_class=argparse.RawDescriptionHelpFormatter, out=out, command=command)
+        p.set_defaults(_handler=command.run, _parser=p)
     return parser
 
 

@@ -24,6 +24,16 @@ def test_the_version_and_the_help_load_nothing_heavy():
     assert not loaded & set(HEAVY), sorted(loaded & set(HEAVY))
 
 
+def test_the_version_and_the_top_level_help_load_only_the_command_registry():
+    script = ("import io, json, sys\nfrom d2gc.cli import run\n"
+              "run(['--version'], io.StringIO(), io.StringIO())\nrun(['--help'], io.StringIO(), io.StringIO())\n"
+              "print(json.dumps(sorted(sys.modules)))")
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300, check=True)
+    loaded = json.loads(done.stdout.splitlines()[-1])
+    assert {m for m in loaded if m.startswith("d2gc")} == {"d2gc", "d2gc.cli", "d2gc.cli.app", "d2gc.cli.commands"}
+    assert "yaml" not in loaded
+
+
 def test_a_json_only_compile_loads_no_drawing_library_and_no_simulator(tmp_path):
     loaded = _loaded_after("from d2gc.cli import run\n"
                            f"assert run(['compile', {str(EXAMPLE)!r}, '-o', {str(tmp_path)!r}, '--format', 'json'],"
