@@ -52,9 +52,10 @@ def _pseudo_devices() -> frozenset[int]:
 _PSEUDO_DEVICES = _pseudo_devices()
 
 
-def is_pseudo_file(path: str | os.PathLike, st: os.stat_result | None = None) -> bool:
-    """True for what lies in /proc, /sys or /dev (by resolved path or by file system)."""
-    real = os.path.realpath(path)
+def is_pseudo_file(path: str | os.PathLike, st: os.stat_result | None = None, *, real: str | None = None) -> bool:
+    """True for what lies in /proc, /sys or /dev (by resolved path or by file system); ``real`` is
+    ``os.path.realpath(path)`` when the caller has it already."""
+    real = os.path.realpath(path) if real is None else real
     if any(real == root or real.startswith(root + "/") for root in PSEUDO_ROOTS):
         return True
     return st is not None and st.st_dev in _PSEUDO_DEVICES

@@ -19,7 +19,7 @@ import secrets
 import stat
 import unicodedata
 from pathlib import Path
-from typing import Iterable
+from typing import Any, Iterable
 
 from d2gc.files.reading import FileRefused, is_pseudo_file
 
@@ -48,7 +48,11 @@ def safe_name(text: str, fallback: str = "pattern") -> str:
 
 def inside(path: str | os.PathLike, folder: str | os.PathLike) -> bool:
     """True when ``path`` resolves (links followed) to ``folder`` or below it."""
-    real, root = os.path.realpath(path), os.path.realpath(folder)
+    return _within(os.path.realpath(path), os.path.realpath(folder))
+
+
+def _within(real: str, root: str) -> bool:
+    """``inside`` for paths resolved already."""
     return real == root or real.startswith(root.rstrip(os.sep) + os.sep)
 
 
@@ -88,6 +92,10 @@ class Protected:
             st = os.stat(target)
         except (OSError, ValueError):
             return None
+        return self.match_stat(st)
+
+    def match_stat(self, st: os.stat_result) -> str | None:
+        """The input that is the file ``st`` describes, or None."""
         node: Protected | None = self
         while node is not None:
             found = node._identities().get((st.st_dev, st.st_ino))
@@ -102,28 +110,53 @@ def protected(inputs: "Iterable[str | os.PathLike] | Protected") -> Protected:
 
 
 def check_target(target: str | os.PathLike, folder: str | os.PathLike,
-                 inputs: Iterable[str | os.PathLike] | Protected = (), *, named_by_user: bool = False) -> None:
+                 inputs: Iterable[str | os.PathLike] | Protected = (), *,
+                 named_by_user: bool = False) -> os.stat_result | None:
     """Refuse a target outside ``folder``, over an input, through a link, or onto a non-file;
-    and, unless the person running d2gc typed it (``-o FILE``), a name that is not plain."""
+    and, unless the person running d2gc typed it (``-o FILE``), a name that is not plain.
+    Returns the target's ``lstat`` (a regular file's), or None when nothing is there yet."""
     target = os.fspath(target)
-    if not named_by_user and os.path.basename(target) != safe_name(os.path.basename(target), ""):
-        raise FileRefused("output-path-refused", f"{target}: {os.path.basename(target)!r} is not a plain "
-                          "file name", target)
-    if not inside(target, folder):
+    name = os.path.basename(target)
+    if not named_by_user and name != safe_name(name, ""):
+        raise FileRefused("output-path-refused", f"{target}: {name!r} is not a plain file name", target)
+    real_folder = os.path.realpath(folder)
+    st, real = _look(target, folder, real_folder)
+    if not _within(real, real_folder):
         raise FileRefused("output-path-refused", f"{target} lies outside the output folder "
                           f"{os.fspath(folder)}", target, folder=os.fspath(folder))
-    _check_folders(Path(target).parent, Path(folder))
-    given = protected(inputs).match(target)
-    if given is not None:
-        raise FileRefused("output-overwrites-input", f"refusing to overwrite the input file {given}",
-                          target, input=given)
-    _check_existing(target)
+    _check_folders(target, folder)
+    return _check_existing(target, real, protected(inputs), st)
 
 
-def _check_folders(parent: Path, folder: Path) -> None:
+#: what :func:`_look` gives when it did not ``lstat`` the target
+_NOT_LOOKED = object()
+
+
+def _look(target: str, folder: str | os.PathLike, real_folder: str) -> tuple[Any, str]:
+    """The target's ``lstat`` (None when nothing is there, _NOT_LOOKED when not taken) and its
+    resolved path. A target right in the folder that is not a link resolves to the folder's
+    resolved path and its own name: the folders need not be walked again."""
+    name = os.path.basename(target)
+    if os.path.dirname(target) != os.fspath(folder) or name in ("", ".", ".."):
+        return _NOT_LOOKED, os.path.realpath(target)
+    try:
+        st = os.lstat(target)
+    except (FileNotFoundError, NotADirectoryError):
+        return None, os.path.join(real_folder, name)
+    except (OSError, ValueError):  # _check_existing looks again and reports it
+        return _NOT_LOOKED, os.path.realpath(target)
+    if stat.S_ISLNK(st.st_mode):
+        return st, os.path.realpath(target)
+    return st, os.path.join(real_folder, name)
+
+
+def _check_folders(target: str, folder: str | os.PathLike) -> None:
     """No folder between the output folder and the target may be a link: a link swapped in
     would carry the file elsewhere."""
-    current = parent
+    if os.path.dirname(target) == os.fspath(folder):  # the target sits in the folder: none between
+        return
+    folder = Path(folder)
+    current = Path(target).parent
     while current != folder and current.is_relative_to(folder):
         if current.is_symlink():
             raise FileRefused("output-path-refused", f"{current} is a link; outputs are not written through "
@@ -131,53 +164,87 @@ def _check_folders(parent: Path, folder: Path) -> None:
         current = current.parent
 
 
-def _check_existing(target: str) -> None:
-    try:
-        st = os.lstat(target)
-    except (FileNotFoundError, NotADirectoryError):
-        return
-    except (OSError, ValueError) as exc:
-        raise FileRefused("output-write-failed", f"cannot write {target}: {getattr(exc, 'strerror', None) or exc}",
-                          target) from None
-    if stat.S_ISLNK(st.st_mode):
+def _check_existing(target: str, real: str, inputs: Protected, st: Any = _NOT_LOOKED) -> os.stat_result | None:
+    """What is at ``target`` (``real``: its resolved path; ``st``: its ``lstat`` when taken
+    already) may be replaced: nothing, or a regular file that is none of the ``inputs``. One
+    ``lstat`` tells both for a file (not a link, its identity is what ``os.stat`` gives); a link
+    is followed to tell whether it is an input."""
+    if st is _NOT_LOOKED:
+        try:
+            st = os.lstat(target)
+        except (FileNotFoundError, NotADirectoryError):
+            return None  # nothing there (no input either)
+        except (OSError, ValueError) as exc:
+            raise FileRefused("output-write-failed", f"cannot write {target}: "
+                              f"{getattr(exc, 'strerror', None) or exc}", target) from None
+    if st is None:
+        return None
+    linked = stat.S_ISLNK(st.st_mode)
+    given = inputs.match(target) if linked else inputs.match_stat(st)
+    if given is not None:
+        raise FileRefused("output-overwrites-input", f"refusing to overwrite the input file {given}",
+                          target, input=given)
+    if linked:
         raise FileRefused("output-path-refused", f"{target} is a link; d2gc does not write through it", target)
     if stat.S_ISDIR(st.st_mode):
         raise FileRefused("output-path-refused", f"{target} is a folder, not a file", target)
-    if not stat.S_ISREG(st.st_mode) or is_pseudo_file(target, st):
+    if not stat.S_ISREG(st.st_mode) or is_pseudo_file(target, st, real=real):
         raise FileRefused("output-path-refused", f"{target} is not a regular file (a device, pipe or socket); "
                           "d2gc replaces regular files only", target)
+    return st
 
 
 def write_file(target: str | os.PathLike, data: bytes, *, folder: str | os.PathLike,
                inputs: Iterable[str | os.PathLike] | Protected = (), named_by_user: bool = False) -> Path:
     """Write ``data`` to ``target`` inside ``folder`` (created as needed), atomically, mode
     0644; :class:`FileRefused` when :func:`check_target` refuses it or the system fails."""
-    target, folder, inputs = Path(target), Path(folder), protected(inputs)
-    check_target(target, folder, inputs, named_by_user=named_by_user)
+    # as a Path spells them (the messages and the returned path do); strings from here on
+    path, folder, inputs = _as_path(target), _as_path(folder), protected(inputs)
+    target = os.fspath(path)
+    existing = check_target(target, folder, inputs, named_by_user=named_by_user)
     try:
-        if not target.parent.is_dir():
-            target.parent.mkdir(parents=True, exist_ok=True)
-            check_target(target, folder, inputs, named_by_user=named_by_user)  # a link may have raced the mkdir
-        replace_atomically(target, data, mode=output_mode(target))
+        try:
+            replace_atomically(target, data, mode=_mode_for(existing))
+        except (FileNotFoundError, NotADirectoryError):  # no folder there yet (or a file in its place)
+            os.makedirs(os.path.dirname(target) or ".", exist_ok=True)
+            existing = check_target(target, folder, inputs, named_by_user=named_by_user)  # a link may have raced
+            replace_atomically(target, data, mode=_mode_for(existing))
     except OSError as exc:
         raise FileRefused("output-write-failed", f"cannot write {target}: {exc.strerror or exc}", target) from None
-    return target
+    return path
 
 
-def output_mode(target: Path) -> int:
+#: the concrete Path class here (PosixPath or WindowsPath)
+_PATH_TYPE = type(Path())
+
+
+def _as_path(path: str | os.PathLike) -> Path:
+    """``Path(path)``, without making a new one of a Path already."""
+    return path if type(path) is _PATH_TYPE else Path(path)
+
+
+def output_mode(target: str | os.PathLike) -> int:
     """A new file's mode: 0644 less the umask. A file replaced keeps its read and write bits
     (a report kept private stays 0600), never execute or set-id bits."""
     try:
-        return stat.S_IMODE(os.lstat(target).st_mode) & 0o666
+        return _mode_for(os.lstat(target))
     except OSError:
+        return _mode_for(None)
+
+
+def _mode_for(existing: os.stat_result | None) -> int:
+    """:func:`output_mode` of a target whose ``lstat`` is ``existing`` (None: no file there)."""
+    if existing is None:
         return OUTPUT_MODE & ~_umask()
+    return stat.S_IMODE(existing.st_mode) & 0o666
 
 
-def replace_atomically(target: Path, data: bytes, *, mode: int, durable: bool = True) -> None:
+def replace_atomically(target: str | os.PathLike, data: bytes, *, mode: int, durable: bool = True) -> None:
     """Write ``data`` beside ``target`` under a name no other writer picks, then rename it over
     ``target``: a reader sees the old file or the new one, never a part. ``durable`` syncs the
     bytes to disk before the rename (outputs); a cache that can be rebuilt skips it. No checks
     of the target: callers check first (:func:`write_file`)."""
+    target = os.fspath(target)
     fd, tmp = _create_temporary(target)
     try:
         try:
@@ -189,7 +256,10 @@ def replace_atomically(target: Path, data: bytes, *, mode: int, durable: bool = 
             os.close(fd)
         os.replace(tmp, target)
     except BaseException:
-        tmp.unlink(missing_ok=True)
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
         raise
 
 
@@ -207,11 +277,15 @@ def _umask() -> int:
     return mask
 
 
-def _create_temporary(target: Path) -> tuple[int, Path]:
-    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_CLOEXEC", 0)
+_TEMPORARY_FLAGS = (os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0)
+                    | getattr(os, "O_CLOEXEC", 0))
+
+
+def _create_temporary(target: str) -> tuple[int, str]:
+    folder, name = os.path.split(target)
     while True:
-        tmp = target.parent / f".{target.name[:NAME_MAX]}.{secrets.token_hex(4)}.tmp"
+        tmp = os.path.join(folder, f".{name[:NAME_MAX]}.{secrets.token_hex(4)}.tmp")
         try:
-            return os.open(tmp, flags, 0o600), tmp
+            return os.open(tmp, _TEMPORARY_FLAGS, 0o600), tmp
         except FileExistsError:
             continue

@@ -213,6 +213,10 @@ def _floats_text(values, inner: str, outer: str) -> str:
     return _list_text(list(map(_FLOAT_TEXT, numbers)), inner, outer)
 
 
+#: the line breaks around a list of points whose bracket sits at depth d: (d + 1, d + 2, d)
+_POINT_INDENTS = {depth: (_indent(depth + 1), _indent(depth + 2), _indent(depth)) for depth in (4, 7)}
+
+
 def _points_text(points, depth: int) -> str:
     """A list of [x, y] pairs whose opening bracket sits at ``depth``."""
     if not points:
@@ -223,9 +227,9 @@ def _points_text(points, depth: int) -> str:
     if not math.isfinite(sum(numbers)):
         raise _Unusual
     texts = list(map(_FLOAT_TEXT, numbers))
-    item, value = _indent(depth + 1), _indent(depth + 2)
+    item, value, outer = _POINT_INDENTS.get(depth) or (_indent(depth + 1), _indent(depth + 2), _indent(depth))
     pairs = map(("," + value).join, zip(texts[0::2], texts[1::2]))
-    return "[" + item + "[" + value + (item + "]," + item + "[" + value).join(pairs) + item + "]" + _indent(depth) + "]"
+    return "[" + item + "[" + value + (item + "]," + item + "[" + value).join(pairs) + item + "]" + outer + "]"
 
 
 def _panel_text(panel: Panel, out: list[str]) -> None:
@@ -242,11 +246,23 @@ def _panel_text(panel: Panel, out: list[str]) -> None:
     out.append(_PANEL_KEY + "}")
 
 
+#: the text of a straight edge without a label by its (start, end): a pattern's edges share a few
+_STRAIGHT_EDGES: dict[tuple, str] = {}
+
+
 def _edge_text(edge: Edge) -> str:
+    curvature = edge.curvature
+    if curvature is None and not edge.label:
+        ends = (edge.start, edge.end)
+        text = _STRAIGHT_EDGES.get(ends)
+        if text is None:
+            if len(_STRAIGHT_EDGES) >= 4096:
+                _STRAIGHT_EDGES.clear()
+            text = _STRAIGHT_EDGES[ends] = _EDGE_START % (int(edge.start), int(edge.end)) + _FIELD_ITEM + "}"
+        return text
     text = _EDGE_START % (int(edge.start), int(edge.end))
     if edge.label:
         text += _EDGE_LABEL + _ENCODE_STRING(edge.label)
-    curvature = edge.curvature
     if curvature is not None:
         text += _EDGE_CURVATURE % _ENCODE_STRING(curvature.kind) + _params_text(curvature) + _CURVATURE_END
     return text + _FIELD_ITEM + "}"

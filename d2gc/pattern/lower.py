@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import struct
+from itertools import chain
 
 from d2gc.runtime import geometry as g
 from d2gc.runtime import values as v
@@ -58,28 +59,16 @@ def _unique_panels(root: v.Component) -> list[v.Panel]:
 def _panel(runtime: v.Panel, ids: dict[int, tuple[str, int]]) -> Panel | None:
     first = runtime.edges[0].start
     runtime.set_pivot(first, replicate=True)
-    vertices: list[tuple[float, float]] = [runtime.edges[0].start]
-    endpoints: list[tuple[int, int]] = []
-    for edge in runtime.edges:
-        if vertices[-1] == edge.start:
-            a = len(vertices) - 1
-        else:
-            vertices.append(edge.start)
-            a = len(vertices) - 1
-        vertices.append(edge.end)
-        endpoints.append((a, len(vertices) - 1))
-    if len(vertices) > 1 and vertices[-1] == vertices[0]:
-        vertices.pop()
-        endpoints[-1] = (endpoints[-1][0], 0)
-    values = [c for p in vertices for c in p] + list(runtime.translation)
-    if not _all_finite(values):
+    vertices, endpoints = _loop(runtime.edges)
+    if not _all_finite([*chain.from_iterable(vertices), *runtime.translation]):
         return None
+    name = runtime.name
     edges = []
     for k, (edge, (a, b)) in enumerate(zip(runtime.edges, endpoints)):
-        ids[edge.key] = (runtime.name, k)
+        ids[edge.key] = (name, k)
         edges.append(Edge(a, b, edge.curvature, edge.label, edge.span))
     return Panel(
-        name=runtime.name,
+        name=name,
         vertices=tuple(vertices),
         edges=tuple(edges),
         translation=tuple(map(float, runtime.translation)),
@@ -87,6 +76,23 @@ def _panel(runtime: v.Panel, ids: dict[int, tuple[str, int]]) -> Panel | None:
         label=runtime.label or None,
         provenance=runtime.span,
     )
+
+
+def _loop(edges) -> tuple[list[tuple[float, float]], list[tuple[int, int]]]:
+    """The vertices along the outline and each edge's (start, end) indices into them: an edge
+    that starts where the previous one ended shares its vertex (the previous edge's end is
+    kept), and a loop that closes on its first vertex ends there."""
+    vertices: list[tuple[float, float]] = [edges[0].start]
+    endpoints: list[tuple[int, int]] = []
+    for edge in edges:
+        if vertices[-1] != edge.start:
+            vertices.append(edge.start)
+        vertices.append(edge.end)
+        endpoints.append((len(vertices) - 2, len(vertices) - 1))
+    if len(vertices) > 1 and vertices[-1] == vertices[0]:
+        vertices.pop()
+        endpoints[-1] = (endpoints[-1][0], 0)
+    return vertices, endpoints
 
 
 def _all_finite(values: list[float]) -> bool:

@@ -27,11 +27,12 @@ import math
 import struct
 from dataclasses import dataclass
 from itertools import chain
-from operator import itemgetter, mul, sub
+from operator import itemgetter
 from typing import Any, Iterable, Iterator
 
 import numpy as np
-from shapely.geometry import LinearRing, LineString, MultiPoint, Point, Polygon
+import shapely
+from shapely.geometry import LineString, MultiPoint, Point, Polygon
 from shapely.ops import unary_union
 from shapely.validation import explain_validity
 
@@ -90,16 +91,23 @@ def _validate(pattern: Pattern) -> list[Diagnostic]:
     out: list[Diagnostic] = []
     if not pattern.panels:
         out.append(make("pattern-empty", "the pattern has no panels", Location(pointer="/pattern/panels")))
-    outlines: dict[str, _Outline | None] = {}
-    seen: set[str] = set()
+    checked: list[tuple[Panel, list[Diagnostic], bool]] = []  # each panel's findings, and whether it is sound
+    first: dict[str, Panel] = {}
     for panel in pattern.panels:
-        if panel.name in seen:
-            out.append(_panel_diag(panel, "pattern-duplicate-panel", f"panel name {panel.name!r} is used twice"))
+        if panel.name in first:
+            checked.append((panel, [_panel_diag(panel, "pattern-duplicate-panel",
+                                                f"panel name {panel.name!r} is used twice")], False))
             continue
-        seen.add(panel.name)
-        problems, outline = _check_panel(panel)
+        first[panel.name] = panel
+        problems, sound = _check_panel(panel)
+        checked.append((panel, problems, sound))
+    sound = [panel for panel, _, ok in checked if ok]
+    outlines: dict[str, _Outline | None] = dict.fromkeys(first)
+    outlines.update(zip((p.name for p in sound), _sample_outlines(sound)))
+    for panel, problems, ok in checked:
         out += problems
-        outlines[panel.name] = outline
+        if ok:
+            out += _check_outline(outlines[panel.name])
     out += _check_stitches(pattern, outlines)
     return out
 
@@ -138,17 +146,30 @@ def _edge_diag(panel: Panel, index: int, code: str, message: str, **ctx: Any) ->
 
 @dataclass(frozen=True)
 class _Outline:
-    """A structurally sound panel's sampled edges (panel frame), the closed ring they make (each
-    edge's points but its last) with its coordinates, and its signed area: sampled once, read by
-    every check."""
+    """A structurally sound panel's sampled outline (panel frame): its vertices and each curved
+    edge's samples as float arrays, the closed ring they make (each edge's points but its last),
+    its signed area, simplicity and centre: sampled once, read by every check."""
 
     panel: Panel
-    polylines: tuple[tuple[geometry.Point2, ...], ...]
-    ring: list[geometry.Point2]
-    xs: list[float]
-    ys: list[float]
+    vertices: np.ndarray  # (n, 2): each vertex's x and y as floats
+    curves: dict[int, np.ndarray]  # curved edge index -> its CURVE_SAMPLES + 1 points, (m, 2)
+    ring: np.ndarray  # (r, 2)
     area: float
     rotation: Any  # the panel's rotation matrix
+    simple: bool  # LinearRing(ring).is_simple, for a ring of 3 points or more
+    centre: tuple[float, float]  # the mean of the ring's points
+
+    def polyline(self, index: int) -> tuple[geometry.Point2, ...]:
+        """Edge ``index`` as sampled: a straight edge's two ends, a curve's samples."""
+        samples = self.curves.get(index)
+        if samples is not None:
+            return tuple(map(tuple, samples.tolist()))
+        edge = self.panel.edges[index]
+        return tuple(map(tuple, self.vertices[[edge.start, edge.end]].tolist()))
+
+    @property
+    def polylines(self) -> tuple[tuple[geometry.Point2, ...], ...]:
+        return tuple(self.polyline(k) for k in range(len(self.panel.edges)))
 
     def world_ends(self, index: int) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
         """The edge's ends in the initial 3D placement."""
@@ -183,20 +204,34 @@ class _Outline:
         return chord * (1 - _LENGTH_MARGIN), polygon * (1 + _LENGTH_MARGIN)
 
 
-def _check_panel(panel: Panel) -> tuple[list[Diagnostic], _Outline | None]:
+def _check_panel(panel: Panel) -> tuple[list[Diagnostic], bool]:
+    """The panel's number, structure and curvature problems, and whether it is sound enough for
+    its outline to be sampled and checked (no error among them)."""
     structural = list(_check_numbers(panel)) + list(_check_structure(panel))
     if any(d.is_error for d in structural):
-        return structural, None
+        return structural, False
     curves = list(_check_curvatures(panel))
     structural += curves
-    if any(d.is_error for d in curves):
-        return structural, None
-    outline = _sample_outline(panel)
-    return structural + list(_check_outline(outline)), outline
+    return structural, not any(d.is_error for d in curves)
 
 
 def _finite(values: Iterable[float]) -> bool:
     return all(isinstance(v, (int, float)) and math.isfinite(v) for v in values)
+
+
+def _plain_points(points) -> bool:
+    """True when every point is made of finite floats or ints (``_finite`` of each), told with a
+    few calls; False says nothing (the long way decides)."""
+    try:
+        values = [*chain.from_iterable(points)]
+    except TypeError:
+        return False
+    if not {*map(type, values)} <= _PLAIN_NUMBER_TYPES:
+        return False
+    try:
+        return math.isfinite(sum(values))
+    except OverflowError:  # an int too large for a float
+        return False
 
 
 _PLAIN_NUMBER_TYPES = frozenset({float, int})
@@ -250,7 +285,29 @@ def _check_extent(panel: Panel) -> Iterator[Diagnostic]:
                           f"{MAX_COORDINATE_CM:g} cm", what="translation", max=MAX_COORDINATE_CM, unit="cm")
 
 
+def _plain_structure(panel: Panel) -> bool:
+    """True when :func:`_check_structure` has nothing to say, told in one pass: integer indices
+    forming one closed loop (each edge starts where the one before ends) through every vertex
+    once, no edge from a vertex to itself or between two coinciding points."""
+    edges, vertices = panel.edges, panel.vertices
+    if len(edges) < 2:
+        return False
+    starts, ends = [e.start for e in edges], [e.end for e in edges]
+    if {*map(type, starts), *map(type, ends)} != {int} or starts != ends[-1:] + ends[:-1]:
+        return False  # the ends are then the starts, shifted: the same vertices
+    if min(starts) < 0 or max(starts) >= len(vertices) or len(set(starts)) != len(vertices):
+        return False
+    tol = geometry.SAME_POINT_TOL
+    for start, end in zip(starts, ends):
+        a, b = vertices[start], vertices[end]
+        if start == end or (abs(a[0] - b[0]) < tol and abs(a[1] - b[1]) < tol):  # geometry.same_point
+            return False
+    return True
+
+
 def _check_structure(panel: Panel) -> Iterator[Diagnostic]:
+    if _plain_structure(panel):
+        return
     n_edges, n_vertices = len(panel.edges), len(panel.vertices)
     if n_edges < 2:
         yield _panel_diag(panel, "pattern-panel-too-few-edges", f"{n_edges} edge(s); a closed outline needs "
@@ -291,6 +348,8 @@ def _check_degenerate(panel: Panel) -> Iterator[Diagnostic]:
 
 def _check_curvatures(panel: Panel) -> Iterator[Diagnostic]:
     for k, edge in enumerate(panel.edges):
+        if edge.curvature is None:
+            continue
         problem = _curvature_problem(panel, edge)
         if problem is not None:
             message, ctx = problem
@@ -302,7 +361,7 @@ def _curvature_problem(panel: Panel, edge: Edge) -> tuple[str, dict] | None:
     if curvature is None:
         return None
     if curvature.kind != "circle":
-        if not all(_finite(p) for p in curvature.params):
+        if not (_plain_points(curvature.params) or all(_finite(p) for p in curvature.params)):
             return f"{curvature.kind} control points {list(curvature.params)} are not finite", {}
         return None
     radius = curvature.params[0]
@@ -318,61 +377,173 @@ def _curvature_problem(panel: Panel, edge: Edge) -> tuple[str, dict] | None:
 
 #: the curve parameters of CURVE_SAMPLES + 1 points, k / n as Python divides them (correctly rounded)
 _SAMPLE_TS = np.arange(CURVE_SAMPLES + 1) / CURVE_SAMPLES
-_BERNSTEIN: dict[int, tuple[np.ndarray, ...]] = {}
+_BERNSTEIN: dict[int, np.ndarray] = {}
+_BEZIER_KINDS = ("quadratic", "cubic")
 
 
-def _bernstein(order: int) -> tuple[np.ndarray, ...]:
-    """The Bernstein weights of ``geometry.bezier_point`` at the sample parameters, element by
-    element the same operations in the same order (so the same bits)."""
+def _bernstein(order: int) -> np.ndarray:
+    """The Bernstein weights of ``geometry.bezier_point`` at the sample parameters, shape
+    (order + 1, samples, 1), element by element the same operations in the same order (so the
+    same bits)."""
     weights = _BERNSTEIN.get(order)
     if weights is None:
         t = _SAMPLE_TS
         s = 1.0 - t
         if order == 2:
-            weights = (s * s, 2 * s * t, t * t)
+            weights = np.stack((s * s, 2 * s * t, t * t))[:, :, None]
         else:
-            weights = (s * s * s, 3 * s * s * t, 3 * s * t * t, t * t * t)
+            weights = np.stack((s * s * s, 3 * s * s * t, 3 * s * t * t, t * t * t))[:, :, None]
         _BERNSTEIN[order] = weights
     return weights
 
 
-def _sample_curve(start, end, curvature) -> tuple[geometry.Point2, ...]:
-    """``geometry.sample_edge(start, end, curvature, CURVE_SAMPLES)``, bit for bit: Béziers are
-    evaluated at all the parameters at once (numpy's products and sums are IEEE's, one operation
-    at a time, as Python's), arcs and anything else by the geometry kernel."""
-    if curvature.kind not in ("quadratic", "cubic"):
-        return geometry.sample_edge(start, end, curvature, CURVE_SAMPLES)
-    ctrl = geometry.bezier_controls(start, end, curvature)
-    if len(ctrl) not in (3, 4):
-        return geometry.sample_edge(start, end, curvature, CURVE_SAMPLES)
-    weights = _bernstein(len(ctrl) - 1)
-    xs, ys = weights[0] * ctrl[0][0], weights[0] * ctrl[0][1]
-    for weight, point in zip(weights[1:], ctrl[1:]):
-        xs = xs + weight * point[0]
-        ys = ys + weight * point[1]
-    points = list(zip(xs.tolist(), ys.tolist()))
-    points[0], points[-1] = (float(start[0]), float(start[1])), (float(end[0]), float(end[1]))
-    return tuple(points)
-
-
-_ALL_BUT_LAST = itemgetter(slice(None, -1))
-_X, _Y = itemgetter(0), itemgetter(1)
-
-
-def _sample_outline(panel: Panel) -> _Outline:
-    vertices = panel.vertices
-    points = [(float(p[0]), float(p[1])) for p in vertices]  # a straight edge's samples: its ends
-    polylines = []
-    for edge in panel.edges:
-        if edge.curvature is None:  # geometry.sample_edge(start, end, None, 1)
-            polylines.append((points[edge.start], points[edge.end]))
+def _curve_samples(curves: list[tuple[geometry.Point2, geometry.Point2, Any]]) -> list[np.ndarray]:
+    """``geometry.sample_edge(start, end, curvature, CURVE_SAMPLES)`` of each curve as a float
+    array, bit for bit: the Béziers of each order are evaluated together, at all the parameters
+    at once (numpy's products and sums are IEEE's, one operation at a time, as Python's), the
+    arcs together likewise (:func:`_arc_samples`), anything else by the geometry kernel."""
+    out: list[np.ndarray | None] = [None] * len(curves)
+    by_order: dict[int, tuple[list[int], list]] = {}
+    arcs, setups = [], []  # the arcs' places in ``curves`` and their set-ups
+    for i, (start, end, curvature) in enumerate(curves):
+        if curvature.kind == "circle":
+            try:
+                setup = geometry.arc_setup(start, end, curvature)
+            except (geometry.GeometryError, TypeError, ValueError):  # the kernel raises its error
+                out[i] = _kernel_samples(start, end, curvature)
+                continue
+            arcs.append(i)
+            setups.append(setup)
+            continue
+        ctrl = geometry.bezier_controls(start, end, curvature) if curvature.kind in _BEZIER_KINDS else ()
+        if len(ctrl) in (3, 4):
+            members, controls = by_order.setdefault(len(ctrl) - 1, ([], []))
+            members.append(i)
+            controls.append(ctrl)
         else:
-            polylines.append(_sample_curve(vertices[edge.start], vertices[edge.end], edge.curvature))
-    ring = list(chain.from_iterable(map(_ALL_BUT_LAST, polylines)))
-    xs, ys = list(map(_X, ring)), list(map(_Y, ring))
-    # the sum of cross(a, b) over the ring's sides, term by term as a[0] * b[1] - a[1] * b[0]
-    area = 0.5 * sum(map(sub, map(mul, xs, ys[1:] + ys[:1]), map(mul, ys, xs[1:] + xs[:1])))
-    return _Outline(panel, tuple(polylines), ring, xs, ys, area, _rotation_matrix(panel.rotation))
+            out[i] = _kernel_samples(start, end, curvature)
+    if arcs:
+        for i, samples in zip(arcs, _arc_samples(setups, [curves[i] for i in arcs])):
+            out[i] = samples
+    for order, (members, controls) in by_order.items():
+        try:
+            ctrl = np.array(controls, dtype=float)  # (curves, order + 1, 2)
+        except ValueError:  # a point that is not a pair: the kernel takes what it reads of it
+            ctrl = None
+        if ctrl is None or ctrl.shape[1:] != (order + 1, 2):
+            for i in members:
+                out[i] = _kernel_samples(*curves[i])
+            continue
+        weights = _bernstein(order)
+        points = weights[0] * ctrl[:, 0:1]
+        for k in range(1, order + 1):
+            points += weights[k] * ctrl[:, k:k + 1]
+        points[:, 0], points[:, -1] = ctrl[:, 0], ctrl[:, -1]  # the ends exactly
+        for i, samples in zip(members, points):
+            out[i] = samples
+    return out
+
+
+_RADIANS_PER_DEGREE = math.pi / 180.0
+
+
+def _arc_samples(setups: list, curves: list) -> np.ndarray:
+    """The arcs' samples as the kernel computes each point (``geometry._sample_arc``): at the
+    angle ``(theta + t * delta) * pi / 180``, ``r * cos + cx`` and ``r * sin + cy``, with the
+    exact ends; the angles and the products are array operations (IEEE's, one at a time), the
+    cosines and sines Python's (libm's, as the kernel's)."""
+    setup = np.array([(cx, cy, r, theta, delta) for (cx, cy), r, theta, delta in setups], dtype=float)
+    cx, cy, r, theta, delta = (setup[:, k:k + 1] for k in range(5))
+    angles = ((theta + _SAMPLE_TS[1:-1] * delta) * _RADIANS_PER_DEGREE).ravel().tolist()
+    inner = (len(setups), CURVE_SAMPLES - 1)
+    points = np.empty((len(setups), CURVE_SAMPLES + 1, 2))
+    points[:, 1:-1, 0] = r * np.array(list(map(math.cos, angles))).reshape(inner) + cx
+    points[:, 1:-1, 1] = r * np.array(list(map(math.sin, angles))).reshape(inner) + cy
+    points[:, 0] = [(float(start[0]), float(start[1])) for start, _, _ in curves]
+    points[:, -1] = [(float(end[0]), float(end[1])) for _, end, _ in curves]
+    return points
+
+
+def _kernel_samples(start, end, curvature) -> np.ndarray:
+    return np.array(geometry.sample_edge(start, end, curvature, CURVE_SAMPLES), dtype=float)
+
+
+def _sample_curve(start, end, curvature) -> tuple[geometry.Point2, ...]:
+    """One curve's samples as ``geometry.sample_edge`` gives them (a tuple of points)."""
+    return tuple(map(tuple, _curve_samples([(start, end, curvature)])[0].tolist()))
+
+
+def _sample_outlines(panels: list[Panel]) -> list[_Outline]:
+    """Each sound panel's outline, all of them together: every curve sampled in one
+    :func:`_curve_samples`, the rings laid end to end in one array (gathered from the vertices
+    and the samples in one indexing), so that their areas, sums and simplicity take a few array
+    operations for the whole pattern."""
+    if not panels:
+        return []
+    vertex_arrays, every = _vertex_arrays(panels)
+    curves: list[tuple] = []
+    curved: list[dict[int, int]] = []  # per panel: curved edge index -> its curve's number
+    index: list[int] = []  # each ring point's row in [every vertex, every curve's samples]
+    spans: list[tuple[int, int]] = []  # each panel's ring in ``index``
+    first_sample, offset = len(every), 0
+    for panel in panels:
+        vertices, start, mine = panel.vertices, len(index), {}
+        for k, edge in enumerate(panel.edges):
+            if edge.curvature is None:  # a straight edge's points but its last: its start
+                index.append(offset + edge.start)
+                continue
+            row = first_sample + len(curves) * (CURVE_SAMPLES + 1)
+            index.extend(range(row, row + CURVE_SAMPLES))  # its samples but the last
+            mine[k] = len(curves)
+            curves.append((vertices[edge.start], vertices[edge.end], edge.curvature))
+        curved.append(mine)
+        spans.append((start, len(index)))
+        offset += len(vertices)
+    samples = _curve_samples(curves)
+    rings = np.concatenate([every, *samples])[index] if samples else every[index]
+    following = np.arange(1, len(rings) + 1)  # the index of each ring point's successor in its ring
+    following[[b - 1 for _, b in spans]] = [a for a, _ in spans]
+    # the sum of cross(a, b) over each ring's sides, term by term as a[0] * b[1] - a[1] * b[0], in order
+    terms = (rings[:, 0] * rings[following, 1] - rings[:, 1] * rings[following, 0]).tolist()
+    xs, ys = rings[:, 0].tolist(), rings[:, 1].tolist()
+    simple = _simple_rings(rings, spans)
+    return [_Outline(panel, vertices, {k: samples[j] for k, j in mine.items()}, rings[a:b], 0.5 * sum(terms[a:b]),
+                     _rotation_matrix(panel.rotation), is_simple, (sum(xs[a:b]) / (b - a), sum(ys[a:b]) / (b - a)))
+            for panel, vertices, mine, (a, b), is_simple in zip(panels, vertex_arrays, curved, spans, simple)]
+
+
+def _vertex_arrays(panels: list[Panel]) -> tuple[list[np.ndarray], np.ndarray]:
+    """Each panel's vertices' x and y as an (n, 2) float array (a straight edge's samples are
+    its ends), and all of them end to end: one conversion when every vertex is a pair of numbers."""
+    counts = [len(p.vertices) for p in panels]
+    try:
+        every = np.array([*chain.from_iterable(p.vertices for p in panels)], dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        every = None
+    if every is None or every.shape != (sum(counts), 2):
+        each = [np.array([(float(p[0]), float(p[1])) for p in panel.vertices], dtype=float).reshape(-1, 2)
+                for panel in panels]
+        return each, np.concatenate(each)
+    ends = np.cumsum(counts).tolist()
+    return [every[end - count:end] for count, end in zip(counts, ends)], every
+
+
+def _simple_rings(rings: np.ndarray, spans: list[tuple[int, int]]) -> list[bool]:
+    """``LinearRing(ring).is_simple`` for each ring of 3 points or more (False for the others),
+    GEOS asked once for all."""
+    sized = [k for k, (a, b) in enumerate(spans) if b - a >= 3]
+    simple = [False] * len(spans)
+    if not sized:
+        return simple
+    if len(sized) == len(spans):
+        coordinates, sizes = rings, [b - a for a, b in spans]
+    else:
+        coordinates = np.concatenate([rings[spans[k][0]:spans[k][1]] for k in sized])
+        sizes = [spans[k][1] - spans[k][0] for k in sized]
+    which = np.repeat(np.arange(len(sized)), sizes)
+    for k, flag in zip(sized, shapely.is_simple(shapely.linearrings(coordinates, indices=which)).tolist()):
+        simple[k] = flag
+    return simple
 
 
 def _check_outline(outline: _Outline) -> Iterator[Diagnostic]:
@@ -393,10 +564,11 @@ def _check_outline(outline: _Outline) -> Iterator[Diagnostic]:
 
 def _crossings(outline: _Outline) -> Iterator[tuple[int, int, tuple[float, float]]]:
     ring = outline.ring
-    if len(ring) >= 3 and LinearRing(_coordinates(outline)).is_simple:
+    if outline.simple:
         return
-    lines = [_line(p) for p in outline.polylines]
-    boxes = [_bounds(p) for p in outline.polylines]
+    polylines = outline.polylines
+    lines = [_line(p) for p in polylines]
+    boxes = [_bounds(p) for p in polylines]
     found = False
     for i, line in enumerate(lines):
         if not line.is_simple:
@@ -410,7 +582,7 @@ def _crossings(outline: _Outline) -> Iterator[tuple[int, int, tuple[float, float
                 found = True
                 yield i, j, point
     if not found:  # e.g. fewer than 3 distinct points: report what GEOS sees
-        yield 0, 0, _representative(_validity_point(ring))
+        yield 0, 0, _representative(_validity_point(list(map(tuple, ring.tolist()))))
 
 
 def _line(points) -> LineString:
@@ -418,13 +590,7 @@ def _line(points) -> LineString:
     return LineString(np.array(points, dtype=float))
 
 
-def _coordinates(outline: _Outline) -> np.ndarray:
-    """The ring as an (n, 2) float array: GEOS takes it as it is (a list of tuples is converted
-    point by point)."""
-    coordinates = np.empty((len(outline.ring), 2))
-    coordinates[:, 0] = outline.xs
-    coordinates[:, 1] = outline.ys
-    return coordinates
+_X, _Y = itemgetter(0), itemgetter(1)
 
 
 def _bounds(points) -> tuple[float, float, float, float]:
@@ -479,12 +645,12 @@ def _pair_crossing(outline: _Outline, lines: list[LineString], i: int, j: int,
 
 def _shared_joins(outline: _Outline, i: int, j: int) -> list[geometry.Point2]:
     """The vertices where edges i and j legitimately meet (consecutive in the loop)."""
-    n = len(outline.polylines)
+    n = len(outline.panel.edges)
     points = []
     if (i + 1) % n == j:
-        points.append(outline.polylines[i][-1])
+        points.append(outline.polyline(i)[-1])
     if (j + 1) % n == i:
-        points.append(outline.polylines[j][-1])
+        points.append(outline.polyline(j)[-1])
     return points
 
 
@@ -515,9 +681,7 @@ def _check_winding(outline: _Outline) -> Iterator[Diagnostic]:
     panel = outline.panel
     rot = outline.rotation
     normal = geometry.apply3(rot, (0.0, 0.0, math.copysign(1.0, outline.area)))
-    ring = outline.ring
-    cx = sum(outline.xs) / len(ring)
-    cy = sum(outline.ys) / len(ring)
+    cx, cy = outline.centre
     centre = geometry.apply3(rot, (cx, cy, 0.0))
     radial = (centre[0] + panel.translation[0], centre[2] + panel.translation[2])
     distance = math.hypot(*radial)

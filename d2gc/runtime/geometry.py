@@ -851,6 +851,13 @@ def _sample_arc(start: Point2, end: Point2, curvature: Curvature, n: int) -> tup
     return (first, *[(r * cos(a) + cx, r * sin(a) + cy) for a in angles], last)
 
 
+def arc_setup(start: Point2, end: Point2, curvature: Curvature) -> tuple[Point2, float, float, float]:
+    """What :func:`sample_edge` computes an arc's points from: (centre, radius, start angle,
+    signed sweep), the angles in degrees; the point at parameter t is at the angle
+    ``(start + t * sweep) * (pi / 180)`` radians (validation samples many arcs at once)."""
+    return _svg_arc(start, end, *curvature.params)
+
+
 #: Memo of arc-length-uniform parameters by curve shape (see :func:`_shape_key`), per compile.
 _PARAMS: dict[tuple, tuple[float, ...]] = {}
 

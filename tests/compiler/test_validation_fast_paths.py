@@ -56,7 +56,8 @@ def _validate(pattern: Pattern) -> list:
 def test_bezier_samples_and_length_bounds_change_no_diagnostic(pattern):
     fast = _validate(pattern)
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(validate, "_sample_curve", lambda s, e, c: geometry.sample_edge(s, e, c, validate.CURVE_SAMPLES))
+        mp.setattr(validate, "_curve_samples", lambda curves: [np.array(geometry.sample_edge(
+            s, e, c, validate.CURVE_SAMPLES), dtype=float) for s, e, c in curves])
         mp.setattr(validate._Outline, "length_bounds", lambda self, i: (0.0, math.inf))  # always measure
         mp.setattr(validate, "_boxes_meet", lambda a, b: True)  # always ask GEOS
         assert _validate(pattern) == fast
@@ -96,6 +97,19 @@ def test_vectorised_curve_samples_are_the_kernels_bit_for_bit(start, end, curvat
     assert repr(validate._sample_curve(start, end, curvature)) == repr(expected)
 
 
+@settings(max_examples=100, deadline=None)
+@given(st.lists(st.tuples(st.tuples(_coordinate, _coordinate), st.tuples(_coordinate, _coordinate), _curvature),
+                max_size=8))
+def test_curves_sampled_together_are_each_sampled_alone(curves):
+    curves = [c for c in curves if c[2] is not None and not geometry.same_point(c[0], c[1])]
+    try:
+        alone = [geometry.sample_edge(s, e, c, validate.CURVE_SAMPLES) for s, e, c in curves]
+    except geometry.GeometryError:
+        return
+    together = validate._curve_samples(curves)
+    assert [repr(tuple(map(tuple, points.tolist()))) for points in together] == list(map(repr, alone))
+
+
 def _gathered(curve_w: float) -> Pattern:
     """A 10 cm straight edge sewn to a 19 cm chord bulging by ``curve_w`` (its control polygon
     is longer than 20 cm, so only the exact length tells gathered from not)."""
@@ -117,3 +131,21 @@ def test_a_stitch_near_the_gathering_ratio_is_measured_exactly(curve_w, gathered
     assert bool(found) == gathered == (length > 20.0)
     if gathered:
         assert list(found[0].ctx["lengths"]) == [10.0, length]
+
+
+_ring = st.lists(st.tuples(st.integers(-3, 3).map(float), st.integers(-3, 3).map(float)), min_size=1, max_size=7)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(_ring, min_size=1, max_size=5))
+def test_rings_asked_together_are_each_asked_alone(rings):
+    """GEOS asked once for every panel's ring says what it says of each ring alone (rings of
+    fewer than 3 points are not simple; closed rings and 3-point rings are closed as alone)."""
+    from shapely.geometry import LinearRing
+
+    spans, start = [], 0
+    for ring in rings:
+        spans.append((start, start + len(ring)))
+        start += len(ring)
+    together = validate._simple_rings(np.array([p for ring in rings for p in ring], dtype=float), spans)
+    assert together == [len(ring) >= 3 and LinearRing(ring).is_simple for ring in rings]

@@ -156,3 +156,37 @@ def test_a_batchs_inputs_are_stated_once_not_once_per_output(tmp_path, monkeypat
         writing.write_file(output, b"{}", folder=tmp_path / "out", inputs=run.plus([inputs[k]]))
     assert len(calls) <= 2 * len(inputs) + 8 * len(outputs)  # comparing every pair would be 80,000 stats
     assert run.match(tmp_path / "d7.yaml") == str(tmp_path / "d7.yaml")
+
+
+def test_a_link_in_the_output_folder_is_judged_by_where_it_leads(tmp_path):
+    out, away = tmp_path / "out", tmp_path / "away.json"
+    out.mkdir()
+    away.write_text("keep")
+    given = out / "design.yaml"  # an input inside the folder: the link to it is refused as that input
+    given.write_text("design: {}")
+    (out / "outside.json").symlink_to(away)
+    (out / "inner.json").symlink_to(out / "real.json")
+    (out / "real.json").write_text("real")
+    (out / "given.json").symlink_to(given)
+    outside = _refusal(writing.write_file, out / "outside.json", b"x", folder=out)
+    assert outside.code == "output-path-refused" and "lies outside the output folder" in outside.message
+    inner = _refusal(writing.write_file, out / "inner.json", b"x", folder=out)
+    assert inner.code == "output-path-refused" and "is a link" in inner.message
+    assert _refusal(writing.write_file, out / "given.json", b"x", folder=out, inputs=[given]).code == \
+        "output-overwrites-input"
+    assert away.read_text() == "keep" and (out / "real.json").read_text() == "real"
+    assert given.read_text() == "design: {}"
+
+
+def test_a_target_named_dot_dot_is_resolved_not_taken_as_a_name(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    refusal = _refusal(writing.write_file, os.path.join(str(out), ".."), b"x", folder=out, named_by_user=True)
+    assert refusal.code == "output-path-refused"
+
+
+def test_an_output_folder_that_is_a_file_is_a_write_failure(tmp_path):
+    (tmp_path / "out").write_text("a file")
+    refusal = _refusal(writing.write_file, tmp_path / "out" / "x.json", b"{}", folder=tmp_path)
+    assert refusal.code == "output-write-failed" and "File exists" in refusal.message
+    assert (tmp_path / "out").read_text() == "a file"
