@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 import operator
 import sys
+import weakref
 from dataclasses import dataclass, replace
 from typing import Any, Callable
 
@@ -189,9 +190,11 @@ class Evaluator:
         self.design, self.body = design, body
         self.limits = limits or Limits()
         self.max_steps = self.limits.steps
+        self.max_edges = self.limits.edges
         self.int_limit = self.limits.integer
         # design groups, and parameter values unless the design watches its reads, by (group, name)
         self.design_members: dict[tuple[str, str], Any] = {}
+        self.body_values: dict[str, Any] = {}  # body measurements read, by name (the body does not change)
         self.steps = 0
         self.depth = 0
         self.panel_count = 0
@@ -381,7 +384,10 @@ class Evaluator:
         return self.const_cache[key]
 
     def _member(self, node: ast.Member, frame: Frame):
-        obj = self.eval(node.obj, frame)
+        return self.member_of(node, self.eval(node.obj, frame), frame)
+
+    def member_of(self, node: ast.Member, obj, frame: Frame):
+        """``obj.name`` of a Member node whose object evaluated to ``obj``."""
         kind = type(obj)
         # the common members found without building the node's location (only an error needs it)
         if kind is DesignGroup:
@@ -414,8 +420,12 @@ class Evaluator:
             raise self.abort("unknown-design-parameter", f"unknown design parameter design.{path}", location,
                              path=path, candidates=[])
         if obj is BODY_ROOT:
+            known = self.body_values.get(name, _MISSING)
+            if known is not _MISSING:
+                return known
             if name in self.body:
-                return self.body[name]
+                known = self.body_values[name] = self.body[name]  # derived ones are computed once
+                return known
             raise self.abort("unknown-measurement", f"unknown body measurement body.{name}", location,
                              name=name, candidates=[])
         if isinstance(obj, Module):
@@ -438,7 +448,9 @@ class Evaluator:
                          member=name, candidates=[])
 
     def _index(self, node: ast.Index, frame):
-        obj, index = self.eval(node.obj, frame), self.eval(node.index, frame)
+        return self.index_of(node, self.eval(node.obj, frame), self.eval(node.index, frame), frame)
+
+    def index_of(self, node: ast.Index, obj, index, frame: Frame):
         if not isinstance(obj, (list, tuple)) or type(index) is not int:
             raise self.abort("eval-error", "only lists are indexed, by a count", self.loc(node, frame))
         if not -len(obj) <= index < len(obj):
@@ -447,7 +459,9 @@ class Evaluator:
         return obj[index]
 
     def _unary(self, node: ast.Unary, frame):
-        x = self.eval(node.operand, frame)
+        return self.unary_of(node, self.eval(node.operand, frame), frame)
+
+    def unary_of(self, node: ast.Unary, x, frame: Frame):
         if node.op == "not":
             return not x
         if isinstance(x, tuple):
@@ -462,7 +476,11 @@ class Evaluator:
             return bool(self.eval(node.left, frame)) and bool(self.eval(node.right, frame))
         if op == "or":
             return bool(self.eval(node.left, frame)) or bool(self.eval(node.right, frame))
-        a, b = self.eval(node.left, frame), self.eval(node.right, frame)
+        return self.binary_of(node, self.eval(node.left, frame), self.eval(node.right, frame), frame)
+
+    def binary_of(self, node: ast.Binary, a, b, frame: Frame):
+        """``a op b`` of an arithmetic or comparison node whose operands evaluated to ``a`` and ``b``."""
+        op = node.op
         if type(a) in _NUMBER_TYPES and type(b) in _NUMBER_TYPES:
             # most operations are on plain numbers: the operator itself, where it cannot fail and
             # gives a finite number or a truth value; anything else takes the checks below
@@ -542,6 +560,10 @@ class Evaluator:
             items = [x, y]
         else:
             items = [self.eval(x, frame) for x in node.items]
+        return self.point_of(node, items, frame)
+
+    def point_of(self, node: ast.TupleExpr, items: list, frame: Frame) -> tuple:
+        """The point (or 3D vector) of a tuple node whose items evaluated to ``items``."""
         for item, expr in zip(items, node.items):
             if not isinstance(item, (int, float)):  # text would pass float() as a number, "inf" too
                 raise self.abort("type-mismatch", f"a coordinate must be a number, got {_describe(item)}",
@@ -586,6 +608,8 @@ class Evaluator:
         size = len(args)
         for k, a in enumerate(args):
             kind = type(a)
+            if kind in _UNWEIGHED:  # most arguments: a number, a point, a text
+                continue
             if kind is list:
                 flat = _resolved_flat(a, current)
                 if flat is not None:  # a list of edges and plain values: its weight is its length
@@ -608,8 +632,8 @@ class Evaluator:
             size += EDGE_STEPS * len(frame.owner.edges)  # pivots and centring move the whole outline
         if fn.cost:
             size += fn.extra_steps(args, kwargs)
-        self.steps += size
-        if self.steps > self.max_steps:
+        steps = self.steps = self.steps + size
+        if steps > self.max_steps:
             raise self.abort("eval-step-limit", f"evaluation took more than {self.limits.steps} steps",
                              location, max=self.limits.steps)
         try:
@@ -623,7 +647,7 @@ class Evaluator:
         elif kind is str and len(result) > self.limits.text_size:
             raise self.abort("eval-size-limit", f"{fn.name}: a text of {len(result):,} characters (the limit is "
                              f"{self.limits.text_size:,})", location, max=self.limits.text_size)
-        if len(current) > self.limits.edges:
+        if len(current) > self.max_edges:
             raise self.abort("eval-size-limit", f"more than {self.limits.edges:,} edges in all panels together",
                              location, max=self.limits.edges)
         return result
@@ -949,6 +973,8 @@ def _weight(value, budget: int) -> int:
 
 
 _WEIGHED = frozenset({list, v.Panel, v.Component, v.Interface})
+#: what a built-in is given that costs nothing beyond its place among the arguments, and holds no edge
+_UNWEIGHED = frozenset({float, int, bool, str, tuple, type(None)})
 
 
 def _resolved_flat(items: list, current: dict):
@@ -997,13 +1023,42 @@ def _json_numbers(numbers: dict) -> dict:
             for k, x in numbers.items()}
 
 
+#: the modules evaluated in this process (the generated code is used from a module's second evaluation)
+_EVALUATED: "weakref.WeakSet[Module]" = weakref.WeakSet()
+_DEFAULT_LIMITS = Limits()
+
+
+def translation_usable(module: Module, design: Design, limits: Limits | None) -> bool:
+    """Whether the module's generated code (:mod:`d2gc.runtime.compiled`) may evaluate this design:
+    default limits, a design that does not watch where each read happens (it sees every read only
+    in the tree walker), and a module evaluated before in this process. Its first evaluation is
+    the tree walker's: translating what it calls costs a few evaluations, which a single compile
+    (``d2gc compile design.yaml``) would not win back."""
+    if (limits is not None and limits != _DEFAULT_LIMITS) or getattr(design, "attach_evaluator", None) is not None:
+        return False
+    if module in _EVALUATED:
+        return True
+    _EVALUATED.add(module)
+    return False
+
+
 def evaluate(module: Module, design: Design, body: Body, *, entry: str = "Garment",
              limits: Limits | None = None) -> tuple[v.Component | None, list[Diagnostic]]:
-    """Run the entry component of a loaded module; never raises for bad programs."""
-    evaluator = Evaluator(design, body, limits)
+    """Run the entry component of a loaded module; never raises for bad programs.
+
+    The module's generated code (:mod:`d2gc.runtime.compiled`) evaluates the design where it can;
+    where it stops, for whatever reason, the tree walker evaluates it from the start (the same
+    result, and every diagnostic at its place)."""
     old_limit = sys.getrecursionlimit()
     sys.setrecursionlimit(max(old_limit, 20_000))
     try:
+        if translation_usable(module, design, limits):
+            from d2gc.runtime import compiled  # imported by a process that evaluates a module again
+
+            done = compiled.evaluate_compiled(module, design, body, entry)
+            if done is not None:
+                return done
+        evaluator = Evaluator(design, body, limits)  # the generated code has its own
         return evaluator.run(module, entry), list(evaluator.reported.values())
     except EvalAbort as abort:
         return None, [*evaluator.reported.values(), abort.diagnostic]

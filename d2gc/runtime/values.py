@@ -27,7 +27,7 @@ from typing import Iterable, Sequence
 
 from d2gc.runtime import geometry as g
 from d2gc.runtime.geometry import GeometryError
-from d2gc.runtime.operators import Edge
+from d2gc.runtime.operators import CURVE_SAMPLES, Edge
 from d2gc.lang.ast import Span
 
 Point2 = tuple[float, float]
@@ -211,7 +211,8 @@ class Panel:
         return y1 - y0
 
     def bbox3d(self) -> tuple[Vec3, Vec3]:
-        return _bbox(self.to_world_all(self.linearised()))
+        # the box of every sample in 3D, the samples that cannot be extremes there left out
+        return _bbox(self.to_world_all(self._extreme_candidates(self.to_world, _flat_axes(self.rotation))))
 
     def pivot3d(self) -> Vec3:
         return self.translation
@@ -241,7 +242,7 @@ class Panel:
             kept = [kept[0], corner, kept[1]]
         return kept
 
-    def _extreme_candidates(self, coords=None) -> list[Point2]:
+    def _extreme_candidates(self, coords=None, constant_axes: Sequence[int] = ()) -> list[Point2]:
         """:meth:`linearised` less the samples that cannot be extremes of its bounding box
         (of the panel points, or of ``coords(point)``: their images in 3D, say).
 
@@ -250,20 +251,17 @@ class Panel:
         vertices' (by far more than rounding), none of its sample points is a minimum or a
         maximum, or equal to one: a bounding box, or :meth:`_bpoints`, comes out the same
         (same points, same order) without them, and the curve need not be sampled (by arc
-        length, the costly part) just to place or orient the panel. With a coordinate that is
-        not finite (``min`` and ``max`` then depend on order) everything is kept."""
-        def image(p):
-            return p if coords is None else coords(p)
-
-        vertices = [image(e.start) for e in self.edges]
+        length, the costly part) just to place or orient the panel. Most curves end at a vertex
+        that is an extreme, though: for them :func:`_samples_inside` bounds the samples themselves
+        (they lie a tenth of the curve away from its ends). ``constant_axes``: axes on which every
+        image has the same value (a box's extent there does not depend on which points it is
+        taken over: the first, a vertex, gives it). With a coordinate that is not finite (``min``
+        and ``max`` then depend on order) everything is kept."""
+        vertices = [e.start for e in self.edges] if coords is None else [coords(e.start) for e in self.edges]
         if not vertices or not math.isfinite(sum(sum(v) for v in vertices)):
             return self.linearised()
-        axes = range(len(vertices[0]))
-        lows = [min(v[i] for v in vertices) for i in axes]
-        highs = [max(v[i] for v in vertices) for i in axes]
-        margin = 1e-9 * (1.0 + max(max(abs(x) for x in lows), max(abs(x) for x in highs)))
-        lows = [x + margin for x in lows]
-        highs = [x - margin for x in highs]
+        free = [i for i in range(len(vertices[0])) if i not in constant_axes]
+        box = _box_of(vertices)
         points: list[Point2] = []
         for edge in self.edges:
             points.append(edge.start)
@@ -274,10 +272,11 @@ class Panel:
                 if not math.isfinite(curvature.params[0]):
                     return self.linearised()
             else:
-                ctrl = [image(p) for p in g.bezier_controls(edge.start, edge.end, curvature)]
+                plane = g.bezier_controls(edge.start, edge.end, curvature)
+                ctrl = plane if coords is None else [coords(p) for p in plane]
                 if not math.isfinite(sum(sum(c) for c in ctrl)):
                     return self.linearised()
-                if all(lows[i] < c[i] < highs[i] for c in ctrl for i in axes):
+                if _samples_inside(plane, ctrl, box, free):
                     continue
             points.extend(edge.interior())
         return points
@@ -285,10 +284,15 @@ class Panel:
     def normal(self) -> Vec3:
         world = self.to_world_all(self._bpoints())
         c = tuple(sum(p[i] for p in world) / len(world) for i in range(3))
+        # the unit vector of (p − c) × (q − c), each point p and the next q (as _normalise: nan where 0)
+        cx, cy, cz = c
+        rel = [(x - cx, y - cy, z - cz) for x, y, z in world]
         normals = []
-        for k, p in enumerate(world):
-            q = world[(k + 1) % len(world)]
-            normals.append(_normalise(_cross3(_sub3(p, c), _sub3(q, c))))
+        for k, (ax, ay, az) in enumerate(rel):
+            bx, by, bz = rel[(k + 1) % len(rel)]
+            nx, ny, nz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+            size = math.sqrt(nx * nx + ny * ny + nz * nz)
+            normals.append((nx / size, ny / size, nz / size) if size != 0 else (math.nan,) * 3)
         mean = tuple(sum(n[i] for n in normals) / len(normals) for i in range(3))
         if _norm3(mean) < 1e-4:
             mean = normals[0]
@@ -355,6 +359,78 @@ class Panel:
     def set_label(self, label: str, overwrite: bool) -> None:
         if overwrite or not self.label:
             self.label = label
+
+
+def _box_of(points: Sequence[Sequence[float]]) -> tuple[list[float], list[float], float]:
+    """(lows, highs, margin) of finite points: a margin far above rounding, far below a cm."""
+    axes = range(len(points[0]))
+    lows = [min(p[i] for p in points) for i in axes]
+    highs = [max(p[i] for p in points) for i in axes]
+    return lows, highs, 1e-9 * (1.0 + max(max(abs(x) for x in lows), max(abs(x) for x in highs)))
+
+
+def _flat_axes(rotation) -> list[int]:
+    """The axes a rotation maps a panel's plane to nothing of: there every point of the panel is
+    0·x + 0·y + 0·0 + t, one value (or a zero of either sign, where t is 0)."""
+    return [i for i, row in enumerate(rotation) if row[0] == 0.0 and row[1] == 0.0]
+
+
+_BERNSTEIN_LEAST = {
+    2: lambda t: (t * t, 2.0 * t * (1.0 - t), t * t),
+    3: lambda t: (t * t * t, 3.0 * t * t * (1.0 - t), 3.0 * t * t * (1.0 - t), t * t * t),
+}
+
+
+def _samples_inside(plane: Sequence[Point2], ctrl: Sequence[Sequence[float]], box, axes) -> bool:
+    """Whether every sample of :meth:`Edge.interior` of a Bézier lies strictly inside the box
+    ``(lows, highs, margin)``, by more than the margin on each of ``axes``; ``plane``: its
+    controls in the panel's plane, ``ctrl``: their images (the box's coordinates).
+
+    A sample at parameter t is Σ b_k(t)·P_k (Bernstein weights). Its ends lie in the box (are
+    vertices or on them), and so must its inner controls (both checked); then it is inside by at
+    least Σ b_k(t)·(the distance of control k inside), and by at least q(t)·(the least distance
+    of an inner one), where q(t) = 1 − (1−t)ⁿ − tⁿ is the inner controls' weight. The samples are
+    a tenth of the arc length away from the ends, the speed is at most n·(the longest control
+    leg) and the arc is at least the chord: so t ≥ τ = chord / (10 n leg) (halved here, for the
+    quadrature's tolerance), and on [τ, 1 − τ] each b_k, and q, is least at an end. Rounding
+    moves a computed sample by some 1e-15 of the coordinates, far less than the margin."""
+    lows, highs, margin = box
+    if all(lows[i] + margin < c[i] < highs[i] - margin for c in ctrl for i in axes):
+        return True  # the whole hull of the controls is inside
+    n = len(plane) - 1
+    leg = max(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in zip(plane, plane[1:]))
+    first, last = plane[0], plane[-1]
+    tau = 0.5 * math.hypot(last[0] - first[0], last[1] - first[1]) / ((CURVE_SAMPLES + 1) * n * leg)
+    weight = 1.0 - (1.0 - tau) ** n - tau ** n
+    if not weight > 0.0:
+        return False
+    # each b_k's least on [τ, 1 − τ] (τ ≤ 1/(20 n): the chord is at most n legs)
+    weights = _BERNSTEIN_LEAST[n](tau)
+    for i in axes:
+        low, high = lows[i], highs[i]
+        for gaps in ([c[i] - low for c in ctrl], [high - c[i] for c in ctrl]):
+            if min(gaps) < 0.0:
+                return False
+            if weight * min(gaps[1:-1]) <= 2.0 * margin and \
+                    sum(w * d for w, d in zip(weights, gaps)) <= 2.0 * margin:
+                return False
+    return True
+
+
+def _inside_unsampled(edge: Edge, panel: Panel, box) -> bool:
+    """Whether the samples of ``edge`` of ``panel`` lie inside ``box`` in 3D (see
+    :func:`_samples_inside`; arcs are sampled)."""
+    curvature = edge.curvature
+    if curvature is None:
+        return True
+    if curvature.kind == "circle":
+        return False
+    plane = g.bezier_controls(edge.start, edge.end, curvature)
+    ctrl = [panel.to_world(p) for p in plane]
+    if not math.isfinite(sum(sum(c) for c in ctrl)):
+        return False
+    flat = _flat_axes(panel.rotation)
+    return _samples_inside(plane, ctrl, box, [i for i in range(3) if i not in flat])
 
 
 # --- components -----------------------------------------------------------------------------
@@ -520,10 +596,16 @@ class Interface:
         return [x / total for x in lengths]
 
     def bbox3d(self) -> tuple[Vec3, Vec3]:
+        """The box of every entry's ends and samples in 3D; a curve whose samples cannot be
+        extremes (:func:`_samples_inside`, in the box of the ends) is not sampled. On an axis
+        its panel is flat in, its samples have its ends' value, and come after its start."""
+        ends = [p for e in self.entries for p in e.panel.to_world_all([e.edge.start, e.edge.end])]
+        box = _box_of(ends) if ends and math.isfinite(sum(sum(p) for p in ends)) else None
         pts = []
         for e in self.entries:
             edge = e.edge
-            pts += e.panel.to_world_all([edge.start, *edge.interior(), edge.end])
+            inner = () if box is not None and _inside_unsampled(edge, e.panel, box) else edge.interior()
+            pts += e.panel.to_world_all([edge.start, *inner, edge.end])
         return _bbox(pts)
 
     def substitute(self, index: int, new_edges: Sequence[Edge]) -> None:
@@ -589,10 +671,6 @@ def _project(interface: Interface, targets: Sequence[float], tol: float) -> None
 
 def _sub3(a: Sequence[float], b: Sequence[float]) -> Vec3:
     return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
-
-
-def _cross3(a: Vec3, b: Vec3) -> Vec3:
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
 def _norm3(a: Sequence[float]) -> float:
