@@ -7,6 +7,9 @@ builds plain Python values from it itself, so that:
   * duplicate keys, over-deep nesting and alias bombs become diagnostics, not hangs,
   * numbers are read as YAML 1.2 does (``1e-3`` is a number, not a string).
 JSON is checked by the JSON parser first (its syntax is stricter), then read the same way.
+Design and body files in their usual layout (block mappings of one-line scalars) are read line
+by line instead (:mod:`d2gc.inputs.block_yaml`), to the same data; anything else in them, and
+anything to report, is read as above.
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ import yaml
 
 from d2gc.diagnostics.pointers import pointer_join
 from d2gc.diagnostics import Diagnostic, Location, make
+from d2gc.inputs import block_yaml
 
 MAX_BYTES = 2_000_000
 MAX_DEPTH = 64
@@ -100,7 +104,7 @@ class Document:
             span = spans.get(probe) or (self.value_spans.get(probe) if key else None)
             if span is not None or probe == "":
                 break
-            probe = probe.rsplit("/", 1)[0]
+            probe = probe.rsplit("/", 1)[0] if "/" in probe else ""  # not a pointer: the document's place
         if span is None:
             return Location(file=self.path, pointer=pointer)
         return Location(self.path, span.line, span.column, span.end_line, span.end_column, pointer)
@@ -114,6 +118,13 @@ def _span(node: yaml.Node) -> Span:
 class _Budget(Exception):
     def __init__(self, code: str, node: yaml.Node, limit: int):
         self.code, self.node, self.limit = code, node, limit
+
+
+class _Unreadable(Exception):
+    """A scalar whose number cannot be read, with its node and pointer, to place the diagnostic."""
+
+    def __init__(self, node: yaml.ScalarNode, pointer: str, error: Exception):
+        self.node, self.pointer, self.error = node, pointer, error
 
 
 class _Builder:
@@ -246,15 +257,18 @@ class _Builder:
 
     def _scalar(self, node: yaml.ScalarNode) -> Any:
         tag, text = node.tag, node.value
-        if tag is None:
-            refused, value = _plain_scalar(text, self.is_json)
-            if refused is not None:
-                self._refuse_tag(node, refused)
-            return value
-        if tag not in _SCALAR_TAGS:
-            self._refuse_tag(node, tag)
-            return text
-        return _tagged_value(tag, text, node.style in (None, ""), self.is_json)
+        try:
+            if tag is None:
+                refused, value = _plain_scalar(text, self.is_json)
+                if refused is not None:
+                    self._refuse_tag(node, refused)
+                return value
+            if tag not in _SCALAR_TAGS:
+                self._refuse_tag(node, tag)
+                return text
+            return _tagged_value(tag, text, node.style in (None, ""), self.is_json)
+        except (ValueError, OverflowError) as exc:  # a number Python cannot hold, a sexagesimal
+            raise _Unreadable(node, self.pointer(), exc) from None
 
 
 _UNSEEN = object()
@@ -280,6 +294,15 @@ def _plain_scalar(text: str, is_json: bool) -> tuple[str | None, Any]:
             values.clear()
         values[text] = value
     return None, value
+
+
+def _block_scalar(text: str) -> Any:
+    """The value of a plain YAML scalar for :mod:`d2gc.inputs.block_yaml`; ValueError where the
+    builder would report it (a tag d2gc does not read), to leave the text to the builder."""
+    refused, value = _plain_scalar(text, False)
+    if refused is not None:
+        raise ValueError(refused)
+    return value
 
 
 def _scalar_value(node: yaml.ScalarNode, is_json: bool) -> Any:
@@ -369,6 +392,86 @@ class NodeGraph:
         return index
 
 
+class _Mark:
+    __slots__ = ("line", "column")
+
+    def __init__(self, line: int, column: int):
+        self.line, self.column = line, column
+
+
+class _Placed:
+    """A scalar's place as a node's marks (what :func:`_span` reads)."""
+
+    __slots__ = ("start_mark", "end_mark")
+
+    def __init__(self, place: block_yaml.Place):
+        self.start_mark, self.end_mark = _Mark(place[0], place[1]), _Mark(place[2], place[3])
+
+
+class BlockGraph(NodeGraph):
+    """The node graph of a text :mod:`d2gc.inputs.block_yaml` read: the place of a scalar
+    written on its line (the most a diagnostic asks for) is found in the text; anything else
+    (a mapping's or list's place, every place at once) in the graph composed the first time
+    one is asked for."""
+
+    def __init__(self, text: str, data: Any):
+        super().__init__(DeferredGraph(text, is_json=False), False)
+        self._lined, self._data = "\n" + text, data
+
+    def _walk(self, pointer: str) -> tuple[yaml.Node | None, yaml.Node] | None:
+        tokens = _data_tokens(self._data, pointer)
+        if tokens is None:
+            return None
+        key_place, value_place = block_yaml.place(self._lined, self._data, tokens)
+        if value_place is block_yaml.ELSEWHERE:
+            if key_place is None:
+                return super()._walk(pointer)
+            return _Placed(key_place), _Composed(self, pointer)
+        return (None if key_place is None else _Placed(key_place)), _Placed(value_place)
+
+
+class _Composed:
+    """A value's node in the composed graph, composed when its marks are read (a mapping's key
+    is placed from the text, its value only where its own place is asked for)."""
+
+    __slots__ = ("_graph", "_pointer")
+
+    def __init__(self, graph: BlockGraph, pointer: str):
+        self._graph, self._pointer = graph, pointer
+
+    def _node(self) -> yaml.Node:
+        return NodeGraph._walk(self._graph, self._pointer)[1]
+
+    @property
+    def start_mark(self):
+        return self._node().start_mark
+
+    @property
+    def end_mark(self):
+        return self._node().end_mark
+
+
+def _data_tokens(data: Any, pointer: str) -> list[str] | None:
+    """The tokens of ``pointer`` where it leads to a value of ``data`` as :meth:`NodeGraph._walk`
+    follows one (string keys, list indexes written plainly), else None."""
+    if not isinstance(pointer, str) or (pointer and not pointer.startswith("/")):
+        return None
+    tokens = [token.replace("~1", "/").replace("~0", "~") for token in pointer.split("/")[1:]] if pointer else []
+    node = data
+    for token in tokens:
+        if type(node) is dict:
+            if token not in node:
+                return None
+            node = node[token]
+        elif type(node) is list:
+            if not (token.isdigit() and str(int(token)) == token and int(token) < len(node)):
+                return None
+            node = node[int(token)]
+        else:
+            return None
+    return tokens
+
+
 class NodeSpans(Mapping):
     """The spans of a loaded document's values (or, with ``keys``, of its mapping keys) by JSON
     pointer, looked up in its :class:`NodeGraph` when asked: loading computes none, a
@@ -431,12 +534,12 @@ def _number(text: str) -> int | float:
 _LONG_DIGITS = re.compile(r"\d{%d,}" % (sys.get_int_max_str_digits() + 1))
 
 
-def _unreadable_number(text: str, path: str | None, exc: Exception) -> Diagnostic:
-    """A number the reader cannot hold: one longer than Python converts (found by its digits, so
-    the diagnostic points at it), or another conversion the builder refused."""
-    found = _LONG_DIGITS.search(text)
+def _unreadable_number(text: str, path: str | None, stop: _Unreadable) -> Diagnostic:
+    """A number the reader cannot hold: one longer than Python converts (placed at its digits),
+    or another number the conversion refused (placed at its scalar)."""
+    found = _LONG_DIGITS.search(text, min(stop.node.start_mark.index, len(text)), stop.node.end_mark.index)
     if found is None:
-        return make("yaml-syntax", f"cannot read a number: {exc}", Location(file=path))
+        return make("yaml-syntax", f"cannot read a number: {stop.error}", _span(stop.node).location(path, stop.pointer))
     line = text.count("\n", 0, found.start()) + 1
     column = found.start() - (text.rfind("\n", 0, found.start()) + 1) + 1
     digits = found.end() - found.start()
@@ -588,6 +691,11 @@ def _collection_paused() -> Iterator[None]:
 
 
 def _read_yaml(text: str, path: str | None, is_json: bool) -> tuple[Document | None, list[Diagnostic]]:
+    if not is_json and _tree_within_budget(text):
+        data = block_yaml.read(text, _PLAIN_VALUES[False], _block_scalar)
+        if data is not None:  # nothing to report: the node graph is composed only for a location
+            graph = BlockGraph(text, data)
+            return Document(path, text, data, NodeSpans(graph), NodeSpans(graph, keys=True)), []
     crowded = _crowded(text, path, is_json)
     if crowded is not None:
         return None, [crowded]
@@ -613,8 +721,8 @@ def _read_yaml(text: str, path: str | None, is_json: bool) -> tuple[Document | N
     except _Budget as stop:
         return None, [make(stop.code, _BUDGET_MESSAGES[stop.code].format(limit=stop.limit),
                            builder._loc(stop.node, ""), max=stop.limit)]
-    except (ValueError, OverflowError) as exc:
-        return None, [_unreadable_number(text, path, exc)]
+    except _Unreadable as stop:
+        return None, [_unreadable_number(text, path, stop)]
     graph = NodeGraph(node, is_json)
     doc = Document(path, text, data, NodeSpans(graph), NodeSpans(graph, keys=True))
     return doc, builder.diagnostics
@@ -745,18 +853,20 @@ def _json_as_yaml(text: str) -> str:
 
 
 class DeferredGraph:
-    """The YAML node graph of a JSON text, composed the first time a span is asked for (None
-    where PyYAML cannot compose what the JSON parser read: no spans, as :func:`load_text` gives)."""
+    """The YAML node graph of a text read without it (JSON by the JSON parser, YAML by
+    :mod:`d2gc.inputs.block_yaml`), composed the first time a span is asked for (None where
+    PyYAML cannot compose what the JSON parser read: no spans, as :func:`load_text` gives)."""
 
-    def __init__(self, text: str):
+    def __init__(self, text: str, is_json: bool = True):
         self._text: str | None = text
+        self._is_json = is_json
         self._node: yaml.Node | None = None
 
     def node(self) -> yaml.Node | None:
         if self._text is not None:
             text, self._text = self._text, None
             try:
-                self._node = yaml.compose(_json_as_yaml(text), Loader=_Loader)
+                self._node = yaml.compose(_json_as_yaml(text) if self._is_json else text, Loader=_Loader)
             except (yaml.YAMLError, RecursionError):
                 self._node = None
         return self._node

@@ -1,0 +1,219 @@
+"""A reader for the YAML that design and body files are written in, line by line.
+
+GarmentCode's design files and body files (and the ones d2gc writes) are nested block
+mappings of one-line scalars, with block sequences of scalars (``range:`` lists, indented or
+not), comments and blank lines. This reader reads exactly that subset and gives back the
+plain data the composer-and-builder path of :mod:`d2gc.inputs.source` gives for it. It says
+"not mine" (None) for any text it does not fully understand: a tab, a carriage return or any
+character outside printable ASCII, flow collections, anchors, aliases, tags, block scalars,
+quotes with escapes or on several lines, a value continued on another line, a document marker
+or directive, a mapping inside a sequence, a repeated key, a key that is not a name, an
+indentation that is not one of its blocks' own, a scalar the builder would report (a timestamp,
+a number it cannot hold), a nesting near the depth limit. The caller then reads the text the
+long way, which reports whatever there is to report, so diagnostics are the long way's.
+
+Plain scalars resolve through the caller's table (``resolve``): the same function the builder
+uses, so the values are identical by construction. Nothing is recorded about places while
+reading; :func:`place` finds one scalar's place in the text when a diagnostic asks.
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Any, Callable
+
+#: the longest nesting read here; deeper documents go the long way (its limit is 64)
+MAX_DEPTH = 48
+#: implicit keys of libyaml are at most 1024 characters; a key near that goes the long way
+MAX_KEY = 1000
+
+_KEY = r"[A-Za-z_][A-Za-z0-9_.-]*"
+#: a plain one-line scalar of these characters, not starting a sequence entry (``- ``, ``-``)
+_PLAIN = r"(?!-(?: |$))[A-Za-z0-9_.+~-](?:[A-Za-z0-9_.+~ -]*[A-Za-z0-9_.+~-])?"
+_QUOTED = r"'[ -&(-~]*'|\"[ !#-\[\]-~]*\""
+#: trailing spaces and a comment: every character of a line read here is printable ASCII (no
+#: tab, carriage return or other control character, nothing YAML's reader might refuse)
+_TAIL = r"(?: +#[ -~]*)? *$"
+#: one line: indent, entry dash, key and its colon, plain or quoted value, comment
+_LINE = re.compile(
+    rf"( *)(?:(- +)(?=[^ #])|(?=[^ #]))(?:({_KEY}):(?= |$))? *(?:({_PLAIN})|({_QUOTED}))?{_TAIL}")
+_BLANK_LINE = re.compile(r" *(?:#[ -~]*)?")
+
+#: the kinds of line: a key and its value, a key whose value is below it, a sequence entry
+_PAIR, _OPEN, _ITEM = range(3)
+#: a blank line or a comment
+_BLANK = (0, -1, None, None)
+#: per scalar reader: line text -> (indent, kind, key, value), for the lines seen before: every
+#: design of GarmentCode's layout has the same ``range:``, ``type:`` and ``default_prob:`` lines
+_SEEN: dict[Callable[[str], Any], dict[str, tuple[int, int, str | None, Any]]] = {}
+_SEEN_MAX, _SEEN_TEXT_MAX = 50_000, 120
+
+
+class _NotMine(Exception):
+    """The text holds something this reader leaves to the long way."""
+
+
+def read(text: str, table: dict[str, Any], resolve: Callable[[str], Any]) -> dict | None:
+    """The data of ``text`` (a block mapping at the top), or None where it is not this subset.
+
+    ``table`` maps plain scalar texts seen before to their values as ``resolve(text)`` gives
+    them, which raises ValueError where the long way would report the scalar. Every reading
+    makes its own mappings and lists (the scalars in them are immutable)."""
+    try:
+        return _structure(text.split("\n"), table, resolve)
+    except (_NotMine, ValueError, OverflowError):
+        return None
+
+
+def _line(text: str, table: dict[str, Any], resolve: Callable[[str], Any]) -> tuple[int, int, str | None, Any]:
+    """(indent, kind, key, value) of one line; _NotMine for a line of no form read here."""
+    found = _LINE.fullmatch(text)
+    if found is None:
+        if _BLANK_LINE.fullmatch(text):
+            return _BLANK
+        raise _NotMine
+    spaces, dash, key, plain, quoted = found.groups()
+    if key is not None:
+        if len(key) > MAX_KEY or _scalar(key, None, table, resolve) != key:
+            raise _NotMine  # a key the builder reads as null, a bool or a number, or one too long
+        if dash is not None:
+            raise _NotMine  # a mapping inside a sequence
+    if plain is None and quoted is None:
+        if key is None:
+            raise _NotMine  # an entry without a value on its line
+        return len(spaces), _OPEN, key, None
+    value = _scalar(plain, quoted, table, resolve)
+    if dash is not None:
+        return len(spaces), _ITEM, None, value
+    if key is None:
+        raise _NotMine  # a scalar alone on its line: the top of a document, or a continued one
+    return len(spaces), _PAIR, key, value
+
+
+def _scalar(plain: str | None, quoted: str | None, table: dict[str, Any], resolve: Callable[[str], Any]) -> Any:
+    if quoted is not None:
+        return quoted[1:-1]  # no escapes, one line: the text between the quotes
+    value = table.get(plain, _UNSEEN)
+    return resolve(plain) if value is _UNSEEN else value
+
+
+def _structure(lines: list[str], table: dict[str, Any], resolve: Callable[[str], Any]) -> dict:
+    """The block structure of the lines: a block is the run of lines at one indentation, ended
+    by a line indented less; a line indented more than its block, where no key opened one, is
+    not read here (a continued scalar, or an error the long way reports)."""
+    seen = _SEEN.get(resolve)
+    if seen is None:
+        seen = _SEEN[resolve] = {}
+    blank, item_kind, open_kind = _BLANK, _ITEM, _OPEN
+    known = seen.get
+    root: dict = {}
+    here: Any = root          # the mapping or sequence the lines at ``indent`` go into
+    indent, in_list = 0, False
+    outer: list[tuple[Any, int, bool]] = []  # the blocks around ``here``
+    opened: tuple[dict, str, int] | None = None  # a key written without a value on its line
+    for text in lines:
+        entry = known(text)
+        if entry is None:
+            entry = _line(text, table, resolve)
+            if len(text) <= _SEEN_TEXT_MAX:
+                if len(seen) >= _SEEN_MAX:
+                    seen.clear()
+                seen[text] = entry
+        if entry is blank:
+            continue
+        at, kind, key, value = entry
+        if opened is not None:  # the line after a key without a value: its block, or the key is null
+            parent, name, level = opened
+            opened = None
+            if at > level or (at == level and kind == item_kind):
+                if len(outer) >= MAX_DEPTH:
+                    raise _NotMine
+                outer.append((here, indent, in_list))
+                in_list = kind == item_kind
+                here, indent = ([] if in_list else {}), at
+                parent[name] = here
+        if at != indent or in_list != (kind == item_kind):
+            while at < indent or (in_list and at == indent):
+                if not outer:
+                    raise _NotMine
+                here, indent, in_list = outer.pop()
+            if at != indent or in_list != (kind == item_kind):
+                raise _NotMine
+        if in_list:
+            here.append(value)
+        elif key in here:
+            raise _NotMine  # a key given twice: the long way reports it
+        else:
+            here[key] = value  # null for a key without a value on its line, until its block comes
+            if kind == open_kind:
+                opened = here, key, at
+    if not root:
+        raise _NotMine  # comments only: the long way says the document is empty
+    return root
+
+
+_UNSEEN = object()
+
+
+# --- places, found when a diagnostic asks for one ---------------------------------------------
+
+#: (line, column, end line, end column), 0-based as YAML's marks
+Place = tuple[int, int, int, int]
+#: the place of a value this module does not place (a mapping, a list, an empty value)
+ELSEWHERE = object()
+
+_INDENT = re.compile(r"\n( *)(?=[^ \n#])")
+_ENDS: dict[tuple[int, bool], re.Pattern] = {}
+
+
+def _block_end(indent: int, entries: bool) -> re.Pattern:
+    """The first content line that ends a block under a key at ``indent``: one indented as much
+    or less, or for the entries of a sequence at the key's own indentation (``entries``), one
+    indented less or one at that indentation that is not an entry."""
+    pattern = _ENDS.get((indent, entries))
+    if pattern is None:
+        pattern = re.compile(rf"\n {{0,{indent - 1}}}(?=[^ \n#])|\n {{{indent}}}(?=[^ \n#-])" if entries and indent
+                             else rf"\n(?=[^ \n#-])" if entries else rf"\n {{0,{indent}}}(?=[^ \n#])")
+        _ENDS[(indent, entries)] = pattern
+    return pattern
+
+
+def place(lined: str, data: Any, tokens: list[str]) -> tuple[Place | None, Any]:
+    """(the key's place or None for a list entry, the value's place or ELSEWHERE) of the value
+    at ``tokens`` in the data :func:`read` gave for a text; ``lined`` is that text after a line
+    feed. The tokens must lead to a value of ``data``."""
+    start, end, indent, node = 0, len(lined), 0, data
+    line_at, key_place = None, None
+    for number, token in enumerate(tokens):
+        if type(node) is dict:
+            line_at = lined.find("\n" + " " * indent + token + ":", start, end)
+            key_place = (line_at, indent, indent + len(token))
+        else:  # a list of scalars: its entry of that index
+            line_at = start - 1
+            for _ in range(int(token) + 1):
+                line_at = lined.find("\n" + " " * indent + "-", line_at + 1, end)
+            key_place = None
+        node = node[token] if type(node) is dict else node[int(token)]
+        if number + 1 < len(tokens):  # into the block under this key
+            start = lined.find("\n", line_at + 1)
+            indent = len(_INDENT.search(lined, start).group(1))
+            level = key_place[1]
+            end_at = _block_end(level, indent == level).search(lined, start)
+            end = end_at.start() if end_at is not None else len(lined)
+    return _places(lined, line_at, key_place, node)
+
+
+def _places(lined: str, line_at: int, key_place: tuple[int, int, int] | None, node: Any) -> tuple[Place | None, Any]:
+    if line_at is None:
+        return None, ELSEWHERE  # the document itself
+    row = lined.count("\n", 0, line_at)
+    keyed = None if key_place is None else (row, key_place[1], row, key_place[2])
+    if type(node) is dict or type(node) is list:
+        return keyed, ELSEWHERE
+    line_end = lined.find("\n", line_at + 1)
+    found = _LINE.fullmatch(lined, line_at + 1, len(lined) if line_end < 0 else line_end)
+    group = 4 if found.group(4) is not None else 5 if found.group(5) is not None else 0
+    if not group:
+        return keyed, ELSEWHERE  # an empty value
+    first = line_at + 1
+    return keyed, (row, found.start(group) - first, row, found.end(group) - first)

@@ -1,0 +1,227 @@
+"""The line reader of design and body files (d2gc.inputs.block_yaml) reads what the composer and
+builder read, identically: the same data (types, key order), the same diagnostics (none, for
+what it reads: anything with something to report goes the long way), the same place for every
+value and key. Compared on GarmentCode's files, the corpus, every YAML file of the repository,
+mutations of them and generated YAML."""
+
+from __future__ import annotations
+
+import random
+from pathlib import Path
+
+import pytest
+import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from d2gc.inputs import block_yaml, source
+from d2gc.inputs.design import default_design
+from d2gc.inputs.source import load_text
+from shared_data import shared_path
+
+REPO = Path(__file__).resolve().parents[2]
+SEED_FILES = sorted(REPO.glob("examples/**/*.yaml")) + sorted(REPO.glob("tests/**/*.yaml"))
+GARMENTCODE = sorted(shared_path("garmentcode").glob("**/*.yaml")) if shared_path("garmentcode").exists() else []
+
+
+def _read_long(text: str, path: str):
+    original = block_yaml.read
+    block_yaml.read = lambda *args: None
+    try:
+        return load_text(text, path)
+    finally:
+        block_yaml.read = original
+
+
+def _typed(value):
+    """``value`` with every scalar's type and exact value (a float's sign and NaN included,
+    integers of any length), and every mapping's key order."""
+    if isinstance(value, dict):
+        return ("map", [(key, _typed(item)) for key, item in value.items()])
+    if isinstance(value, list):
+        return ("seq", [_typed(item) for item in value])
+    if isinstance(value, float):
+        return ("float", value.hex())
+    if isinstance(value, int) and not isinstance(value, bool):
+        return ("int", hex(value))
+    return (type(value).__name__, value)
+
+
+def _spans(doc) -> dict:
+    if doc is None:
+        return {}
+    out = {}
+    for key in (False, True):
+        spans = doc.key_spans if key else doc.value_spans
+        for pointer in spans:
+            location = doc.location(pointer, key=key)
+            out[pointer, key] = (location.line, location.column, location.end_line, location.end_column)
+    return out
+
+
+def same_both_ways(text: str, path: str = "design.yaml") -> bool:
+    """The line reader's reading of ``text`` equals the long way's; True when it read it."""
+    fast, fast_problems = load_text(text, path)
+    slow, slow_problems = _read_long(text, path)
+    assert [d.to_json() for d in fast_problems] == [d.to_json() for d in slow_problems]
+    assert (fast is None) == (slow is None)
+    if fast is None:
+        return False
+    assert _typed(fast.data) == _typed(slow.data)
+    read_here = isinstance(fast.value_spans, source.NodeSpans) and isinstance(fast.value_spans._graph, source.BlockGraph)
+    if read_here:
+        assert _spans(fast) == _spans(slow)  # scalars placed from the text, the rest from the graph
+        for pointer in ("/nothing", "/design/nothing/v", "design", "/design/0", "/body/x/y/z"):
+            assert fast.location(pointer) == slow.location(pointer)
+            assert fast.location(pointer, key=True) == slow.location(pointer, key=True)
+    return read_here
+
+
+def _design_text() -> str:
+    return yaml.safe_dump(default_design().to_gc(), sort_keys=False)
+
+
+def test_garmentcode_files_are_read_here_and_the_same():
+    if not GARMENTCODE:
+        pytest.skip("GarmentCode's files are not beside the repository")
+    for path in GARMENTCODE:
+        assert same_both_ways(path.read_text(), path.name), path
+
+
+def test_every_yaml_file_of_the_repository_reads_the_same():
+    read_here = [same_both_ways(path.read_text(encoding="utf-8", errors="replace"), path.name) for path in SEED_FILES]
+    assert any(read_here)
+
+
+def test_the_corpus_design_and_body_files_read_the_same():
+    corpus = shared_path("corpus")
+    if not corpus.exists():
+        pytest.skip("the corpus is not beside the repository")
+    files = sorted(corpus.glob("*/*/*.yaml"))
+    assert files
+    for path in files[::7]:  # a seventh of the corpus, every stratum (bench/ compares all of it)
+        assert same_both_ways(path.read_text(), path.name), path
+
+
+#: values that YAML 1.1 (as the builder reads it) and the line reader must agree on, or leave
+SCALARS = [
+    "1e3", "1E-3", ".5", "-.5", "+.5", "5.", "1.0e+3", "-.inf", ".Inf", "+.INF", ".nan", ".NaN", "NaN", "inf",
+    "0x1F", "0o17", "0b101", "017", "08", "-0", "+0", "0", "1_000", "1__0", "_1", "1:30", "-1:30:00", "190:20:30.15",
+    "2001-12-14", "2001-12-14t21:59:43.10-05:00", "yes", "No", "ON", "off", "y", "n", "Y", "True", "FALSE",
+    "~", "null", "Null", "NULL", "nUll", "", "=", "<<", "a b", "a  b", "a #b", "a#b", "a: b", "a:b", "- x", "-",
+    "--", "---", "...", "-a", "+", ".", "..", "'x'", "''", "'it''s'", '"y"', '""', '"a\\"b"', '"a#b"', "'a: b'",
+    "'a", '"b', "&a x", "*a", "!!str 1", "!!int 3", "!x y", "[1, 2]", "{a: 1}", "|", ">", "@x", "`x", "%x",
+    "?", "? x", ": x", "é", "x\t", "\tx", "a\x01b", "'\x7f'", '"\x0b"', "x # \x1f", "x\u2028y", "x\x85", "9" * 4400, "1." + "9" * 5000, "0x" + "f" * 5000, "v" * 1100,
+]
+KEYS = ["v", "null", "true", "Yes", "1", "1.5", "a b", "'q'", '"q"', "-k", "k-", "k.k", "_k", "~", "<<", "?k",
+        "k" * 1030, "x:y", "=", "é"]
+
+
+def _mutations(text: str, rng: random.Random) -> str:
+    lines = text.split("\n")
+    at = rng.randrange(len(lines))
+    line = lines[at]
+    indent = len(line) - len(line.lstrip(" "))
+    kind = rng.randrange(14)
+    if kind == 0 and ":" in line:
+        lines[at] = line.split(":", 1)[0] + ": " + rng.choice(SCALARS)
+    elif kind == 1 and line.lstrip().startswith("- "):
+        lines[at] = " " * indent + "- " + rng.choice(SCALARS)
+    elif kind == 2:
+        lines[at] = " " * max(0, indent + rng.choice((-3, -2, -1, 1, 2, 3))) + line.lstrip(" ")
+    elif kind == 3:
+        lines.insert(at, line)  # a repeated key or entry
+    elif kind == 4:
+        lines.insert(at, " " * rng.randrange(8) + rng.choice(("# note", "#", "", "   ", "  # a: b", "#- x")))
+    elif kind == 5:
+        lines[at] = line + rng.choice((" # c", "  #c", "#c", "   ", " ", ":", " :", " - x", " &a", "\t"))
+    elif kind == 6 and ":" in line:
+        lines[at] = " " * indent + rng.choice(KEYS) + ":" + line.split(":", 1)[1]
+    elif kind == 7:
+        lines.insert(at + 1, " " * (indent + rng.choice((1, 2, 4))) + rng.choice(("more", "k: 1", "- 1", "# c")))
+    elif kind == 8:
+        return rng.choice(("---\n", "%YAML 1.1\n---\n", "# top\n", "\n", " ", "\ufeff")) + text
+    elif kind == 9:
+        return text + rng.choice(("...\n", "---\n", "x", "\n\n\n", "  ", "# end", "- y\n", "k: [\n"))
+    elif kind == 10:
+        return text.replace("\n", rng.choice(("\r\n", "\r", "\n\n")))
+    elif kind == 11:
+        return text.rstrip("\n")
+    elif kind == 12 and line.strip():
+        lines[at] = line.replace(" ", "\t", 1)
+    elif kind == 13 and line.rstrip().endswith(":"):
+        lines.insert(at + 1, " " * indent + "- " + rng.choice(SCALARS))  # an entry at the key's own indent
+    return "\n".join(lines)
+
+
+def _mutation_bases() -> list[str]:
+    bases = [_design_text(), yaml.safe_dump({"body": {"height": 170.5, "waist": 80, "bust": 95.25}}, sort_keys=False)]
+    bases += [path.read_text() for path in GARMENTCODE[:3]]
+    return bases
+
+
+def test_mutated_design_and_body_files_read_the_same():
+    rng = random.Random(25)
+    read_here = 0
+    for base in _mutation_bases():
+        for _ in range(120):
+            text = base
+            for _ in range(rng.randrange(1, 4)):
+                text = _mutations(text, rng)
+            read_here += same_both_ways(text, rng.choice(("design.yaml", "body.yaml")))
+    assert read_here > 50  # many mutations keep the layout; the rest went the long way
+
+
+@pytest.mark.parametrize("value", SCALARS)
+def test_every_scalar_as_a_value_and_an_entry_reads_the_same(value):
+    same_both_ways(f"design:\n  pants:\n    length:\n      v: {value}\n      range:\n      - {value}\n")
+    same_both_ways(f"design:\n  pants:\n    length: {value}  # c\n")
+
+
+@pytest.mark.parametrize("key", KEYS)
+def test_every_key_reads_the_same(key):
+    same_both_ways(f"design:\n  {key}:\n    v: 1\n  {key}x: 2\n")
+
+
+_WORDS = st.sampled_from(["a", "b", "v", "range", "k-1", "x.y", "null", "yes", "1"])
+_VALUES = st.one_of(st.none(), st.booleans(), st.integers(-10**6, 10**6), st.floats(allow_nan=True),
+                    st.text(alphabet="ab #:-'\".~_019eE+", max_size=8))
+_TREES = st.recursive(_VALUES, lambda inner: st.one_of(st.lists(inner, max_size=4),
+                                                       st.dictionaries(_WORDS, inner, max_size=4)), max_leaves=25)
+
+
+@settings(max_examples=150, deadline=None, database=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(tree=st.dictionaries(_WORDS, _TREES, min_size=1, max_size=5), flow=st.booleans(),
+       indent=st.sampled_from([2, 3, 4]))
+def test_generated_yaml_reads_the_same(tree, flow, indent):
+    text = yaml.safe_dump(tree, sort_keys=False, default_flow_style=None if flow else False, indent=indent)
+    same_both_ways(text)
+
+
+def test_a_design_is_read_here_and_a_value_placed_without_composing(monkeypatch):
+    composed = []
+    original = yaml.compose
+    monkeypatch.setattr(yaml, "compose", lambda *a, **k: composed.append(1) or original(*a, **k))
+    text = _design_text()
+    doc, problems = load_text(text, "design.yaml")
+    assert problems == [] and isinstance(doc.value_spans._graph, source.BlockGraph)
+    lines = text.splitlines()
+    row = next(i for i, line in enumerate(lines) if line.strip() == "waistband:")
+    row = next(i for i in range(row, len(lines)) if lines[i].strip() == "width:")
+    location = doc.location("/design/waistband/width/v")
+    assert (location.line, location.column) == (row + 2, lines[row + 1].index("v:") + 4)
+    assert doc.location("/design/waistband/width/range/1").line == row + 5
+    assert doc.location("/design/waistband/width", key=True).line == row + 1
+    assert composed == []
+    doc.location("/design/waistband")  # a mapping's place: the graph is composed for it
+    assert composed == [1]
+
+
+def test_each_reading_has_its_own_mappings_and_lists():
+    text = _design_text()
+    first, _ = load_text(text, "design.yaml")
+    first.data["design"]["waistband"]["width"]["range"].append("changed")
+    first.data["design"]["meta"].clear()
+    again, _ = load_text(text, "design.yaml")  # every line of it seen before
+    assert again.data == yaml.safe_load(text) and isinstance(again.value_spans._graph, source.BlockGraph)
