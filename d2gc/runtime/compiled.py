@@ -25,9 +25,11 @@ walker finishes with the same result:
 * depth: counted exactly, and memoised function calls replay the depth they reached;
 * sizes: list literals, loops, and everything the evaluator's methods check.
 
-It is used only with the default :class:`~d2gc.runtime.evaluate.Limits` and a design that does not
-watch its reads (``attach_evaluator``, the read recorder of ``--repair attribute``), which sees
-every read only in the tree walker (:func:`d2gc.runtime.evaluate.translation_usable`).
+It is used only with the default :class:`~d2gc.runtime.evaluate.Limits`. A design that watches
+its reads (``attach_evaluator``, the read recorder of ``--repair attribute``) sees the tree
+walker's reads: every parameter is read through the evaluator (a watching design's values are not
+remembered there), in the same order, with the declarations stack (``Evaluator.declarations``)
+kept as the tree walker keeps it.
 """
 
 from __future__ import annotations
@@ -687,6 +689,8 @@ def _translate(unit: _Unit, decl, module: Module, name: str):
     w.emit(1, "if d_ > MAX_DEPTH: _bail()")
     w.emit(1, "ev.depth = d_")
     w.emit(1, "if d_ > ev.deepest: ev.deepest = d_")
+    # the declarations stack as the tree walker keeps it: a recording design reads it at each read
+    w.emit(1, f"ev.declarations.append({w.k((decl, module))})")
     if kind == "panel":
         w.emit(1, f"owner_ = _Panel(name='', table=ev.edges, span=loc, file={module.file!r})")
         w.emit(1, f"F = _Frame({w.k(module)}, 'panel', owner_)")
@@ -735,6 +739,7 @@ def _fn_body(w: _Writer, decl: ast.FnDecl, names: list[str], name: str) -> None:
     w.emit(3, "if s_ > MAX_STEPS or d_ + reach_ > MAX_DEPTH: _bail()")
     w.emit(3, "if d_ + reach_ > ev.deepest: ev.deepest = d_ + reach_")
     w.emit(3, "ev.depth = d_ - 1")
+    w.emit(3, "ev.declarations.pop()")
     w.emit(3, "return value_")
     w.emit(1, "s0_, outer_ = ev.steps, ev.deepest")
     w.emit(1, "ev.deepest = d_")
@@ -743,6 +748,7 @@ def _fn_body(w: _Writer, decl: ast.FnDecl, names: list[str], name: str) -> None:
     w.emit(2, "ev.fn_memo[key_] = (value_, ev.steps - s0_, ev.deepest - d_)")
     w.emit(1, "if outer_ > ev.deepest: ev.deepest = outer_")
     w.emit(1, "ev.depth = d_ - 1")
+    w.emit(1, "ev.declarations.pop()")
     w.emit(1, "return value_")
     w.emit(0, f"def {inner}(ev, F, {', '.join(names)}):")
     scope = _Scope()
@@ -773,6 +779,7 @@ def _builder_body(w: _Writer, decl, names: list[str], kind: str) -> None:
         w.emit(1, "if not owner_.edges: _bail()")
     w.emit(1, "if caller is not None: ev.register(owner_, caller, loc)")
     w.emit(1, "ev.depth = d_ - 1")
+    w.emit(1, "ev.declarations.pop()")
     w.emit(1, "return owner_")
 
 
@@ -797,9 +804,24 @@ def unit_of(module: Module) -> _Unit:
     return unit
 
 
+#: the diagnostics of limits: the generated code counts steps (and sizes) at least as the tree
+#: walker does, not exactly, so where one stops it the tree walker's own count decides
+LIMIT_CODES = frozenset({"eval-step-limit", "eval-size-limit", "eval-recursion-limit", "eval-number-limit"})
+
+
+def reported_as_the_tree_walker(diagnostic) -> bool:
+    """Whether an error the generated code stopped with is the one the tree walker stops with at
+    the same place: an error a built-in or an evaluator method raised (reject, fail, a geometry
+    error, a bad value) at a known location, the same values having led there in the same order.
+    Limits are not (see :data:`LIMIT_CODES`), nor an error with no line."""
+    return diagnostic.code not in LIMIT_CODES and diagnostic.location.line is not None
+
+
 def evaluate_compiled(module: Module, design, body, entry: str):
-    """``(root component, warnings)`` of the entry component evaluated by the generated code, or
-    None where it stopped (the tree walker then evaluates the design)."""
+    """``(root component, warnings)`` of the entry component evaluated by the generated code;
+    ``(None, warnings and the error)`` where it stopped with an error the tree walker stops with
+    (:func:`reported_as_the_tree_walker`); None where it stopped otherwise (the tree walker then
+    evaluates the design)."""
     decl = module.defs.get(entry)
     if not isinstance(decl, ast.ComponentDecl) or any(p.default is None for p in decl.params):
         return None  # the tree walker reports these
@@ -809,6 +831,10 @@ def evaluate_compiled(module: Module, design, body, entry: str):
     evaluator.depth = -1  # the entry is not a call: its body runs at depth 0
     try:
         root = build(evaluator, None, decl.span.location(module.file), *[_MISS] * len(decl.params))
-    except Exception:  # noqa: BLE001 - any stop, a diagnostic or not, is the tree walker's to report
+    except E.EvalAbort as abort:
+        if not reported_as_the_tree_walker(abort.diagnostic):
+            return None
+        return None, [*evaluator.reported.values(), abort.diagnostic]
+    except Exception:  # noqa: BLE001 - any other stop is the tree walker's to report
         return None
     return root, list(evaluator.reported.values())

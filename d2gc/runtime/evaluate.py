@@ -1030,11 +1030,12 @@ _DEFAULT_LIMITS = Limits()
 
 def translation_usable(module: Module, design: Design, limits: Limits | None) -> bool:
     """Whether the module's generated code (:mod:`d2gc.runtime.compiled`) may evaluate this design:
-    default limits, a design that does not watch where each read happens (it sees every read only
-    in the tree walker), and a module evaluated before in this process. Its first evaluation is
+    default limits and a module evaluated before in this process. Its first evaluation is
     the tree walker's: translating what it calls costs a few evaluations, which a single compile
-    (``d2gc compile design.yaml``) would not win back."""
-    if (limits is not None and limits != _DEFAULT_LIMITS) or getattr(design, "attach_evaluator", None) is not None:
+    (``d2gc compile design.yaml``) would not win back. A design that watches where each read
+    happens (``attach_evaluator``) sees the same reads there: the generated code reads every
+    parameter through the evaluator and keeps its declarations stack."""
+    if limits is not None and limits != _DEFAULT_LIMITS:
         return False
     if module in _EVALUATED:
         return True
@@ -1042,22 +1043,38 @@ def translation_usable(module: Module, design: Design, limits: Limits | None) ->
     return False
 
 
+def _reads_mark(design: Design):
+    """Where a design that records its reads (``reads_mark``/``rewind_reads``) stands, or None."""
+    mark = getattr(design, "reads_mark", None)
+    return mark() if mark is not None else None
+
+
+def _rewind_reads(design: Design, mark) -> None:
+    """Forget the reads of an evaluation that stopped: the design is evaluated again from the
+    start, and only that evaluation's reads are the design's."""
+    if mark is not None:
+        design.rewind_reads(mark)
+
+
 def evaluate(module: Module, design: Design, body: Body, *, entry: str = "Garment",
              limits: Limits | None = None) -> tuple[v.Component | None, list[Diagnostic]]:
     """Run the entry component of a loaded module; never raises for bad programs.
 
     The module's generated code (:mod:`d2gc.runtime.compiled`) evaluates the design where it can;
-    where it stops, for whatever reason, the tree walker evaluates it from the start (the same
-    result, and every diagnostic at its place)."""
+    where it stops with an error the tree walker stops with at the same place, that is the result;
+    where it stops for any other reason (a limit, what it does not cover), the tree walker
+    evaluates it from the start (the same result, and every diagnostic at its place)."""
     old_limit = sys.getrecursionlimit()
     sys.setrecursionlimit(max(old_limit, 20_000))
     try:
         if translation_usable(module, design, limits):
             from d2gc.runtime import compiled  # imported by a process that evaluates a module again
 
+            mark = _reads_mark(design)
             done = compiled.evaluate_compiled(module, design, body, entry)
             if done is not None:
                 return done
+            _rewind_reads(design, mark)
         evaluator = Evaluator(design, body, limits)  # the generated code has its own
         return evaluator.run(module, entry), list(evaluator.reported.values())
     except EvalAbort as abort:

@@ -81,17 +81,30 @@ def _scope_of(decl, module) -> Scope | None:
     return Scope(file, span.line, span.end_line, str(getattr(decl, "name", "")))
 
 
+def _known_scope(decl, module, known: dict) -> Scope | None:
+    key = (id(decl), id(module))
+    entry = known.get(key)
+    if entry is None:
+        entry = known[key] = (_scope_of(decl, module), decl, module)
+    return entry[0]
+
+
+def _innermost(declarations, known: dict) -> Scope | None:
+    """The last scope of :func:`_scopes` (a read's place), without building the chain."""
+    for decl, module in reversed(declarations):
+        scope = _known_scope(decl, module, known)
+        if scope is not None:
+            return scope
+    return None
+
+
 def _scopes(declarations, known: dict) -> tuple[Scope, ...]:
     """The evaluator's declaration stack (``Evaluator.declarations``) as scopes, outermost first.
     ``known`` keeps each (declaration, module)'s scope by identity, with the pair itself (so
     that the identities stay taken while the cache lives)."""
     chain: list[Scope] = []
     for decl, module in declarations:
-        key = (id(decl), id(module))
-        entry = known.get(key)
-        if entry is None:
-            entry = known[key] = (_scope_of(decl, module), decl, module)
-        scope = entry[0]
+        scope = _known_scope(decl, module, known)
         if scope is not None and (not chain or chain[-1] != scope):
             chain.append(scope)
     return tuple(chain)
@@ -112,17 +125,27 @@ class ReadRecorder(Design):
         each read happens."""
         object.__setattr__(self, "_declarations", evaluator.declarations)
 
+    def reads_mark(self) -> int:
+        """How many reads are recorded (for :meth:`rewind_reads`)."""
+        return len(self.reads)
+
+    def rewind_reads(self, mark: int) -> None:
+        """Forget the reads after ``mark``: an evaluation that stopped is made again from the
+        start (the generated code's, by the tree walker), and its reads count once, in order."""
+        del self.reads[mark:]
+        self._seen.clear()
+        self._seen.update((r.path, r.scopes[-1] if r.scopes else None) for r in self.reads)
+
     @classmethod
     def of(cls, design: Design) -> "ReadRecorder":
         return cls(design.values, design.given, design.pointers, design.source_format)
 
     def __getitem__(self, path: str) -> Value:
         value = self.values[path]
-        scopes = _scopes(self._declarations, self._known_scopes)
-        key = (path, scopes[-1] if scopes else None)
-        if key not in self._seen:
+        key = (path, _innermost(self._declarations, self._known_scopes))
+        if key not in self._seen:  # the chain is built for a first read only
             self._seen.add(key)
-            self.reads.append(Read(path, scopes))
+            self.reads.append(Read(path, _scopes(self._declarations, self._known_scopes)))
         return value
 
 

@@ -66,8 +66,8 @@ def _same_garment(module, design, body) -> bool:
     stops where the tree walker reports an error. True where it finished."""
     tree_root, tree_diagnostics = _tree(module, design, body)
     fast = _generated(module, design, body)
-    if tree_root is None:
-        assert fast is None, tree_diagnostics
+    if tree_root is None:  # it stops too: the tree walker's diagnostics, or left to the tree walker
+        assert fast is None or (fast[0] is None and repr(fast[1]) == repr(tree_diagnostics)), tree_diagnostics
         return False
     assert fast is not None, "the generated code stopped on a design the tree walker builds"
     root, diagnostics = fast
@@ -147,7 +147,7 @@ def test_the_first_evaluation_of_a_module_is_the_tree_walkers_and_later_ones_gen
     assert first.members == second.members == {"x": 3.0}
 
 
-def test_limits_and_a_recording_design_keep_the_tree_walker():
+def test_limits_keep_the_tree_walker_and_a_recording_design_does_not():
     module = _library_module()
     E.evaluate(module, default_design(), default_body())  # seen once: the generated code is usable
     assert E.translation_usable(module, default_design(), None)
@@ -158,7 +158,7 @@ def test_limits_and_a_recording_design_keep_the_tree_walker():
             pass
 
     recording = Recording(default_design().values)
-    assert not E.translation_usable(module, recording, None)
+    assert E.translation_usable(module, recording, None)
 
 
 # the language's semantics, one construct at a time ------------------------------------------
@@ -299,12 +299,23 @@ _FAILING = {
 }
 
 
+#: the failures the generated code reports itself, as the tree walker does (an error a built-in or
+#: an evaluator method raises at a known place); the others (limits, what it does not cover) it
+#: leaves to the tree walker
+_REPORTED_BY_GENERATED = {"fail", "division by zero", "index", "member of none", "warning then failure"}
+
+
 @pytest.mark.parametrize("name", sorted(_FAILING))
 def test_where_the_generated_code_stops_evaluate_reports_as_the_tree_walker(name):
     module = _program(_FAILING[name])
     design, body = default_design(), default_body()
-    assert _generated(module, design, body) is None
+    fast = _generated(module, design, body)
     tree_root, tree_diagnostics = _tree(module, design, body)
+    if name in _REPORTED_BY_GENERATED:
+        assert fast is not None and fast[0] is None
+        assert repr(fast[1]) == repr(tree_diagnostics)
+    else:
+        assert fast is None
     assert tree_root is None and tree_diagnostics
     first = E.evaluate(module, design, body)  # the tree walker's (the module's first evaluation)
     second = E.evaluate(module, design, body)  # the generated code's, which stops: the tree walker's
