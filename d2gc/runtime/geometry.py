@@ -335,10 +335,16 @@ def arc_from_three_points(start: Point2, end: Point2, q: Point2) -> Curvature:
 def bezier_controls(start: Point2, end: Point2, curvature: Curvature) -> tuple[Point2, ...]:
     """Absolute control polygon [start, c1, (c2,) end] of a Bézier edge."""
     params = curvature.params
+    # abs_point of each control, the chord vector taken once (the same operations)
+    sx, sy = start[0], start[1]
+    dx, dy = end[0] - sx, end[1] - sy
     if len(params) == 1:
-        return (start, abs_point(start, end, params[0]), end)
+        u, w = params[0]
+        return (start, (sx + u * dx - w * dy, sy + u * dy + w * dx), end)
     if len(params) == 2:
-        return (start, abs_point(start, end, params[0]), abs_point(start, end, params[1]), end)
+        (u, w), (u2, w2) = params
+        return (start, (sx + u * dx - w * dy, sy + u * dy + w * dx),
+                (sx + u2 * dx - w2 * dy, sy + u2 * dy + w2 * dx), end)
     return (start, *(abs_point(start, end, p) for p in params), end)
 
 
@@ -442,23 +448,63 @@ def _integrate(f: Callable[[float], float], a: float, b: float, tol: float, dept
 def _cubic_gauss(d: tuple[float, ...], a: float, b: float) -> float:
     """:func:`_gauss` of the speed |B'(t)| of a cubic whose control differences are
     ``d = (d0x, d0y, d1x, d1y, d2x, d2y)``: the same operations in the same order as
-    ``norm(bezier_derivative(ctrl, t))`` at each node and the same ``sum`` of the weighted
-    values, so the same bits, without the calls (the kernel's hottest code)."""
+    ``norm(bezier_derivative(ctrl, t))`` at each node of :data:`_GL_NODES` and the same ``sum``
+    of the weighted values in node order, so the same bits, without the calls (the kernel's
+    hottest code, so written out node by node).
+
+    The nodes come in pairs ±x with one weight: ``half * -x`` is ``-(half * x)`` exactly
+    (rounding is symmetric), so each pair's two parameters are ``mid ∓ half * x``, one product.
+    ``3.0``, not ``3``: the same product (the int is converted exactly), by the interpreter's
+    float-by-float fast path."""
     d0x, d0y, d1x, d1y, d2x, d2y = d
     hypot = _hypot
     half, mid = (b - a) / 2, (a + b) / 2
-    values = []
-    append = values.append
-    for x, w in _GL_NODES:
-        t = mid + half * x
-        s = 1.0 - t
-        # 3.0, not 3: the same product (the int is converted exactly), by the interpreter's
-        # float-by-float fast path
-        p = 3.0 * s * s
-        q = 6.0 * s * t
-        r = 3.0 * t * t
-        append(w * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y))
-    return half * sum(values)
+    h = half * 0.9739065285171717
+    t = mid - h
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v0 = 0.0666713443086881 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + h
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v9 = 0.0666713443086881 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    h = half * 0.8650633666889845
+    t = mid - h
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v1 = 0.1494513491505806 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + h
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v8 = 0.1494513491505806 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    h = half * 0.6794095682990244
+    t = mid - h
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v2 = 0.2190863625159820 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + h
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v7 = 0.2190863625159820 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    h = half * 0.4333953941292472
+    t = mid - h
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v3 = 0.2692667193099963 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + h
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v6 = 0.2692667193099963 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    h = half * 0.1488743389816312
+    t = mid - h
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v4 = 0.2955242247147529 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + h
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v5 = 0.2955242247147529 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    return half * sum((v0, v1, v2, v3, v4, v5, v6, v7, v8, v9))
 
 
 def _cubic_integrate(d: tuple[float, ...], a: float, b: float, tol: float, depth: int = 0,
@@ -613,9 +659,9 @@ def edge_point(start: Point2, end: Point2, curvature: Curvature | None, t: float
     """Point of the edge at parameter t (line: linear; arc: angle-linear as svgpathtools,
     exact ends at t = 0 and 1; Bézier: Bernstein with absolute controls). t outside [0, 1]
     extrapolates with the same formula (GarmentCode's cut placement relies on it)."""
-    _check_curvature(curvature)
     if curvature is None:
         return lerp_point(start, end, t)
+    _check_curvature(curvature)
     if curvature.kind == "circle":
         if t == 0:
             return (float(start[0]), float(start[1]))
@@ -650,9 +696,9 @@ def edge_tangent(start: Point2, end: Point2, curvature: Curvature | None, t: flo
 
 def edge_length(start: Point2, end: Point2, curvature: Curvature | None) -> float:
     """Length of the edge: chord, r·θ for arcs (bottoms.md §2.1), exact arc length for Béziers."""
-    _check_curvature(curvature)
     if curvature is None:
-        return norm(sub(end, start))
+        return _hypot(end[0] - start[0], end[1] - start[1])  # norm(sub(end, start))
+    _check_curvature(curvature)
     if curvature.kind == "circle":
         radius, large, _ = curvature.params
         chord = norm(sub(end, start))
@@ -727,7 +773,7 @@ def _cubic_length_to(ctrl: Sequence[Point2]) -> Callable[[float], float]:
     def length_to(t: float) -> float:
         if t == 0.0:
             return 0.0
-        inside = [c for c in cusps if 0.0 < c < t]
+        inside = [c for c in cusps if 0.0 < c < t] if cusps else cusps
         if not inside:
             return _cubic_integrate(d, 0.0, t, LENGTH_TOL)
         knots = [0.0, *inside, t]

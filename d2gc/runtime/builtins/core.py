@@ -342,11 +342,15 @@ def _length(ctx, x):
 
 
 def flat_edges(x) -> list:
+    """The edges of an edge or of nested lists of edges, in order."""
     if isinstance(x, Edge):
         return [x]
     out = []
     for item in x:
-        out.extend(flat_edges(item))
+        if isinstance(item, Edge):  # the common case, without a call and a list per edge
+            out.append(item)
+        else:
+            out.extend(flat_edges(item))
     return out
 
 
