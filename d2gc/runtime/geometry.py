@@ -448,63 +448,23 @@ def _integrate(f: Callable[[float], float], a: float, b: float, tol: float, dept
 def _cubic_gauss(d: tuple[float, ...], a: float, b: float) -> float:
     """:func:`_gauss` of the speed |B'(t)| of a cubic whose control differences are
     ``d = (d0x, d0y, d1x, d1y, d2x, d2y)``: the same operations in the same order as
-    ``norm(bezier_derivative(ctrl, t))`` at each node of :data:`_GL_NODES` and the same ``sum``
-    of the weighted values in node order, so the same bits, without the calls (the kernel's
-    hottest code, so written out node by node).
-
-    The nodes come in pairs ±x with one weight: ``half * -x`` is ``-(half * x)`` exactly
-    (rounding is symmetric), so each pair's two parameters are ``mid ∓ half * x``, one product.
-    ``3.0``, not ``3``: the same product (the int is converted exactly), by the interpreter's
-    float-by-float fast path."""
+    ``norm(bezier_derivative(ctrl, t))`` at each node and the same ``sum`` of the weighted
+    values, so the same bits, without the calls (the kernel's hottest code)."""
     d0x, d0y, d1x, d1y, d2x, d2y = d
     hypot = _hypot
     half, mid = (b - a) / 2, (a + b) / 2
-    h = half * 0.9739065285171717
-    t = mid - h
-    s = 1.0 - t
-    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v0 = 0.0666713443086881 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    t = mid + h
-    s = 1.0 - t
-    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v9 = 0.0666713443086881 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    h = half * 0.8650633666889845
-    t = mid - h
-    s = 1.0 - t
-    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v1 = 0.1494513491505806 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    t = mid + h
-    s = 1.0 - t
-    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v8 = 0.1494513491505806 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    h = half * 0.6794095682990244
-    t = mid - h
-    s = 1.0 - t
-    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v2 = 0.2190863625159820 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    t = mid + h
-    s = 1.0 - t
-    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v7 = 0.2190863625159820 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    h = half * 0.4333953941292472
-    t = mid - h
-    s = 1.0 - t
-    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v3 = 0.2692667193099963 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    t = mid + h
-    s = 1.0 - t
-    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v6 = 0.2692667193099963 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    h = half * 0.1488743389816312
-    t = mid - h
-    s = 1.0 - t
-    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v4 = 0.2955242247147529 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    t = mid + h
-    s = 1.0 - t
-    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v5 = 0.2955242247147529 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    return half * sum((v0, v1, v2, v3, v4, v5, v6, v7, v8, v9))
+    values = []
+    append = values.append
+    for x, w in _GL_NODES:
+        t = mid + half * x
+        s = 1.0 - t
+        # 3.0, not 3: the same product (the int is converted exactly), by the interpreter's
+        # float-by-float fast path
+        p = 3.0 * s * s
+        q = 6.0 * s * t
+        r = 3.0 * t * t
+        append(w * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y))
+    return half * sum(values)
 
 
 def _cubic_integrate(d: tuple[float, ...], a: float, b: float, tol: float, depth: int = 0,
