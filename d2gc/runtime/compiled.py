@@ -726,6 +726,13 @@ def _defaults(w: _Writer, decl, names: list[str]) -> None:
         w.emit(2, f"{var} = (lambda F: {w.expr(param.default, _Scope())})({const})")
 
 
+def _leave(w: _Writer, level: int, result: str) -> None:
+    """A declaration's way out: its depth and its place on the declarations stack given back."""
+    w.emit(level, "ev.depth = d_ - 1")
+    w.emit(level, "ev.declarations.pop()")
+    w.emit(level, f"return {result}")
+
+
 def _fn_body(w: _Writer, decl: ast.FnDecl, names: list[str], name: str) -> None:
     """A function: memoised as :meth:`Evaluator.call_fn` (same keys, replayed steps and depth),
     its body in a second function that returns the value."""
@@ -738,18 +745,14 @@ def _fn_body(w: _Writer, decl: ast.FnDecl, names: list[str], name: str) -> None:
     w.emit(3, "s_ = ev.steps = ev.steps + steps_")
     w.emit(3, "if s_ > MAX_STEPS or d_ + reach_ > MAX_DEPTH: _bail()")
     w.emit(3, "if d_ + reach_ > ev.deepest: ev.deepest = d_ + reach_")
-    w.emit(3, "ev.depth = d_ - 1")
-    w.emit(3, "ev.declarations.pop()")
-    w.emit(3, "return value_")
+    _leave(w, 3, "value_")
     w.emit(1, "s0_, outer_ = ev.steps, ev.deepest")
     w.emit(1, "ev.deepest = d_")
     w.emit(1, f"value_ = {inner}(ev, F, {', '.join(names)})")
     w.emit(1, "if key_ is not None and _plain(value_):")
     w.emit(2, "ev.fn_memo[key_] = (value_, ev.steps - s0_, ev.deepest - d_)")
     w.emit(1, "if outer_ > ev.deepest: ev.deepest = outer_")
-    w.emit(1, "ev.depth = d_ - 1")
-    w.emit(1, "ev.declarations.pop()")
-    w.emit(1, "return value_")
+    _leave(w, 1, "value_")
     w.emit(0, f"def {inner}(ev, F, {', '.join(names)}):")
     scope = _Scope()
     scope.own = {p.name: var for p, var in zip(decl.params, names)}
@@ -778,9 +781,7 @@ def _builder_body(w: _Writer, decl, names: list[str], kind: str) -> None:
     if kind == "panel":
         w.emit(1, "if not owner_.edges: _bail()")
     w.emit(1, "if caller is not None: ev.register(owner_, caller, loc)")
-    w.emit(1, "ev.depth = d_ - 1")
-    w.emit(1, "ev.declarations.pop()")
-    w.emit(1, "return owner_")
+    _leave(w, 1, "owner_")
 
 
 # entry ----------------------------------------------------------------------------------------
