@@ -116,10 +116,10 @@ class Edge:
 
     def __init__(self, start: Point2, end: Point2, curvature: Curvature | None = None, label: str | None = None,
                  span: Any = None, key: int | None = None):
-        start, end = (float(start[0]), float(start[1])), (float(end[0]), float(end[1]))
-        if abs(start[0] - end[0]) < SAME_POINT_TOL and abs(start[1] - end[1]) < SAME_POINT_TOL:  # same_point
-            raise GeometryError("edge-ends-coincide", x=start[0], y=start[1])
-        self.__dict__.update(start=start, end=end, curvature=curvature, label=label, span=span,
+        sx, sy, ex, ey = float(start[0]), float(start[1]), float(end[0]), float(end[1])
+        if abs(sx - ex) < SAME_POINT_TOL and abs(sy - ey) < SAME_POINT_TOL:  # same_point
+            raise GeometryError("edge-ends-coincide", x=sx, y=sy)
+        self.__dict__.update(start=(sx, sy), end=(ex, ey), curvature=curvature, label=label, span=span,
                              key=next(_KEYS) if key is None else key)
 
     def _same_edge(self, start: Point2, end: Point2, curvature: Curvature | None,
@@ -278,12 +278,19 @@ class Edge:
                               reflected_curvature(self.curvature))
 
     def translated(self, v: Point2) -> "Edge":
-        return self._moved_to(add(self.start, v), add(self.end, v), self.curvature)
+        start, end, dx, dy = self.start, self.end, v[0], v[1]  # geometry.add of each end, written out
+        return Edge((start[0] + dx, start[1] + dy), (end[0] + dx, end[1] + dy), self.curvature, self.label,
+                    self.span, self.key)
 
     def rotated(self, angle: float, about: Point2 = (0.0, 0.0)) -> "Edge":
-        """Rigid rotation by ``angle`` radians (counter-clockwise) about ``about``."""
-        return self._moved_to(rotate_point(self.start, angle, about), rotate_point(self.end, angle, about),
-                              self.curvature)
+        """Rigid rotation by ``angle`` radians (counter-clockwise) about ``about``: rotate_point of
+        each end, written out with the cosine and sine taken once."""
+        c, s = math.cos(angle), math.sin(angle)
+        ax, ay = about[0], about[1]
+        vx, vy = self.start[0] - ax, self.start[1] - ay
+        wx, wy = self.end[0] - ax, self.end[1] - ay
+        return Edge((c * vx - s * vy + ax, s * vx + c * vy + ay), (c * wx - s * wy + ax, s * wx + c * wy + ay),
+                    self.curvature, self.label, self.span, self.key)
 
     # ------------------------------------------------------------------ subdivision
 

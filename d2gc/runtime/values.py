@@ -179,9 +179,12 @@ class Panel:
 
     # geometry in the panel plane
     def to_world(self, q: Point2) -> Vec3:
-        x, y, z = g.apply3(self.rotation, (q[0], q[1], 0.0))
-        t = self.translation
-        return (x + t[0], y + t[1], z + t[2])
+        # geometry.apply3 of (x, y, 0.0), then the translation: the same operations, written out
+        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = self.rotation
+        x, y = q[0], q[1]
+        tx, ty, tz = self.translation
+        return (r00 * x + r01 * y + r02 * 0.0 + tx, r10 * x + r11 * y + r12 * 0.0 + ty,
+                r20 * x + r21 * y + r22 * 0.0 + tz)
 
     def to_world_all(self, points: Iterable[Point2]) -> list[Vec3]:
         """:meth:`to_world` of each point (the same operations, the matrix unpacked once)."""
@@ -204,7 +207,7 @@ class Panel:
 
     def center2d(self) -> Point2:
         pts = self.linearised(CENTER_SAMPLES)
-        return (sum(p[0] for p in pts) / len(pts), sum(p[1] for p in pts) / len(pts))
+        return (sum([p[0] for p in pts]) / len(pts), sum([p[1] for p in pts]) / len(pts))
 
     def length(self) -> float:
         _, y0, _, y1 = self.bbox2d()
@@ -212,7 +215,7 @@ class Panel:
 
     def bbox3d(self) -> tuple[Vec3, Vec3]:
         # the box of every sample in 3D, the samples that cannot be extremes there left out
-        return _bbox(self.to_world_all(self._extreme_candidates(self.to_world, _flat_axes(self.rotation))))
+        return _bbox(self.to_world_all(self._extreme_candidates(self.to_world_all, _flat_axes(self.rotation))))
 
     def pivot3d(self) -> Vec3:
         return self.translation
@@ -244,7 +247,7 @@ class Panel:
 
     def _extreme_candidates(self, coords=None, constant_axes: Sequence[int] = ()) -> list[Point2]:
         """:meth:`linearised` less the samples that cannot be extremes of its bounding box
-        (of the panel points, or of ``coords(point)``: their images in 3D, say).
+        (of the panel points, or of their images ``coords(points)``: in 3D, say).
 
         A Bézier lies in the convex hull of its controls, and an affine image of it in the hull
         of their images. When every control's coordinates are strictly inside the range of the
@@ -257,11 +260,12 @@ class Panel:
         image has the same value (a box's extent there does not depend on which points it is
         taken over: the first, a vertex, gives it). With a coordinate that is not finite (``min``
         and ``max`` then depend on order) everything is kept."""
-        vertices = [e.start for e in self.edges] if coords is None else [coords(e.start) for e in self.edges]
-        if not vertices or not math.isfinite(sum(sum(v) for v in vertices)):
+        vertices = [e.start for e in self.edges]
+        if coords is not None:
+            vertices = coords(vertices)
+        if not vertices or not math.isfinite(sum(map(sum, vertices))):
             return self.linearised()
-        free = [i for i in range(len(vertices[0])) if i not in constant_axes]
-        box = _box_of(vertices)
+        free = box = None  # made at the first Bézier (an outline of lines needs no box)
         points: list[Point2] = []
         for edge in self.edges:
             points.append(edge.start)
@@ -273,9 +277,12 @@ class Panel:
                     return self.linearised()
             else:
                 plane = g.bezier_controls(edge.start, edge.end, curvature)
-                ctrl = plane if coords is None else [coords(p) for p in plane]
-                if not math.isfinite(sum(sum(c) for c in ctrl)):
+                ctrl = plane if coords is None else coords(plane)
+                if not math.isfinite(sum(map(sum, ctrl))):
                     return self.linearised()
+                if box is None:
+                    free = [i for i in range(len(vertices[0])) if i not in constant_axes]
+                    box = _box_of(vertices)
                 if _samples_inside(plane, ctrl, box, free):
                     continue
             points.extend(edge.interior())
@@ -283,27 +290,40 @@ class Panel:
 
     def normal(self) -> Vec3:
         world = self.to_world_all(self._bpoints())
-        c = tuple(sum(p[i] for p in world) / len(world) for i in range(3))
-        # the unit vector of (p − c) × (q − c), each point p and the next q (as _normalise: nan where 0)
-        cx, cy, cz = c
+        count = len(world)
+        xs, ys, zs = [p[0] for p in world], [p[1] for p in world], [p[2] for p in world]
+        cx, cy, cz = sum(xs) / count, sum(ys) / count, sum(zs) / count
+        # the unit vector of (p − c) × (q − c), each point p and the next q (as _normalise: nan
+        # where 0), kept per axis so that each mean is one sum over a list
         rel = [(x - cx, y - cy, z - cz) for x, y, z in world]
-        normals = []
-        for k, (ax, ay, az) in enumerate(rel):
-            bx, by, bz = rel[(k + 1) % len(rel)]
+        nxs, nys, nzs = [], [], []
+        sqrt, nan = math.sqrt, math.nan
+        for (ax, ay, az), (bx, by, bz) in zip(rel, rel[1:] + rel[:1]):
             nx, ny, nz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
-            size = math.sqrt(nx * nx + ny * ny + nz * nz)
-            normals.append((nx / size, ny / size, nz / size) if size != 0 else (math.nan,) * 3)
-        mean = tuple(sum(n[i] for n in normals) / len(normals) for i in range(3))
-        if _norm3(mean) < 1e-4:
-            mean = normals[0]
-        n = _normalise(mean)
-        return tuple(0.0 if abs(v) < 1e-8 else v for v in n)  # type: ignore[return-value]
+            size = sqrt(nx * nx + ny * ny + nz * nz)
+            if size != 0:
+                nxs.append(nx / size)
+                nys.append(ny / size)
+                nzs.append(nz / size)
+            else:
+                nxs.append(nan)
+                nys.append(nan)
+                nzs.append(nan)
+        mx, my, mz = sum(nxs) / count, sum(nys) / count, sum(nzs) / count
+        if sqrt(mx * mx + my * my + mz * mz) < 1e-4:  # _norm3 of the mean
+            mx, my, mz = nxs[0], nys[0], nzs[0]
+        size = sqrt(mx * mx + my * my + mz * mz)  # _normalise, written out
+        if size == 0:
+            return (nan, nan, nan)
+        mx, my, mz = mx / size, my / size, mz / size
+        return (0.0 if abs(mx) < 1e-8 else mx, 0.0 if abs(my) < 1e-8 else my, 0.0 if abs(mz) < 1e-8 else mz)
 
     def autonorm(self) -> None:
         n = self.normal()
-        if any(math.isnan(v) for v in n):
+        if n[0] != n[0] or n[1] != n[1] or n[2] != n[2]:  # a nan: no orientation to keep
             return
-        if sum(a * b for a, b in zip(n, self.translation)) < 0:
+        t = self.translation
+        if sum([n[0] * t[0], n[1] * t[1], n[2] * t[2]]) < 0:
             self.reverse_loop()
 
     def reverse_loop(self) -> None:
@@ -341,7 +361,10 @@ class Panel:
         shift = (-float(math.trunc(p[0])), -float(math.trunc(p[1])))
         if shift == (0.0, 0.0):
             return
-        self.replace_edges(edge.moved(lambda q: (q[0] + shift[0], q[1] + shift[1])) for edge in self.edges)
+        dx, dy = shift
+        self.replace_edges([edge._same_edge((edge.start[0] + dx, edge.start[1] + dy),
+                                            (edge.end[0] + dx, edge.end[1] + dy), edge.curvature, edge.label)
+                            for edge in self.edges])
 
     def top_center_pivot(self) -> None:
         pts = [e.start for e in self.edges]
@@ -363,10 +386,10 @@ class Panel:
 
 def _box_of(points: Sequence[Sequence[float]]) -> tuple[list[float], list[float], float]:
     """(lows, highs, margin) of finite points: a margin far above rounding, far below a cm."""
-    axes = range(len(points[0]))
-    lows = [min(p[i] for p in points) for i in axes]
-    highs = [max(p[i] for p in points) for i in axes]
-    return lows, highs, 1e-9 * (1.0 + max(max(abs(x) for x in lows), max(abs(x) for x in highs)))
+    columns = [[p[i] for p in points] for i in range(len(points[0]))]
+    lows = [min(column) for column in columns]
+    highs = [max(column) for column in columns]
+    return lows, highs, 1e-9 * (1.0 + max(max(map(abs, lows)), max(map(abs, highs))))
 
 
 def _flat_axes(rotation) -> list[int]:
@@ -395,8 +418,8 @@ def _samples_inside(plane: Sequence[Point2], ctrl: Sequence[Sequence[float]], bo
     quadrature's tolerance), and on [τ, 1 − τ] each b_k, and q, is least at an end. Rounding
     moves a computed sample by some 1e-15 of the coordinates, far less than the margin."""
     lows, highs, margin = box
-    if all(lows[i] + margin < c[i] < highs[i] - margin for c in ctrl for i in axes):
-        return True  # the whole hull of the controls is inside
+    if _hull_inside(ctrl, lows, highs, margin, axes):
+        return True
     n = len(plane) - 1
     leg = max(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in zip(plane, plane[1:]))
     first, last = plane[0], plane[-1]
@@ -417,6 +440,17 @@ def _samples_inside(plane: Sequence[Point2], ctrl: Sequence[Sequence[float]], bo
     return True
 
 
+def _hull_inside(ctrl, lows, highs, margin: float, axes) -> bool:
+    """Whether every control lies inside the box by more than the margin on each of ``axes``
+    (then so does the whole hull of the controls)."""
+    for i in axes:
+        low, high = lows[i] + margin, highs[i] - margin
+        for c in ctrl:
+            if not low < c[i] < high:
+                return False
+    return True
+
+
 def _inside_unsampled(edge: Edge, panel: Panel, box) -> bool:
     """Whether the samples of ``edge`` of ``panel`` lie inside ``box`` in 3D (see
     :func:`_samples_inside`; arcs are sampled)."""
@@ -427,7 +461,7 @@ def _inside_unsampled(edge: Edge, panel: Panel, box) -> bool:
         return False
     plane = g.bezier_controls(edge.start, edge.end, curvature)
     ctrl = [panel.to_world(p) for p in plane]
-    if not math.isfinite(sum(sum(c) for c in ctrl)):
+    if not math.isfinite(sum(map(sum, ctrl))):
         return False
     flat = _flat_axes(panel.rotation)
     return _samples_inside(plane, ctrl, box, [i for i in range(3) if i not in flat])
@@ -457,8 +491,8 @@ class Component:
             inf = float("inf")
             return (inf, inf, inf), (-inf, -inf, -inf)
         boxes = [c.bbox3d() for c in self.children]
-        lo = tuple(min(b[0][i] for b in boxes) for i in range(3))
-        hi = tuple(max(b[1][i] for b in boxes) for i in range(3))
+        lo = tuple(min([b[0][i] for b in boxes]) for i in range(3))
+        hi = tuple(max([b[1][i] for b in boxes]) for i in range(3))
         return lo, hi  # type: ignore[return-value]
 
     def pivot3d(self) -> Vec3:
@@ -578,14 +612,16 @@ class Interface:
         return Interface(entries, sections)
 
     def edges(self) -> list[Edge]:
-        return [e.edge for e in self.entries]
+        return [e.panel.table.current.get(e.held.key, e.held) for e in self.entries]  # each Entry.edge
 
     def projected_lengths(self) -> list[float]:
         out = []
         for coeff, a, b in self.sections:
+            ruffled = abs(coeff - 1) >= 1e-3
             for entry in self.entries[a:b]:
-                length = entry.edge.length()
-                out.append(length / coeff if abs(coeff - 1) >= 1e-3 else length)
+                held = entry.held
+                length = entry.panel.table.current.get(held.key, held).length()  # Entry.edge's
+                out.append(length / coeff if ruffled else length)
         return out
 
     def fractions(self) -> list[float]:
@@ -600,7 +636,7 @@ class Interface:
         extremes (:func:`_samples_inside`, in the box of the ends) is not sampled. On an axis
         its panel is flat in, its samples have its ends' value, and come after its start."""
         ends = [p for e in self.entries for p in e.panel.to_world_all([e.edge.start, e.edge.end])]
-        box = _box_of(ends) if ends and math.isfinite(sum(sum(p) for p in ends)) else None
+        box = _box_of(ends) if ends and math.isfinite(sum(map(sum, ends))) else None
         pts = []
         for e in self.entries:
             edge = e.edge
