@@ -27,7 +27,6 @@ import math
 import struct
 from dataclasses import dataclass
 from itertools import chain
-from operator import itemgetter
 from typing import Any, Iterable, Iterator
 
 import numpy as np
@@ -167,9 +166,12 @@ class _Outline:
         edge = self.panel.edges[index]
         return tuple(map(tuple, self.vertices[[edge.start, edge.end]].tolist()))
 
-    @property
-    def polylines(self) -> tuple[tuple[geometry.Point2, ...], ...]:
-        return tuple(self.polyline(k) for k in range(len(self.panel.edges)))
+    def end_point(self, index: int) -> geometry.Point2:
+        """The last point of :meth:`polyline` (the edge's end as sampled)."""
+        samples = self.curves.get(index)
+        if samples is not None:
+            return tuple(samples[-1].tolist())
+        return tuple(self.vertices[self.panel.edges[index].end].tolist())
 
     def world_ends(self, index: int) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
         """The edge's ends in the initial 3D placement."""
@@ -563,21 +565,27 @@ def _check_outline(outline: _Outline) -> Iterator[Diagnostic]:
 
 
 def _crossings(outline: _Outline) -> Iterator[tuple[int, int, tuple[float, float]]]:
+    """Each crossing of the outline: an edge crossing itself, then its crossings with the edges
+    after it, edge by edge. GEOS is asked once per panel for every edge's simplicity, for every
+    pair whose envelopes meet whether they touch, and for the intersections of those that do."""
     ring = outline.ring
     if outline.simple:
         return
-    polylines = outline.polylines
-    lines = [_line(p) for p in polylines]
-    boxes = [_bounds(p) for p in polylines]
+    coordinates, which = _stacked(_edge_arrays(outline))
+    lines = shapely.linestrings(coordinates, indices=which)
+    simple = shapely.is_simple(lines).tolist()
+    pairs = _meeting_pairs(shapely.bounds(lines))
+    overlaps = _overlaps(lines, pairs)
     found = False
-    for i, line in enumerate(lines):
-        if not line.is_simple:
+    for i, (line, line_is_simple) in enumerate(zip(lines, simple)):
+        if not line_is_simple:
             found = True
             yield i, i, _representative(_self_crossing_point(line))
         for j in range(i + 1, len(lines)):
-            if not _boxes_meet(boxes[i], boxes[j]):  # what the envelope test below would say
+            overlap = overlaps.get((i, j))
+            if overlap is None:  # envelopes apart, or GEOS's intersects says no
                 continue
-            point = _pair_crossing(outline, lines, i, j)
+            point = _crossing_of_overlap(outline, overlap, (i, j))
             if point is not None:
                 found = True
                 yield i, j, point
@@ -585,22 +593,41 @@ def _crossings(outline: _Outline) -> Iterator[tuple[int, int, tuple[float, float
         yield 0, 0, _representative(_validity_point(list(map(tuple, ring.tolist()))))
 
 
+def _edge_arrays(outline: _Outline) -> list[np.ndarray]:
+    """Each edge as :meth:`_Outline.polyline` samples it, as the float array it is read from."""
+    curves, vertices = outline.curves, outline.vertices
+    return [curves[k] if k in curves else vertices[[edge.start, edge.end]]
+            for k, edge in enumerate(outline.panel.edges)]
+
+
+def _stacked(arrays: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """The polylines end to end and each point's polyline number, as ``shapely.linestrings`` takes them."""
+    return np.concatenate(arrays), np.repeat(np.arange(len(arrays)), [len(a) for a in arrays])
+
+
+def _overlaps(lines: np.ndarray, pairs: list[tuple[int, int]]) -> dict[tuple[int, int], Any]:
+    """The intersection of each pair of lines that intersects, by pair."""
+    if not pairs:
+        return {}
+    first, second = (np.array(side) for side in zip(*pairs))
+    touching = np.flatnonzero(shapely.intersects(lines[first], lines[second]))
+    meeting = shapely.intersection(lines[first[touching]], lines[second[touching]])
+    return dict(zip([pairs[k] for k in touching.tolist()], meeting))
+
+
+def _meeting_pairs(bounds: np.ndarray) -> list[tuple[int, int]]:
+    """The pairs (i, j), i < j, whose closed envelopes (``shapely.bounds`` rows) overlap or touch,
+    in row-major order."""
+    x0, y0, x1, y1 = (bounds[:, k] for k in range(4))
+    meet = (x0[:, None] <= x1[None, :]) & (x0[None, :] <= x1[:, None]) & \
+        (y0[:, None] <= y1[None, :]) & (y0[None, :] <= y1[:, None])
+    rows, cols = np.nonzero(np.triu(meet, 1))
+    return list(zip(rows.tolist(), cols.tolist()))
+
+
 def _line(points) -> LineString:
     """A polyline for GEOS, through a float array (shapely converts a tuple point by point)."""
     return LineString(np.array(points, dtype=float))
-
-
-_X, _Y = itemgetter(0), itemgetter(1)
-
-
-def _bounds(points) -> tuple[float, float, float, float]:
-    xs, ys = list(map(_X, points)), list(map(_Y, points))
-    return min(xs), min(ys), max(xs), max(ys)
-
-
-def _boxes_meet(a: tuple[float, float, float, float], b: tuple[float, float, float, float]) -> bool:
-    """Closed bounding boxes that overlap or touch, as shapely's envelope intersection says."""
-    return a[0] <= b[2] and b[0] <= a[2] and a[1] <= b[3] and b[1] <= a[3]
 
 
 def _is_corner_fold(outline: _Outline, i: int, j: int) -> bool:
@@ -630,10 +657,14 @@ def _pair_crossing(outline: _Outline, lines: list[LineString], i: int, j: int,
     """Where lines i and j meet other than at the corner they share (edges ``pair``, by
     default (i, j)), or None."""
     a, b = lines[i], lines[j]
-    if not a.envelope.intersects(b.envelope) or not a.intersects(b):
+    if not a.intersects(b):  # GEOS's own envelope test comes first
         return None
-    overlap = a.intersection(b)
-    joins = _shared_joins(outline, *(pair or (i, j)))
+    return _crossing_of_overlap(outline, a.intersection(b), pair or (i, j))
+
+
+def _crossing_of_overlap(outline: _Outline, overlap: Any, pair: tuple[int, int]) -> tuple[float, float] | None:
+    """:func:`_pair_crossing` from the intersection of two lines that intersect."""
+    joins = _shared_joins(outline, *pair)
     if joins:
         if overlap.geom_type == "Point" and not overlap.is_empty and (overlap.x, overlap.y) in joins:
             return None  # exactly the corner they share: the centre of what the difference removes
@@ -648,9 +679,9 @@ def _shared_joins(outline: _Outline, i: int, j: int) -> list[geometry.Point2]:
     n = len(outline.panel.edges)
     points = []
     if (i + 1) % n == j:
-        points.append(outline.polyline(i)[-1])
+        points.append(outline.end_point(i))
     if (j + 1) % n == i:
-        points.append(outline.polyline(j)[-1])
+        points.append(outline.end_point(j))
     return points
 
 

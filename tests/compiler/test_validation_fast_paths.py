@@ -59,8 +59,42 @@ def test_bezier_samples_and_length_bounds_change_no_diagnostic(pattern):
         mp.setattr(validate, "_curve_samples", lambda curves: [np.array(geometry.sample_edge(
             s, e, c, validate.CURVE_SAMPLES), dtype=float) for s, e, c in curves])
         mp.setattr(validate._Outline, "length_bounds", lambda self, i: (0.0, math.inf))  # always measure
-        mp.setattr(validate, "_boxes_meet", lambda a, b: True)  # always ask GEOS
+        mp.setattr(validate, "_meeting_pairs", _every_pair)  # always ask GEOS
         assert _validate(pattern) == fast
+
+
+def _every_pair(bounds) -> list:
+    return [(i, j) for i in range(len(bounds)) for j in range(i + 1, len(bounds))]
+
+
+def _crossings_one_by_one(outline) -> list:
+    """The crossings as GEOS reports them asked one line and one pair at a time."""
+    from shapely.geometry import LineString
+
+    if outline.simple:
+        return []
+    lines = [LineString(outline.polyline(k)) for k in range(len(outline.panel.edges))]
+    found = []
+    for i, line in enumerate(lines):
+        if not line.is_simple:
+            found.append((i, i, validate._representative(validate._self_crossing_point(line))))
+        for j in range(i + 1, len(lines)):
+            point = validate._pair_crossing(outline, lines, i, j)
+            if point is not None:
+                found.append((i, j, point))
+    if not found:
+        ring = list(map(tuple, outline.ring.tolist()))
+        found.append((0, 0, validate._representative(validate._validity_point(ring))))
+    return found
+
+
+@settings(max_examples=200, deadline=None)
+@given(_panels())
+def test_crossings_asked_in_bulk_are_those_asked_pair_by_pair(panel):
+    if not validate._check_panel(panel)[1]:  # not sound: its outline is not sampled
+        return
+    (outline,) = validate._sample_outlines([panel])
+    assert list(validate._crossings(outline)) == _crossings_one_by_one(outline)
 
 
 _number = st.one_of(st.floats(), st.integers(-10**400, 10**400), st.booleans(), st.floats(-1e4, 1e4).map(np.float64),
