@@ -12,9 +12,13 @@ calls before (with the same evaluator, so the two mix within one evaluation).
 
 The translation is only the happy path. Whatever would stop the tree walker (a diagnostic, a
 limit, a run-time error) and whatever the translation does not cover stops the generated code
-with :class:`Bail` (or the evaluator's own error), and :func:`evaluate_compiled` reports that it
-did not finish: the caller then evaluates the design with the tree walker, from the start, which
-gives every diagnostic at its place. Nothing the generated code did before it stopped is kept.
+with :class:`Bail` (or the evaluator's own error). An error raised by a built-in or an evaluator
+method at a known place (:func:`reported_as_the_tree_walker`: ``reject``, ``fail``, a geometry
+error, a bad value) is the diagnostic the tree walker raises from the same code at the same
+point, so :func:`evaluate_compiled` reports it with the warnings before it. For every other stop
+(a limit, a case not covered, any other exception) it reports that it did not finish: the caller
+then evaluates the design with the tree walker, from the start, which gives every diagnostic at
+its place, and nothing the generated code did before it stopped is kept.
 
 What it keeps of the tree walker's bookkeeping, so that a design it finishes is one the tree
 walker finishes with the same result:
