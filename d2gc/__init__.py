@@ -140,6 +140,25 @@ def _checked(source: Source, given_body: "Body | None" = None):
     raise TypeError(f"a design or body is a path, YAML/JSON text or a mapping, not {type(source).__name__}")
 
 
+def _is_design(source) -> bool:
+    from d2gc.inputs.design import Design
+
+    return isinstance(source, Design)
+
+
+def _design_checked(design: "Design", body: "Body | None"):
+    """A design already read (:func:`read_design`) as a checked document: the design rules run
+    on the body it is compiled on (``body``, else the mean body), as for a document."""
+    from d2gc.inputs.body import default_body
+    from d2gc.inputs.design import Design
+    from d2gc.inputs.documents import Checked
+    from d2gc.inputs.rules import apply_rules
+
+    body = body if body is not None else default_body()
+    rules = apply_rules(Design(design.values, design.given, source_format=design.source_format), body)
+    return Checked(None, "design", tuple(rules), design=design, compile_body=body)
+
+
 def _names_a_file(text: str) -> bool:
     return "\n" not in text and text.strip().lower().endswith(_DOCUMENT_SUFFIXES)
 
@@ -177,7 +196,9 @@ def compile(design: Source, body: "Source | Body | None" = None, library: "str |
     body it is compiled on, the garment program, validation, and the search for the parameters
     behind errors that name none, unless ``repair`` is false).
 
-    ``design``: a path, YAML/JSON text or a mapping. ``body``: the same, or a
+    ``design``: a path, YAML/JSON text or a mapping, or a :class:`d2gc.inputs.design.Design`
+    (from :func:`read_design`: its values as they are, the design rules run again on the body it
+    is compiled on). ``body``: the same sources, or a
     :class:`d2gc.inputs.body.Body`; used when the design has no ``body:`` section of its own
     (default: a ``body.yaml`` beside a design file, else the mean body). ``library``: a folder
     (or several) of garment programs searched before the built-in library; ``program``: an entry
@@ -190,7 +211,7 @@ def compile(design: Source, body: "Source | Body | None" = None, library: "str |
     given, problems = (body, []) if body is None or isinstance(body, Body) else read_body(body)
     if body is not None and given is None:
         return Result(None, _sorted(problems))
-    checked = _checked(design, given)
+    checked = _design_checked(design, given) if _is_design(design) else _checked(design, given)
     if checked.kind not in (None, "design"):
         return Result(None, _sorted(list(checked.diagnostics) + [_not_a("design", checked)]))
     return _compiled(checked, problems, library, program, name or _pattern_name(design), repair)

@@ -55,6 +55,23 @@ def test_compile_takes_a_path_a_text_or_a_mapping_alike():
     assert by_path.pattern.to_json() == by_text.pattern.to_json() == by_data.pattern.to_json()
 
 
+def test_compile_takes_the_design_read_design_gives():
+    """A design read once compiles as its document does, the rules run on the body it is
+    compiled on (this one names no body: the mean body, or the one given)."""
+    design, problems = d2gc.read_design(PANTS)
+    assert design is not None and not [d for d in problems if d.is_error]
+    read_once = d2gc.compile(design)
+    assert read_once.ok
+    assert read_once.pattern.to_json() == d2gc.compile(PANTS.read_text(encoding="utf-8")).pattern.to_json()
+    steep = yaml.safe_load(MEAN_BODY.read_text(encoding="utf-8"))
+    steep["body"]["shoulder_incl"] = 30.0
+    shirt, _ = d2gc.read_design(SHIRT)
+    body, _ = d2gc.read_body(steep)
+    rule = "rule-sleeve-angle-below-shoulder"
+    assert rule not in {d.code for d in d2gc.compile(shirt).diagnostics}
+    assert rule in {d.code for d in d2gc.compile(shirt, body=body).diagnostics}
+
+
 def test_bad_input_is_diagnostics_not_an_exception():
     result = d2gc.compile("design:\n  meta: {bottom: Trousers}\n")
     assert not result.ok
