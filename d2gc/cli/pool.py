@@ -256,7 +256,7 @@ class _Shared:
         for fd, answers in list(self.running.items()):
             taken, ended = answers.take()
             for index, kind, payload in taken:
-                self.done[index] = (kind, pickle.loads(payload))
+                self.done[index] = _unpickled(kind, payload)
             if ended:
                 answers.close()
                 del self.running[fd]
@@ -346,10 +346,28 @@ def _answer(function: Callable, item) -> tuple[int, object]:
 
 def _pickled(kind: int, value) -> tuple[int, bytes]:
     try:
-        return kind, pickle.dumps(value, pickle.HIGHEST_PROTOCOL)
+        payload = pickle.dumps(value, pickle.HIGHEST_PROTOCOL)
+        if kind == _RAISED:
+            # an exception whose __init__ takes other arguments than its args pickles but does not
+            # unpickle: read back here, so that the parent never fails on it out of the items' turn
+            pickle.loads(payload)
+        return kind, payload
     except Exception:  # noqa: BLE001 -- what does not pickle still reaches the parent, as text
         text = "".join(traceback.format_exception(value)) if kind == _RAISED else repr(value)
         return _RAISED, pickle.dumps(RuntimeError(f"a worker's answer could not be sent back: {text}"))
+
+
+def _end_worker(signum, frame) -> None:
+    raise SystemExit(1)
+
+
+def _unpickled(kind: int, payload: bytes) -> tuple[int, object]:
+    """A worker's answer as it was sent; one that cannot be read back is an error raised at its
+    item's turn (not here, before the answers of the items ahead of it are handed on)."""
+    try:
+        return kind, pickle.loads(payload)
+    except Exception as exc:  # noqa: BLE001 -- handed on at the item's turn
+        return _RAISED, RuntimeError(f"a worker's answer could not be read back: {type(exc).__name__}: {exc}")
 
 
 def _work(function: Callable, items: Sequence, queue: int, chunk: int, answers: _Answers) -> None:
@@ -358,6 +376,9 @@ def _work(function: Callable, items: Sequence, queue: int, chunk: int, answers: 
     try:
         # Ctrl-C is the parent's to handle: it ends the workers, which then stop without a traceback each
         signal.signal(signal.SIGINT, signal.SIG_IGN)
+        # the parent ends a worker with SIGTERM: it unwinds as a serial run does on Ctrl-C, so that
+        # what it was writing (a temporary file beside an output) is removed
+        signal.signal(signal.SIGTERM, _end_worker)
         while (ticket := _next_ticket(queue)) is not None:
             for index in _chunk(ticket, chunk, len(items)):
                 kind, payload = _pickled(*_answer(function, items[index]))

@@ -260,3 +260,129 @@ def test_a_worker_never_waits_for_this_process_to_read_its_answers(monkeypatch, 
     waited = [answer for _, answer in results if answer is True or answer is False]
     assert waited == [True]  # the worker went on answering while this process was busy
     assert sum(1 for _, answer in results if answer == "x" * 40_000) >= _ANSWERED
+
+
+class _TwoArguments(Exception):
+    """An exception that pickles but does not unpickle: its __init__ wants other arguments than
+    the ``args`` it gives its base class."""
+
+    def __init__(self, what, item):
+        super().__init__(f"{what} at item {item}")
+
+
+def _fails_from_ten(item):
+    if item >= 10:
+        raise _TwoArguments("failed", item)
+    return item
+
+
+def test_an_exception_that_does_not_unpickle_reaches_the_parent_as_text():
+    import pickle
+
+    kind, payload = pool._pickled(pool._RAISED, _TwoArguments("failed", 3))
+    assert kind == pool._RAISED
+    answer = pickle.loads(payload)  # read back in the parent without an error of its own
+    assert isinstance(answer, RuntimeError) and "failed at item 3" in str(answer)
+
+
+def test_an_answer_that_cannot_be_read_back_is_raised_at_its_items_turn():
+    kind, answer = pool._unpickled(pool._RESULT, b"not a pickle")
+    assert kind == pool._RAISED and isinstance(answer, RuntimeError)
+    assert "could not be read back" in str(answer)
+
+
+@fork_only
+@pytest.mark.parametrize("workers", [1, 3])
+def test_the_first_failing_items_exception_comes_after_every_result_before_it(workers):
+    got = []
+    with pytest.raises((_TwoArguments, RuntimeError), match="failed at item 10"):
+        for result in pool.ordered_map(_fails_from_ten, list(range(40)), workers=workers):
+            got.append(result)
+    assert got == list(range(10))
+
+
+def _cleans_up_in_a_worker(item, folder):
+    """In a worker: a temporary file removed on the way out (as replace_atomically removes its
+    own), held while it sleeps. In this process: a Ctrl-C once a worker holds one."""
+    import os
+    import time
+
+    if os.getpid() != _PARENT["pid"]:
+        held = folder / f"{os.getpid()}.tmp"
+        held.write_text("partial")
+        try:
+            time.sleep(30)
+        finally:
+            held.unlink()
+        return item
+    if item == 0:
+        return item
+    for _ in range(500):
+        if any(folder.glob("*.tmp")):
+            break
+        time.sleep(0.01)
+    raise KeyboardInterrupt
+
+
+@fork_only
+def test_ctrl_c_ends_the_workers_through_their_cleanup(monkeypatch, tmp_path):
+    import functools
+    import os
+
+    monkeypatch.setitem(_PARENT, "pid", os.getpid())
+    with pytest.raises(KeyboardInterrupt):
+        list(pool.ordered_map(functools.partial(_cleans_up_in_a_worker, folder=tmp_path), list(range(12)), workers=3))
+    assert not list(tmp_path.glob("*.tmp"))  # each worker removed its temporary file before it ended
+    with pytest.raises(ChildProcessError):  # and every worker was collected
+        os.waitpid(-1, os.WNOHANG)
+
+
+_ORPHANED_RUN = """
+import os, sys, time
+from d2gc.cli import pool
+
+log = sys.argv[1]
+
+def slow(item):
+    time.sleep(0.05)
+    with open(log, "a") as out:
+        out.write(f"{os.getpid()} {item}\\n")
+    return item
+
+for _ in pool.ordered_map(slow, list(range(400)), workers=3):
+    pass
+"""
+
+
+def _running(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/status") as status:
+            return not any(line.startswith("State:") and "Z" in line.split()[1] for line in status)
+    except FileNotFoundError:
+        return False
+
+
+@fork_only
+def test_workers_stop_when_the_process_that_forked_them_is_killed(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    log = tmp_path / "done.txt"
+    run = subprocess.Popen([sys.executable, "-c", _ORPHANED_RUN, str(log)])
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:  # until two workers have answered
+        lines = log.read_text().split("\n") if log.exists() else []
+        workers = {int(line.split()[0]) for line in lines if line} - {run.pid}
+        if len(workers) >= 2:
+            break
+        time.sleep(0.02)
+    assert len(workers) >= 2
+    run.send_signal(signal.SIGKILL)  # as a CI timeout or the system's out-of-memory killer ends it
+    run.wait()
+    deadline = time.monotonic() + 20
+    while any(_running(pid) for pid in workers) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not any(_running(pid) for pid in workers)  # they stopped, not compiling the rest for nobody
+    assert len(log.read_text().splitlines()) < 400
