@@ -173,12 +173,6 @@ class _Outline:
             return tuple(samples[-1].tolist())
         return tuple(self.vertices[self.panel.edges[index].end].tolist())
 
-    def world_ends(self, index: int) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
-        """The edge's ends in the initial 3D placement."""
-        start, end = self.edge_ends(index)
-        translation = self.panel.translation
-        return _to_world(self.rotation, translation, start), _to_world(self.rotation, translation, end)
-
     def edge_ends(self, index: int) -> tuple[geometry.Point2, geometry.Point2]:
         edge = self.panel.edges[index]
         return self.panel.vertices[edge.start], self.panel.vertices[edge.end]
@@ -748,11 +742,11 @@ def _check_stitches(pattern: Pattern, outlines: dict[str, _Outline | None]) -> l
     out: list[Diagnostic] = []
     panels = {p.name: p for p in pattern.panels}
     users: dict[tuple[str, int], list[int]] = {}
+    world: dict[str, list[Point3]] = {}  # panel -> its vertices placed in 3D, made on first use
     for s, stitch in enumerate(pattern.stitches):
         a, b = stitch.a, stitch.b
-        problems = _check_side(stitch, s, a, panels) + _check_side(stitch, s, b, panels)
-        if problems:
-            out += problems
+        if not (_edge_exists(panels, a) and _edge_exists(panels, b)):  # the common case skips the reports
+            out += _check_side(stitch, s, a, panels) + _check_side(stitch, s, b, panels)
             continue
         if a == b:
             out.append(_stitch_diag(stitch, s, "pattern-stitch-same-edge", f"sews edge {a.edge} of "
@@ -763,7 +757,7 @@ def _check_stitches(pattern: Pattern, outlines: dict[str, _Outline | None]) -> l
         side_a, side_b = outlines.get(a.panel), outlines.get(b.panel)
         if side_a is not None and side_b is not None:
             out += _check_lengths(stitch, s, side_a, side_b)
-            out += _check_twist(stitch, s, side_a, side_b)
+            out += _check_twist(stitch, s, _world_ends(world, side_a, a.edge), _world_ends(world, side_b, b.edge))
     for (panel, edge), stitches in users.items():
         if len(stitches) > 1:
             out.append(_edge_diag(panels[panel], edge, "pattern-edge-multiply-stitched",
@@ -777,6 +771,12 @@ def _stitch_pointer(index: int) -> str:
 
 def _stitch_diag(stitch: Stitch, index: int, code: str, message: str, **ctx: Any) -> Diagnostic:
     return make(code, f"stitch {index}: {message}", _where(stitch, _stitch_pointer(index)), stitch=index, **ctx)
+
+
+def _edge_exists(panels: dict[str, Panel], ref: EdgeRef) -> bool:
+    """Whether :func:`_check_side` has nothing to say about ``ref``."""
+    panel = panels.get(ref.panel)
+    return panel is not None and 0 <= ref.edge < len(panel.edges)
 
 
 def _check_side(stitch: Stitch, index: int, ref: EdgeRef, panels: dict[str, Panel]) -> list[Diagnostic]:
@@ -812,16 +812,30 @@ def _side(ref: EdgeRef) -> dict[str, Any]:
     return {"panel": ref.panel, "edge": ref.edge}
 
 
-def _to_world(rot, translation, point) -> tuple[float, float, float]:
-    """``geometry.apply3(rot, (x, y, 0.0))`` plus the translation, the same operations inline."""
-    x, y = point[0], point[1]
-    (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = rot
-    return (m00 * x + m01 * y + m02 * 0.0 + translation[0], m10 * x + m11 * y + m12 * 0.0 + translation[1],
-            m20 * x + m21 * y + m22 * 0.0 + translation[2])
+Point3 = tuple[float, float, float]
 
 
-def _check_twist(stitch: Stitch, index: int, a: _Outline, b: _Outline) -> list[Diagnostic]:
-    (a0, a1), (b0, b1) = a.world_ends(stitch.a.edge), b.world_ends(stitch.b.edge)
+def _world_vertices(outline: _Outline) -> list[Point3]:
+    """The panel's vertices in the initial 3D placement: ``geometry.apply3(rot, (x, y, 0.0))``
+    plus the translation, the same operations inline, the rotation unpacked once per panel."""
+    (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = outline.rotation
+    t0, t1, t2 = outline.panel.translation[0], outline.panel.translation[1], outline.panel.translation[2]
+    return [(m00 * p[0] + m01 * p[1] + m02 * 0.0 + t0, m10 * p[0] + m11 * p[1] + m12 * 0.0 + t1,
+             m20 * p[0] + m21 * p[1] + m22 * 0.0 + t2) for p in outline.panel.vertices]
+
+
+def _world_ends(world: dict[str, list[Point3]], outline: _Outline, index: int) -> tuple[Point3, Point3]:
+    """Edge ``index``'s ends in the initial 3D placement (the panel's placed vertices cached in ``world``)."""
+    placed = world.get(outline.panel.name)
+    if placed is None:
+        placed = world[outline.panel.name] = _world_vertices(outline)
+    edge = outline.panel.edges[index]
+    return placed[edge.start], placed[edge.end]
+
+
+def _check_twist(stitch: Stitch, index: int, ends_a: tuple[Point3, Point3],
+                 ends_b: tuple[Point3, Point3]) -> list[Diagnostic]:
+    (a0, a1), (b0, b1) = ends_a, ends_b
     start_to_end = math.dist(a0, b1) + math.dist(a1, b0)
     start_to_start = math.dist(a0, b0) + math.dist(a1, b1)
     chosen, other = (start_to_start, start_to_end) if stitch.right_wrong else (start_to_end, start_to_start)
