@@ -82,6 +82,22 @@ def _reference_box3d(panel: v.Panel):
     return v._bbox(panel.to_world_all(panel.linearised()))
 
 
+def _placed_panel(corners, curves, angles, shift) -> "v.Panel | None":
+    """A panel of ``corners`` joined by ``curves``, rotated by the Euler ``angles`` and moved by
+    ``shift``; None where the corners make no valid outline."""
+    from d2gc.runtime import geometry as g
+
+    try:
+        edges = [Edge(a, b, c) for a, b, c in zip(corners, corners[1:] + corners[:1], curves)]
+    except GeometryError:
+        return None
+    panel = v.Panel(name="p")
+    panel.replace_edges(edges)
+    panel.rotation = g.euler_xyz_to_matrix(*angles)
+    panel.translation = shift
+    return panel
+
+
 _angle = st.one_of(st.sampled_from([0.0, 90.0, 180.0, -90.0]), st.floats(-180, 180))
 
 
@@ -93,17 +109,9 @@ _angle = st.one_of(st.sampled_from([0.0, 90.0, 180.0, -90.0]), st.floats(-180, 1
 def test_the_3d_box_is_that_of_every_sample(corners, curves, angles, shift):
     """The box in 3D: any rotation (those about the axes give exact zeros, so that a coordinate
     is the same for every point), any placement, the sign of a zero kept."""
-    from d2gc.runtime import geometry as g
-
-    try:
-        edges = [Edge(a, b, c) for a, b, c in zip(corners, corners[1:] + corners[:1], curves)]
-    except GeometryError:
-        return
-    panel = v.Panel(name="p")
-    panel.replace_edges(edges)
-    panel.rotation = g.euler_xyz_to_matrix(*angles)
-    panel.translation = shift
-    assert repr(panel.bbox3d()) == repr(_reference_box3d(panel))
+    panel = _placed_panel(corners, curves, angles, shift)
+    if panel is not None:
+        assert repr(panel.bbox3d()) == repr(_reference_box3d(panel))
 
 
 def test_a_flat_panel_in_3d_is_boxed_without_sampling_its_inward_curves():
@@ -182,14 +190,6 @@ def _normal_by_vectors(panel: v.Panel):
        angles=st.tuples(_angle, _angle, _angle),
        shift=st.tuples(_coordinate, _coordinate, st.sampled_from([0.0, -0.0, 12.5])))
 def test_the_normal_is_the_mean_of_the_corner_normals(corners, curves, angles, shift):
-    from d2gc.runtime import geometry as g
-
-    try:
-        edges = [Edge(a, b, c) for a, b, c in zip(corners, corners[1:] + corners[:1], curves)]
-    except GeometryError:
-        return
-    panel = v.Panel(name="p")
-    panel.replace_edges(edges)
-    panel.rotation = g.euler_xyz_to_matrix(*angles)
-    panel.translation = shift
-    assert repr(panel.normal()) == repr(_normal_by_vectors(panel))
+    panel = _placed_panel(corners, curves, angles, shift)
+    if panel is not None:
+        assert repr(panel.normal()) == repr(_normal_by_vectors(panel))
