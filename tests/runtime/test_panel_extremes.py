@@ -99,13 +99,15 @@ def _placed_panel(corners, curves, angles, shift) -> "v.Panel | None":
 
 
 _angle = st.one_of(st.sampled_from([0.0, 90.0, 180.0, -90.0]), st.floats(-180, 180))
+#: the arguments of :func:`_placed_panel`: outlines of 3 to 7 corners, any rotation and shift
+_placed_panels = given(corners=st.lists(st.tuples(_coordinate, _coordinate), min_size=3, max_size=7, unique=True),
+                       curves=st.lists(_curvature, min_size=7, max_size=7),
+                       angles=st.tuples(_angle, _angle, _angle),
+                       shift=st.tuples(_coordinate, _coordinate, st.sampled_from([0.0, -0.0, 12.5])))
 
 
 @settings(max_examples=300, deadline=None)
-@given(corners=st.lists(st.tuples(_coordinate, _coordinate), min_size=3, max_size=7, unique=True),
-       curves=st.lists(_curvature, min_size=7, max_size=7),
-       angles=st.tuples(_angle, _angle, _angle),
-       shift=st.tuples(_coordinate, _coordinate, st.sampled_from([0.0, -0.0, 12.5])))
+@_placed_panels
 def test_the_3d_box_is_that_of_every_sample(corners, curves, angles, shift):
     """The box in 3D: any rotation (those about the axes give exact zeros, so that a coordinate
     is the same for every point), any placement, the sign of a zero kept."""
@@ -185,10 +187,7 @@ def _normal_by_vectors(panel: v.Panel):
 
 
 @settings(max_examples=300, deadline=None)
-@given(corners=st.lists(st.tuples(_coordinate, _coordinate), min_size=3, max_size=7, unique=True),
-       curves=st.lists(_curvature, min_size=7, max_size=7),
-       angles=st.tuples(_angle, _angle, _angle),
-       shift=st.tuples(_coordinate, _coordinate, st.sampled_from([0.0, -0.0, 12.5])))
+@_placed_panels
 def test_the_normal_is_the_mean_of_the_corner_normals(corners, curves, angles, shift):
     panel = _placed_panel(corners, curves, angles, shift)
     if panel is not None:
