@@ -150,13 +150,11 @@ def _design_checked(design: "Design", body: "Body | None"):
     """A design already read (:func:`read_design`) as a checked document: the design rules run
     on the body it is compiled on (``body``, else the mean body), as for a document."""
     from d2gc.inputs.body import default_body
-    from d2gc.inputs.design import Design
     from d2gc.inputs.documents import Checked
-    from d2gc.inputs.rules import apply_rules
+    from d2gc.pipeline import design_rules
 
     body = body if body is not None else default_body()
-    rules = apply_rules(Design(design.values, design.given, source_format=design.source_format), body)
-    return Checked(None, "design", tuple(rules), design=design, compile_body=body)
+    return Checked(None, "design", tuple(design_rules(design, body)), design=design, compile_body=body)
 
 
 def _names_a_file(text: str) -> bool:

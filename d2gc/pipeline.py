@@ -248,6 +248,12 @@ class RepairStep(Protocol):
 WriteStep = Callable[[Pattern], list[Diagnostic]]
 
 
+def design_rules(design: Design, body: Body) -> list[Diagnostic]:
+    """The design rules on ``body``, run on a plain copy of the design (a recording design
+    records what the program reads, not what the rules read) in its source format."""
+    return apply_rules(Design(design.values, design.given, source_format=design.source_format), body)
+
+
 def compile_pattern(design: Design, body: Body, *, rules: Iterable[Diagnostic] | None = None,
                     repair: RepairStep | None = None, write: WriteStep | None = None,
                     **options) -> CompileResult:
@@ -262,8 +268,7 @@ def compile_pattern(design: Design, body: Body, *, rules: Iterable[Diagnostic] |
     name, limits, validate). ``write``, when given, replaces the validation: it is called with a
     pattern built without errors and returns its validation diagnostics. The rules' diagnostics
     are kept with the compiler's."""
-    found = list(rules) if rules is not None else apply_rules(
-        Design(design.values, design.given, source_format=design.source_format), body)
+    found = list(rules) if rules is not None else design_rules(design, body)
     if has_errors(found):
         return CompileResult(None, sorted_diagnostics(found), compiled=False)
     result = compile_design(design, body, **({**options, "validate": False} if write is not None else options))
