@@ -182,6 +182,9 @@ def main(argv: list[str] | None = None) -> int:
     budgets = [float(s) for s in args.train_s.split(",")]
     for name, seconds in zip(args.variants.split(","), budgets):
         model = train_variant(name, switches(), features["train"], splits["train"], seconds, args)
+        # Saved before the evaluation so that a run stopped during it still leaves the weights.
+        save_projector(model, str(Path(args.out) / f"projector-{name}.safetensors"),
+                       {"seed": args.seed, "designs_valid": report["designs_valid"], "variant": name})
         figures = {}
         for split in dataset.SPLITS[1:]:
             pairs = splits[split]
@@ -193,8 +196,6 @@ def main(argv: list[str] | None = None) -> int:
                                                          args.compile_limit)
             log(f"{name} {split}: {json.dumps(figures[split]['overall'])} {figures[split].get('compile', '')}")
         report["variants"][name] = figures
-        save_projector(model, str(Path(args.out) / f"projector-{name}.safetensors"),
-                       {"seed": args.seed, "designs_valid": report["designs_valid"], "variant": name})
         (Path(args.out) / "report.json").write_text(json.dumps(report, indent=1))
     return 0
 
