@@ -8,7 +8,7 @@ Importing ``d2gc`` loads nothing else; each call imports what it needs.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Iterable, Mapping, Union
 
@@ -147,14 +147,18 @@ def _is_design(source) -> bool:
 
 
 def _design_checked(design: "Design", body: "Body | None"):
-    """A design already read (:func:`read_design`) as a checked document: the design rules run
-    on the body it is compiled on (``body``, else the mean body), as for a document."""
-    from d2gc.inputs.body import default_body
-    from d2gc.inputs.documents import Checked
+    """A design already read (:func:`read_design`) as a checked document, compiled on the body
+    ``d2gc compile`` gives its file: the document's own ``body:`` section, else ``body``, else a
+    ``body.yaml`` beside the file it was read from, else the mean body; the design rules run
+    again on that body."""
+    from d2gc.inputs.documents import Checked, resolve_body
     from d2gc.pipeline import design_rules
 
-    body = body if body is not None else default_body()
-    return Checked(None, "design", tuple(design_rules(design, body)), design=design, compile_body=body)
+    compile_body, found = resolve_body(design.source_path, design.body, body, beside=True)
+    if compile_body is None:  # the body.yaml beside its file has errors: they say so
+        return Checked(design.source_path, "design", tuple(found))
+    return Checked(design.source_path, "design", tuple(found) + tuple(design_rules(design, compile_body)),
+                   design=design, compile_body=compile_body)
 
 
 def _names_a_file(text: str) -> bool:
@@ -169,7 +173,10 @@ def read_design(source: Source) -> tuple["Design | None", list["Diagnostic"]]:
     checked = _checked(source)
     if checked.kind not in (None, "design"):
         return None, list(checked.diagnostics) + [_not_a("design", checked)]
-    return checked.design, list(checked.diagnostics)
+    if checked.design is None:
+        return None, list(checked.diagnostics)
+    # what compile needs to give the design the body `d2gc compile FILE` gives it
+    return replace(checked.design, body=checked.body, source_path=checked.path), list(checked.diagnostics)
 
 
 def read_body(source: Source) -> tuple["Body | None", list["Diagnostic"]]:
@@ -195,8 +202,9 @@ def compile(design: Source, body: "Source | Body | None" = None, library: "str |
     behind errors that name none, unless ``repair`` is false).
 
     ``design``: a path, YAML/JSON text or a mapping, or a :class:`d2gc.inputs.design.Design`
-    (from :func:`read_design`: its values as they are, the design rules run again on the body it
-    is compiled on). ``body``: the same sources, or a
+    (from :func:`read_design`: its values as they are, compiled as ``d2gc compile`` compiles the
+    file it was read from, on that file's body; the design rules run again on the body it is
+    compiled on). ``body``: the same sources, or a
     :class:`d2gc.inputs.body.Body`; used when the design has no ``body:`` section of its own
     (default: a ``body.yaml`` beside a design file, else the mean body). ``library``: a folder
     (or several) of garment programs searched before the built-in library; ``program``: an entry
@@ -251,11 +259,12 @@ def _library_dirs(library) -> tuple:
     return tuple(library)
 
 
-def _pattern_name(design: Source) -> str:
-    if isinstance(design, Path) or (isinstance(design, str) and _names_a_file(design)):
+def _pattern_name(design: "Source | Design") -> str:
+    path = design.source_path if _is_design(design) else design
+    if isinstance(path, Path) or (isinstance(path, str) and _names_a_file(path)):
         from d2gc.cli.compile_command import pattern_name
 
-        return pattern_name(Path(design))
+        return pattern_name(Path(path))
     return "garment"
 
 

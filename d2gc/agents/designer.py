@@ -11,14 +11,13 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from typing import Any
 
-import yaml
-
 from d2gc.agents.backends.base import Backend
 from d2gc.agents.flow import Brief, FlowResult, Session, continue_flow, run_flow
 from d2gc.agents.repair_loop import MAX_MODEL_ROUNDS, RepairOutcome, design_document, repair
 from d2gc.agents.transcript import Transcript
 from d2gc.agents.vocabulary import active_parameters, vocabulary
 from d2gc.diagnostics import Diagnostic
+from d2gc.inputs import block_yaml
 
 
 @dataclass(frozen=True)
@@ -96,5 +95,4 @@ def _opened(flow: FlowResult, values) -> bool:
 def design_yaml(document: dict, header: str = "") -> bytes:
     """The design file: ``header`` as comment lines, then the document as YAML."""
     comments = "".join(f"# {line}".rstrip() + "\n" for line in header.splitlines())
-    return (comments + yaml.safe_dump(document, sort_keys=False, allow_unicode=True,
-                                      default_flow_style=False)).encode("utf-8")
+    return (comments + block_yaml.dump(document)).encode("utf-8")

@@ -15,22 +15,19 @@ ever written over an input of the same run (design, body and program files).
 from __future__ import annotations
 
 import argparse
-import math
 import os
-import re
 import sys
 import time
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Iterator, Sequence, TextIO
 
-import yaml
-
 from d2gc import __version__
 from d2gc.cli.app import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, STDIN_ARG, STDIN_NAME, Streams, check_input, stdin_once
 from d2gc.cli.pool import SERIAL_BELOW_S, available_cores, ordered_map
 from d2gc.diagnostics import Diagnostic, Location, has_errors, make, sorted_diagnostics
 from d2gc.diagnostics.render import format_summary, format_text, json_report, summary_counts
+from d2gc.inputs import block_yaml
 from d2gc.inputs.allowance_section import MAX_ALLOWANCE_CM
 from d2gc.inputs.body import Body
 from d2gc.inputs.design import Design
@@ -162,113 +159,8 @@ def design_record(name: str, design: Design, body: Body, allowance=None) -> Emit
         data["allowance"] = allowance.to_data()
     header = (f"# d2gc {__version__}: the design and body the pattern beside this file was compiled from;\n"
               "# `d2gc compile` on this file rebuilds it.\n")
-    text = header + record_yaml(data)
+    text = header + block_yaml.dump(data)
     return Emitted(file_name=safe_file_stem(name) + RECORD_SUFFIX, data=text.encode("utf-8"))
-
-
-_PLAIN_ASCII = re.compile(r"[\x20-\x7e]*")
-
-
-def record_yaml(data: dict) -> str:
-    """The record's YAML, as ``yaml.safe_dump`` writes it. A record is nested mappings of names
-    to numbers, bools, nulls and option names: :func:`block_yaml` writes those lines itself (a
-    tenth of libyaml's time, which is mostly PyYAML's representer). Other data goes to libyaml's
-    emitter (four times faster than PyYAML's), which writes the same bytes where every string
-    is printable ASCII; anything else to PyYAML's, whose quoting of control and non-ASCII
-    characters differs."""
-    text = block_yaml(data)
-    if text is not None:
-        return text
-    fast = getattr(yaml, "CSafeDumper", None)
-    dumper = fast if fast is not None and _plain_ascii(data) else yaml.SafeDumper
-    return yaml.dump(data, Dumper=dumper, sort_keys=False, allow_unicode=True, default_flow_style=False)
-
-
-#: a string that yaml.safe_dump writes plain, unquoted: a name (no indicator, space or quote; a
-#: letter first, so never a number, a date or a null) that no implicit YAML 1.1 tag claims; short
-#: enough to be a simple key
-_YAML_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_-]{0,99}")
-_YAML_WORDS = frozenset({"y", "Y", "n", "N", "yes", "Yes", "YES", "no", "No", "NO", "true", "True", "TRUE",
-                         "false", "False", "FALSE", "on", "On", "ON", "off", "Off", "OFF", "null", "Null", "NULL"})
-
-
-def block_yaml(data: dict) -> str | None:
-    """``yaml.safe_dump(data, sort_keys=False, allow_unicode=True, default_flow_style=False)``
-    for a non-empty dict of names to names, finite numbers, bools, nulls, lists of those and
-    such dicts, none of them twice (PyYAML writes a second reference to one as an alias); None
-    for anything else (the caller then asks PyYAML)."""
-    lines: list[str] = []
-    if type(data) is not dict or not data or not _block_mapping(data, "", lines, {id(data)}):
-        return None
-    lines.append("")
-    return "\n".join(lines)
-
-
-def _block_mapping(mapping: dict, indent: str, lines: list[str], seen: set[int]) -> bool:
-    for key, value in mapping.items():
-        if not _yaml_name(key):
-            return False
-        if type(value) in (dict, list):
-            if id(value) in seen:
-                return False
-            seen.add(id(value))
-        if type(value) is dict and value:
-            lines.append(f"{indent}{key}:")
-            if not _block_mapping(value, indent + "  ", lines, seen):
-                return False
-        elif type(value) is list and value:
-            items = [None if type(item) in (dict, list) else _yaml_scalar(item) for item in value]
-            if None in items:
-                return False
-            lines.append(f"{indent}{key}:")
-            lines += [f"{indent}- {text}" for text in items]  # a sequence in a mapping is not indented
-        else:
-            text = _yaml_scalar(value)
-            if text is None:
-                return False
-            lines.append(f"{indent}{key}: {text}")
-    return True
-
-
-def _yaml_scalar(value) -> str | None:
-    """A scalar as PyYAML's SafeRepresenter spells it, or None for what is not written plain here."""
-    if value is None:
-        return "null"
-    kind = type(value)
-    if kind is bool:
-        return "true" if value else "false"
-    if kind is int:
-        return str(value)
-    if kind is float:
-        if not math.isfinite(value):
-            return None
-        text = repr(value).lower()
-        return text.replace("e", ".0e", 1) if "." not in text and "e" in text else text
-    if kind is dict and not value:
-        return "{}"
-    if kind is list and not value:
-        return "[]"
-    return value if _yaml_name(value) else None
-
-
-def _yaml_name(value) -> bool:
-    return type(value) is str and _YAML_NAME.fullmatch(value) is not None and value not in _YAML_WORDS
-
-
-def _simple_key(key) -> bool:
-    """Whether both emitters write the key as ``key: value``: PyYAML writes an empty key, or one
-    of 123 characters or more (128 with its tag), as ``? key``; libyaml only one of 129 or more."""
-    return not isinstance(key, str) or 0 < len(key) < 123
-
-
-def _plain_ascii(value) -> bool:
-    if isinstance(value, str):
-        return _PLAIN_ASCII.fullmatch(value) is not None
-    if isinstance(value, dict):
-        return all(_simple_key(k) and _plain_ascii(k) and _plain_ascii(v) for k, v in value.items())
-    if isinstance(value, (list, tuple)):
-        return all(_plain_ascii(v) for v in value)
-    return value is None or isinstance(value, (bool, int, float))
 
 
 @dataclass

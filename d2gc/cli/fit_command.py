@@ -102,7 +102,7 @@ def _bodies(body_arg: str | None, design_body):
 
 def _write_outputs(args: argparse.Namespace, checked, result) -> list[str]:
     """Write the fitted design (``-o``) and the report (``--report``); the paths written."""
-    import yaml
+    from d2gc.inputs import block_yaml
 
     protect = [Path(args.design)]
     if args.output:
@@ -110,7 +110,7 @@ def _write_outputs(args: argparse.Namespace, checked, result) -> list[str]:
         if checked.body is not None:  # the input's own body section stays with it
             data["body"] = dict(checked.body.to_gc()["body"])
         text = "# fitted by d2gc fit: " + _changes_line(result) + "\n"
-        text += yaml.safe_dump(data, sort_keys=False, allow_unicode=True, default_flow_style=False)
+        text += block_yaml.dump(data)
         write_atomic(Path(args.output), text.encode("utf-8"), protect=protect)
     if args.report:
         report = json.dumps(result.to_dict(), indent=2, ensure_ascii=False, allow_nan=False) + "\n"

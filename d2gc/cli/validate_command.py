@@ -6,13 +6,12 @@ import argparse
 import json
 from pathlib import Path
 
-import yaml
-
 from d2gc.cli.app import EXIT_ERRORS, EXIT_OK, EXIT_USAGE, STDIN_ARG, Streams, UsageError, check_input, \
     stdin_once, write_atomic
 from d2gc.cli.commands import load_body_option
 from d2gc.diagnostics import Diagnostic, has_errors
 from d2gc.diagnostics.render import format_summary, format_text, json_report, summary_counts
+from d2gc.inputs import block_yaml
 from d2gc.inputs.documents import expand_paths, iter_checked, refused_file
 
 
@@ -81,7 +80,7 @@ def configure_normalize(p: argparse.ArgumentParser) -> None:
 def _dump_document(data: dict, as_json: bool) -> str:
     if as_json:
         return json.dumps(data, indent=2, ensure_ascii=False) + "\n"
-    return yaml.safe_dump(data, sort_keys=False, allow_unicode=True, default_flow_style=False)
+    return block_yaml.dump(data)
 
 
 def run_normalize(args: argparse.Namespace, streams: Streams) -> int:

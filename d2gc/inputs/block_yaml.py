@@ -1,26 +1,38 @@
-"""A reader for the YAML that design and body files are written in, line by line.
+"""The block layout of design and body files: its reader and its writer, line by line.
 
-GarmentCode's design files and body files (and the ones d2gc writes) are nested block
-mappings of one-line scalars, with block sequences of scalars (``range:`` lists, indented or
-not), comments and blank lines. This reader reads exactly that subset and gives back the
-plain data the composer-and-builder path of :mod:`d2gc.inputs.source` gives for it. It says
-"not mine" (None) for any text it does not fully understand: a tab, a carriage return or any
-character outside printable ASCII, flow collections, anchors, aliases, tags, block scalars,
-quotes with escapes or on several lines, a value continued on another line, a document marker
-or directive, a mapping inside a sequence, a repeated key, a key that is not a name, an
-indentation that is not one of its blocks' own, a scalar the builder would report (a timestamp,
-a number it cannot hold), a nesting near the depth limit. The caller then reads the text the
-long way, which reports whatever there is to report, so diagnostics are the long way's.
+The layout is the YAML that GarmentCode's design files and body files are written in, and the
+ones d2gc writes (design records, ``d2gc normalize``, ``d2gc fit``, ``d2gc design``): nested
+block mappings of one-line scalars, with block sequences of scalars (``range:`` lists,
+indented or not), comments and blank lines.
 
-Plain scalars resolve through the caller's table (``resolve``): the same function the builder
-uses, so the values are identical by construction. Nothing is recorded about places while
-reading; :func:`place` finds one scalar's place in the text when a diagnostic asks.
+:func:`read` reads exactly that subset and gives back the plain data the composer-and-builder
+path of :mod:`d2gc.inputs.source` gives for it. It says "not mine" (None) for any text it does
+not fully understand: a tab, a carriage return or any character outside printable ASCII, flow
+collections, anchors, aliases, tags, block scalars, quotes with escapes or on several lines, a
+value continued on another line, a document marker or directive, a mapping inside a sequence, a
+repeated key, a key that is not a name, an indentation that is not one of its blocks' own, a
+scalar the builder would report (a timestamp, a number it cannot hold), a nesting near the depth
+limit. The caller then reads the text the long way, which reports whatever there is to report,
+so diagnostics are the long way's. Plain scalars resolve through the caller's table
+(``resolve``): the same function the builder uses, so the values are identical by construction.
+Nothing is recorded about places while reading; :func:`place` finds one scalar's place in the
+text when a diagnostic asks.
+
+:func:`dump` is d2gc's one writer of design and body YAML: the bytes of
+``yaml.safe_dump(data, **DUMP_OPTIONS)``, always. Data in the layout (names to names, finite
+numbers, bools, nulls and lists of those) it writes line by line itself (:func:`dump_in_layout`,
+a tenth of PyYAML's time, which is mostly PyYAML's representer), and :func:`read` reads those
+lines back as the same data; anything else goes to an emitter of PyYAML's that writes the same
+bytes.
 """
 
 from __future__ import annotations
 
+import math
 import re
 from typing import Any, Callable
+
+import yaml
 
 #: the longest nesting read here; deeper documents go the long way (its limit is 64)
 MAX_DEPTH = 48
@@ -217,3 +229,113 @@ def _places(lined: str, line_at: int, key_place: tuple[int, int, int] | None, no
         return keyed, ELSEWHERE  # an empty value
     first = line_at + 1
     return keyed, (row, found.start(group) - first, row, found.end(group) - first)
+
+
+# --- the writer --------------------------------------------------------------------------------
+
+#: the options d2gc writes every design and body file with: keys in their order, text as it is,
+#: block style throughout
+DUMP_OPTIONS = {"sort_keys": False, "allow_unicode": True, "default_flow_style": False}
+
+#: a string that yaml.safe_dump writes plain, unquoted: a name (no indicator, space or quote; a
+#: letter first, so never a number, a date or a null) that no implicit YAML 1.1 tag claims; short
+#: enough to be a simple key
+_YAML_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_-]{0,99}")
+_YAML_WORDS = frozenset({"y", "Y", "n", "N", "yes", "Yes", "YES", "no", "No", "NO", "true", "True", "TRUE",
+                         "false", "False", "FALSE", "on", "On", "ON", "off", "Off", "OFF", "null", "Null", "NULL"})
+_PLAIN_ASCII = re.compile(r"[\x20-\x7e]*")
+
+
+def dump(data: Any) -> str:
+    """``yaml.safe_dump(data, **DUMP_OPTIONS)``, byte for byte (and its RepresenterError for
+    what it cannot write). Data in the layout is written here (:func:`dump_in_layout`); other
+    data goes to libyaml's emitter (four times faster than PyYAML's), which writes the same
+    bytes for a mapping or list whose strings are all printable ASCII, and anything else to
+    PyYAML's: libyaml's quotes control and non-ASCII characters otherwise, and ends a document
+    of one scalar without PyYAML's ``...`` line."""
+    text = dump_in_layout(data)
+    if text is not None:
+        return text
+    fast = getattr(yaml, "CSafeDumper", None)
+    dumper = fast if fast is not None and type(data) in (dict, list) and _plain_ascii(data) else yaml.SafeDumper
+    return yaml.dump(data, Dumper=dumper, **DUMP_OPTIONS)
+
+
+def dump_in_layout(data: Any) -> str | None:
+    """``yaml.safe_dump(data, **DUMP_OPTIONS)`` for a non-empty dict of names to names, finite
+    numbers, bools, nulls, lists of those and such dicts, none of them twice (PyYAML writes a
+    second reference to one as an alias); None for anything else (:func:`dump` then asks
+    PyYAML). What it writes, :func:`read` reads back as ``data`` (an empty mapping or list is
+    written ``{}`` or ``[]``, flow, which the long way reads)."""
+    lines: list[str] = []
+    if type(data) is not dict or not data or not _block_mapping(data, "", lines, {id(data)}):
+        return None
+    lines.append("")
+    return "\n".join(lines)
+
+
+def _block_mapping(mapping: dict, indent: str, lines: list[str], seen: set[int]) -> bool:
+    for key, value in mapping.items():
+        if not _yaml_name(key):
+            return False
+        if type(value) in (dict, list):
+            if id(value) in seen:
+                return False
+            seen.add(id(value))
+        if type(value) is dict and value:
+            lines.append(f"{indent}{key}:")
+            if not _block_mapping(value, indent + "  ", lines, seen):
+                return False
+        elif type(value) is list and value:
+            items = [None if type(item) in (dict, list) else _yaml_scalar(item) for item in value]
+            if None in items:
+                return False
+            lines.append(f"{indent}{key}:")
+            lines += [f"{indent}- {text}" for text in items]  # a sequence in a mapping is not indented
+        else:
+            text = _yaml_scalar(value)
+            if text is None:
+                return False
+            lines.append(f"{indent}{key}: {text}")
+    return True
+
+
+def _yaml_scalar(value) -> str | None:
+    """A scalar as PyYAML's SafeRepresenter spells it, or None for what is not written plain here."""
+    if value is None:
+        return "null"
+    kind = type(value)
+    if kind is bool:
+        return "true" if value else "false"
+    if kind is int:
+        return str(value)
+    if kind is float:
+        if not math.isfinite(value):
+            return None
+        text = repr(value).lower()
+        return text.replace("e", ".0e", 1) if "." not in text and "e" in text else text
+    if kind is dict and not value:
+        return "{}"
+    if kind is list and not value:
+        return "[]"
+    return value if _yaml_name(value) else None
+
+
+def _yaml_name(value) -> bool:
+    return type(value) is str and _YAML_NAME.fullmatch(value) is not None and value not in _YAML_WORDS
+
+
+def _simple_key(key) -> bool:
+    """Whether both emitters write the key as ``key: value``: PyYAML writes an empty key, or one
+    of 123 characters or more (128 with its tag), as ``? key``; libyaml only one of 129 or more."""
+    return not isinstance(key, str) or 0 < len(key) < 123
+
+
+def _plain_ascii(value) -> bool:
+    if isinstance(value, str):
+        return _PLAIN_ASCII.fullmatch(value) is not None
+    if isinstance(value, dict):
+        return all(_simple_key(k) and _plain_ascii(k) and _plain_ascii(v) for k, v in value.items())
+    if isinstance(value, (list, tuple)):
+        return all(_plain_ascii(v) for v in value)
+    return value is None or isinstance(value, (bool, int, float))

@@ -11,13 +11,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any, Iterator, Mapping
+from typing import TYPE_CHECKING, Any, Iterator, Mapping
 
 from d2gc.diagnostics import Diagnostic, Location, make
 from d2gc.inputs.params import BY_PATH, GROUP_PATHS, PARAMS, Param, Value, defaults
 from d2gc.diagnostics.pointers import pointer_join
 from d2gc.inputs.source import Document
 from d2gc.inputs.value_checks import check_param, describe, suggest
+
+if TYPE_CHECKING:
+    from d2gc.inputs.body import Body
 
 GC_LEAF_KEYS = frozenset({"v", "range", "type", "default_prob"})
 DESIGN_TOP_KEYS = frozenset({"design", "body", "allowance"})
@@ -27,12 +30,19 @@ _PARAMS: dict[str, Param] = dict(BY_PATH)
 
 @dataclass(frozen=True)
 class Design:
-    """A complete design: all 122 values, which of them were given, and where each one is."""
+    """A complete design: all 122 values, which of them were given, and where each one is.
+
+    ``body`` and ``source_path`` are what :func:`d2gc.read_design` found beside the values: the
+    document's own ``body:`` section and the file it was read from (None for text and data), so
+    that ``d2gc.compile`` of the design compiles it on the body ``d2gc compile FILE`` would
+    (:func:`d2gc.inputs.documents.resolve_body`). Neither takes part in equality."""
 
     values: Mapping[str, Value]
     given: frozenset[str] = frozenset()
     pointers: Mapping[str, str] = field(default_factory=dict)
     source_format: str = "plain"
+    body: Body | None = field(default=None, compare=False, repr=False)
+    source_path: str | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "values", MappingProxyType(dict(self.values)))
@@ -50,7 +60,8 @@ class Design:
         unknown = set(changes) - set(self.values)
         if unknown:
             raise KeyError(f"not design parameters: {sorted(unknown)}")
-        return Design({**self.values, **changes}, self.given | set(changes), self.pointers, self.source_format)
+        return Design({**self.values, **changes}, self.given | set(changes), self.pointers, self.source_format,
+                      body=self.body, source_path=self.source_path)
 
     def to_plain(self, *, sparse: bool = False) -> dict:
         """The plain format: ``{"design": {group: {name: value}}}`` (only non-defaults if sparse)."""

@@ -72,6 +72,48 @@ def test_compile_takes_the_design_read_design_gives():
     assert rule in {d.code for d in d2gc.compile(shirt, body=body).diagnostics}
 
 
+NARROW = {"height": 160.0, "waist": 64.0, "hips": 90.0}
+
+
+def _cli_json(cli, design: Path, out: Path, *options: str) -> bytes:
+    assert cli("compile", str(design), "-o", str(out), "--format", "json", *options).code == 0
+    return next(out.rglob("*_specification.json")).read_bytes()
+
+
+def test_a_design_read_with_its_own_body_section_compiles_as_d2gc_compile_compiles_its_file(cli, tmp_path):
+    """The body section of the file read_design read is the body compile uses, as for the file
+    itself on the command line, where it also goes before a body given (``--body``, ``body=``)."""
+    path = tmp_path / "narrow-pants.yaml"
+    path.write_text(yaml.safe_dump({**yaml.safe_load(PANTS.read_text(encoding="utf-8")), "body": NARROW}),
+                    encoding="utf-8")
+    design, _ = d2gc.read_design(path)
+    by_cli = _cli_json(cli, path, tmp_path / "out")
+    read_once = d2gc.compile(design)
+    assert read_once.ok and read_once.pattern.name == "narrow-pants"
+    assert read_once.pattern.to_json() == by_cli == d2gc.compile(path).pattern.to_json()
+    assert by_cli != d2gc.compile(PANTS).pattern.to_json()  # the mean body's pants differ
+    assert d2gc.compile(design, body=default_body()).pattern.to_json() == by_cli
+    longer = yaml.safe_load(path.read_text(encoding="utf-8"))
+    longer["design"]["pants"]["length"] = 0.9  # a changed copy keeps the body it was read with
+    assert d2gc.compile(design.with_values({"pants.length": 0.9})).pattern.to_json() == \
+        d2gc.compile(longer).pattern.to_json()
+
+
+def test_a_design_read_beside_a_body_file_compiles_as_d2gc_compile_compiles_its_file(cli, tmp_path):
+    """GarmentCode's corpus layout: the body.yaml beside the design file, unless a body is given."""
+    folder = tmp_path / "case"
+    folder.mkdir()
+    shutil.copy(PANTS, folder / "design.yaml")
+    (folder / "body.yaml").write_text(yaml.safe_dump({"body": NARROW}), encoding="utf-8")
+    design, _ = d2gc.read_design(folder / "design.yaml")
+    read_once = d2gc.compile(design)
+    assert read_once.ok and read_once.pattern.name == "case"
+    assert read_once.pattern.to_json() == _cli_json(cli, folder / "design.yaml", tmp_path / "out")
+    assert d2gc.compile(design, body=MEAN_BODY).pattern.to_json() == \
+        _cli_json(cli, folder / "design.yaml", tmp_path / "given", "--body", str(MEAN_BODY)) == \
+        d2gc.compile(PANTS).pattern.to_json()
+
+
 def test_bad_input_is_diagnostics_not_an_exception():
     result = d2gc.compile("design:\n  meta: {bottom: Trousers}\n")
     assert not result.ok
