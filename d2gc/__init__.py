@@ -150,7 +150,8 @@ def _design_checked(design: "Design", body: "Body | None"):
     """A design already read (:func:`read_design`) as a checked document, compiled on the body
     ``d2gc compile`` gives its file: the document's own ``body:`` section, else ``body``, else a
     ``body.yaml`` beside the file it was read from, else the mean body; the design rules run
-    again on that body."""
+    again on that body. Its document's ``allowance:`` section is the printed pattern's, as on
+    the command line."""
     from d2gc.inputs.documents import Checked, resolve_body
     from d2gc.pipeline import design_rules
 
@@ -158,7 +159,7 @@ def _design_checked(design: "Design", body: "Body | None"):
     if compile_body is None:  # the body.yaml beside its file has errors: they say so
         return Checked(design.source_path, "design", tuple(found))
     return Checked(design.source_path, "design", tuple(found) + tuple(design_rules(design, compile_body)),
-                   design=design, compile_body=compile_body)
+                   design=design, compile_body=compile_body, allowance=design.allowance)
 
 
 def _names_a_file(text: str) -> bool:
@@ -175,8 +176,9 @@ def read_design(source: Source) -> tuple["Design | None", list["Diagnostic"]]:
         return None, list(checked.diagnostics) + [_not_a("design", checked)]
     if checked.design is None:
         return None, list(checked.diagnostics)
-    # what compile needs to give the design the body `d2gc compile FILE` gives it
-    return replace(checked.design, body=checked.body, source_path=checked.path), list(checked.diagnostics)
+    # what compile needs to give the design the body and the allowances `d2gc compile FILE` gives it
+    return replace(checked.design, body=checked.body, source_path=checked.path, allowance=checked.allowance), \
+        list(checked.diagnostics)
 
 
 def read_body(source: Source) -> tuple["Body | None", list["Diagnostic"]]:

@@ -22,6 +22,7 @@ from typing import Mapping, Sequence
 
 from d2gc.agents.backends.base import Backend, Image
 from d2gc.agents.flow import Brief, Session, ask_questions
+from d2gc.agents.repair_loop import design_document, own_sections
 from d2gc.agents.transcript import Transcript
 from d2gc.agents.vocabulary import ParamVocabulary, is_active, vocabulary
 from d2gc.diagnostics import Diagnostic, Location, make
@@ -122,6 +123,14 @@ class EditResult:
     def diff(self) -> str:
         return "\n".join(c.line() for c in self.changes)
 
+    def document(self) -> dict:
+        """The edited design document: the values the original gave and those the edit changed,
+        then the original's own ``body:`` and ``allowance:`` sections, unchanged: an edit is of the
+        garment, not of the body it is drafted for or of how it is cut."""
+        keep = sorted(self.before.given | {c.path for c in self.changes})
+        sections = own_sections(self.before.body, self.before.allowance)
+        return {**design_document(self.after.values, keep=keep), **sections}
+
 
 def clauses(instruction: str) -> list[str]:
     text = " ".join(instruction.lower().split())
@@ -217,8 +226,10 @@ def lexicon_changes(instruction: str, design: Design, vocab: Mapping[str, ParamV
 
 def edit_design(design: Design, instruction: str, *, images: Sequence[Image] = (), backend: Backend | None = None,
                 body=None, seed: int | None = None) -> EditResult:
-    """Apply ``instruction`` to ``design`` (see the module)."""
-    vocab = vocabulary(body)
+    """Apply ``instruction`` to ``design`` (see the module), its labels in cm measured on the body
+    the design is compiled on: its own ``body:`` section (:attr:`Design.body`), else ``body``,
+    else the mean body (the order of :func:`d2gc.inputs.documents.resolve_body`)."""
+    vocab = vocabulary(design.body if design.body is not None else body)
     changes, notes = lexicon_changes(instruction, design, vocab)
     transcript = Transcript()
     diagnostics: list[Diagnostic] = []

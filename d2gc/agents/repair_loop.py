@@ -48,6 +48,18 @@ def design_document(values: Mapping[str, Value], keep: Sequence[str] = ()) -> di
     return {"design": nest(leaves)}
 
 
+def own_sections(body=None, allowance=None) -> dict:
+    """The ``body:`` and ``allowance:`` sections a design document carries beside its values, as
+    they were given: the body's measurements less those it estimated (estimated again, the same,
+    when the file is read) and the allowances named; none for None."""
+    sections: dict = {}
+    if body is not None:
+        sections["body"] = {name: value for name, value in body.to_gc()["body"].items() if name not in body.estimated}
+    if allowance is not None:
+        sections["allowance"] = allowance.to_data()
+    return sections
+
+
 def _same_value(a: Any, b: Any) -> bool:
     return a == b and (type(a) is type(b) or not isinstance(a, bool) and not isinstance(b, bool))
 

@@ -2,10 +2,12 @@
 
 ``d2gc design PROMPT -o design.yaml`` asks a model the vocabulary's questions
 (:mod:`d2gc.agents.flow`), compiles the design and repairs it (:mod:`d2gc.agents.repair_loop`),
-writes the design file, the pattern (``<stem>_specification.json`` and ``<stem>_pattern.svg``
-beside it, when it builds) and the transcript of every model exchange
-(``<stem>.transcript.jsonl``), and prints the diagnostics. ``d2gc edit DESIGN INSTRUCTION -o
-new.yaml`` changes only the parameters the instruction names and prints the parameter diff.
+writes the design file (with the ``body:`` section of ``--body``, the body it is drafted for),
+the pattern (``<stem>_specification.json`` and ``<stem>_pattern.svg`` beside it, when it builds)
+and the transcript of every model exchange (``<stem>.transcript.jsonl``), and prints the
+diagnostics. ``d2gc edit DESIGN INSTRUCTION -o new.yaml`` changes only the parameters the
+instruction names, keeps the design's own ``body:`` and ``allowance:`` sections (the edit is made
+and checked on that body) and prints the parameter diff; it never writes over DESIGN.
 
 The default backend is ``projector`` when it is registered and loads here, else ``local``,
 else ``lookup``; the line ``backend: NAME`` says which ran. The agents' modules are imported only when one of
@@ -36,7 +38,8 @@ def _backend_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--base-url", help="the server (openai backend; default from D2GC_BASE_URL / OPENAI_BASE_URL)")
     p.add_argument("--script", metavar="FILE", help="the reply script of the scripted backend (JSON or YAML)")
     p.add_argument("--seed", type=int, help="seed for the model's sampling (the same seed gives the same design)")
-    p.add_argument("--body", help="body file the design is made for (default: the mean body)")
+    p.add_argument("--body", help="body file the design is made for, where it has no body: section of its own "
+                   "(default: the mean body)")
     p.add_argument("--format", choices=("text", "json"), default="text", help="diagnostics as text (default) or JSON")
 
 
@@ -140,6 +143,7 @@ def run_design(args: argparse.Namespace, streams: Streams) -> int:
     from d2gc.agents.backends.base import BackendError
     from d2gc.agents.designer import design_from_brief, design_yaml
     from d2gc.agents.flow import Brief
+    from d2gc.agents.repair_loop import own_sections
     from d2gc.agents.transcript import Transcript
 
     if args.refine < 0:
@@ -157,7 +161,9 @@ def run_design(args: argparse.Namespace, streams: Streams) -> int:
         return _backend_failure(streams, error)
     seed = "" if args.seed is None else f", seed {args.seed}"
     header = f"d2gc design (backend {getattr(backend, 'name', args.backend)}{seed}): {args.prompt}"
-    write_atomic(output, design_yaml(document, " ".join(header.split())), protect=_inputs(args))
+    # drafted for --body, the file keeps that body: `d2gc compile` on it builds the pattern written beside it
+    write_atomic(output, design_yaml({**document, **own_sections(body)}, " ".join(header.split())),
+                 protect=_inputs(args))
     written = _write_transcript(output, run.transcript, _inputs(args))
     _print(streams, [*_images_ignored(images, backend), *run.diagnostics, *notes, *result.diagnostics], args.format)
     streams.stderr.write(f"design: {output}\ntranscript: {written}\n")
@@ -222,8 +228,6 @@ def run_edit(args: argparse.Namespace, streams: Streams) -> int:
     from d2gc.agents.backends.base import BackendError
     from d2gc.agents.designer import design_yaml
     from d2gc.agents.edit import edit_design
-    from d2gc.agents.repair_loop import design_document
-
     from d2gc.inputs.safe_files import IO_CODES
 
     source = Path(args.design)
@@ -238,14 +242,14 @@ def run_edit(args: argparse.Namespace, streams: Streams) -> int:
     except BackendError as error:
         return _backend_failure(streams, error)
     output = Path(args.output)
-    document = design_document(result.after.values, keep=sorted(design.given | {c.path for c in result.changes}))
-    write_atomic(output, design_yaml(document, " ".join(f"d2gc edit {source.name}: {args.instruction}".split())),
-                 protect=[source, *_inputs(args)])
+    header = " ".join(f"d2gc edit {source.name}: {args.instruction}".split())
+    write_atomic(output, design_yaml(result.document(), header), protect=[source, *_inputs(args)])
     if backend is not None:
         _write_transcript(output, result.transcript, [source, *_inputs(args)])
     streams.stdout.write((result.diff() or "no parameter changed") + "\n")
     for note in result.notes:
         streams.stderr.write(f"note: {note}\n")
+    # the file written, compiled as `d2gc compile OUT` compiles it: on the body section it keeps
     compiled = d2gc.compile(output, body=body)
     _print(streams, [*result.diagnostics, *compiled.diagnostics], args.format)
     return EXIT_OK if compiled.ok else EXIT_ERRORS

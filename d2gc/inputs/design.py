@@ -9,7 +9,7 @@ Omitted parameters take their default from the parameter table, always (never sa
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, Iterator, Mapping
 
@@ -20,6 +20,7 @@ from d2gc.inputs.source import Document
 from d2gc.inputs.value_checks import check_param, describe, suggest
 
 if TYPE_CHECKING:
+    from d2gc.inputs.allowance_section import Allowance
     from d2gc.inputs.body import Body
 
 GC_LEAF_KEYS = frozenset({"v", "range", "type", "default_prob"})
@@ -32,10 +33,11 @@ _PARAMS: dict[str, Param] = dict(BY_PATH)
 class Design:
     """A complete design: all 122 values, which of them were given, and where each one is.
 
-    ``body`` and ``source_path`` are what :func:`d2gc.read_design` found beside the values: the
-    document's own ``body:`` section and the file it was read from (None for text and data), so
-    that ``d2gc.compile`` of the design compiles it on the body ``d2gc compile FILE`` would
-    (:func:`d2gc.inputs.documents.resolve_body`). Neither takes part in equality."""
+    ``body``, ``allowance`` and ``source_path`` are what :func:`d2gc.read_design` found beside the
+    values: the document's own ``body:`` and ``allowance:`` sections and the file it was read from
+    (None for text and data), so that ``d2gc.compile`` of the design compiles it on the body
+    ``d2gc compile FILE`` would (:func:`d2gc.inputs.documents.resolve_body`) and prints it with the
+    same allowances. None of them takes part in equality."""
 
     values: Mapping[str, Value]
     given: frozenset[str] = frozenset()
@@ -43,6 +45,7 @@ class Design:
     source_format: str = "plain"
     body: Body | None = field(default=None, compare=False, repr=False)
     source_path: str | None = field(default=None, compare=False)
+    allowance: Allowance | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "values", MappingProxyType(dict(self.values)))
@@ -60,8 +63,7 @@ class Design:
         unknown = set(changes) - set(self.values)
         if unknown:
             raise KeyError(f"not design parameters: {sorted(unknown)}")
-        return Design({**self.values, **changes}, self.given | set(changes), self.pointers, self.source_format,
-                      body=self.body, source_path=self.source_path)
+        return replace(self, values={**self.values, **changes}, given=self.given | set(changes))
 
     def to_plain(self, *, sparse: bool = False) -> dict:
         """The plain format: ``{"design": {group: {name: value}}}`` (only non-defaults if sparse)."""

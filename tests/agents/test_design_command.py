@@ -5,6 +5,7 @@ from __future__ import annotations
 import io
 import json
 from argparse import Namespace
+from pathlib import Path
 
 import pytest
 import yaml
@@ -22,6 +23,7 @@ SCRIPT = [
     {"contains": "These answers were missing", "reply": {"value": {}}},
 ]
 PROMPT = "a knee-length pencil skirt with a fitted waistband"
+REPO = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture
@@ -220,3 +222,75 @@ def test_a_design_made_without_a_seed_says_no_seed_in_its_header(cli, script, tm
     result = cli("design", PROMPT, "--backend", "scripted", "--script", str(script), "-o", str(out))
     assert result.code == 0, result.err
     assert out.read_text(encoding="utf-8").startswith("# d2gc design (backend scripted): " + PROMPT)
+
+
+NARROW = {"height": 160.0, "waist": 64.0, "hips": 90.0}
+ALLOWANCE = {"seam": 1.5, "hem": 4.0, "edges": {"pant_f_l/0": 2.0}}
+
+
+def test_edit_keeps_the_body_and_allowance_sections_and_edits_on_that_body(cli, tmp_path):
+    """A design drafted for its own body stays drafted for it: the edited file has the source's
+    ``body:`` and ``allowance:`` sections, the same values, and a label in cm ("wide") is the
+    value it has on that body."""
+    from d2gc.agents.vocabulary import vocabulary
+
+    pants = yaml.safe_load((REPO / "examples" / "pants.yaml").read_text(encoding="utf-8"))
+    source = tmp_path / "pants.yaml"
+    source.write_text(yaml.safe_dump({**pants, "body": NARROW, "allowance": ALLOWANCE}), encoding="utf-8")
+    text = source.read_text(encoding="utf-8")
+    out = tmp_path / "edited" / "pants.yaml"
+    result = cli("edit", str(source), "a wide waistband", "-o", str(out))
+    assert result.code == 0, result.out + result.err
+    assert source.read_text(encoding="utf-8") == text
+    written = yaml.safe_load(out.read_text(encoding="utf-8"))
+    assert written["body"] == NARROW and written["allowance"] == ALLOWANCE
+    before, _ = d2gc.read_design(source)
+    after, problems = d2gc.read_design(out)
+    assert not [d for d in problems if d.is_error]
+    assert after.body.measurements == before.body.measurements
+    assert after.allowance == before.allowance
+    wide = vocabulary(before.body)["waistband.width"].label("wide").value
+    assert wide != vocabulary()["waistband.width"].label("wide").value  # the label is in cm: body-dependent
+    assert after["waistband.width"] == wide
+    edited = d2gc.compile(before.with_values({"waistband.width": wide})).pattern
+    assert d2gc.compile(out).pattern.to_json() == edited.to_json()
+    assert d2gc.compile(out).pattern.to_svg(markings=True) == edited.to_svg(markings=True)
+
+
+def test_edit_checks_the_edited_design_on_the_source_s_body(cli, tmp_path):
+    """The edit's compile is on the body section the file keeps: a rule that only that body
+    triggers is reported."""
+    body = yaml.safe_load((REPO / "examples" / "mean-body.yaml").read_text(encoding="utf-8"))["body"]
+    source = tmp_path / "top.yaml"
+    source.write_text(yaml.safe_dump({"design": {"meta": {"upper": "Shirt"},
+                                                 "sleeve": {"sleeveless": False, "sleeve_angle": 25}},
+                                      "body": {**body, "shoulder_incl": 30.0}}), encoding="utf-8")
+    result = cli("edit", str(source), "add a hood", "-o", str(tmp_path / "top2.yaml"))
+    assert result.code == 0, result.out + result.err
+    assert "rule-sleeve-angle-below-shoulder" in result.out
+    plain = cli("edit", str(source), "add a hood", "-o", str(tmp_path / "top3.yaml"), "--body",
+                str(REPO / "examples" / "mean-body.yaml"))
+    assert "rule-sleeve-angle-below-shoulder" in plain.out  # the design's own body goes before --body
+
+
+def test_edit_of_a_design_without_sections_writes_none(cli, tmp_path):
+    source = tmp_path / "top.yaml"
+    source.write_text("design:\n  meta: {upper: Shirt}\n  sleeve: {sleeveless: false}\n")
+    out = tmp_path / "top2.yaml"
+    assert cli("edit", str(source), "add a hood", "-o", str(out)).code == 0
+    assert set(yaml.safe_load(out.read_text(encoding="utf-8"))) == {"design"}
+
+
+def test_a_design_made_for_a_body_keeps_that_body_in_its_file(cli, script, tmp_path):
+    """``d2gc design --body``: the design file says which body it is drafted for, so that
+    ``d2gc compile`` (and ``d2gc edit``) on it work on that body, as the pattern written beside it."""
+    body = tmp_path / "me.yaml"
+    body.write_text(yaml.safe_dump({"body": NARROW}), encoding="utf-8")
+    out = tmp_path / "out" / "skirt.yaml"
+    result = design(cli, script, out, "--body", str(body))
+    assert result.code == 0, result.err
+    assert yaml.safe_load(out.read_text(encoding="utf-8"))["body"] == NARROW
+    beside = (tmp_path / "out" / "skirt_specification.json").read_bytes()
+    assert d2gc.compile(out).pattern.to_json() == beside
+    assert d2gc.compile(out, name="skirt").pattern.to_json() != d2gc.compile(
+        {"design": yaml.safe_load(out.read_text(encoding="utf-8"))["design"]}, name="skirt").pattern.to_json()

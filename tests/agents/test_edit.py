@@ -79,3 +79,21 @@ def test_a_model_is_asked_only_about_the_parameters_the_instruction_names():
     assert [c.path for c in result.changes] == ["sleeve.length"]
     assert result.after["sleeve.length"] == vocabulary()["sleeve.length"].label("long").value
     assert result.transcript.exchanges()
+
+
+def test_a_design_with_its_own_body_is_edited_on_that_body_and_keeps_its_sections():
+    """Labels in cm are the design's own body's values; the edited document carries that
+    body (its measured values) and the allowance section, whatever body is given beside."""
+    import d2gc
+    from d2gc.inputs.body import default_body
+
+    design, _ = d2gc.read_design({"design": {"meta": {"bottom": "Pants", "wb": "StraightWB"}},
+                                  "body": {"height": 160, "waist": 64, "hips": 90}, "allowance": {"seam": 1.5}})
+    result = edit_design(design, "a wide waistband", body=default_body())
+    assert result.after["waistband.width"] == vocabulary(design.body)["waistband.width"].label("wide").value
+    assert result.after["waistband.width"] != vocabulary()["waistband.width"].label("wide").value
+    document = result.document()
+    assert document["body"] == {"height": 160.0, "hips": 90.0, "waist": 64.0}
+    assert document["allowance"] == {"seam": 1.5}
+    assert document["design"]["waistband"]["width"] == result.after["waistband.width"]
+    assert set(edit_design(PANTS, "a wide waistband").document()) == {"design"}

@@ -114,6 +114,30 @@ def test_a_design_read_beside_a_body_file_compiles_as_d2gc_compile_compiles_its_
         d2gc.compile(PANTS).pattern.to_json()
 
 
+SKIRT = REPO / "examples" / "pencil-skirt.yaml"
+ALLOWANCE = "\nallowance:\n  seam: 1.5\n  hem: 4\n  edges:\n    skirt_front/2: 2.5\n"
+
+
+def test_a_design_read_with_its_own_allowance_section_prints_as_d2gc_compile_prints_its_file(cli, tmp_path):
+    """The allowance section of the file read_design read gives the print outputs their
+    allowances, as ``d2gc compile FILE`` does: the marked SVG, the PDF, the DXF-AAMA and the cut list."""
+    path = tmp_path / "skirt.yaml"
+    path.write_text(SKIRT.read_text(encoding="utf-8") + ALLOWANCE, encoding="utf-8")
+    out = tmp_path / "out"
+    done = cli("compile", str(path), "-o", str(out), "--format", "svg,pdf,aama,cutlist", "--markings")
+    assert done.code == 0, done.out + done.err
+    design, _ = d2gc.read_design(path)
+    assert (design.allowance.seam, design.allowance.hem) == (1.5, 4.0)
+    for read in (design, design.with_values({"pencil-skirt.length": design["pencil-skirt.length"]})):
+        pattern = d2gc.compile(read).pattern
+        assert pattern.to_svg(markings=True) == (out / "skirt" / "skirt_pattern.svg").read_bytes()
+        assert pattern.to_aama() == (out / "skirt" / "skirt_aama.dxf").read_bytes()
+        assert pattern.to_pdf() == (out / "skirt" / "skirt_pattern.pdf").read_bytes()
+        assert pattern.cut_list() == json.loads((out / "skirt" / "skirt_cutlist.json").read_bytes())
+    plain = d2gc.compile(SKIRT).pattern  # the section changes what is printed
+    assert plain.to_svg(markings=True) != d2gc.compile(design).pattern.to_svg(markings=True)
+
+
 def test_bad_input_is_diagnostics_not_an_exception():
     result = d2gc.compile("design:\n  meta: {bottom: Trousers}\n")
     assert not result.ok
