@@ -223,6 +223,21 @@ def _write_pattern(output: Path, pattern, protect: list[Path]) -> list[Path]:
 
 # --- edit -------------------------------------------------------------------------------------------
 
+def _drafted_for(design, source: Path, given):
+    """The design with the body it is edited on as its own section: its own, else ``--body``, else
+    the body.yaml beside the source (the body ``d2gc compile SOURCE --body ...`` compiles it on), so
+    that the edited file, wherever it is written, is compiled on the body it was edited for. The mean
+    body is not written. None, with the sibling's diagnostics, when that body.yaml has errors."""
+    from dataclasses import replace
+
+    from d2gc.inputs.documents import resolve_body, sibling_body
+
+    if design.body is not None or (given is None and sibling_body(source) is None):
+        return design, []
+    body, found = resolve_body(source, None, given)
+    return (None, found) if body is None else (replace(design, body=body), found)
+
+
 def run_edit(args: argparse.Namespace, streams: Streams) -> int:
     import d2gc
     from d2gc.agents.backends.base import BackendError
@@ -236,6 +251,10 @@ def run_edit(args: argparse.Namespace, streams: Streams) -> int:
         _print(streams, problems, args.format)
         return EXIT_USAGE if any(d.code in IO_CODES for d in problems) else EXIT_ERRORS
     images, body = _images(args.image), _body(args.body)
+    design, found = _drafted_for(design, source, body)
+    if design is None:
+        _print(streams, found, args.format)
+        return EXIT_ERRORS
     try:
         backend = _backend(args, streams, default=()) if args.backend else None
         result = edit_design(design, args.instruction, images=images, backend=backend, body=body, seed=args.seed)

@@ -294,3 +294,54 @@ def test_a_design_made_for_a_body_keeps_that_body_in_its_file(cli, script, tmp_p
     assert d2gc.compile(out).pattern.to_json() == beside
     assert d2gc.compile(out, name="skirt").pattern.to_json() != d2gc.compile(
         {"design": yaml.safe_load(out.read_text(encoding="utf-8"))["design"]}, name="skirt").pattern.to_json()
+
+
+def _wide_on(body) -> float:
+    from d2gc.agents.vocabulary import vocabulary
+
+    return vocabulary(body)["waistband.width"].label("wide").value
+
+
+def test_edit_of_a_design_beside_a_body_file_edits_on_that_body_and_writes_it(cli, tmp_path):
+    """GarmentCode's corpus layout: ``d2gc compile`` of the source uses the body.yaml beside it,
+    so the edit is made on that body and the edited file, written elsewhere, carries it."""
+    case = tmp_path / "case"
+    case.mkdir()
+    (case / "design.yaml").write_text((REPO / "examples" / "pants.yaml").read_text(encoding="utf-8"),
+                                      encoding="utf-8")
+    (case / "body.yaml").write_text(yaml.safe_dump({"body": NARROW}), encoding="utf-8")
+    out = tmp_path / "elsewhere" / "pants.yaml"
+    result = cli("edit", str(case / "design.yaml"), "a wide waistband", "-o", str(out))
+    assert result.code == 0, result.out + result.err
+    written = yaml.safe_load(out.read_text(encoding="utf-8"))
+    assert written["body"] == NARROW
+    source, _ = d2gc.read_design(case / "design.yaml")
+    narrow = d2gc.read_body(case / "body.yaml")[0]
+    assert written["design"]["waistband"]["width"] == _wide_on(narrow) != _wide_on(None)
+    assert d2gc.compile(out).pattern.to_json() == \
+        d2gc.compile(source.with_values({"waistband.width": _wide_on(narrow)})).pattern.to_json()
+
+
+def test_edit_with_a_body_option_writes_that_body_into_the_edited_file(cli, tmp_path):
+    """As ``d2gc design --body``: the file says which body it was edited for."""
+    body = tmp_path / "me.yaml"
+    body.write_text(yaml.safe_dump({"body": NARROW}), encoding="utf-8")
+    out = tmp_path / "pants.yaml"
+    result = cli("edit", str(REPO / "examples" / "pants.yaml"), "a wide waistband", "--body", str(body),
+                 "-o", str(out))
+    assert result.code == 0, result.out + result.err
+    written = yaml.safe_load(out.read_text(encoding="utf-8"))
+    assert written["body"] == NARROW
+    assert written["design"]["waistband"]["width"] == _wide_on(d2gc.read_body(body)[0])
+
+
+def test_edit_of_a_design_beside_a_broken_body_file_reports_it_and_writes_nothing(cli, tmp_path):
+    case = tmp_path / "case"
+    case.mkdir()
+    (case / "design.yaml").write_text((REPO / "examples" / "pants.yaml").read_text(encoding="utf-8"),
+                                      encoding="utf-8")
+    (case / "body.yaml").write_text("body:\n  height: -5\n", encoding="utf-8")
+    out = tmp_path / "pants.yaml"
+    result = cli("edit", str(case / "design.yaml"), "a wide waistband", "-o", str(out))
+    assert result.code == 1, result.out + result.err
+    assert "body.yaml" in result.out and not out.exists()
