@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import gc
 import os
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Iterable, Protocol
@@ -162,22 +161,17 @@ def compile_design(design: Design, body: Body, *, library_dirs: Iterable[str | P
     panel's, edge's and stitch's provenance. The pattern is returned even when validation fails,
     so that a caller can write it marked invalid; ``CompileResult.ok`` is then false."""
     geometry.clear_caches()  # memoised curve lengths and samples live for one compile
-    with _no_cyclic_gc():
+    # A compile allocates many short-lived objects (tuples, frames, edges), almost all freed by
+    # reference counting; the cyclic collector's passes over the cached library cost a tenth of
+    # the compile time and find nothing. It is paused for the compile (if it was running); a
+    # plain try/finally, cheaper than a generator-based context manager.
+    if not gc.isenabled():
         return _compile(design, body, library_dirs, program, name, limits, validate)
-
-
-@contextmanager
-def _no_cyclic_gc():
-    """A compile allocates many short-lived objects (tuples, frames, edges), almost all freed
-    by reference counting; the cyclic collector's passes over the cached library cost a tenth
-    of the compile time and find nothing. It is paused for the compile (if it was running)."""
-    was_enabled = gc.isenabled()
     gc.disable()
     try:
-        yield
+        return _compile(design, body, library_dirs, program, name, limits, validate)
     finally:
-        if was_enabled:
-            gc.enable()
+        gc.enable()
 
 
 def _compile(design: Design, body: Body, library_dirs, program, name: str, limits: Limits | None,

@@ -61,14 +61,15 @@ def is_pseudo_file(path: str | os.PathLike, st: os.stat_result | None = None, *,
     return st is not None and st.st_dev in _PSEUDO_DEVICES
 
 
-def check_regular(path: str | os.PathLike, st: os.stat_result) -> None:
-    """Refuse a folder, a named pipe, a socket, a device or a pseudo-file."""
+def check_regular(path: str | os.PathLike, st: os.stat_result, real: str | None = None) -> None:
+    """Refuse a folder, a named pipe, a socket, a device or a pseudo-file (``real``: the resolved
+    path when the caller has it already)."""
     if stat.S_ISDIR(st.st_mode):
         raise FileRefused("file-unreadable", f"{os.fspath(path)} is a folder, not a file", path)
     if not stat.S_ISREG(st.st_mode):
         raise FileRefused("file-unreadable", f"{os.fspath(path)} is not a regular file ({_kind(st)}); "
                           "d2gc reads regular files only", path, kind=_kind(st))
-    if is_pseudo_file(path, st):
+    if is_pseudo_file(path, st, real=real):
         raise FileRefused("file-unreadable", f"{os.fspath(path)} is a system file (in "
                           f"{' or '.join(PSEUDO_ROOTS)}); d2gc does not read those", path, kind="system file")
 
@@ -85,7 +86,10 @@ def read_file(path: str | os.PathLike, limit: int) -> bytes:
     """The bytes of a regular file of at most ``limit`` bytes, or :class:`FileRefused`."""
     try:
         before = os.stat(path)
-        check_regular(path, before)
+        # resolved once: the file opened is the one stat'ed (its identity is compared after the
+        # open), so its resolved path is the one the checks and the recalled bytes need
+        real = os.path.realpath(path)
+        check_regular(path, before, real)
         _check_size(path, before.st_size, limit)
         # O_NONBLOCK: a file swapped for a pipe after the stat must not block the open
         fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0) | getattr(os, "O_CLOEXEC", 0))
@@ -97,16 +101,16 @@ def read_file(path: str | os.PathLike, limit: int) -> bytes:
         raise FileRefused("file-unreadable", f"cannot read {os.fspath(path)}: "
                           f"{getattr(exc, 'strerror', None) or exc}", path) from None
     try:
-        return _read_open(fd, path, before, limit)
+        return _read_open(fd, path, before, limit, real)
     finally:
         os.close(fd)
 
 
-def _read_open(fd: int, path, before: os.stat_result, limit: int) -> bytes:
+def _read_open(fd: int, path, before: os.stat_result, limit: int, real: str) -> bytes:
     st = os.fstat(fd)
     if (st.st_dev, st.st_ino) != (before.st_dev, before.st_ino):
         raise FileRefused("file-unreadable", f"{os.fspath(path)} changed while it was opened", path)
-    check_regular(path, st)
+    check_regular(path, st, real)
     chunks, size = [], 0
     try:
         while size <= limit:
@@ -119,7 +123,7 @@ def _read_open(fd: int, path, before: os.stat_result, limit: int) -> bytes:
         raise FileRefused("file-unreadable", f"cannot read {os.fspath(path)}: {exc.strerror or exc}", path) from None
     _check_size(path, size, limit)  # a file that grew after its stat
     data = b"".join(chunks)
-    remember(path, data)
+    remember(path, data, real)
     return data
 
 
@@ -135,10 +139,11 @@ _RECALLED: OrderedDict[str, bytes] = OrderedDict()
 _recalled_bytes = 0
 
 
-def remember(path: str | os.PathLike, data: bytes) -> None:
-    """Keep the bytes read from ``path`` for :func:`recall`, within :data:`RECALL_BUDGET`."""
+def remember(path: str | os.PathLike, data: bytes, real: str | None = None) -> None:
+    """Keep the bytes read from ``path`` (resolved: ``real``) for :func:`recall`, within
+    :data:`RECALL_BUDGET`."""
     global _recalled_bytes
-    key = os.path.realpath(path)
+    key = os.path.realpath(path) if real is None else real
     old = _RECALLED.pop(key, None)
     _recalled_bytes -= len(old) if old is not None else 0
     if len(data) > RECALL_BUDGET:

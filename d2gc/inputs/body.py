@@ -19,7 +19,7 @@ from typing import Callable, Mapping
 from d2gc.diagnostics import Diagnostic, Location, make
 from d2gc.diagnostics.pointers import pointer_join
 from d2gc.inputs.source import Document
-from d2gc.inputs.value_checks import check_number, describe, suggest
+from d2gc.inputs.value_checks import RANGE_TOLERANCE, check_number, describe, suggest
 
 
 @dataclass(frozen=True, slots=True)
@@ -258,18 +258,20 @@ def _read_measurements(doc: Document, node: dict, pointer: str) -> tuple[dict[st
     for key, value in node.items():
         if key in DERIVED_BY_NAME:
             continue  # reported once all measurements are known (needs them to recompute)
-        child = pointer_join(pointer, key)
         spec = BY_NAME.get(key)
         if spec is None:
             close = suggest(key, list(BY_NAME) + list(DERIVED_BY_NAME))
             problems.append(make("unknown-key", f"unknown body measurement {key!r}",
-                                 doc.location(child, key=True), key=key, candidates=close,
+                                 doc.location(pointer_join(pointer, key), key=True), key=key, candidates=close,
                                  hint=f"did you mean {' or '.join(close)}?" if close else
                                  "see `d2gc schema body` for the 26 measurement names"))
             continue
+        if _plausible(spec, value):  # what the check keeps of it, without its machinery
+            values[key] = float(value)
+            continue
         number, found = _checked(spec, value, _UNPLACED)
         if found:  # checked again where the value is, to place what it reports
-            number, found = _checked(spec, value, doc.location(child))
+            number, found = _checked(spec, value, doc.location(pointer_join(pointer, key)))
             problems += [_plausibility_hint(d, spec) for d in found]
         if number is not None:
             values[key] = float(number)
@@ -278,6 +280,14 @@ def _read_measurements(doc: Document, node: dict, pointer: str) -> tuple[dict[st
 
 #: a location for checking a measurement that is placed only when the check finds a problem
 _UNPLACED = Location()
+#: the types of number :func:`_plausible` tells about (not bool, which the check refuses)
+_PLAIN_NUMBER_TYPES = (float, int)
+
+
+def _plausible(spec: Measurement, value: object) -> bool:
+    """True when :func:`_checked` finds nothing to say about ``value``: a float or an int (not a
+    bool) within the measurement's range, its tolerance included (NaN is within nothing)."""
+    return type(value) in _PLAIN_NUMBER_TYPES and spec.low - RANGE_TOLERANCE <= value <= spec.high + RANGE_TOLERANCE
 
 
 def _checked(spec: Measurement, value: object, loc: Location) -> tuple[float | int | None, list[Diagnostic]]:
@@ -292,7 +302,9 @@ def _plausibility_hint(diag: Diagnostic, spec: Measurement) -> Diagnostic:
     hint = f"plausible {spec.name} is {spec.low}..{spec.high} {spec.unit}"
     if spec.unit == "cm" and isinstance(value, (int, float)) and 0 < value < spec.low / 10:
         hint += f"; {value} looks like metres ({value * 100:g} cm?)"
-    elif spec.unit == "cm" and isinstance(value, (int, float)) and value > 0 and spec.low <= value * 2.54 <= spec.high:
+    # above the range it is above it in inches too (and may be an int too long to multiply)
+    elif spec.unit == "cm" and isinstance(value, (int, float)) and 0 < value <= spec.high and \
+            spec.low <= value * 2.54 <= spec.high:
         hint += f"; if it is in inches that is {value * 2.54:.1f} cm"
     return replace(diag, hint=hint)
 

@@ -5,7 +5,8 @@ parameter may be written (its dotted path, or with ``_`` for ``-`` as garment pr
 from __future__ import annotations
 
 import re
-from typing import Any, Iterable, Mapping
+from collections.abc import Mapping
+from typing import Any, Iterable
 
 from d2gc.diagnostics import Diagnostic
 from d2gc.inputs.params import BY_PATH, PROGRAM_SPELLINGS
@@ -22,7 +23,19 @@ def parameter_path(written: str) -> str | None:
     return _FORMS.get(written)
 
 
+def _first_parts(forms: Iterable[str]) -> tuple[str, ...]:
+    """The first part of every form and its dot, but those holding another (``flare-skirt.``
+    holds ``skirt.``): a text without any of them names no parameter."""
+    firsts = {form.split(".", 1)[0] + "." for form in forms}
+    return tuple(sorted(f for f in firsts if not any(other != f and other in f for other in firsts)))
+
+
+_FIRSTS = _first_parts(_FORMS)
+
+
 def _mentions(text: str) -> list[str]:
+    if "." not in text or not any(first in text for first in _FIRSTS):  # most texts: no search
+        return []
     return [_FORMS[m.group(1)] for m in _MENTION.finditer(text)]
 
 
@@ -41,7 +54,13 @@ def _ctx_strings(value: Any) -> Iterable[str]:
             yield from _ctx_strings(inner)
     elif isinstance(value, (list, tuple, set, frozenset)):
         for inner in value:
-            yield from _ctx_strings(inner)
+            if isinstance(inner, str):
+                yield inner
+            elif isinstance(inner, _CONTAINERS):  # numbers, the most of such lists, hold no text
+                yield from _ctx_strings(inner)
+
+
+_CONTAINERS = (Mapping, list, tuple, set, frozenset)
 
 
 def named_parameters(diagnostic: Diagnostic) -> tuple[str, ...]:

@@ -20,9 +20,8 @@ import json
 import math
 import re
 import sys
-from contextlib import contextmanager
 from dataclasses import dataclass, field
-from typing import Any, Iterator, Mapping
+from typing import Any, Mapping
 
 import yaml
 
@@ -642,18 +641,33 @@ def load_bytes(raw: bytes, path: str | None = None) -> tuple[Document | None, li
 
 def load_text(text: str, path: str | None = None) -> tuple[Document | None, list[Diagnostic]]:
     """Load YAML or JSON text (JSON when the path ends in .json or the text starts with ``{``)."""
-    if len(text.encode("utf-8", "surrogatepass")) > MAX_BYTES:
+    # a character is at most 4 bytes of UTF-8: most texts need no encoding to tell
+    if len(text) * 4 > MAX_BYTES and len(text.encode("utf-8", "surrogatepass")) > MAX_BYTES:
         return None, [make("file-too-large", f"the document is larger than {MAX_BYTES} bytes",
                            Location(file=path), max=MAX_BYTES, unit="bytes")]
     if not text.strip():
         what = "the file is empty" if not text else "the document is empty (whitespace only)"
         return None, [make("file-empty", what, Location(file=path))]
+    surrogate = None if text.isascii() else _LONE_SURROGATE.search(text)
+    if surrogate is not None:  # text from a caller, not a file: a file's bytes decode to none
+        return None, [_surrogate_problem(text, surrogate.start(), path)]
     is_json = (path or "").lower().endswith(".json") or text.lstrip().startswith(("{", "["))
     if is_json:
         problem = _json_syntax(text, path)
         if problem is not None:
             return None, [problem]
     return _load_yaml(text, path, is_json)
+
+
+#: a UTF-16 surrogate on its own: a str may hold one, UTF-8 (and so YAML) cannot
+_LONE_SURROGATE = re.compile("[\ud800-\udfff]")
+
+
+def _surrogate_problem(text: str, index: int, path: str | None) -> Diagnostic:
+    line = text.count("\n", 0, index) + 1
+    column = index - (text.rfind("\n", 0, index) + 1) + 1
+    return make("file-not-text", f"the text holds a lone surrogate (U+{ord(text[index]):04X}), which is not "
+                "UTF-8 text", Location(path, line, column, line, column + 1), character=index)
 
 
 def _json_syntax(text: str, path: str | None) -> Diagnostic | None:
@@ -669,23 +683,17 @@ def _json_syntax(text: str, path: str | None) -> Diagnostic | None:
 
 
 def _load_yaml(text: str, path: str | None, is_json: bool) -> tuple[Document | None, list[Diagnostic]]:
-    with _collection_paused():
-        return _read_yaml(text, path, is_json)
-
-
-@contextmanager
-def _collection_paused() -> Iterator[None]:
-    """Python's cyclic garbage collection paused (where it runs) while a document is composed and
-    built: that allocates a few objects per character, and the collector, run every 700 of
-    them, walks more and more of a warm process's objects the more often it runs, to find no
-    cycle (nodes and plain data hold none, but for an alias inside its anchor), a third of the
-    loading time. Once resumed, it looks at what was allocated meanwhile in one pass."""
+    """:func:`_read_yaml` with Python's cyclic garbage collection paused (where it runs): composing
+    and building a document allocates a few objects per character, and the collector, run every
+    700 of them, walks more and more of a warm process's objects the more often it runs, to find
+    no cycle (nodes and plain data hold none, but for an alias inside its anchor), a third of the
+    loading time. Once resumed, it looks at what was allocated meanwhile in one pass. (A plain
+    try/finally: a generator-based context manager costs more than the pause saves on a small file.)"""
     if not gc.isenabled():
-        yield
-        return
+        return _read_yaml(text, path, is_json)
     gc.disable()
     try:
-        yield
+        return _read_yaml(text, path, is_json)
     finally:
         gc.enable()
 

@@ -14,7 +14,9 @@ from typing import Any, Iterable
 from d2gc.diagnostics import Diagnostic, Location, make
 from d2gc.inputs.params import Kind, Param, Value
 
-_TOL = 1e-9
+#: how far beyond its bounds a number may lie and still be within them (round-off in the writing)
+RANGE_TOLERANCE = 1e-9
+_TOL = RANGE_TOLERANCE
 
 
 def describe(value: Any) -> str:
@@ -69,7 +71,7 @@ def check_number(
         return None, [make("wrong-type", f"{name} expects {expected}, got {describe(value)}", loc,
                            hint=number_hint(value, bounds),
                            value=_json_value(value), expected=expected, unit=unit)]
-    if not math.isfinite(value):
+    if isinstance(value, float) and not math.isfinite(value):  # an int is finite, however long (no float holds some)
         return None, [make("number-not-finite", f"{name} is {value}, not a finite number", loc,
                            value=_json_value(value), min=low, max=high, unit=unit)]
     if integer and value != int(value):
@@ -257,7 +259,10 @@ def _nearest_suggested(param: Param, d: Diagnostic) -> Diagnostic:
 
 def _same_option(option: Value, value: Any) -> bool:
     if is_number(option) and is_number(value):
-        return math.isclose(option, value, rel_tol=0, abs_tol=_TOL)
+        try:
+            return math.isclose(option, value, rel_tol=0, abs_tol=_TOL)
+        except OverflowError:  # an int too long for a float: no option is near it
+            return False
     return type(option) is type(value) and option == value
 
 

@@ -210,7 +210,32 @@ def _floats_text(values, inner: str, outer: str) -> str:
     numbers = tuple(map(float, values))
     if not math.isfinite(sum(numbers)):  # NaN or an infinity among them (or an overflowing sum)
         raise _Unusual
-    return _list_text(list(map(_FLOAT_TEXT, numbers)), inner, outer)
+    if not numbers:
+        return "[]"
+    return _template(("floats", len(numbers), inner, outer)) % numbers
+
+
+#: format strings by the shape of what they write: a list of n numbers, n points at a depth. Each
+#: number is written by ``%r``, which is ``float.__repr__`` of a float (the text json writes), all
+#: of a list in one formatting instead of a text per number and joins
+_TEMPLATES: dict[tuple, str] = {}
+
+
+def _template(shape: tuple) -> str:
+    found = _TEMPLATES.get(shape)
+    if found is None:
+        if len(_TEMPLATES) >= 4096:
+            _TEMPLATES.clear()
+        if shape[0] == "floats":
+            _, count, inner, outer = shape
+            found = "[" + inner + ("," + inner).join(["%r"] * count) + outer + "]"
+        else:
+            _, count, depth = shape
+            item, value, outer = _POINT_INDENTS.get(depth) or (_indent(depth + 1), _indent(depth + 2), _indent(depth))
+            point = item + "[" + value + "%r," + value + "%r" + item + "]"
+            found = "[" + ",".join([point] * count) + outer + "]"
+        _TEMPLATES[shape] = found
+    return found
 
 
 #: the line breaks around a list of points whose bracket sits at depth d: (d + 1, d + 2, d)
@@ -226,10 +251,7 @@ def _points_text(points, depth: int) -> str:
         raise _Unusual  # a point that is not a pair: the general path raises its error
     if not math.isfinite(sum(numbers)):
         raise _Unusual
-    texts = list(map(_FLOAT_TEXT, numbers))
-    item, value, outer = _POINT_INDENTS.get(depth) or (_indent(depth + 1), _indent(depth + 2), _indent(depth))
-    pairs = map(("," + value).join, zip(texts[0::2], texts[1::2]))
-    return "[" + item + "[" + value + (item + "]," + item + "[" + value).join(pairs) + item + "]" + outer + "]"
+    return _template(("points", len(points), depth)) % numbers
 
 
 def _panel_text(panel: Panel, out: list[str]) -> None:
@@ -252,6 +274,8 @@ _STRAIGHT_EDGES: dict[tuple, str] = {}
 
 def _edge_text(edge: Edge) -> str:
     curvature = edge.curvature
+    if curvature is not None and curvature.kind != "circle" and not edge.label:
+        return _bezier_edge_text(edge, curvature)
     if curvature is None and not edge.label:
         ends = (edge.start, edge.end)
         text = _STRAIGHT_EDGES.get(ends)
@@ -268,6 +292,24 @@ def _edge_text(edge: Edge) -> str:
     return text + _FIELD_ITEM + "}"
 
 
+def _bezier_edge_text(edge: Edge, curvature: Curvature) -> str:
+    """An unlabelled edge with control points: its ends and every coordinate in one formatting."""
+    numbers = tuple(map(float, chain.from_iterable(curvature.params)))
+    if len(numbers) != 2 * len(curvature.params):
+        raise _Unusual  # a point that is not a pair: the general path raises its error
+    if not math.isfinite(sum(numbers)):
+        raise _Unusual
+    shape = ("edge", curvature.kind, len(curvature.params))
+    template = _TEMPLATES.get(shape)
+    if template is None:
+        if len(_TEMPLATES) >= 4096:
+            _TEMPLATES.clear()
+        kind = (_EDGE_CURVATURE % _ENCODE_STRING(curvature.kind)).replace("%", "%%")  # the kind is text, not a field
+        template = _TEMPLATES[shape] = (_EDGE_START + kind + _template(("points", len(curvature.params), 7))
+                                        + _CURVATURE_END + _FIELD_ITEM + "}")
+    return template % (int(edge.start), int(edge.end), *numbers)
+
+
 def _params_text(curvature: Curvature) -> str:
     if curvature.kind == "circle":
         radius, large_arc, right = curvature.params
@@ -278,11 +320,15 @@ def _params_text(curvature: Curvature) -> str:
     return _points_text(curvature.params, 7)
 
 
+#: a stitch's text, without and with its right_wrong flag: its two sides' panels and edges to fill in
+_STITCH_TEXTS = tuple("[" + _SIDE + _SIDE_TEXT + "," + _SIDE + _SIDE_TEXT + flag + _STITCH + "]"
+                      for flag in ("", _RIGHT_WRONG))
+
+
 def _stitch_text(stitch: Stitch) -> str:
     a, b = stitch.a, stitch.b
-    text = ("[" + _SIDE + _SIDE_TEXT % (_ENCODE_STRING(a.panel), int(a.edge)) + "," + _SIDE
-            + _SIDE_TEXT % (_ENCODE_STRING(b.panel), int(b.edge)))
-    return text + (_RIGHT_WRONG if stitch.right_wrong else "") + _STITCH + "]"
+    return _STITCH_TEXTS[bool(stitch.right_wrong)] % (_ENCODE_STRING(a.panel), int(a.edge),
+                                                       _ENCODE_STRING(b.panel), int(b.edge))
 
 
 _TAIL: tuple[tuple, str] | None = None

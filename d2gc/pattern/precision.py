@@ -199,14 +199,74 @@ _LAST: tuple[Pattern, Pattern] | None = None
 
 def emitted_pattern(pattern: Pattern) -> Pattern:
     """The pattern as every emitter writes it: its numbers at the documented precision (every
-    panel's rounded together, :class:`_Batch`)."""
+    panel's rounded together: :func:`_plain_panels`, else :class:`_Batch`)."""
     global _LAST
     last = _LAST
     if last is not None and last[0] is pattern:
         return last[1]
-    batch = _Batch()
-    plans = [_plan(p, batch) for p in pattern.panels]
-    batch.round()
-    rounded_pattern = replace(pattern, panels=tuple(_panel(p, plan, batch) for p, plan in zip(pattern.panels, plans)))
+    panels = _plain_panels(pattern.panels)
+    if panels is None:  # a number that is not finite, a point not a pair: panel by panel
+        batch = _Batch()
+        plans = [_plan(p, batch) for p in pattern.panels]
+        batch.round()
+        panels = tuple(_panel(p, plan, batch) for p, plan in zip(pattern.panels, plans))
+    rounded_pattern = replace(pattern, panels=panels)
     _LAST = (pattern, rounded_pattern)
     return rounded_pattern
+
+
+def _plain_panels(panels: tuple[Panel, ...]) -> tuple[Panel, ...] | None:
+    """The panels rounded, every number of the pattern in one list per precision (the centimetres
+    and degrees in one: ``CM_PLACES == DEGREE_PLACES``), or None when one is not a finite number,
+    a vertex or control point not a pair, a translation or rotation not a triple, or an arc's
+    parameters not (radius, large_arc, right): :func:`_plan` then rounds panel by panel. The
+    same numbers as :func:`_plan`'s batch, with a few calls per pattern instead of per number list."""
+    cm: list = []  # per panel: its vertices, translation and rotation, then its arcs' radii
+    relative: list = []  # every Bezier control point's coordinates
+    for panel in panels:
+        start = len(cm)
+        cm.extend(chain.from_iterable(panel.vertices))
+        cm.extend(panel.translation)
+        cm.extend(panel.rotation)
+        if len(cm) - start != 2 * len(panel.vertices) + 6 or len(panel.translation) != 3:
+            return None  # a point not a pair, a translation or rotation not a triple
+        for edge in panel.edges:
+            curvature = edge.curvature
+            if curvature is None:
+                continue
+            params = curvature.params
+            if curvature.kind == "circle":
+                if len(params) != 3:
+                    return None
+                cm.append(params[0])
+                continue
+            start = len(relative)
+            relative.extend(chain.from_iterable(params))
+            if len(relative) - start != 2 * len(params):
+                return None
+    cm, relative = _finite_numbers(cm), _finite_numbers(relative)
+    if cm is None or relative is None:
+        return None
+    cm, relative = _round_finite(cm, CM_PLACES), _round_finite(relative, RELATIVE_PLACES)
+    out, at, at_relative = [], 0, 0
+    for panel in panels:
+        end = at + 2 * len(panel.vertices)
+        vertices = tuple(zip(cm[at:end:2], cm[at + 1:end:2]))
+        translation, rotation, at = tuple(cm[end:end + 3]), tuple(cm[end + 3:end + 6]), end + 6
+        edges = list(panel.edges)
+        for k, edge in enumerate(edges):
+            curvature = edge.curvature
+            if curvature is None:
+                continue
+            if curvature.kind == "circle":
+                rounded_curve = Curvature(curvature.kind, (cm[at], *curvature.params[1:]))
+                at += 1
+            else:
+                stop = at_relative + 2 * len(curvature.params)
+                rounded_curve = Curvature(curvature.kind, tuple(zip(relative[at_relative:stop:2],
+                                                                    relative[at_relative + 1:stop:2])))
+                at_relative = stop
+            edges[k] = Edge(edge.start, edge.end, rounded_curve, edge.label, edge.provenance)
+        out.append(Panel(name=panel.name, vertices=vertices, edges=tuple(edges), translation=translation,
+                         rotation=rotation, label=panel.label, provenance=panel.provenance))
+    return tuple(out)

@@ -203,6 +203,8 @@ class _Outline:
 def _check_panel(panel: Panel) -> tuple[list[Diagnostic], bool]:
     """The panel's number, structure and curvature problems, and whether it is sound enough for
     its outline to be sampled and checked (no error among them)."""
+    if _plain_numbers(panel) and _plain_structure(panel) and _plain_curvatures(panel):
+        return [], True  # the common case: nothing to say, no generator run
     structural = list(_check_numbers(panel)) + list(_check_structure(panel))
     if any(d.is_error for d in structural):
         return structural, False
@@ -352,6 +354,22 @@ def _check_curvatures(panel: Panel) -> Iterator[Diagnostic]:
             yield _edge_diag(panel, k, "pattern-curvature-invalid", message, **ctx)
 
 
+def _plain_curvatures(panel: Panel) -> bool:
+    """True when :func:`_check_curvatures` has nothing to say about a panel whose structure is
+    plain (its edges' ends are vertices): every Bezier's control points finite numbers, every arc
+    without a problem."""
+    for edge in panel.edges:
+        curvature = edge.curvature
+        if curvature is None:
+            continue
+        if curvature.kind == "circle":
+            if _curvature_problem(panel, edge) is not None:
+                return False
+        elif not _plain_points(curvature.params):
+            return False
+    return True
+
+
 def _curvature_problem(panel: Panel, edge: Edge) -> tuple[str, dict] | None:
     curvature = edge.curvature
     if curvature is None:
@@ -453,8 +471,9 @@ def _arc_samples(setups: list, curves: list) -> np.ndarray:
     angles = ((theta + _SAMPLE_TS[1:-1] * delta) * _RADIANS_PER_DEGREE).ravel().tolist()
     inner = (len(setups), CURVE_SAMPLES - 1)
     points = np.empty((len(setups), CURVE_SAMPLES + 1, 2))
-    points[:, 1:-1, 0] = r * np.array(list(map(math.cos, angles))).reshape(inner) + cx
-    points[:, 1:-1, 1] = r * np.array(list(map(math.sin, angles))).reshape(inner) + cy
+    count = len(angles)
+    points[:, 1:-1, 0] = r * np.fromiter(map(math.cos, angles), float, count).reshape(inner) + cx
+    points[:, 1:-1, 1] = r * np.fromiter(map(math.sin, angles), float, count).reshape(inner) + cy
     points[:, 0] = [(float(start[0]), float(start[1])) for start, _, _ in curves]
     points[:, -1] = [(float(end[0]), float(end[1])) for _, end, _ in curves]
     return points
@@ -500,8 +519,9 @@ def _sample_outlines(panels: list[Panel]) -> list[_Outline]:
     following = np.arange(1, len(rings) + 1)  # the index of each ring point's successor in its ring
     following[[b - 1 for _, b in spans]] = [a for a, _ in spans]
     # the sum of cross(a, b) over each ring's sides, term by term as a[0] * b[1] - a[1] * b[0], in order
-    terms = (rings[:, 0] * rings[following, 1] - rings[:, 1] * rings[following, 0]).tolist()
-    xs, ys = rings[:, 0].tolist(), rings[:, 1].tolist()
+    successors = rings[following]
+    terms = (rings[:, 0] * successors[:, 1] - rings[:, 1] * successors[:, 0]).tolist()
+    xs, ys = rings.T.tolist()
     simple = _simple_rings(rings, spans)
     return [_Outline(panel, vertices, {k: samples[j] for k, j in mine.items()}, rings[a:b], 0.5 * sum(terms[a:b]),
                      _rotation_matrix(panel.rotation), is_simple, (sum(xs[a:b]) / (b - a), sum(ys[a:b]) / (b - a)))
@@ -542,7 +562,13 @@ def _simple_rings(rings: np.ndarray, spans: list[tuple[int, int]]) -> list[bool]
     return simple
 
 
-def _check_outline(outline: _Outline) -> Iterator[Diagnostic]:
+def _check_outline(outline: _Outline) -> list[Diagnostic]:
+    if outline.simple and abs(outline.area) >= MIN_AREA_CM2:  # the common case: only the winding to check
+        return _check_winding(outline)
+    return list(_outline_problems(outline))
+
+
+def _outline_problems(outline: _Outline) -> Iterator[Diagnostic]:
     panel = outline.panel
     crossings = list(_crossings(outline))
     for i, j, point in crossings[:MAX_CROSSINGS_PER_PANEL]:
@@ -702,7 +728,7 @@ def _representative(geom: Any) -> tuple[float, float]:
     return (round(point.x, 6), round(point.y, 6))
 
 
-def _check_winding(outline: _Outline) -> Iterator[Diagnostic]:
+def _check_winding(outline: _Outline) -> list[Diagnostic]:
     panel = outline.panel
     rot = outline.rotation
     normal = geometry.apply3(rot, (0.0, 0.0, math.copysign(1.0, outline.area)))
@@ -711,12 +737,13 @@ def _check_winding(outline: _Outline) -> Iterator[Diagnostic]:
     radial = (centre[0] + panel.translation[0], centre[2] + panel.translation[2])
     distance = math.hypot(*radial)
     if distance < 1.0:  # a panel on the body's axis has no outside to face
-        return
+        return []
     facing = (normal[0] * radial[0] + normal[2] * radial[1]) / distance
     if facing < 0:
-        yield _panel_diag(panel, "pattern-winding-inward", "the outline runs clockwise seen from outside the "
-                          "body (its normal points towards the body's axis)", value=round(facing, 6),
-                          area=outline.area)
+        return [_panel_diag(panel, "pattern-winding-inward", "the outline runs clockwise seen from outside the "
+                            "body (its normal points towards the body's axis)", value=round(facing, 6),
+                            area=outline.area)]
+    return []
 
 
 #: rotation matrices by the bits of their Euler triple (-0.0 and 0.0 apart): panels share a few
@@ -741,11 +768,13 @@ def _rotation_matrix(rotation: tuple[float, float, float]):
 def _check_stitches(pattern: Pattern, outlines: dict[str, _Outline | None]) -> list[Diagnostic]:
     out: list[Diagnostic] = []
     panels = {p.name: p for p in pattern.panels}
+    edge_counts = {name: len(panel.edges) for name, panel in panels.items()}
     users: dict[tuple[str, int], list[int]] = {}
     world: dict[str, list[Point3]] = {}  # panel -> its vertices placed in 3D, made on first use
     for s, stitch in enumerate(pattern.stitches):
         a, b = stitch.a, stitch.b
-        if not (_edge_exists(panels, a) and _edge_exists(panels, b)):  # the common case skips the reports
+        if not (0 <= a.edge < edge_counts.get(a.panel, 0) and 0 <= b.edge < edge_counts.get(b.panel, 0)):
+            # a side names no panel or no edge of it: _check_side says which (the common case skips it)
             out += _check_side(stitch, s, a, panels) + _check_side(stitch, s, b, panels)
             continue
         if a == b:
@@ -771,12 +800,6 @@ def _stitch_pointer(index: int) -> str:
 
 def _stitch_diag(stitch: Stitch, index: int, code: str, message: str, **ctx: Any) -> Diagnostic:
     return make(code, f"stitch {index}: {message}", _where(stitch, _stitch_pointer(index)), stitch=index, **ctx)
-
-
-def _edge_exists(panels: dict[str, Panel], ref: EdgeRef) -> bool:
-    """Whether :func:`_check_side` has nothing to say about ``ref``."""
-    panel = panels.get(ref.panel)
-    return panel is not None and 0 <= ref.edge < len(panel.edges)
 
 
 def _check_side(stitch: Stitch, index: int, ref: EdgeRef, panels: dict[str, Panel]) -> list[Diagnostic]:

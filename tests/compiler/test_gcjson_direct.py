@@ -22,6 +22,9 @@ _curvature = st.one_of(
     st.builds(lambda a, b: Curvature("cubic", (a, b)), st.tuples(_number, _number), st.tuples(_number, _number)),
     st.builds(lambda r, large, right: Curvature("circle", (r, large, right)), _number, st.booleans(),
               st.sampled_from([0, 1, True, False])),
+    # a kind the writer does not know, with text a format string would read as its own (%, quotes)
+    st.builds(lambda kind, points: Curvature(kind, tuple(points)), st.sampled_from(["50%", '%s"%d', "spline"]),
+              st.lists(st.tuples(_number, _number), min_size=1, max_size=3)),
 )
 _edge = st.builds(Edge, st.integers(0, 40), st.integers(0, 40), _curvature, _label)
 _panel = st.builds(Panel, _name, st.lists(st.tuples(_number, _number), max_size=6).map(tuple),
@@ -78,3 +81,21 @@ def test_direct_text_covers_a_plain_pattern():
     pattern = Pattern("p", (_panel_with(label="front"), _panel_with(name="back")),
                       (Stitch(EdgeRef("front", 0), EdgeRef("back", 2)),))
     assert gcjson._direct_text(pattern, None) == _general(pattern, None)
+
+
+def test_edges_and_stitches_of_the_same_shape_are_written_each_with_its_own_numbers():
+    """The written texts share their layout by shape (a Bezier of n points, a stitch): each is
+    filled with its own numbers and names, a kind or name with % in it written as it is."""
+    edges = (Edge(0, 1, Curvature("cubic", ((0.25, 0.5), (0.75, -0.5)))),
+             Edge(1, 2, Curvature("cubic", ((0.1, 0.2), (0.3, 0.4)))), Edge(2, 0, Curvature("100%", ((0.5, 0.5),))))
+    panels = (_panel_with(name="f%d", edges=edges), _panel_with(name="b"))
+    stitches = (Stitch(EdgeRef("f%d", 0), EdgeRef("b", 2)), Stitch(EdgeRef("b", 0), EdgeRef("f%d", 2), True))
+    pattern = Pattern("p", panels, stitches)
+    text = gcjson._direct_text(pattern, None)
+    assert text == _general(pattern, None)
+    spec = json.loads(text)["pattern"]
+    assert [e["curvature"]["params"] for e in spec["panels"]["f%d"]["edges"]] == [
+        [[0.25, 0.5], [0.75, -0.5]], [[0.1, 0.2], [0.3, 0.4]], [[0.5, 0.5]]]
+    assert spec["panels"]["f%d"]["edges"][2]["curvature"]["type"] == "100%"
+    assert spec["stitches"] == [[{"panel": "f%d", "edge": 0}, {"panel": "b", "edge": 2}],
+                                [{"panel": "b", "edge": 0}, {"panel": "f%d", "edge": 2}, "right_wrong"]]

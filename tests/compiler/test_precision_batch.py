@@ -67,3 +67,35 @@ def test_a_pattern_rounded_together_is_each_panel_rounded_alone(panels):
     for a, b in zip(together.panels, alone):
         assert _bits(v for point in a.vertices for v in point) == _bits(v for point in b.vertices for v in point)
         assert _bits(a.translation + a.rotation) == _bits(b.translation + b.rotation)
+
+
+def _odd_panel(name: str, vertices, translation=(0.0, 0.0, 0.0), rotation=(0.0, 0.0, 0.0), curvature=None) -> Panel:
+    edges = tuple(Edge(k, (k + 1) % len(vertices), curvature if k == 0 else None) for k in range(len(vertices)))
+    return Panel(name, tuple(vertices), edges, translation, rotation)
+
+
+_SQUARE = ((0.1234567891, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0))
+
+
+def test_panels_the_whole_pattern_rounding_cannot_take_are_rounded_as_each_panel_alone():
+    """A point that is not a pair, a translation that is not a triple, an arc without its flags:
+    a neighbouring panel that compensates the count must not shift the numbers of either."""
+    odd = [_odd_panel("b", _SQUARE, translation=(1.0, 2.0)),
+           _odd_panel("c", _SQUARE, rotation=(1.0, 2.0, 3.0, 4.0)),
+           _odd_panel("d", _SQUARE, curvature=Curvature("circle", (2.00000049,))),
+           _odd_panel("e", _SQUARE, curvature=Curvature("cubic", ((0.5, 0.1, 0.2), (0.6, 0.7)))),
+           _odd_panel("f", _SQUARE, curvature=Curvature("quadratic", ((0.5, "x"),)))]
+    plain = _odd_panel("g", _SQUARE, curvature=Curvature("quadratic", ((0.5, 0.1234567891234),)))
+    for panel in odd:
+        pattern = Pattern("p", (plain, panel), ())
+        assert precision._plain_panels(pattern.panels) is None
+        try:
+            alone = tuple(precision._panel(p) for p in pattern.panels)
+        except (TypeError, ValueError):  # a number that is no number: the pattern cannot be rounded either
+            continue
+        assert repr(precision.emitted_pattern(pattern).panels) == repr(alone)
+    # points of three and one coordinates that add up to pairs are read as pairs, as panel by panel
+    uneven = _odd_panel("a", ((0.12345678, 1.0, 2.0), (3.0,), (1.0, 1.0)))
+    assert repr(precision._plain_panels((plain, uneven))) == repr(tuple(map(precision._panel, (plain, uneven))))
+    together = precision._plain_panels((plain, plain))
+    assert together is not None and repr(together) == repr((precision._panel(plain),) * 2)

@@ -183,3 +183,39 @@ def test_rings_asked_together_are_each_asked_alone(rings):
         start += len(ring)
     together = validate._simple_rings(np.array([p for ring in rings for p in ring], dtype=float), spans)
     assert together == [len(ring) >= 3 and LinearRing(ring).is_simple for ring in rings]
+
+
+_odd_curvature = st.one_of(
+    _curvature,
+    st.sampled_from([math.nan, math.inf, -math.inf, 0.5]).map(lambda u: Curvature.quadratic(u, 0.2)),
+    st.sampled_from([0.0, -3.0, math.nan, 1e-3]).map(lambda r: Curvature.circle(r, False, True)),
+)
+
+
+@st.composite
+def _odd_patterns(draw) -> Pattern:
+    """Patterns whose panels may have curvature problems, edges out of range or a broken loop."""
+    panels = []
+    for name in ("a", "b"):
+        n = draw(st.integers(2, 5))
+        vertices = tuple(draw(st.tuples(_coordinate, _coordinate)) for _ in range(n))
+        ends = [(k, (k + 1) % n) for k in range(n)]
+        if draw(st.booleans()):
+            k = draw(st.integers(0, n - 1))
+            ends[k] = (ends[k][0], draw(st.integers(-1, n + 1)))
+        edges = tuple(Edge(a, b, draw(_odd_curvature)) for a, b in ends)
+        panels.append(Panel(name, vertices, edges, (0.0, 0.0, 30.0), (0.0, 0.0, 0.0)))
+    stitches = tuple(Stitch(EdgeRef(draw(st.sampled_from("abc")), draw(st.integers(-1, 5))),
+                            EdgeRef(draw(st.sampled_from("ab")), draw(st.integers(0, 2))))
+                     for _ in range(draw(st.integers(0, 3))))
+    return Pattern("odd", tuple(panels), stitches)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.one_of(_patterns(), _odd_patterns()))
+def test_panel_outline_and_stitch_shortcuts_say_what_the_long_way_says(pattern):
+    fast = _validate(pattern)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(validate, "_plain_curvatures", lambda panel: False)
+        mp.setattr(validate, "_check_outline", lambda outline: list(validate._outline_problems(outline)))
+        assert _validate(pattern) == fast

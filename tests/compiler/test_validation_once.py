@@ -29,11 +29,11 @@ def _counted(monkeypatch, module, name) -> list:
 def test_a_compile_and_its_files_round_and_validate_the_pattern_once(monkeypatch, tmp_path):
     pants = default_design().with_values({"meta.bottom": "Pants"})
     validated = _counted(monkeypatch, validate, "_validate")
-    rounded = _counted(monkeypatch, precision, "_panel")
+    rounded = _counted(monkeypatch, precision, "_plain_panels")  # one call rounds every panel
     result = compile_design(pants, default_body())
     assert result.ok and len(validated) == 1
     rounded_once = len(rounded)
-    assert rounded_once == len(result.pattern.panels)
+    assert rounded_once == 1
     outcome = write_outputs(result.pattern, tmp_path, ["json", "svg", "dxf"])
     assert outcome.ok and len(outcome.written) == 3
     assert len(validated) == 1 and len(rounded) == rounded_once

@@ -26,7 +26,8 @@ CODES = (
          "Split the file, or check that the path names a design, body or program file."),
     code("file-not-text", "error", "The file is not UTF-8 text",
          """The file contains bytes that are not valid UTF-8, or NUL bytes: it is binary data,
-         not a YAML, JSON or program file.""",
+         not a YAML, JSON or program file. Text handed to the Python API is refused likewise when
+         it holds a lone UTF-16 surrogate (no UTF-8 text can).""",
          "Save the file as UTF-8 text."),
     code("file-empty", "error", "The file is empty",
          """The file holds no document: it is empty or has only whitespace and comments, so
