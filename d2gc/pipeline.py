@@ -31,6 +31,7 @@ from d2gc.runtime import builtins, geometry
 from d2gc.lang import library_cache
 from d2gc.lang import modules as library
 from d2gc.runtime.evaluate import Limits, evaluate
+from d2gc.runtime.values import release
 from d2gc.pattern.ir import Pattern
 from d2gc.pattern.lower import lower
 from d2gc.pattern.precision import emitted_pattern
@@ -194,6 +195,7 @@ def _compile(design: Design, body: Body, library_dirs, program, name: str, limit
     if root is None:
         return CompileResult(None, sorted_diagnostics(diagnostics))
     pattern, problems = lower(root, name, design, body)
+    release(root)  # read no more: freed now, not by the cyclic collector
     diagnostics += problems
     if pattern is not None and validate:
         from d2gc.pattern.validate import validate_pattern

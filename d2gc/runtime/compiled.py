@@ -3,8 +3,9 @@
 Each function, panel and component declaration becomes one Python function; its expressions
 become Python expressions that compute the same values with the same operations in the same
 order, calling the evaluator's own methods (:class:`~d2gc.runtime.evaluate.Evaluator`) for
-built-in calls, member reads and every case off the happy path, so the numbers come out bit for
-bit as the tree walker's. The translation is made in the process that uses it, kept for the
+built-in calls with keywords, member reads and every case off the happy path, and :func:`_call`
+(the evaluator's ``call_builtin`` without keywords, the same steps and checks) for the other
+built-in calls, so the numbers come out bit for bit as the tree walker's. The translation is made in the process that uses it, kept for the
 entry modules evaluated last (:data:`_UNITS`), and only for what is used again: a module's first
 evaluation in a process is the tree walker's (a single ``d2gc compile`` never translates), and
 a declaration is translated at its :data:`TRANSLATE_AT`-th call, the tree walker making the
@@ -193,6 +194,77 @@ def _interface(x):
     return x
 
 
+_UNWEIGHED = E._UNWEIGHED
+_resolved_flat = E._resolved_flat
+_weight = E._weight
+_WEIGHED = E._WEIGHED
+_Edge = E.Edge
+_MAX_STEPS = _LIMITS.steps
+_EDGE_STEPS = E.EDGE_STEPS
+_TEXT_SIZE = _LIMITS.text_size
+_MAX_EDGES = _LIMITS.edges
+_Panel = v.Panel
+_CallContext = E.CallContext
+_BUILTIN_FAILURES = E._BUILTIN_FAILURES
+
+
+def _call(ev, fn, F, loc, *args):
+    """:meth:`Evaluator.call_builtin` of a call without keywords (``fn(*args)``): each argument
+    weighed as there (its place among the arguments, a list its length more, a panel, component
+    or interface what it holds), every edge handed over at its current value, the same steps,
+    the same checks of the result, and the same error where the built-in refuses its values; a
+    limit it passes stops the generated code (the tree walker then reports it)."""
+    current = ev.edges.current
+    size = len(args)
+    changed = None
+    for k, a in enumerate(args):
+        kind = type(a)
+        if kind in _UNWEIGHED:  # most arguments: a number, a point, a text
+            pass
+        elif kind is _Edge:
+            if current:
+                now = current.get(a.key, a)
+                if now is not a:
+                    if changed is None:
+                        changed = list(args)
+                    changed[k] = now
+        elif kind is list:
+            flat = _resolved_flat(a, current)
+            if flat is None:  # it holds lists, panels, components or interfaces
+                size += _weight(a, _MAX_STEPS - ev.steps)
+                flat = ev.edges.resolved(a) if current else a
+            else:
+                size += len(a)
+            if flat is not a:
+                if changed is None:
+                    changed = list(args)
+                changed[k] = flat
+        elif kind in _WEIGHED:
+            size += _weight(a, _MAX_STEPS - ev.steps)
+    if changed is not None:
+        args = changed
+    if fn.context == "panel" and type(F.owner) is _Panel:
+        size += _EDGE_STEPS * len(F.owner.edges)  # as call_builtin charges
+    if fn.cost:
+        size += fn.extra_steps(args, _NO_KWARGS)
+    steps = ev.steps = ev.steps + size
+    if steps > _MAX_STEPS:
+        raise Bail
+    try:
+        result = fn.impl(_CallContext(ev, F, loc), *args)
+    except _BUILTIN_FAILURES as error:
+        raise ev.builtin_failure(fn, error, loc) from None
+    kind = type(result)
+    if kind is int:
+        if not -_INTEGER < result < _INTEGER:
+            raise Bail
+    elif kind is str and len(result) > _TEXT_SIZE:
+        raise Bail
+    if len(current) > _MAX_EDGES:
+        raise Bail
+    return result
+
+
 def _permuted(fn, ev, head: tuple, values: tuple, order: tuple):
     """Call ``fn`` with the arguments evaluated in source order (``values``) put in parameter order."""
     return fn(ev, *head, *[_MISS if k < 0 else values[k] for k in order])
@@ -202,7 +274,7 @@ _HELPERS = {
     "_bail": _bail, "_add": _add, "_sub": _sub, "_mul": _mul, "_div": _div, "_neg": _neg, "_index": _index,
     "_member": _member, "_design": _design, "_body": _body, "_point": _point, "_const": _const,
     "_not_module": _not_module, "_range": _range, "_items": _items, "_interface": _interface,
-    "_permuted": _permuted, "_MISS": _MISS, "_NO_KWARGS": _NO_KWARGS, "_memo_key": E._memo_key,
+    "_permuted": _permuted, "_call": _call, "_MISS": _MISS, "_NO_KWARGS": _NO_KWARGS, "_memo_key": E._memo_key,
     "_plain": E._plain, "_Panel": v.Panel, "_Component": v.Component, "_Frame": E.Frame,
     "MAX_STEPS": _LIMITS.steps, "MAX_DEPTH": _LIMITS.depth,
 }
@@ -579,8 +651,9 @@ class _Writer:
 
     def call_builtin(self, node, fn: bi.Builtin, head: list, scope) -> str:
         args = head + [self.expr(a, scope) for a in node.args]
-        kwargs = "{" + ", ".join(f"{k.name!r}: {self.expr(k.value, scope)}" for k in node.kwargs) + "}" \
-            if node.kwargs else "_NO_KWARGS"
+        if not node.kwargs:
+            return f"_call(ev, {self.k(fn)}, F, {self.loc(node)}{''.join(', ' + a for a in args)})"
+        kwargs = "{" + ", ".join(f"{k.name!r}: {self.expr(k.value, scope)}" for k in node.kwargs) + "}"
         return f"ev.call_builtin({self.k(fn)}, [{', '.join(args)}], {kwargs}, F, {self.loc(node)})"
 
     def call_decl(self, node, decl, module: Module, prefix: list, scope) -> str:
@@ -837,9 +910,11 @@ def evaluate_compiled(module: Module, design, body, entry: str):
     try:
         root = build(evaluator, None, decl.span.location(module.file), *[_MISS] * len(decl.params))
     except E.EvalAbort as abort:
+        v.release_table(evaluator.edges)  # what it built is read no more
         if not reported_as_the_tree_walker(abort.diagnostic):
             return None
         return None, [*evaluator.reported.values(), abort.diagnostic]
     except Exception:  # noqa: BLE001 - any other stop is the tree walker's to report
+        v.release_table(evaluator.edges)
         return None
     return root, list(evaluator.reported.values())

@@ -220,18 +220,6 @@ class Evaluator:
         self.remember_values = attach is None
         if attach is not None:
             attach(self)
-        self._expr = {
-            ast.Number: self._number, ast.String: lambda n, f: n.value, ast.Bool: lambda n, f: n.value,
-            ast.NoneLit: lambda n, f: None, ast.Name: self._name, ast.Member: self._member,
-            ast.Call: self._call, ast.Index: self._index, ast.Unary: self._unary, ast.Binary: self._binary,
-            ast.IfExpr: self._if_expr, ast.MatchExpr: self._match_expr, ast.TupleExpr: self._tuple,
-            ast.ListExpr: self._list,
-        }
-        self._stmt = {
-            ast.Let: self._let, ast.InterfaceDecl: self._interface, ast.If: self._if, ast.MatchStmt: self._match,
-            ast.ForRange: self._for_range, ast.ForEach: self._for_each, ast.Return: self._return,
-            ast.CallStmt: lambda s, f: self.eval(s.call, f),
-        }
 
     # errors
     def abort(self, code: str, message: str, location: Location, **ctx) -> EvalAbort:
@@ -283,7 +271,7 @@ class Evaluator:
                     return names[name]
                 scope = scope.parent
             return self._global_of(node, frame)
-        return self._expr[type(node)](node, frame)
+        return _EXPR[type(node)](self, node, frame)
 
     def _number(self, node: ast.Number, frame):
         known = _NUMBERS.get(id(node))
@@ -778,14 +766,14 @@ class Evaluator:
 
     # statements
     def exec_block(self, block: ast.Block, frame: Frame, members: dict | None = None) -> None:
-        run, names = self._stmt, frame.vars
+        run, names = _STMT, frame.vars
         for stmt in block.stmts:
             if type(stmt) is _LET:  # most statements: bound here, without a dispatch
                 names[stmt.name] = value = self.eval(stmt.value, frame)
                 if members is not None:
                     members[stmt.name] = value
             else:
-                run[type(stmt)](stmt, frame)
+                run[type(stmt)](self, stmt, frame)
 
     def _let(self, stmt: ast.Let, frame: Frame):
         frame.vars[stmt.name] = self.eval(stmt.value, frame)
@@ -838,6 +826,21 @@ class Evaluator:
         raise _Return(self.eval(stmt.value, frame))
 
 
+#: the evaluator's method for each kind of expression and statement, as plain functions: bound
+#: methods kept on the evaluator would make it a reference cycle, freed only by the cyclic
+#: collector, together with everything it reached (edges, memo, constants)
+_EXPR: dict[type, Callable[..., Any]] = {
+    ast.Number: Evaluator._number, ast.String: lambda ev, n, f: n.value, ast.Bool: lambda ev, n, f: n.value,
+    ast.NoneLit: lambda ev, n, f: None, ast.Name: Evaluator._name, ast.Member: Evaluator._member,
+    ast.Call: Evaluator._call, ast.Index: Evaluator._index, ast.Unary: Evaluator._unary,
+    ast.Binary: Evaluator._binary, ast.IfExpr: Evaluator._if_expr, ast.MatchExpr: Evaluator._match_expr,
+    ast.TupleExpr: Evaluator._tuple, ast.ListExpr: Evaluator._list,
+}
+_STMT: dict[type, Callable[..., Any]] = {
+    ast.Let: Evaluator._let, ast.InterfaceDecl: Evaluator._interface, ast.If: Evaluator._if,
+    ast.MatchStmt: Evaluator._match, ast.ForRange: Evaluator._for_range, ast.ForEach: Evaluator._for_each,
+    ast.Return: Evaluator._return, ast.CallStmt: lambda ev, s, f: ev.eval(s.call, f),
+}
 _TUPLE_FIELDS = {"x": 0, "y": 1, "z": 2, "u": 0, "w": 1}
 _NAME, _LET, _BUILTIN = ast.Name, ast.Let, bi.Builtin
 
@@ -1078,8 +1081,10 @@ def evaluate(module: Module, design: Design, body: Body, *, entry: str = "Garmen
         evaluator = Evaluator(design, body, limits)  # the generated code has its own
         return evaluator.run(module, entry), list(evaluator.reported.values())
     except EvalAbort as abort:
+        v.release_table(evaluator.edges)  # what it built is read no more
         return None, [*evaluator.reported.values(), abort.diagnostic]
     except RecursionError:
+        v.release_table(evaluator.edges)
         decl = module.defs.get(entry)
         where = decl.span.location(module.file) if decl is not None else Location(file=module.file)
         return None, [*evaluator.reported.values(),

@@ -448,23 +448,54 @@ def _integrate(f: Callable[[float], float], a: float, b: float, tol: float, dept
 def _cubic_gauss(d: tuple[float, ...], a: float, b: float) -> float:
     """:func:`_gauss` of the speed |B'(t)| of a cubic whose control differences are
     ``d = (d0x, d0y, d1x, d1y, d2x, d2y)``: the same operations in the same order as
-    ``norm(bezier_derivative(ctrl, t))`` at each node and the same ``sum`` of the weighted
-    values, so the same bits, without the calls (the kernel's hottest code)."""
+    ``norm(bezier_derivative(ctrl, t))`` at each node of :data:`_GL_NODES` (written out here,
+    node by node, with its abscissa and weight) and the same ``sum`` of the weighted values, so
+    the same bits, without the calls and the loop (the kernel's hottest code). ``3.0``, not
+    ``3``: the same product (the int is converted exactly), by the float-by-float fast path."""
     d0x, d0y, d1x, d1y, d2x, d2y = d
     hypot = _hypot
     half, mid = (b - a) / 2, (a + b) / 2
-    values = []
-    append = values.append
-    for x, w in _GL_NODES:
-        t = mid + half * x
-        s = 1.0 - t
-        # 3.0, not 3: the same product (the int is converted exactly), by the interpreter's
-        # float-by-float fast path
-        p = 3.0 * s * s
-        q = 6.0 * s * t
-        r = 3.0 * t * t
-        append(w * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y))
-    return half * sum(values)
+    t = mid + half * -0.9739065285171717
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v0 = 0.0666713443086881 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + half * -0.8650633666889845
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v1 = 0.1494513491505806 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + half * -0.6794095682990244
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v2 = 0.2190863625159820 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + half * -0.4333953941292472
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v3 = 0.2692667193099963 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + half * -0.1488743389816312
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v4 = 0.2955242247147529 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + half * 0.1488743389816312
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v5 = 0.2955242247147529 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + half * 0.4333953941292472
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v6 = 0.2692667193099963 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + half * 0.6794095682990244
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v7 = 0.2190863625159820 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + half * 0.8650633666889845
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v8 = 0.1494513491505806 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + half * 0.9739065285171717
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v9 = 0.0666713443086881 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    return half * sum((v0, v1, v2, v3, v4, v5, v6, v7, v8, v9))
 
 
 def _cubic_integrate(d: tuple[float, ...], a: float, b: float, tol: float, depth: int = 0,

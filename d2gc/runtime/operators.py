@@ -119,16 +119,28 @@ class Edge:
         sx, sy, ex, ey = float(start[0]), float(start[1]), float(end[0]), float(end[1])
         if abs(sx - ex) < SAME_POINT_TOL and abs(sy - ey) < SAME_POINT_TOL:  # same_point
             raise GeometryError("edge-ends-coincide", x=sx, y=sy)
-        self.__dict__.update(start=(sx, sy), end=(ex, ey), curvature=curvature, label=label, span=span,
-                             key=next(_KEYS) if key is None else key)
+        # the fields stored one by one (a frozen instance's dict, in field order): a quarter of
+        # the time of a dict.update with keywords, and edges are made by the thousand
+        fields = self.__dict__
+        fields["start"] = (sx, sy)
+        fields["end"] = (ex, ey)
+        fields["curvature"] = curvature
+        fields["label"] = label
+        fields["span"] = span
+        fields["key"] = next(_KEYS) if key is None else key
 
     def _same_edge(self, start: Point2, end: Point2, curvature: Curvature | None,
                    label: str | None) -> "Edge":
         """This edge (same key and span) with new geometry or label, without the construction
         check: a rigid motion of a valid edge keeps its ends apart."""
         twin = object.__new__(Edge)
-        twin.__dict__.update(start=start, end=end, curvature=curvature, label=label,
-                             span=self.span, key=self.key)
+        fields = twin.__dict__  # as in __init__
+        fields["start"] = start
+        fields["end"] = end
+        fields["curvature"] = curvature
+        fields["label"] = label
+        fields["span"] = self.span
+        fields["key"] = self.key
         return twin
 
     # ------------------------------------------------------------------ constructors
@@ -752,18 +764,22 @@ def curve_from_tangents(start: Point2, end: Point2, target_tan0: Point2 | None =
         raise GeometryError("curve-fit-without-tangents")
     tau0 = _unit_rel(start, end, target_tan0)
     tau1 = _unit_rel(start, end, target_tan1)
+    # the targets as complex numbers, made once (the fit evaluates the objective some twenty times)
+    target0 = complex(*tau0) if tau0 is not None else None
+    target1 = complex(*tau1) if tau1 is not None else None
+
     def objective(p: Sequence[float]) -> float:
         # GarmentCode's _fit_tangents on svgpathtools complex numbers: unit tangent B'(t)/|B'(t)|
         # and |τ − τ*|² via complex abs (libm hypot), term by term in the same order
         total = 0.0
-        if tau0 is not None:
+        if target0 is not None:
             d = complex(2 * p[0], 2 * p[1])
             unit = d / abs(d)
-            total += abs(unit - complex(*tau0)) ** 2
-        if tau1 is not None:
+            total += abs(unit - target0) ** 2
+        if target1 is not None:
             d = complex(2 * (1 - p[0]), 2 * (0 - p[1]))
             unit = d / abs(d)
-            total += abs(unit - complex(*tau1)) ** 2
+            total += abs(unit - target1) ** 2
         return total
 
     key = _fit_key(tau0, tau1, initial_guess)

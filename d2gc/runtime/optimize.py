@@ -68,6 +68,8 @@ def _dot(a: Sequence[float], b: Sequence[float]) -> float:
 
 def _axpy(x: Vector, alpha: float, p: Vector) -> Vector:
     """x + alpha·p, element by element."""
+    if len(x) == 2:
+        return (x[0] + alpha * p[0], x[1] + alpha * p[1])
     return tuple([xi + alpha * pi for xi, pi in zip(x, p)])
 
 
@@ -116,6 +118,8 @@ def _inverse_hessian_update_2(hk: Matrix, sk: Vector, yk: Vector, rho: float) ->
 def _gradient(fun: _Counted, x0: Vector, f0: float, step: float) -> Vector:
     """Forward differences with absolute step h, divided by the representable (x + h) − x
     (scipy's rule, coordinate by coordinate)."""
+    if len(x0) == 2:
+        return _gradient_2(fun, x0, f0, step)
     grad = []
     for i, xi in enumerate(x0):
         h = step
@@ -125,6 +129,21 @@ def _gradient(fun: _Counted, x0: Vector, f0: float, step: float) -> Vector:
         x = x0[:i] + (moved,) + x0[i + 1:]
         grad.append((fun(x) - f0) / (moved - xi))
     return tuple(grad)
+
+
+def _gradient_2(fun: _Counted, x0: Vector, f0: float, step: float) -> Vector:
+    """:func:`_gradient` of two variables (a curve fit's), its loop written out."""
+    x, y = x0
+    h = step
+    if (x + h) - x == 0:
+        h = _SQRT_MACHINE_EPS * (1.0 if x >= 0 else -1.0) * max(1.0, abs(x))
+    moved = x + h
+    gx = (fun((moved, y)) - f0) / (moved - x)
+    h = step
+    if (y + h) - y == 0:
+        h = _SQRT_MACHINE_EPS * (1.0 if y >= 0 else -1.0) * max(1.0, abs(y))
+    moved = y + h
+    return (gx, (fun((x, moved)) - f0) / (moved - y))
 
 
 def bfgs(fun: Callable[[Vector], float], x0: Sequence[float], *, gtol: float = 1e-5,

@@ -141,6 +141,7 @@ class Panel:
     rules: list["Rule"] = field(default_factory=list)
     _keys: tuple | None = field(default=None, repr=False)  # (outline, its keys), made by holds()
     _box_points: tuple | None = field(default=None, repr=False)  # (outline, its _bpoints)
+    _rotated: tuple | None = field(default=None, repr=False)  # (_bpoints, rotation, _rotated_bpoints)
 
     kind = "panel"
 
@@ -288,14 +289,31 @@ class Panel:
             points.extend(edge.interior())
         return points
 
+    def _rotated_bpoints(self) -> tuple[list[float], list[float], list[float]]:
+        """:meth:`to_world_all` of :meth:`_bpoints` before the translation is added, per axis:
+        each world coordinate is this plus the translation's, the same sum in the same order.
+        It depends on the outline and the rotation only, so autonorm after a translation (most
+        placements) reuses it."""
+        points, rotation = self._bpoints(), self.rotation
+        known = self._rotated
+        if known is not None and known[0] is points and known[1] is rotation:
+            return known[2]
+        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rotation
+        parts = ([r00 * x + r01 * y + r02 * 0.0 for x, y in points],
+                 [r10 * x + r11 * y + r12 * 0.0 for x, y in points],
+                 [r20 * x + r21 * y + r22 * 0.0 for x, y in points])
+        self._rotated = (points, rotation, parts)
+        return parts
+
     def normal(self) -> Vec3:
-        world = self.to_world_all(self._bpoints())
-        count = len(world)
-        xs, ys, zs = [p[0] for p in world], [p[1] for p in world], [p[2] for p in world]
+        rxs, rys, rzs = self._rotated_bpoints()
+        tx, ty, tz = self.translation
+        xs, ys, zs = [x + tx for x in rxs], [y + ty for y in rys], [z + tz for z in rzs]  # to_world_all
+        count = len(xs)
         cx, cy, cz = sum(xs) / count, sum(ys) / count, sum(zs) / count
         # the unit vector of (p − c) × (q − c), each point p and the next q (as _normalise: nan
         # where 0), kept per axis so that each mean is one sum over a list
-        rel = [(x - cx, y - cy, z - cz) for x, y, z in world]
+        rel = [(x - cx, y - cy, z - cz) for x, y, z in zip(xs, ys, zs)]
         nxs, nys, nzs = [], [], []
         sqrt, nan = math.sqrt, math.nan
         for (ax, ay, az), (bx, by, bz) in zip(rel, rel[1:] + rel[:1]):
@@ -522,6 +540,33 @@ class Component:
     def set_label(self, label: str, overwrite: bool) -> None:
         for child in self.children:
             child.set_label(label, overwrite)
+
+
+def release(root: Component) -> None:
+    """Break the reference cycles of a component tree that is read no more (once it is lowered):
+    a panel's interfaces, members and rules name the panel again through their entries, and the
+    edge table names the panel of each outline. Reference counting then frees the tree at once;
+    left in cycles, it and all it holds would wait for the cyclic collector, whose passes walk
+    every object they find on the way."""
+    panels = root.panels()
+    for table in {id(p.table): p.table for p in panels}.values():
+        release_table(table)
+    _release_panels(panels)
+
+
+def release_table(table: EdgeTable) -> None:
+    """:func:`release` of the panels whose outlines an edge table holds (those of an evaluation
+    that stopped, say), and of the table itself."""
+    panels = list({id(p): p for p in table.home.values()}.values())
+    table.home.clear()
+    _release_panels(panels)
+
+
+def _release_panels(panels: Iterable[Panel]) -> None:
+    for panel in panels:
+        panel.interfaces.clear()
+        panel.members.clear()
+        panel.rules.clear()
 
 
 def place_below(moved, other, gap: float) -> None:

@@ -296,13 +296,19 @@ _FAILING = {
     "member of none": "fn f() -> any = none\ncomponent Garment() { let a = f().x }",
     "warning then failure": 'component Garment() {\n  warn("garment-hem-curve-clamped", "first", "a hint", [])\n'
                             '  fail("then this")\n}',
+    # built-in calls without keywords, made by the generated code itself (compiled._call)
+    "built-in refuses its value": "component Garment() {\n  let a = sqrt(0.25)\n  let b = sqrt(0 - 1)\n}",
+    "built-in refuses an edge": "component Garment() {\n  let e = line((0, 0), (1, 0))\n  let a = split_at(e, 5)\n}",
+    "built-in steps": "component Garment() {\n  for i in 0..100000 { let a = max(1, 2) }\n}",
+    "built-in number limit": "component Garment() {\n  let a = to_count(2.5)\n  let b = to_count(1e300)\n}",
 }
 
 
 #: the failures the generated code reports itself, as the tree walker does (an error a built-in or
 #: an evaluator method raises at a known place); the others (limits, what it does not cover) it
 #: leaves to the tree walker
-_REPORTED_BY_GENERATED = {"fail", "division by zero", "index", "member of none", "warning then failure"}
+_REPORTED_BY_GENERATED = {"fail", "division by zero", "index", "member of none", "warning then failure",
+                          "built-in refuses its value", "built-in refuses an edge"}
 
 
 @pytest.mark.parametrize("name", sorted(_FAILING))
@@ -378,3 +384,56 @@ def test_the_units_kept_are_bounded_and_each_is_its_modules():
     assert compiled.unit_of(modules[0]) is not units[0]  # dropped, made again
     root, _ = _generated(modules[0], default_design(), default_body())
     assert root.members == {"x": 0}
+
+
+# built-in calls: the steps they are charged ------------------------------------------------
+
+_BUILT_IN_CALLS = """
+panel Tri(name: text, w: length) {
+  let a = (0 cm, 0 cm)
+  let b = (max(w, 4 cm), 0 cm)
+  let c = (0 cm, sqrt(0.25) * w)
+  let e = line(a, b)
+  outline([e, line(b, c), line(c, a)])
+  let n = length(e) + abs(-2 cm) + len([e, e]) + to_count(2.5)
+  pivot_top_center()
+  let m = length(e)
+  let t = text(n) + fmt(m, 3)
+  interface side = iface([e])
+}
+component Garment() {
+  let p = Tri("p", 10 cm)
+  let q = Tri("q", 12 cm)
+  translate(q, (1 cm, 2 cm, 3 cm))
+  let k = split_at(p.e, 2 cm)
+  let nested = len([[1, 2], [3, 4, 5], []])
+  stitch(p.side, q.side)
+}
+"""
+
+
+def test_built_in_calls_are_charged_the_tree_walkers_steps(monkeypatch):
+    """Straight-line code (no branch the generated code charges whole): the generated code's
+    step count is the tree walker's, built-in calls with numbers, points, text, edges, lists
+    of them, lists of lists, panels and interfaces included (compiled._call weighs them as the
+    evaluator's call_builtin), and an edge moved by a pivot is handed over at its current value."""
+    made = []
+
+    class Watched(E.Evaluator):
+        def __init__(self, *args, **kwargs):
+            super().__init__(*args, **kwargs)
+            made.append(self)
+
+    module = _program(_BUILT_IN_CALLS)
+    design, body = default_design(), default_body()
+    tree = Watched(design, body)
+    tree_root = tree.run(module, "Garment")
+    monkeypatch.setattr(E, "Evaluator", Watched)
+    root, diagnostics = _generated(module, design, body)
+    assert not diagnostics
+    assert made[-1] is not tree and made[-1].steps == tree.steps
+    for name in ("p", "q"):
+        assert repr(root.members[name].members) == repr(tree_root.members[name].members)
+    assert repr(root.members["k"]) == repr(tree_root.members["k"])
+    assert root.members["nested"] == 3 and len(root.rules) == len(tree_root.rules) == 1
+    assert repr(lower(root, "g", design, body)) == repr(lower(tree_root, "g", design, body))

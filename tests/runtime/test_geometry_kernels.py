@@ -53,3 +53,27 @@ def test_flat_edges_keeps_the_order_of_nested_lists():
     assert flat_edges(e[0]) == [e[0]]
     assert flat_edges([e[0], [e[1], [e[2]], []], e[3], [[e[4]]]]) == e
     assert flat_edges([]) == []
+
+
+def _reference_cubic_gauss(d, a, b):
+    """geometry._cubic_gauss as the loop over the Gauss-Legendre table it writes out."""
+    d0x, d0y, d1x, d1y, d2x, d2y = d
+    half, mid = (b - a) / 2, (a + b) / 2
+    values = []
+    for x, w in g._GL_NODES:
+        t = mid + half * x
+        s = 1.0 - t
+        p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+        values.append(w * math.hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y))
+    return half * sum(values)
+
+
+def test_the_written_out_cubic_rule_is_the_tables():
+    rnd = random.Random(25)
+    specials = [(0.0,) * 6, (1.0, -0.0, 0.0, 0.0, -1.0, 0.0), (1e-300, 1e300, -1e300, 5.0, 0.0, -7.5)]
+    for k in range(3000):
+        d = specials[k] if k < len(specials) else tuple(rnd.uniform(-80, 80) for _ in range(6))
+        a = rnd.random()
+        b = a + rnd.random() * (1 - a)
+        assert repr(g._cubic_gauss(d, a, b)) == repr(_reference_cubic_gauss(d, a, b)), (d, a, b)
+        assert repr(g._cubic_gauss(d, 0.0, 1.0)) == repr(_reference_cubic_gauss(d, 0.0, 1.0))

@@ -70,6 +70,30 @@ def test_the_normal_and_the_world_points_are_those_of_the_reference(corners, cur
     assert repr(panel.bbox3d()) == repr(v._bbox([panel_point_world(panel, p) for p in panel.linearised()]))
 
 
+@settings(max_examples=100, deadline=None)
+@given(corners=st.lists(_point, min_size=3, max_size=6, unique=True),
+       curves=st.lists(_curvature, min_size=6, max_size=6),
+       angles=st.tuples(_angle, _angle, _angle), shifts=st.lists(st.tuples(_coordinate, _coordinate, _coordinate),
+                                                                min_size=1, max_size=4),
+       turn=st.tuples(_angle, _angle, _angle))
+def test_the_normal_stays_the_references_as_the_panel_moves(corners, curves, angles, shifts, turn):
+    """The rotated points the normal reuses across translations (Panel._rotated_bpoints) are
+    made again after a rotation and after the outline changes."""
+    try:
+        panel = _panel(corners, curves, angles, shifts[0])
+    except GeometryError:
+        return
+    for shift in shifts:
+        panel.translate_by(shift)
+        assert repr(panel.normal()) == repr(_reference_normal(panel))
+    panel.rotate_by(g.euler_xyz_to_matrix(*turn))
+    assert repr(panel.normal()) == repr(_reference_normal(panel))
+    panel.reverse_loop()
+    assert repr(panel.normal()) == repr(_reference_normal(panel))
+    panel.translate_to(shifts[-1])
+    assert repr(panel.normal()) == repr(_reference_normal(panel))
+
+
 def test_a_degenerate_outline_keeps_the_reference_nan_normal_and_is_not_reversed():
     """Collinear points: every per-point normal is nan, and so is the mean; autonorm leaves the loop."""
     panel = _panel([(0.0, 0.0), (1.0, 0.0), (2.0, 0.0)], [None] * 3, (0.0, 0.0, 0.0), (0.0, 0.0, -5.0))
