@@ -18,7 +18,7 @@ the end of the run. CPU time is what a design costs: a run niced on a busy machi
 turn slow turns into hangs; a worker that dies is recorded as a crash. Designs go through
 :func:`d2gc.tools.space.compile_checked` (the design rules, then the compiler, as ``d2gc compile``
 does) and their outcomes are those of :func:`d2gc.tools.space.classify`. Every ``--determinism-every``-th design is compiled
-twice and its JSON bytes compared.
+twice and its diagnostics and JSON bytes compared (:func:`compiled_alike`).
 """
 
 from __future__ import annotations
@@ -135,7 +135,6 @@ def fuzz_design(seed: int, index: int):
 
 
 def run_one(ctx: _Context, index: int) -> dict:
-    from d2gc.pattern import gcjson
     from d2gc.tools.space import classify, compile_checked
 
     design = fuzz_design(ctx.seed, index)
@@ -154,10 +153,7 @@ def run_one(ctx: _Context, index: int) -> dict:
         if sampled:
             again = compile_checked(design, body, repair=ctx.repair, library_dirs=ctx.library,
                                     program=ctx.program, name="fuzz")
-            first = gcjson.dumps(result.pattern) if result.pattern else ""
-            second = gcjson.dumps(again.pattern) if again.pattern else ""
-            if first != second or [d.to_json() for d in result.diagnostics] != \
-                    [d.to_json() for d in again.diagnostics]:
+            if not compiled_alike(result, again):
                 record["nondeterministic"] = True
     except Exception as exc:  # the point of the run: record it, keep going
         record = {"i": index, "outcome": CRASH, "codes": [], "params": [],
@@ -166,6 +162,18 @@ def run_one(ctx: _Context, index: int) -> dict:
     record["seconds"] = time.perf_counter() - started
     record["cpu_seconds"] = time.process_time() - cpu_started
     return record
+
+
+def compiled_alike(first, second) -> bool:
+    """Whether two compiles of one design gave the same diagnostics and the same JSON bytes. The
+    diagnostics are compared as values, every field (their whole ctx too, so at least what their
+    JSON holds), without writing them out; the patterns by the bytes written."""
+    from d2gc.pattern import gcjson
+
+    if list(first.diagnostics) != list(second.diagnostics):
+        return False
+    return (gcjson.dumps(first.pattern) if first.pattern else "") == \
+        (gcjson.dumps(second.pattern) if second.pattern else "")
 
 
 def repair_facts(result) -> dict:
@@ -206,6 +214,7 @@ def _worker(conn, progress, seed, library, program, determinism_every, repair) -
     a chunk, or sooner when a chunk runs long), and the design in progress is posted in
     ``progress`` (a :class:`_Progress`) for the parent's time bounds, instead of a message per design."""
     ctx = _Context(seed, library, program, determinism_every, repair)
+    collector = ChunkCollector()
     conn.send(("idle", []))
     while True:
         chunk = conn.recv()
@@ -220,6 +229,30 @@ def _worker(conn, progress, seed, library, program, determinism_every, repair) -
                 batch, flushed = [], time.monotonic()
         progress.post(None)
         conn.send(("idle", batch))
+        collector.chunk_done()  # while the parent answers
+
+
+class ChunkCollector:
+    """The cyclic collector of a worker, run once a chunk instead of after every compile.
+
+    A compile pauses the collector and frees what it allocates by reference counting (a fuzz run
+    makes no cyclic garbage), yet the automatic passes after each compile walk the objects that
+    survived it (0.07 ms a design, 0.6% of a worker's time). The worker collects at the end of each chunk
+    instead (a chunk is at most ``--chunk`` designs, so cycles a design does leave stay bounded),
+    and after the first chunk it freezes what survived it (the generated code and the caches its
+    designs filled), which the passes then never walk again."""
+
+    def __init__(self):
+        gc.disable()
+        self.chunks = 0
+
+    def chunk_done(self) -> int:
+        """Collect; returns the unreachable objects found."""
+        found = gc.collect()
+        self.chunks += 1
+        if self.chunks == 1:
+            gc.freeze()
+        return found
 
 
 # --- the pool with per-design time bounds --------------------------------------------------
@@ -349,6 +382,7 @@ def fuzz(n: int, seed: int = 0, workers: int = 2, timeout: float = 10.0, chunk_s
 
     pending = plan_chunks(n, chunk_size, workers)
     pending.reverse()
+    cpu_before = ProcessesCpu.now()
     slots = [_Slot(spawn) for _ in range(workers)]
     records: list[dict] = []
     started = time.perf_counter()
@@ -376,7 +410,33 @@ def fuzz(n: int, seed: int = 0, workers: int = 2, timeout: float = 10.0, chunk_s
     elapsed = time.perf_counter() - started
     report = summarize(records, n, elapsed, workers, seed, timeout, repair)
     report["wall_timeout_s"] = wall_timeout
+    report.update(ProcessesCpu.now().since(cpu_before).per_design(n, workers))
     return report
+
+
+class ProcessesCpu(tuple):
+    """(this process's CPU time, its ended children's) in seconds, by the kernel's accounting.
+
+    The workers' per-design figure counts the designs' own time; this counts everything the run
+    costs: the workers' whole processes (their start, the collector's passes, the messages) and
+    the parent's loop, once the workers have ended and been joined."""
+
+    @classmethod
+    def now(cls) -> "ProcessesCpu":
+        times = os.times()
+        return cls((times.user + times.system, times.children_user + times.children_system))
+
+    def since(self, before: "ProcessesCpu") -> "ProcessesCpu":
+        return ProcessesCpu((self[0] - before[0], self[1] - before[1]))
+
+    def per_design(self, n: int, workers: int) -> dict:
+        parent, children = self
+        if not n or parent + children <= 0:
+            return {}
+        total_ms = 1e3 * (parent + children) / n
+        return {"parent_cpu_ms_per_design": round(1e3 * parent / n, 3),
+                "run_cpu_ms_per_design": round(total_ms, 2),
+                "designs_per_second_idle_cores_whole_run": round(1e3 * workers / total_ms, 1)}
 
 
 def _handle(slot: _Slot, kind: str, batch: list[dict], records: list[dict], progress) -> None:
@@ -482,6 +542,10 @@ def format_table(report: dict) -> str:
     if report.get("cpu_ms_per_design"):
         lines.append(f"CPU time per design in the workers: {report['cpu_ms_per_design']} ms, so "
                      f"{report['designs_per_second_idle_cores']} designs/s on {report['workers']} idle cores")
+    if report.get("run_cpu_ms_per_design"):
+        lines.append(f"CPU time per design of the whole run (the workers' processes and the parent's "
+                     f"{report['parent_cpu_ms_per_design']} ms): {report['run_cpu_ms_per_design']} ms, so "
+                     f"{report['designs_per_second_idle_cores_whole_run']} designs/s on {report['workers']} idle cores")
     lines.append(f"GarmentCode's own sampler: {100 * report['garmentcode_valid_share']:.0f}% valid")
     lines.append("codes most often in failing designs: "
                  + ", ".join(f"{c} ({k})" for c, k in report["top_codes"]) or "none")
@@ -543,16 +607,21 @@ def machine() -> str:
 
 
 def profile(args, top: int = 35) -> int:
-    """Designs 0..n-1 in this process under cProfile: the outcome counts and the costliest functions."""
+    """Designs 0..n-1 in this process under cProfile, in chunks as a worker runs them (its
+    collector too): the outcome counts and the costliest functions."""
     import cProfile
     import pstats
 
     ctx = _Context(args.seed, args.library, args.program, args.determinism_every, args.repair)
     profiler = cProfile.Profile()
+    collector, records = ChunkCollector(), []
     started = time.perf_counter()
     profiler.enable()
-    records = [run_one(ctx, index) for index in range(args.n)]
+    for chunk in plan_chunks(args.n, args.chunk, 1):
+        records += [run_one(ctx, index) for index in chunk]
+        collector.chunk_done()
     profiler.disable()
+    gc.enable()
     elapsed = time.perf_counter() - started
     print(f"{args.n} designs in {elapsed:.1f} s under the profiler ({args.n / elapsed:.1f} designs/s, one process, "
           f"repair {args.repair}): {dict(Counter(r['outcome'] for r in records))}")

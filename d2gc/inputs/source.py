@@ -925,14 +925,19 @@ def _clean_json(text: str, path: str | None) -> Any:
         data = json.loads(text, parse_constant=float, object_pairs_hook=_unique_pairs)
     except (ValueError, RecursionError, _DuplicateKey):
         return _NOT_CLEAN
-    nodes, stack = 0, [(data, 0)]
-    while stack:  # the builder's budgets: every value counts, the root at depth 0
+    # the builder's budgets: every value counts, the root at depth 0; a container's children are
+    # counted at once (at its depth + 1) and only containers are walked: most values are numbers
+    nodes, stack = 1, [(data, 0)] if isinstance(data, (dict, list)) else []
+    while stack:
         value, depth = stack.pop()
-        nodes += 1
-        if nodes > MAX_NODES or depth > MAX_DEPTH:
-            return _NOT_CLEAN
-        children = value.values() if isinstance(value, dict) else value if isinstance(value, list) else ()
-        stack.extend((child, depth + 1) for child in children)
+        children = value.values() if isinstance(value, dict) else value
+        if children:
+            nodes += len(children)
+            if nodes > MAX_NODES or depth >= MAX_DEPTH:
+                return _NOT_CLEAN
+            for child in children:
+                if isinstance(child, (dict, list)):
+                    stack.append((child, depth + 1))
     return data
 
 

@@ -390,10 +390,35 @@ def _enriched(error: Diagnostic, params: list[str], suggestions: list[dict], hin
     return replace(error, ctx=ctx, hint=f"{hint}. {error.hint}" if error.hint else hint)
 
 
-def _names_a_parameter(diagnostic: Diagnostic) -> bool:
-    from d2gc.inputs.mentions import named_parameters
+class NamedParameters:
+    """:func:`d2gc.inputs.mentions.named_parameters` of the last few diagnostics asked, kept by
+    identity: the repair step asks which parameters a compile's errors name, and the fuzz run's
+    :func:`d2gc.tools.space.classify` asks again of the same diagnostic objects. Each entry holds
+    its diagnostic, so no identity is reused while it is kept (diagnostics are frozen)."""
 
-    return bool(named_parameters(diagnostic))
+    def __init__(self, size: int = 64):
+        self.size = size
+        self.known: dict[int, tuple[Diagnostic, tuple[str, ...]]] = {}
+
+    def __call__(self, diagnostic: Diagnostic) -> tuple[str, ...]:
+        entry = self.known.get(id(diagnostic))
+        if entry is not None and entry[0] is diagnostic:
+            return entry[1]
+        from d2gc.inputs.mentions import named_parameters
+
+        named = named_parameters(diagnostic)
+        if len(self.known) >= self.size:
+            self.known.clear()
+        self.known[id(diagnostic)] = (diagnostic, named)
+        return named
+
+
+#: the parameters a diagnostic names (:class:`NamedParameters`), shared by the repair step and classify
+named_by = NamedParameters()
+
+
+def _names_a_parameter(diagnostic: Diagnostic) -> bool:
+    return bool(named_by(diagnostic))
 
 
 def needs_attribution(diagnostics: Iterable[Diagnostic]) -> bool:

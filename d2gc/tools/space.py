@@ -20,7 +20,6 @@ import itertools
 from typing import Iterable, Mapping
 
 from d2gc.inputs.design import Design
-from d2gc.inputs.mentions import named_parameters
 from d2gc.inputs.params import BY_PATH, Kind, Param, Value
 
 GARMENT_TYPE_PARAMS: tuple[str, ...] = ("meta.upper", "meta.wb", "meta.bottom")
@@ -166,11 +165,12 @@ def classify(result, *, revalidate: bool = True) -> tuple[str, tuple[str, ...], 
     from d2gc.pattern import gcjson
     from d2gc.pattern.precision import emitted_pattern
     from d2gc.pattern.validate import validate_pattern
+    from d2gc.tools.repair import named_by
 
     errors = [d for d in result.diagnostics if d.is_error]
     codes = tuple(sorted({d.code for d in errors}))
     if errors:
-        named = tuple(dict.fromkeys(p for d in errors for p in named_parameters(d)))
+        named = tuple(dict.fromkeys(p for d in errors for p in named_by(d)))
         if set(codes) - set(registry()):
             return UNEXPLAINED, codes, named, "unregistered code"
         return (INFEASIBLE if named else UNEXPLAINED), codes, named, None

@@ -124,3 +124,101 @@ def test_repair_quality_counts_verified_singles_and_pairs(fuzz):
     assert (quality["infeasible"], quality["searched"], quality["verified"], quality["verified_pairs"]) == (4, 3, 2, 1)
     assert quality["verified_share_of_infeasible"] == 0.5 and quality["verified_share_of_searched"] == 0.6667
     assert quality["unrepaired_pairs"] == {"none-repairs": 1}
+
+
+def test_a_worker_collects_once_a_chunk_and_freezes_what_its_first_chunk_left(fuzz):
+    """The automatic collector is off in a worker (it ran after every compile); cycles are
+    still collected, at the end of each chunk, and the first chunk's survivors are frozen."""
+    import gc
+
+    was_enabled, frozen_before = gc.isenabled(), gc.get_freeze_count()
+    try:
+        collector = fuzz.ChunkCollector()
+        assert not gc.isenabled()
+        for chunk in range(2):
+            cycle: list = []
+            cycle.append(cycle)
+            del cycle
+            assert collector.chunk_done() >= 1  # the chunk's cyclic garbage is found
+            if chunk == 0:
+                frozen = gc.get_freeze_count()
+                assert frozen > frozen_before
+            else:
+                assert gc.get_freeze_count() == frozen  # later chunks collect only
+    finally:
+        gc.unfreeze()
+        if was_enabled:
+            gc.enable()
+
+
+def test_the_whole_run_s_cpu_time_counts_the_parent_and_the_workers_processes(fuzz):
+    before = fuzz.ProcessesCpu((1.0, 2.0))
+    after = fuzz.ProcessesCpu((1.5, 6.5))
+    figures = after.since(before).per_design(1000, 2)
+    assert figures == {"parent_cpu_ms_per_design": 0.5, "run_cpu_ms_per_design": 5.0,
+                       "designs_per_second_idle_cores_whole_run": 400.0}
+    assert fuzz.ProcessesCpu((0.0, 0.0)).per_design(10, 2) == {}
+    report = fuzz.fuzz(8, seed=3, workers=2, timeout=20, chunk_size=4, determinism_every=0)
+    assert report["run_cpu_ms_per_design"] > 0 and report["parent_cpu_ms_per_design"] >= 0
+    assert "CPU time per design of the whole run" in fuzz.format_table(report)
+
+
+def test_the_determinism_check_tells_apart_a_changed_diagnostic_or_byte(fuzz):
+    from dataclasses import replace
+
+    from d2gc.pipeline import CompileResult
+
+    design = default_design().with_values({"meta.upper": "FittedShirt", "collar.fc_depth": 2.0})
+    first, again = (compile_checked(design, default_body(), repair="attribute") for _ in range(2))
+    assert first.diagnostics is not again.diagnostics and fuzz.compiled_alike(first, again)
+    error = next(d for d in again.diagnostics if d.is_error)
+    ctx = dict(error.ctx)
+    ctx["params"] = list(reversed(ctx["params"]))  # the same parameters in another order
+    other = [replace(d, ctx=ctx) if d is error else d for d in again.diagnostics]
+    assert not fuzz.compiled_alike(first, CompileResult(again.pattern, other))
+    assert not fuzz.compiled_alike(first, CompileResult(again.pattern, [replace(error, hint="another hint")]))
+
+    pants = default_design().with_values({"meta.bottom": "Pants"})
+    built, rebuilt = (compile_checked(pants, default_body(), repair="attribute") for _ in range(2))
+    assert built.pattern is not None and fuzz.compiled_alike(built, rebuilt)
+    panel = rebuilt.pattern.panels[0]
+    moved = replace(panel, translation=(panel.translation[0] + 1e-9, *panel.translation[1:]))
+    shifted = CompileResult(replace(rebuilt.pattern, panels=(moved, *rebuilt.pattern.panels[1:])), rebuilt.diagnostics)
+    assert not fuzz.compiled_alike(built, shifted)
+    assert not fuzz.compiled_alike(built, CompileResult(None, rebuilt.diagnostics))
+
+
+def _valid_pants():
+    result = compile_checked(default_design().with_values({"meta.bottom": "Pants"}), default_body(), repair="attribute")
+    assert classify(result) == (VALID, (), (), None)
+    return result
+
+
+def test_classify_catches_a_pattern_whose_json_does_not_read_back_equal(monkeypatch):
+    result = _valid_pants()
+    written = gcjson.dumps(result.pattern)
+    first_x = written.index("0.0", written.index('"vertices"'))  # the first panel's first corner
+    altered = written[:first_x] + "0.5" + written[first_x + 3:]  # moved by 5 mm in the text only
+    monkeypatch.setattr(gcjson, "dumps", lambda pattern, **_: altered)
+    assert classify(result, revalidate=False) == (INVALID_AS_VALID, (), (), "the JSON does not read back equal")
+
+
+def test_classify_catches_a_pattern_written_as_json_the_reader_refuses(monkeypatch):
+    result = _valid_pants()
+    written = gcjson.dumps(result.pattern)
+    monkeypatch.setattr(gcjson, "dumps", lambda pattern, **_: written.replace('"stitches"', '"stitches_"', 1))
+    outcome, codes, _, reason = classify(result, revalidate=False)
+    assert (outcome, reason) == (INVALID_AS_VALID, "the JSON does not read back equal") and codes
+
+
+def test_classify_catches_a_pattern_reported_valid_that_fails_the_re_validation():
+    from dataclasses import replace
+
+    from d2gc.pipeline import CompileResult
+
+    result = _valid_pants()
+    panel = result.pattern.panels[0]
+    bow_tie = (panel.vertices[1], panel.vertices[0], *panel.vertices[2:])  # two corners swapped
+    broken = replace(result.pattern, panels=(replace(panel, vertices=bow_tie), *result.pattern.panels[1:]))
+    reported_ok = CompileResult(broken, list(result.diagnostics))
+    assert classify(reported_ok) == (INVALID_AS_VALID, ("pattern-self-intersection",), (), "validation fails on re-check")

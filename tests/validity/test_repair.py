@@ -189,3 +189,65 @@ def test_reads_are_placed_by_the_evaluators_declaration_stack():
     nested = [r for r in recorder.reads if len(r.scopes) > 1]
     assert nested and all(a.file.endswith(".d2g") for r in nested for a in r.scopes)
     assert recorder._declarations == []  # balanced: nothing left on the stack after the run
+
+
+
+def test_a_read_s_chain_is_the_stack_at_that_read_whatever_stack_came_before():
+    """Each first read in a declaration records the stack at that read: under a changed stack,
+    with fresh entries, or a declaration with no span on top (which adds no scope)."""
+    from types import SimpleNamespace
+
+    from d2gc.lang.ast import Span
+    from d2gc.tools.repair import ReadRecorder, _scopes
+
+    module = SimpleNamespace(file="garment.d2g")
+
+    def declaration(name: str, line: int, end: int):
+        return SimpleNamespace(name=name, span=Span(line, 1, end, 1))
+
+    recorder = ReadRecorder.of(default_design())
+    stack: list = []
+    recorder.attach_evaluator(SimpleNamespace(declarations=stack))
+    garment, skirt, helper = declaration("Garment", 1, 90), declaration("Skirt", 10, 40), declaration("f", 50, 60)
+    unspanned = SimpleNamespace(name="const")
+    expected = []
+    for entries in ([garment], [garment, skirt], [garment, skirt, unspanned], [garment], [garment, helper],
+                    [garment, skirt]):
+        stack[:] = [(decl, module) for decl in entries]  # fresh entries every time
+        recorder["skirt.length"], recorder["waistband.waist"]
+        expected.append(_scopes(stack, {}))
+    chains = [r.scopes for r in recorder.reads]
+    assert all(chain in expected for chain in chains)
+    assert [r.path for r in recorder.reads] == ["skirt.length", "waistband.waist"] * 3  # Garment, Skirt, f
+    assert [r.scopes[-1].name for r in recorder.reads][::2] == ["Garment", "Skirt", "f"]
+    assert expected[2] == expected[1]  # a declaration without a span adds no scope
+
+def test_named_parameters_are_kept_by_identity_and_agree_with_a_fresh_look_up():
+    from d2gc.inputs.mentions import named_parameters
+    from d2gc.tools.repair import NamedParameters
+
+    named = NamedParameters(size=2)
+    first = make("geometry-error", "skirt.length is too short", Location(file="x.d2g", line=1))
+    twin = make("geometry-error", "skirt.length is too short", Location(file="x.d2g", line=1))
+    other = make("geometry-error", "no parameter here", Location(file="x.d2g", line=2))
+    assert named(first) == named_parameters(first) == ("skirt.length",)
+    assert named(first) is named(first)  # the second ask is the kept answer
+    assert named(twin) == named(first) and named.known[id(twin)][0] is twin  # equal is not the same
+    assert named(other) == () and len(named.known) <= 2  # full: the old entries are dropped
+
+
+def test_classify_names_what_a_fresh_look_up_names_after_the_repair_step(deep_neckline):
+    """The repair step and classify share the look-ups of the same diagnostics: the names are a
+    fresh look-up's, for enriched errors and for errors that named parameters already."""
+    from d2gc.inputs.mentions import named_parameters
+    from d2gc.tools.repair import named_by
+
+    garment_too_long = default_design().with_values({"meta.bottom": "Pants", "pants.length": 1.5})
+    for design, enriched in ((deep_neckline[0], True), (garment_too_long, False)):
+        result = compile_checked(design, default_body(), repair="attribute")
+        errors = _errors(result)
+        assert errors and all(("repair_search" in d.ctx) == enriched for d in errors)
+        fresh = tuple(dict.fromkeys(p for d in errors for p in named_parameters(d)))
+        assert classify(result)[:3] == (INFEASIBLE, tuple(sorted({d.code for d in errors})), fresh)
+        named_by.known.clear()
+        assert classify(result)[2] == fresh
