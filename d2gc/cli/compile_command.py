@@ -9,7 +9,8 @@ Each design gets its own subfolder of the output folder, named after the design 
 corpus ``design.yaml`` after its folder; ``-``, standard input, is ``stdin``). When two
 designs would share a subfolder, the later ones on the command line get ``-2``, ``-3`` ...,
 so no output replaces another; a design file named twice is compiled once. No output is
-ever written over an input of the same run (design, body and program files).
+ever written over an input of the same run (design, body and program files, the library
+modules the program imports among them).
 """
 
 from __future__ import annotations
@@ -143,6 +144,28 @@ def run_inputs(jobs: Sequence[Job], args: argparse.Namespace) -> list[Path]:
     return files + [Path(f) for f in (args.body, args.program) if f]
 
 
+#: the last program files made protected: (the run's inputs, the loaded program, both protected)
+_PROGRAM_INPUTS: list[tuple[Protected, object, Protected]] = []
+
+
+def program_inputs(args: argparse.Namespace, inputs: Protected) -> Protected:
+    """``inputs`` and every file of the garment program the compile ran: the entry and each
+    module it imports (from its folder, a --library folder or the built-in library), by the
+    real paths it read them from. Diagnostics name those files relative to their library, so
+    the names cannot say which files they are. The program is the one this process loaded
+    (:func:`d2gc.lang.modules.load` reuses it while no file of it changed)."""
+    from d2gc.lang import modules as library
+
+    entry = Path(args.program) if args.program else library.BUILTIN_LIBRARY / library.ENTRY_FILE
+    roots = library.library_roots(args.library or (), entry if args.program else None)
+    loaded = library.load(entry, roots)
+    if _PROGRAM_INPUTS and _PROGRAM_INPUTS[0][0] is inputs and _PROGRAM_INPUTS[0][1] is loaded:
+        return _PROGRAM_INPUTS[0][2]  # stat'ed once for the batch, like the run's own inputs
+    kept = inputs.plus(loaded.paths.values())
+    _PROGRAM_INPUTS[:] = [(inputs, loaded, kept)]
+    return kept
+
+
 def design_record(name: str, design: Design, body: Body, allowance=None) -> Emitted:
     """``<name>_design.yaml`` beside the pattern: every design parameter (the plain format) and
     the body measurements it was compiled with, headed by the d2gc version. It is itself a
@@ -224,7 +247,8 @@ class _Writer:
         job, args = self.job, self.args
         edges, unknown = _edge_allowances(pattern, self.checked)
         outcome = write_outputs(pattern, Path(args.output) / job.subfolder, args.formats, within=args.output,
-                                allow_invalid=args.allow_invalid, inputs=protected(self.inputs).plus([job.path]),
+                                allow_invalid=args.allow_invalid,
+                                inputs=program_inputs(args, protected(self.inputs)).plus([job.path]),
                                 records=[design_record(job.name, self.checked.design, self.checked.compile_body,
                                                        self.checked.allowance)],
                                 options=print_options(args, self.checked.allowance, edges))

@@ -18,6 +18,14 @@ so diagnostics are the long way's. Plain scalars resolve through the caller's ta
 Nothing is recorded about places while reading; :func:`place` finds one scalar's place in the
 text when a diagnostic asks.
 
+Designs of one garment template differ only in their leaves' ``v:`` values: the rest of the
+text (the keys, every ``range``, ``type`` and ``default_prob`` line) is the same. The second
+time the reader meets such a rest (the text with its ``v:`` values cut out), it reads it once
+with a placeholder in each cut, checks that this reading is the line loop's for the text, and
+keeps it as a plan: a generated function of the values that makes the document's mappings and
+lists (:class:`_Plan`). A text of that rest is then read by finding its ``v:`` values, and goes
+the line loop's way where any of them is not a one-line scalar the line loop would read.
+
 :func:`dump` is d2gc's one writer of design and body YAML: the bytes of
 ``yaml.safe_dump(data, **DUMP_OPTIONS)``, always. Data in the layout (names to names, finite
 numbers, bools, nulls and lists of those) it writes line by line itself (:func:`dump_in_layout`,
@@ -28,8 +36,10 @@ bytes.
 
 from __future__ import annotations
 
+import ast
 import math
 import re
+from itertools import repeat
 from typing import Any, Callable
 
 import yaml
@@ -72,6 +82,11 @@ def read(text: str, table: dict[str, Any], resolve: Callable[[str], Any]) -> dic
     them, which raises ValueError where the long way would report the scalar. Every reading
     makes its own mappings and lists (the scalars in them are immutable)."""
     try:
+        parts = _SLOT.split(text)
+        if len(parts) > 1:
+            data = _planned(parts, text, table, resolve)
+            if data is not None:
+                return data
         return _structure(text.split("\n"), table, resolve)
     except (_NotMine, ValueError, OverflowError):
         return None
@@ -109,13 +124,16 @@ def _scalar(plain: str | None, quoted: str | None, table: dict[str, Any], resolv
     return resolve(plain) if value is _UNSEEN else value
 
 
-def _structure(lines: list[str], table: dict[str, Any], resolve: Callable[[str], Any]) -> dict:
+def _structure(lines: list[str], table: dict[str, Any], resolve: Callable[[str], Any],
+               seen: dict[str, tuple[int, int, str | None, Any]] | None = None) -> dict:
     """The block structure of the lines: a block is the run of lines at one indentation, ended
     by a line indented less; a line indented more than its block, where no key opened one, is
-    not read here (a continued scalar, or an error the long way reports)."""
-    seen = _SEEN.get(resolve)
+    not read here (a continued scalar, or an error the long way reports). ``seen`` is the cache
+    of lines read before (by default the one of ``resolve``)."""
     if seen is None:
-        seen = _SEEN[resolve] = {}
+        seen = _SEEN.get(resolve)
+        if seen is None:
+            seen = _SEEN[resolve] = {}
     blank, item_kind, open_kind = _BLANK, _ITEM, _OPEN
     known = seen.get
     root: dict = {}
@@ -165,6 +183,184 @@ def _structure(lines: list[str], table: dict[str, Any], resolve: Callable[[str],
 
 
 _UNSEEN = object()
+
+
+# --- plans: the documents of one template, read from their v: values -------------------------
+
+#: a leaf's value line (its key ``v``, after the line's indentation): the part of a design that
+#: differs between the designs of one template. The plan checks that each cut is such a line.
+_SLOT = re.compile(r"v: ([^\n]*)")
+#: what follows ``v: `` on a value line the plan reads: the value the line loop reads there
+#: (the line's one scalar, nothing after it but spaces and a comment)
+_SLOT_VALUE = re.compile(rf"(?:({_PLAIN})|({_QUOTED})){_TAIL}")
+#: per scalar reader: the text around the v: values (``\x00`` where they were cut out) -> its
+#: plan, or _ONCE (met once), or _NO_PLAN (what the line loop reads there is not a plan's)
+_PLANS: dict[Callable[[str], Any], dict[str, Any]] = {}
+#: per scalar reader: a v: line's text after ``v: `` -> its value, for the texts seen before
+_SLOT_VALUES: dict[Callable[[str], Any], dict[str, Any]] = {}
+_PLANS_MAX = 64
+_ONCE, _NO_PLAN = object(), object()
+
+
+class _Slot:
+    """The placeholder of the ``index``-th v: value in the reading a plan is made from."""
+
+    def __init__(self, index: int):
+        self.index = index
+
+
+class _Plan:
+    """The reading of the texts around one set of v: lines: ``build(values)`` makes the data
+    the line loop reads from the text with those values (each a new mapping or list)."""
+
+    def __init__(self, build: Callable[[list], dict], slots: int):
+        self.build, self.slots = build, slots
+
+
+def _planned(parts: list[str], text: str, table: dict[str, Any], resolve: Callable[[str], Any]) -> dict | None:
+    """The data of the text split at its v: values (``parts``, the texts around them and the
+    values in turn) by its template's plan; None where there is none yet or a value is not one
+    the plan reads (the line loop reads the text then)."""
+    plans = _PLANS.get(resolve)
+    if plans is None:
+        plans = _PLANS[resolve] = {}
+    around = "\x00".join(parts[::2])  # no \x00 in a text the line loop reads: the cuts are known
+    plan = plans.get(around)
+    if type(plan) is _Plan:
+        return _filled(plan, parts[1::2], table, resolve)
+    if plan is None:
+        if len(plans) >= _PLANS_MAX:
+            _forget_met_once(plans)
+        plans[around] = _ONCE  # a template is planned when it comes again
+    elif plan is _ONCE:
+        plans[around] = _plan(parts, text, table, resolve)
+    return None
+
+
+def _forget_met_once(plans: dict[str, Any]) -> None:
+    """Room for more templates: those met once go (a stream of designs each of its own template,
+    such as GarmentCode's random samples, whose ranges differ), the plans stay unless they fill it."""
+    for around in [around for around, plan in plans.items() if plan is _ONCE]:
+        del plans[around]
+    if len(plans) >= _PLANS_MAX // 2:
+        plans.clear()
+
+
+def _filled(plan: _Plan, raw: list[str], table: dict[str, Any], resolve: Callable[[str], Any]) -> dict | None:
+    if len(raw) != plan.slots:
+        return None  # a \x00 of the text's own: not the plan's text
+    values = _values(raw, table, resolve)
+    return None if values is None else plan.build(values)
+
+
+def _values(raw: list[str], table: dict[str, Any], resolve: Callable[[str], Any]) -> list | None:
+    """The values of the v: lines with ``raw`` after ``v: ``; None where one is not read by a plan."""
+    known = _SLOT_VALUES.get(resolve)
+    if known is None:
+        known = _SLOT_VALUES[resolve] = {}
+    values = list(map(known.get, raw, repeat(_UNSEEN)))
+    if _UNSEEN in values:
+        for index, value in enumerate(values):
+            if value is _UNSEEN:
+                value = values[index] = _slot_value(raw[index], table, resolve)
+                if value is _UNSEEN:
+                    return None
+                if len(raw[index]) <= _SEEN_TEXT_MAX:
+                    if len(known) >= _SEEN_MAX:
+                        known.clear()
+                    known[raw[index]] = value
+    return values
+
+
+def _slot_value(raw: str, table: dict[str, Any], resolve: Callable[[str], Any]) -> Any:
+    """The value of a v: line with ``raw`` after ``v: ``, _UNSEEN where the line loop would not
+    read it as the line's one scalar (or not at all: a scalar the builder reports)."""
+    found = _SLOT_VALUE.fullmatch(raw)
+    if found is None:
+        return _UNSEEN
+    try:
+        return _scalar(found.group(1), found.group(2), table, resolve)
+    except (ValueError, OverflowError):
+        return _UNSEEN
+
+
+def _plan(parts: list[str], text: str, table: dict[str, Any], resolve: Callable[[str], Any]) -> Any:
+    """The plan of the texts around the v: values in ``parts``; _ONCE to try again with another
+    text's values, where this text's are not all read by a plan; _NO_PLAN where the texts
+    around them are not read as a plan reads them."""
+    raw = parts[1::2]
+    values = _values(raw, table, resolve)
+    if values is None:
+        return _ONCE
+    if not all(_starts_line(before) for before in parts[0:-1:2]):
+        return _NO_PLAN  # "v: " after something else on its line: not a leaf's value
+    marked = "".join(part if number % 2 == 0 else f"v: {_PLACEHOLDER}{number // 2}"
+                     for number, part in enumerate(parts))
+    slots = {f"{_PLACEHOLDER}{index}": _Slot(index) for index in range(len(raw))}
+    try:
+        skeleton = _structure(marked.split("\n"), slots, resolve, seen={})
+        expected = _structure(text.split("\n"), table, resolve)
+    except (_NotMine, ValueError, OverflowError):
+        return _NO_PLAN
+    build = _builder(skeleton, len(raw))
+    if build is None or not _same(build(values), expected):
+        return _NO_PLAN
+    return _Plan(build, len(raw))
+
+
+#: the plain scalar put in the place of each v: value, numbered, in the reading a plan is made
+#: from (a text that holds one itself gets no plan: its placeholders are not each found once)
+_PLACEHOLDER = "d2gc_value_"
+
+
+def _starts_line(before: str) -> bool:
+    """Whether the text ``before`` a cut ends in a line's indentation."""
+    return not before[before.rfind("\n") + 1:].strip(" ")
+
+
+def _builder(skeleton: dict, slots: int) -> Callable[[list], dict] | None:
+    """A function of the v: values that makes ``skeleton``'s data anew with them in its
+    placeholders' places; None where the skeleton holds a scalar no literal writes or does not
+    hold each placeholder once."""
+    found: list[int] = []
+    body = _literal(skeleton, found)
+    if body is None or sorted(found) != list(range(slots)):
+        return None
+    arguments = ast.arguments(posonlyargs=[], args=[ast.arg("v", **_AT)], kwonlyargs=[], kw_defaults=[], defaults=[])
+    tree = ast.Expression(ast.Lambda(arguments, body, **_AT))
+    return eval(compile(tree, "<block layout plan>", "eval"), {"__builtins__": {}})
+
+
+_LITERAL_SCALARS = (str, int, float, bool, type(None))
+#: the one place of every node of a plan's code (set here: ast.fix_missing_locations would take
+#: half the time a plan takes to make)
+_AT = {"lineno": 1, "col_offset": 0}
+
+
+def _literal(node: Any, found: list[int]) -> ast.expr | None:
+    if type(node) is dict:
+        values = [_literal(value, found) for value in node.values()]
+        if None in values:
+            return None
+        return ast.Dict([ast.Constant(key, **_AT) for key in node], values, **_AT)
+    if type(node) is list:
+        items = [_literal(item, found) for item in node]
+        return None if None in items else ast.List(items, ast.Load(), **_AT)
+    if type(node) is _Slot:
+        found.append(node.index)
+        return ast.Subscript(ast.Name("v", ast.Load(), **_AT), ast.Constant(node.index, **_AT), ast.Load(), **_AT)
+    return ast.Constant(node, **_AT) if type(node) in _LITERAL_SCALARS else None
+
+
+def _same(made: Any, read: Any) -> bool:
+    """Whether two readings are the same data: types, values (a float's sign and NaN too), order."""
+    if type(made) is not type(read):
+        return False
+    if type(made) is dict:
+        return list(made) == list(read) and all(_same(made[key], read[key]) for key in made)
+    if type(made) is list:
+        return len(made) == len(read) and all(map(_same, made, read))
+    return made.hex() == read.hex() if type(made) is float else made == read
 
 
 # --- places, found when a diagnostic asks for one ---------------------------------------------

@@ -225,3 +225,119 @@ def test_each_reading_has_its_own_mappings_and_lists():
     first.data["design"]["meta"].clear()
     again, _ = load_text(text, "design.yaml")  # every line of it seen before
     assert again.data == yaml.safe_load(text) and isinstance(again.value_spans._graph, source.BlockGraph)
+
+
+# --- plans: the designs of one template read from their v: values --------------------------
+
+def _with_values(text: str, values) -> str:
+    """``text`` with whatever follows each ``v: `` replaced by the next of ``values`` (in turn)."""
+    values = iter(values)
+    return block_yaml._SLOT.sub(lambda found: "v: " + next(values), text)
+
+
+def _plan_of(text: str):
+    around = "\x00".join(block_yaml._SLOT.split(text)[::2])
+    return block_yaml._PLANS.get(source._block_scalar, {}).get(around)
+
+
+def _planned_three_times(text: str, values) -> None:
+    """``text`` read the same both ways with its own values, then again (its template planned),
+    then with each of ``values`` in every v: line, turn by turn, through the plan where it reads them."""
+    slots = len(block_yaml._SLOT.findall(text))
+    for turn, value in enumerate(["", ""] + list(values)):
+        given = text if turn < 2 else _with_values(text, (value if i % 3 == turn % 3 else "0.5" for i in range(slots)))
+        same_both_ways(given)
+
+
+def test_a_template_is_planned_on_its_second_reading_and_then_read_from_its_values(monkeypatch):
+    text = _design_text()
+    slots = len(block_yaml._SLOT.findall(text))
+    assert slots > 50
+    assert same_both_ways(text) and same_both_ways(text)
+    assert type(_plan_of(text)) is block_yaml._Plan
+    lines = []
+    monkeypatch.setattr(block_yaml, "_structure", lambda *args, **kw: lines.append(1) or None)
+    values = ["0.25", "-3", "'quoted'", '"dq"', "null", "true", "x  # a comment", "1e3", "Skirt2", "~"]
+    for value in values:
+        given = _with_values(text, [value] * slots)
+        doc, problems = load_text(given, "design.yaml")
+        assert problems == [] and isinstance(doc.value_spans._graph, source.BlockGraph)
+        monkeypatch.undo()
+        same_both_ways(given)
+        monkeypatch.setattr(block_yaml, "_structure", lambda *args, **kw: lines.append(1) or None)
+    assert lines == []  # every one read from its values, none line by line
+
+
+@pytest.mark.parametrize("value", SCALARS + ["1 ", "1\t", "1\r", "", " 1", "# c", "1 #c", "1#c", "'a'b", "x\x00"])
+def test_every_scalar_as_a_planned_value_reads_the_same(value):
+    """A value the plan does not read (a comment where the value would be, a tab, a flow
+    collection, a scalar the builder reports) goes the line loop's way, which reads it or leaves it."""
+    _planned_three_times(_design_text(), [value, value + "  # c"])
+    for path in GARMENTCODE[:1]:
+        _planned_three_times(path.read_text(), [value])
+
+
+def test_a_text_with_a_cut_of_its_own_is_not_read_by_the_plan():
+    planned = "design:\n  a:\n    v: 1\n  b:\n    v: 2\n  c: x\n"
+    for _ in range(3):
+        assert same_both_ways(planned)
+    assert type(_plan_of(planned)) is block_yaml._Plan
+    # the same text around one v: value fewer, where the other was: a NUL, read neither way
+    assert not same_both_ways("design:\n  a:\n    \x00\n  b:\n    v: 2\n  c: x\n")
+
+
+@pytest.mark.parametrize("text", [
+    "design:\n  a:\n    xv: 1\n    v: 2\n",                 # "v: " after a key's other letters
+    "design:\n  a:\n    k: 'v: 1'\n    v: 2\n",             # inside a quoted value
+    "design:\n  a:\n    k: 1 # v: 1\n    v: 2\n",           # inside a comment
+    "design:\n  a:\n    v: 1\n  d2gc_value_0: 3\n",         # the placeholder's own text
+    "design:\n  a:\n    v: 1\n  b: d2gc_value_0\n",
+    "design:\n  - v: 1\n  - v: 2\n",                          # a mapping in a sequence
+    "design:\n  a:\n    v: 1\n    v: 2\n",                  # a key twice
+    "v: 1\n",                                               # a value at the top
+])
+def test_texts_with_v_lines_a_plan_does_not_read_read_the_same(text):
+    _planned_three_times(text, ["2", "'s'", "3 # c", "[1]", "yes"])
+
+
+_ODD_VALUES = st.one_of(st.sampled_from(SCALARS), st.text(alphabet="ab #:-'\".~_019eE+\t\r\x00[]{}&*!|>%@`?,", max_size=8))
+
+
+@settings(max_examples=150, deadline=None, database=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(seed=st.integers(0, 2**32), mutations=st.integers(0, 3), values=st.lists(_ODD_VALUES, min_size=1, max_size=4))
+def test_generated_templates_and_values_read_the_same(seed, mutations, values):
+    """A template (a design, maybe with odd spacing, comments, quotes, CRLF, tabs, repeated keys
+    or entries), planned, then read with odd values in its v: lines."""
+    rng = random.Random(seed)
+    text = rng.choice(_PLAN_BASES)
+    for _ in range(mutations):
+        text = _mutations(text, rng)
+    _planned_three_times(text, values)
+
+
+_PLAN_BASES = [_design_text(), yaml.safe_dump({"design": {"a": {"v": 1, "range": [0, 2]}, "b": {"v": "x"}}},
+                                               sort_keys=False, indent=4)]
+
+
+def test_each_reading_through_a_plan_has_its_own_mappings_and_lists():
+    text = _design_text()
+    for _ in range(2):
+        load_text(text, "design.yaml")
+    first, _ = load_text(text, "design.yaml")
+    first.data["design"]["waistband"]["width"]["range"].append("changed")
+    first.data["design"]["meta"].clear()
+    again, _ = load_text(text, "design.yaml")
+    assert again.data == yaml.safe_load(text)
+
+
+def test_a_plan_outlives_a_stream_of_templates_met_once():
+    text = _design_text()
+    for _ in range(2):
+        load_text(text, "design.yaml")
+    for number in range(3 * block_yaml._PLANS_MAX):
+        once = f"design:\n  k{number}:\n    v: {number}\n"
+        doc, _ = load_text(once, "design.yaml")
+        assert doc.data == {"design": {f"k{number}": {"v": number}}}
+    assert type(_plan_of(text)) is block_yaml._Plan
+    assert len(block_yaml._PLANS[source._block_scalar]) <= block_yaml._PLANS_MAX
