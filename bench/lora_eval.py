@@ -32,21 +32,28 @@ from bench.projector_eval import compiled, held_out_designs  # noqa: E402
 from d2gc.agents.data import sampling  # noqa: E402
 from d2gc.agents.projector import dataset, metrics, tokens  # noqa: E402
 
-MODELS = ("local", "local-lora", "lookup", "projector")
+#: "+projector": the flow's label answers made exact values by the projector, as ``d2gc design`` does
+#: for a language model's answers (the paper's pipeline: LLM answers -> Ψ)
+MODELS = ("local", "local-lora", "lookup", "projector", "local+projector", "local-lora+projector", "lookup+projector")
 
 
 class FlowModel:
     """A backend answering the question flow: design values per description."""
 
-    def __init__(self, name: str, options: dict):
+    def __init__(self, name: str, options: dict, projector=None):
         from d2gc.agents.backends import get_backend
 
-        self.name, self.backend = name, get_backend(name, options)
+        self.name, self.projector = name, projector
+        self.backend = get_backend(name.removesuffix("+projector"), options)
 
-    def values(self, text: str, vocab) -> dict:
+    def values(self, text: str, vocab, body=None) -> dict:
         from d2gc.agents.flow import Brief, Session, run_flow
 
-        return dict(run_flow(Session(self.backend), Brief(text), vocab).values)
+        flow = run_flow(Session(self.backend), Brief(text), vocab)
+        if self.projector is None:
+            return dict(flow.values)
+        answers = {p: label for p, label in flow.labels.items() if flow.sources.get(p) == "answer"}
+        return self.projector.values_from_answers(text, answers, body)
 
 
 class ProjectorModel:
@@ -57,17 +64,19 @@ class ProjectorModel:
 
         self.projector = TextProjector(weights or WEIGHTS)
 
-    def values(self, text: str, vocab) -> dict:
+    def values(self, text: str, vocab, body=None) -> dict:
         return self.projector.values(text)
 
 
 def build(name: str, args):
     if name == "projector":
         return ProjectorModel(args.projector_weights)
-    options = {"threads": args.threads} if name in ("local", "local-lora") else {}
-    if name == "local-lora":
+    backend = name.removesuffix("+projector")
+    options = {"threads": args.threads} if backend in ("local", "local-lora") else {}
+    if backend == "local-lora":
         options.update({"device": args.device, **({"adapter": str(args.adapter)} if args.adapter else {})})
-    return FlowModel(name, options)
+    refine = ProjectorModel(args.projector_weights).projector if name.endswith("+projector") else None
+    return FlowModel(name, options, refine)
 
 
 def _compiled_values(ids) -> dict:
@@ -86,7 +95,7 @@ def held_out(args, models: list) -> dict:
         rows, seconds = [], []
         for text, body in zip(pairs.texts, pairs.body):
             started = time.perf_counter()
-            rows.append(tokens.encode_design(model.values(text, vocabularies[int(body)])))
+            rows.append(tokens.encode_design(model.values(text, vocabularies[int(body)], bodies[int(body)])))
             seconds.append(time.perf_counter() - started)
         predicted = np.array(rows, dtype=np.int64)
         figures = metrics.evaluate(predicted, pairs.targets, pairs.active, pairs.mentioned, pairs.body, vocabularies)

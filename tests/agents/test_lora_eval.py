@@ -26,3 +26,23 @@ def test_an_unknown_model_is_a_usage_error(capsys):
     with pytest.raises(SystemExit) as caught:
         lora_eval.main(["--models", "lookup,gpt"])
     assert caught.value.code == 2 and "unknown models gpt" in capsys.readouterr().err
+
+
+def test_a_flow_model_with_projector_takes_its_answers_through_the_projector():
+    """``NAME+projector``: the flow's label answers made exact by the projector, as ``d2gc design``
+    does for a language model's answers; the plain flow keeps the labels' own values."""
+    from argparse import Namespace
+
+    from d2gc.agents.flow import Brief, Session, run_flow
+    from d2gc.agents.vocabulary import vocabulary
+
+    args = Namespace(threads=1, device="cpu", adapter=None, projector_weights=None)
+    text = "a knee-length pencil skirt with a wide waistband"
+    combined, plain = lora_eval.build("lookup+projector", args), lora_eval.build("lookup", args)
+    flow = run_flow(Session(plain.backend), Brief(text), vocabulary())
+    answers = {p: label for p, label in flow.labels.items() if flow.sources.get(p) == "answer"}
+    assert answers, "the lookup flow answers some questions"
+    refined = combined.values(text, vocabulary())
+    assert refined == combined.projector.values_from_answers(text, answers, None)
+    assert plain.values(text, vocabulary()) == dict(flow.values)
+    assert refined["meta.bottom"] == flow.values["meta.bottom"] == "PencilSkirt"
