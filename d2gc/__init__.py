@@ -262,7 +262,10 @@ def _library_dirs(library) -> tuple:
 
 
 def _pattern_name(design: "Source | Design") -> str:
-    path = design.source_path if _is_design(design) else design
+    if _is_design(design):  # a file it was read from is named as that file is, whatever its suffix
+        path = None if design.source_path is None else Path(design.source_path)
+    else:
+        path = design
     if isinstance(path, Path) or (isinstance(path, str) and _names_a_file(path)):
         from d2gc.cli.compile_command import pattern_name
 

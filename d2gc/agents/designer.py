@@ -8,6 +8,7 @@ brief, seed and replies give the same bytes.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -93,6 +94,16 @@ def _opened(flow: FlowResult, values) -> bool:
 
 
 def design_yaml(document: dict, header: str = "") -> bytes:
-    """The design file: ``header`` as comment lines, then the document as YAML."""
-    comments = "".join(f"# {line}".rstrip() + "\n" for line in header.splitlines())
+    """The design file: ``header`` as comment lines, then the document as YAML. A character YAML
+    does not read in a file (a control character, a lone surrogate: a byte of a command line that
+    is not UTF-8) is written escaped (``\\x1b``, ``\\udcff``), so that d2gc reads the file it wrote."""
+    comments = "".join(f"# {_readable(line)}".rstrip() + "\n" for line in header.splitlines())
     return (comments + block_yaml.dump(document)).encode("utf-8")
+
+
+#: a character YAML refuses in a stream (its printable set is tab, the line breaks, and these ranges)
+_NOT_YAML = re.compile("[^\t\n\r\x20-\x7e\x85\xa0-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
+
+
+def _readable(line: str) -> str:
+    return _NOT_YAML.sub(lambda found: found.group().encode("unicode_escape").decode("ascii"), line)

@@ -121,6 +121,13 @@ def _body(path: str | None):
     return body
 
 
+def _check_text(name: str, text: str) -> None:
+    """Refuse a text argument that is not UTF-8: its bytes decode, as Python decodes a command
+    line, to lone surrogates, which no model request, transcript or design file can carry."""
+    if any("\ud800" <= character <= "\udfff" for character in text):
+        raise UsageError(f"{name} is not UTF-8 text: write it in UTF-8")
+
+
 def _print(streams: Streams, diagnostics, fmt: str) -> None:
     from d2gc.diagnostics.render import format_summary, format_text, json_report, summary_counts
 
@@ -148,6 +155,7 @@ def run_design(args: argparse.Namespace, streams: Streams) -> int:
 
     if args.refine < 0:
         raise UsageError("--refine takes 0 or more rounds")
+    _check_text("PROMPT", args.prompt)
     output = Path(args.output)
     images, body = _images(args.image), _body(args.body)
     transcript = Transcript()
@@ -238,6 +246,15 @@ def _drafted_for(design, source: Path, given):
     return (None, found) if body is None else (replace(design, body=body), found)
 
 
+def _edit_inputs(source: Path, args: argparse.Namespace) -> list[Path]:
+    """The files an edit reads, which none of its outputs may replace: the source, the body.yaml
+    beside it (the body it is edited on, where it has none of its own) and the run's options."""
+    from d2gc.inputs.documents import sibling_body
+
+    beside = sibling_body(source)
+    return [source, *([beside] if beside is not None else []), *_inputs(args)]
+
+
 def run_edit(args: argparse.Namespace, streams: Streams) -> int:
     import d2gc
     from d2gc.agents.backends.base import BackendError
@@ -245,6 +262,7 @@ def run_edit(args: argparse.Namespace, streams: Streams) -> int:
     from d2gc.agents.edit import edit_design
     from d2gc.inputs.safe_files import IO_CODES
 
+    _check_text("INSTRUCTION", args.instruction)
     source = Path(args.design)
     design, problems = d2gc.read_design(source)
     if design is None or any(d.is_error for d in problems):
@@ -262,9 +280,10 @@ def run_edit(args: argparse.Namespace, streams: Streams) -> int:
         return _backend_failure(streams, error)
     output = Path(args.output)
     header = " ".join(f"d2gc edit {source.name}: {args.instruction}".split())
-    write_atomic(output, design_yaml(result.document(), header), protect=[source, *_inputs(args)])
+    protect = _edit_inputs(source, args)
+    write_atomic(output, design_yaml(result.document(), header), protect=protect)
     if backend is not None:
-        _write_transcript(output, result.transcript, [source, *_inputs(args)])
+        _write_transcript(output, result.transcript, protect)
     streams.stdout.write((result.diff() or "no parameter changed") + "\n")
     for note in result.notes:
         streams.stderr.write(f"note: {note}\n")

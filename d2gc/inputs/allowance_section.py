@@ -16,6 +16,7 @@ are checked against it then (:func:`d2gc.pattern.emit.printing.resolve_edge_allo
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from typing import Any
 
@@ -82,7 +83,9 @@ def _cm(doc: Document, node: dict, key: str, pointer: str, problems: list[Diagno
     if node.get(key) is None:
         return None
     value, at = node[key], pointer_join(pointer, key)
-    if not is_number(value) or not math.isfinite(value) or not 0.0 <= value <= MAX_ALLOWANCE_CM:
+    # an int is finite however long (and may be too long for a float): only a float can be NaN or infinite
+    if not is_number(value) or isinstance(value, float) and not math.isfinite(value) or \
+            not 0.0 <= value <= MAX_ALLOWANCE_CM:
         problems.append(_invalid(doc, at, f"`{name or SECTION + '.' + key}` is a number of cm from 0 to "
                                           f"{MAX_ALLOWANCE_CM:g}, not {describe(value)}", value=_plain(value)))
         return None
@@ -99,6 +102,10 @@ def _edges(doc: Document, node: Any, pointer: str, problems: list[Diagnostic]) -
     out = []
     for key in node:
         at = pointer_join(pointer, str(key))
+        if isinstance(key, str) and _LONE_SURROGATE.search(key):
+            problems.append(_invalid(doc, at, f"the edge name {key!r} holds a lone surrogate (from a JSON escape), "
+                                              "which no panel or edge name holds and no file can", key=True))
+            continue
         cm = _cm(doc, node, key, pointer, problems, f"{SECTION}.edges.{key}") if isinstance(key, str) else None
         named = _edge_name(key)
         if named is None:
@@ -109,6 +116,10 @@ def _edges(doc: Document, node: Any, pointer: str, problems: list[Diagnostic]) -
     return tuple(out)
 
 
+#: a UTF-16 surrogate on its own: a JSON escape makes one, UTF-8 text (and so YAML) cannot hold it
+_LONE_SURROGATE = re.compile("[\ud800-\udfff]")
+
+
 def _edge_name(key: Any) -> tuple[str, int | str] | None:
     """``"panel/edge"`` -> (panel, index or label); the panel is everything before the last ``/``."""
     if not isinstance(key, str) or "/" not in key:
@@ -116,7 +127,12 @@ def _edge_name(key: Any) -> tuple[str, int | str] | None:
     panel, edge = key.rsplit("/", 1)
     if not panel or not edge:
         return None
-    return panel, int(edge) if edge.isdigit() else edge
+    # decimal digits only (a superscript is a digit int() does not read), and no more than an index has
+    return panel, int(edge) if edge.isdecimal() and len(edge) <= _INDEX_DIGITS else edge
+
+
+#: the most digits of an edge index: longer runs of digits name no edge of a pattern, and are labels
+_INDEX_DIGITS = 9
 
 
 def _invalid(doc: Document, pointer: str, message: str, *, key: bool = False, **ctx: Any) -> Diagnostic:

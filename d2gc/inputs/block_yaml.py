@@ -239,9 +239,11 @@ def _planned(parts: list[str], text: str, table: dict[str, Any], resolve: Callab
 
 def _forget_met_once(plans: dict[str, Any]) -> None:
     """Room for more templates: those met once go (a stream of designs each of its own template,
-    such as GarmentCode's random samples, whose ranges differ), the plans stay unless they fill it."""
-    for around in [around for around, plan in plans.items() if plan is _ONCE]:
-        del plans[around]
+    such as GarmentCode's random samples, whose ranges differ), the plans stay unless they fill it.
+    Threads share ``plans``: it is walked in a copy (made in one step) and a key another thread
+    removed first is no error."""
+    for around in [around for around, plan in plans.copy().items() if plan is _ONCE]:
+        plans.pop(around, None)
     if len(plans) >= _PLANS_MAX // 2:
         plans.clear()
 

@@ -345,3 +345,58 @@ def test_edit_of_a_design_beside_a_broken_body_file_reports_it_and_writes_nothin
     result = cli("edit", str(case / "design.yaml"), "a wide waistband", "-o", str(out))
     assert result.code == 1, result.out + result.err
     assert "body.yaml" in result.out and not out.exists()
+
+
+def test_edit_never_writes_over_the_body_file_beside_its_source(cli, tmp_path):
+    """The body.yaml beside the source is an input of the edit (it is edited on that body), so
+    the edited design may not replace it: an I/O refusal, the body file as it was."""
+    case = tmp_path / "case"
+    case.mkdir()
+    (case / "design.yaml").write_text((REPO / "examples" / "pants.yaml").read_text(encoding="utf-8"),
+                                      encoding="utf-8")
+    body = case / "body.yaml"
+    body.write_text(yaml.safe_dump({"body": NARROW}), encoding="utf-8")
+    text = body.read_text(encoding="utf-8")
+    result = cli("edit", str(case / "design.yaml"), "a wide waistband", "-o", str(body))
+    assert result.code == 2, result.out + result.err
+    assert "body.yaml" in result.err
+    assert body.read_text(encoding="utf-8") == text
+
+
+@pytest.mark.parametrize("instruction", ["a wide waistband \x1b[0m", "a wide waistband\x01"])
+def test_an_edit_whose_instruction_holds_what_yaml_refuses_writes_a_file_d2gc_reads(cli, tmp_path, instruction):
+    """The instruction goes into the file's header comment: a control character (a terminal's
+    colour code) is written escaped there, so that d2gc reads the file it wrote (no yaml-syntax
+    error in its own output)."""
+    out = tmp_path / "pants.yaml"
+    result = cli("edit", str(REPO / "examples" / "pants.yaml"), instruction, "-o", str(out))
+    assert result.code == 0, result.out + result.err
+    header = out.read_bytes().decode("utf-8").splitlines()[0]
+    assert header.startswith("# d2gc edit pants.yaml: a wide") and header.isprintable()
+    design, problems = d2gc.read_design(out)
+    assert design is not None and not [d for d in problems if d.is_error]
+    assert design["waistband.width"] == _wide_on(None)
+
+
+def test_an_edit_of_a_file_whose_name_is_not_utf8_writes_a_file_d2gc_reads(cli, tmp_path):
+    import os
+
+    source = tmp_path / os.fsdecode(b"pants-\xff.yaml")
+    source.write_bytes((REPO / "examples" / "pants.yaml").read_bytes())
+    out = tmp_path / "edited.yaml"
+    result = cli("edit", str(source), "a wide waistband", "-o", str(out))
+    assert result.code == 0, result.out + result.err
+    assert out.read_bytes().decode("utf-8").startswith("# d2gc edit pants-\\udcff.yaml: a wide waistband\n")
+    assert not [d for d in d2gc.read_design(out)[1] if d.is_error]
+
+
+def test_a_prompt_or_instruction_that_is_not_utf8_is_a_usage_error(cli, script, tmp_path):
+    """A command-line byte that is not UTF-8 (a lone surrogate in Python) can go into no model
+    request, transcript or design file: exit 2 with the argument named, nothing written, never
+    an internal error."""
+    out = tmp_path / "skirt.yaml"
+    made = cli("design", "a skirt \udcff", "--backend", "scripted",
+               "--script", str(script), "-o", str(out))
+    assert made.code == 2 and "PROMPT is not UTF-8 text" in made.err and not out.exists()
+    edited = cli("edit", str(REPO / "examples" / "pants.yaml"), "a wide waistband \udcff", "-o", str(out))
+    assert edited.code == 2 and "INSTRUCTION is not UTF-8 text" in edited.err and not out.exists()

@@ -114,6 +114,16 @@ def test_a_design_read_beside_a_body_file_compiles_as_d2gc_compile_compiles_its_
         d2gc.compile(PANTS).pattern.to_json()
 
 
+def test_a_design_read_from_a_file_without_a_suffix_is_named_after_it(tmp_path):
+    """The name compile gives a design read from a file is the one it gives the file itself,
+    whatever the file's suffix."""
+    path = tmp_path / "pants-v2"
+    shutil.copy(PANTS, path)
+    design, _ = d2gc.read_design(path)
+    assert d2gc.compile(path).pattern.name == "pants-v2"
+    assert d2gc.compile(design).pattern.name == "pants-v2"
+
+
 SKIRT = REPO / "examples" / "pencil-skirt.yaml"
 ALLOWANCE = "\nallowance:\n  seam: 1.5\n  hem: 4\n  edges:\n    skirt_front/2: 2.5\n"
 

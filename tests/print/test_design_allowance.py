@@ -158,3 +158,13 @@ def test_the_python_api_uses_the_design_s_allowances_unless_given_others(tmp_pat
     assert {row["panel"]: row for row in given["pieces"]}["skirt_front"]["hem_allowance_cm"] == [2.0]
     plain = d2gc.compile(REPO / "examples" / "pencil-skirt.yaml").pattern
     assert plain.allowance is None and plain.cut_list()["seam_allowance_cm"] == 1.0
+
+
+def test_an_edge_name_with_a_lone_surrogate_is_refused_at_its_place(tmp_path, cli):
+    """A JSON escape (``\\ud800``) gives a name no file can hold: refused where it is, so that
+    the design record ``d2gc compile`` writes is a file d2gc reads."""
+    path = tmp_path / "pants.json"
+    path.write_text('{"design": {"meta": {"bottom": "Pants"}}, "allowance": {"edges": {"pant_f_l\\ud800/0": 2}}}')
+    done = cli("compile", str(path), "-o", str(tmp_path / "out"))
+    assert done.code == 1 and "error[allowance-invalid]" in done.out and "lone surrogate" in done.out
+    assert "internal error" not in done.err

@@ -331,7 +331,9 @@ def test_each_reading_through_a_plan_has_its_own_mappings_and_lists():
     assert again.data == yaml.safe_load(text)
 
 
-def test_a_plan_outlives_a_stream_of_templates_met_once():
+def test_a_plan_outlives_a_stream_of_templates_met_once(monkeypatch):
+    # from no plans: the plans the tests before made (half the room or more) would all go at once
+    monkeypatch.setitem(block_yaml._PLANS, source._block_scalar, {})
     text = _design_text()
     for _ in range(2):
         load_text(text, "design.yaml")
@@ -341,3 +343,36 @@ def test_a_plan_outlives_a_stream_of_templates_met_once():
         assert doc.data == {"design": {f"k{number}": {"v": number}}}
     assert type(_plan_of(text)) is block_yaml._Plan
     assert len(block_yaml._PLANS[source._block_scalar]) <= block_yaml._PLANS_MAX
+
+
+def test_threads_reading_streams_of_templates_met_once_share_the_plans_safely():
+    """d2gc is a library: threads reading designs at once share the module's plans. Room made
+    for more templates while another thread adds one must not fail the read ("dictionary
+    changed size during iteration", a KeyError). Thread switches are made as
+    frequent as the interpreter allows, so that the threads interleave within the clearing."""
+    import sys
+    import threading
+
+    failures: list[str] = []
+
+    def read_templates(thread: int) -> None:
+        try:
+            for number in range(3000):
+                text = f"design:\n  k{thread}_{number}:\n    v: {number}\n  other:\n    v: 1\n"
+                doc, problems = load_text(text, "design.yaml")
+                assert problems == [] and doc.data["design"][f"k{thread}_{number}"] == {"v": number}
+        except Exception as error:  # noqa: BLE001 - any failure of a thread is the finding
+            failures.append(repr(error))
+
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1e-6)
+    try:
+        for _ in range(4):
+            threads = [threading.Thread(target=read_templates, args=(thread,)) for thread in range(6)]
+            for thread in threads:
+                thread.start()
+            for thread in threads:
+                thread.join()
+    finally:
+        sys.setswitchinterval(interval)
+    assert failures == []
