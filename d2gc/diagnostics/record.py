@@ -64,7 +64,13 @@ class Location:
         return ":".join(parts)
 
 
+#: the values a ctx mostly holds, returned as they are without the (slower) abstract Mapping test
+_PLAIN_LEAVES = frozenset((str, int, float, bool, type(None)))
+
+
 def _freeze(value: Any) -> Any:
+    if type(value) in _PLAIN_LEAVES:
+        return value
     if isinstance(value, Mapping):
         return MappingProxyType({k: _freeze(v) for k, v in value.items()})
     if isinstance(value, list):

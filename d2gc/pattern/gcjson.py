@@ -767,6 +767,15 @@ class _Reader:
         return [self.panel(name, item, pointer_join(pointer, name)) for name, item in panels.items()]
 
     def panel(self, name: str, value: Any, pointer: str) -> Panel | None:
+        clean = _clean_panel(value)
+        if clean is not None:  # nothing to report: only the provenances' pointers are needed
+            vertices, edges, translation, rotation, label = clean
+            edges_pointer = pointer + "/edges"
+            return Panel(name=name, vertices=vertices, translation=translation, rotation=rotation, label=label,
+                         edges=tuple(Edge(start=start, end=end, curvature=curvature, label=edge_label,
+                                          provenance=self.provenance(f"{edges_pointer}/{k}"))
+                                     for k, (start, end, curvature, edge_label) in enumerate(edges)),
+                         provenance=self.provenance(pointer))
         obj = self.obj(value, pointer, "a panel object")
         if obj is None:
             return None
@@ -782,6 +791,10 @@ class _Reader:
                      rotation=rotation, label=label, provenance=self.provenance(pointer))
 
     def edge(self, value: Any, pointer: str) -> Edge | None:
+        clean = _clean_edge(value)
+        if clean is not None:  # nothing to report: no pointer inside the edge is needed
+            start, end, curvature, label = clean
+            return Edge(start=start, end=end, curvature=curvature, label=label, provenance=self.provenance(pointer))
         obj = self.obj(value, pointer, "an edge object")
         if obj is None:
             return None
@@ -846,6 +859,10 @@ class _Reader:
         return None
 
     def stitch(self, value: Any, pointer: str) -> Stitch | None:
+        clean = _clean_stitch(value)
+        if clean is not None:
+            a, b, right_wrong = clean
+            return Stitch(a=a, b=b, right_wrong=right_wrong, provenance=self.provenance(pointer))
         shaped = isinstance(value, list) and len(value) in (2, 3) and (len(value) == 2 or value[2] == "right_wrong")
         if not shaped:
             self.report("pattern-stitch-shape", f"expected [side, side] or [side, side, \"right_wrong\"], "
@@ -880,6 +897,89 @@ _CURVATURE_READERS: dict[str, Callable[[_Reader, Any, str], Curvature | None]] =
     "cubic": lambda r, params, p: r.bezier(params, p, 2),
     "circle": lambda r, params, p: r.circle(params, p),
 }
+
+
+# --- the clean fast path: values the reader accepts as they are, recognised without pointers.
+# Each returns None for anything else, which the reader's checks then read (and report) as before.
+
+_EDGE_KEYS = frozenset(("endpoints", "label", "curvature"))
+_CURVATURE_KEYS = frozenset(("type", "params"))
+_SIDE_KEYS = frozenset(("panel", "edge"))
+_BEZIER_CONTROLS = {"quadratic": 1, "cubic": 2}
+
+
+_PANEL_KEYS = frozenset(("translation", "rotation", "vertices", "edges", "label"))
+_PANEL_REQUIRED = frozenset(("translation", "rotation", "vertices", "edges"))
+
+
+def _clean_panel(value: Any) -> tuple | None:
+    """(vertices, each edge's :func:`_clean_edge`, translation, rotation, label) of a panel object
+    with nothing to report, as :meth:`_Reader.panel` builds them; None when it has anything else."""
+    if type(value) is not dict or not _PANEL_REQUIRED <= value.keys() <= _PANEL_KEYS:
+        return None
+    translation, rotation = _clean_vector(value["translation"], 3), _clean_vector(value["rotation"], 3)
+    vertices, edges, label = value["vertices"], value["edges"], value.get("label")
+    if translation is None or rotation is None or type(vertices) is not list or type(edges) is not list:
+        return None
+    if label is not None and type(label) is not str or "label" in value and label is None:
+        return None
+    points = tuple(_clean_vector(item, 2) for item in vertices)
+    clean_edges = [_clean_edge(item) for item in edges]
+    if None in points or None in clean_edges:
+        return None
+    return points, clean_edges, translation, rotation, label or None
+
+
+def _clean_vector(value: Any, size: int) -> tuple[float, ...] | None:
+    return _finite_floats(value) if type(value) is list and len(value) == size else None
+
+
+def _clean_edge(value: Any) -> tuple[int, int, Curvature | None, str | None] | None:
+    """(start, end, curvature, label) of an edge object with nothing to report, as
+    :meth:`_Reader.edge` builds them; None when it has anything else (a circle's arc included)."""
+    if type(value) is not dict or not value.keys() <= _EDGE_KEYS:
+        return None
+    ends = value.get("endpoints")
+    if type(ends) is not list or len(ends) != 2:
+        return None
+    start, end = ends
+    if type(start) is not int or type(end) is not int or start < 0 or end < 0:
+        return None
+    label = value.get("label")
+    if label is not None and type(label) is not str or "label" in value and label is None:
+        return None
+    if "curvature" not in value:
+        return start, end, None, label or None
+    curvature = _clean_bezier(value["curvature"])
+    return None if curvature is None else (start, end, curvature, label or None)
+
+
+def _clean_bezier(value: Any) -> Curvature | None:
+    if type(value) is not dict or value.keys() != _CURVATURE_KEYS:
+        return None
+    count, params = _BEZIER_CONTROLS.get(value["type"]) if type(value["type"]) is str else None, value["params"]
+    if count is None or type(params) is not list or len(params) != count:
+        return None
+    points = [_finite_floats(p) if type(p) is list and len(p) == 2 else None for p in params]
+    if None in points:
+        return None
+    return Curvature.quadratic(*points[0]) if count == 1 else Curvature.cubic(*points)
+
+
+def _clean_stitch(value: Any) -> tuple[EdgeRef, EdgeRef, bool] | None:
+    if type(value) is not list or not (len(value) == 2 or len(value) == 3 and value[2] == "right_wrong"):
+        return None
+    sides = [_clean_side(side) for side in value[:2]]
+    return None if None in sides else (sides[0], sides[1], len(value) == 3)
+
+
+def _clean_side(value: Any) -> EdgeRef | None:
+    if type(value) is not dict or value.keys() != _SIDE_KEYS:
+        return None
+    panel, edge = value["panel"], value["edge"]
+    if type(panel) is not str or type(edge) is not int or edge < 0:
+        return None
+    return EdgeRef(panel=panel, edge=edge)
 
 
 def _finite_float(value: int | float) -> float | None:

@@ -139,20 +139,31 @@ def _member(ev, obj, name, node, frame):
             return obj.interfaces[name]
         if name in obj.members:
             return obj.members[name]
+    elif kind is tuple:  # a point's or a vector's coordinate
+        index = _TUPLE_FIELDS.get(name)
+        if index is not None and index < len(obj):
+            return obj[index]
     return ev.member_of(node, obj, frame)
 
 
-def _design(ev, key, group, node, frame):
-    """A design parameter read as ``design.group.name``: the evaluator's value of it."""
+def _design(ev, key, path):
+    """A design parameter read as ``design.group.name`` (``key``: (group, name)), a parameter
+    of the table (``path``): the evaluator's value of it. Its location is not needed: reading
+    a parameter of the table reports nothing."""
     known = ev.design_members.get(key, E._MISSING)
     if known is not E._MISSING:
         return known
-    return ev.member(group, key[1], ev.loc(node, frame))
+    return ev.parameter(key, path)
 
 
 def _body(ev, name, node, frame):
+    """``body.name``: a measurement the body has is read without building the node's location
+    (only an unknown one, an error, needs it), and remembered for the compile."""
     known = ev.body_values.get(name, E._MISSING)
     if known is not E._MISSING:
+        return known
+    if name in ev.body:
+        known = ev.body_values[name] = ev.body[name]
         return known
     return ev.member(E.BODY_ROOT, name, ev.loc(node, frame))
 
@@ -194,6 +205,7 @@ def _interface(x):
     return x
 
 
+_TUPLE_FIELDS = E._TUPLE_FIELDS
 _UNWEIGHED = E._UNWEIGHED
 _resolved_flat = E._resolved_flat
 _weight = E._weight
@@ -522,8 +534,7 @@ class _Writer:
             if outer.kind == "design":
                 path = design_path(outer.value, node.name)
                 if path in BY_PATH:
-                    group = E.DesignGroup(outer.value) if outer.value else E.DESIGN_ROOT
-                    return f"_design(ev, {self.k((outer.value, node.name))}, {self.k(group)}, {self.k(node)}, F)"
+                    return f"_design(ev, {self.k((outer.value, node.name))}, {path!r})"
                 if path in GROUP_PATHS:
                     return self.k(E.DesignGroup(path))
             elif outer.kind == "body":

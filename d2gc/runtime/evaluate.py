@@ -309,8 +309,11 @@ class Evaluator:
         """Count work done in one go (a built-in call, a list or a text built) as evaluation steps."""
         self.steps += steps
         if self.steps > self.max_steps:
-            raise self.abort("eval-step-limit", f"evaluation took more than {self.limits.steps} steps",
-                             location, max=self.limits.steps)
+            raise self.step_limit(location)
+
+    def step_limit(self, location: Location) -> EvalAbort:
+        return self.abort("eval-step-limit", f"evaluation took more than {self.limits.steps} steps",
+                          location, max=self.limits.steps)
 
     def _name(self, node: ast.Name, frame: Frame):
         found, value = frame.lookup(node.name)
@@ -388,6 +391,12 @@ class Evaluator:
                 return obj.interfaces[name]
             if name in obj.members:
                 return obj.members[name]
+        elif kind is tuple:  # a point's or a vector's coordinate
+            index = _TUPLE_FIELDS.get(node.name)
+            if index is not None and index < len(obj):
+                return obj[index]
+        elif kind is Edge and (node.name == "start" or node.name == "end"):
+            return getattr(self.edges.resolve(obj), node.name)
         return self.member(obj, node.name, self.loc(node, frame))
 
     def member(self, obj, name: str, location: Location):
@@ -398,10 +407,7 @@ class Evaluator:
                 return known
             path = design_path(obj.prefix, name)
             if path in BY_PATH:
-                known = self.design[path]
-                if self.remember_values:
-                    self.design_members[key] = known
-                return known
+                return self.parameter(key, path)
             if path in GROUP_PATHS:
                 known = self.design_members[key] = DesignGroup(path)
                 return known
@@ -434,6 +440,14 @@ class Evaluator:
             raise self.abort("eval-error", f"`.{name}` of none: the value is missing", location, member=name)
         raise self.abort("unknown-member", f"{_describe(obj)} has no member {name!r}", location,
                          member=name, candidates=[])
+
+    def parameter(self, key: tuple[str, str], path: str):
+        """The design's value of the parameter ``path`` (of the table), read as ``key`` ((group,
+        name)); remembered for the compile unless the design watches every read."""
+        known = self.design[path]
+        if self.remember_values:
+            self.design_members[key] = known
+        return known
 
     def _index(self, node: ast.Index, frame):
         return self.index_of(node, self.eval(node.obj, frame), self.eval(node.index, frame), frame)
@@ -527,7 +541,9 @@ class Evaluator:
             noun = "list" if type(sized) is list else "text"
             raise self.abort("eval-size-limit", f"a {noun} of {size:,} {what} (the limit is {limit:,})",
                              self.loc(node, frame), max=limit, size=size)
-        self.charge(size // ITEMS_PER_STEP, self.loc(node, frame))
+        self.steps += size // ITEMS_PER_STEP  # as charge(), the node's location built only to report
+        if self.steps > self.max_steps:
+            raise self.step_limit(self.loc(node, frame))
 
     def _if_expr(self, node: ast.IfExpr, frame):
         return self.eval(node.then if self.eval(node.cond, frame) else node.otherwise, frame)

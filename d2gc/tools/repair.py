@@ -110,20 +110,52 @@ def _scopes(declarations, known: dict) -> tuple[Scope, ...]:
     return tuple(chain)
 
 
+#: each (declaration, module)'s scope by identity, with the pair itself (so that the identities
+#: stay taken while kept), shared by the recorders of a process: the library's declarations are
+#: the same objects compile after compile; emptied past SCOPES_KEPT (a process that reloads
+#: edited library files makes new ones)
+_SCOPES: dict[tuple[int, int], tuple] = {}
+SCOPES_KEPT = 4096
+
+
 class ReadRecorder(Design):
-    """A design that records each first read of a parameter in each declaration (``reads``)."""
+    """A design that records each first read of a parameter in each declaration (``reads``).
+
+    A read keeps the declaration stack as it stood (a tuple of its entries); the stack becomes
+    scopes, and repeated reads in one declaration are dropped, when ``reads`` is first looked at
+    after it. Most compiles of a fuzz run or a repair search never look (no error to attribute),
+    and the look-up of scopes costs more than the rest of a read."""
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        object.__setattr__(self, "reads", [])
+        object.__setattr__(self, "_reads", [])
+        object.__setattr__(self, "_pending", [])  # (path, the stack at the read), in order
         object.__setattr__(self, "_seen", set())
         object.__setattr__(self, "_declarations", ())
-        object.__setattr__(self, "_known_scopes", {})
 
     def attach_evaluator(self, evaluator) -> None:
         """Called by the evaluator this design is handed to: its declaration stack says where
         each read happens."""
         object.__setattr__(self, "_declarations", evaluator.declarations)
+
+    @property
+    def reads(self) -> list[Read]:
+        """The first read of each parameter in each declaration, in order, with its chain of
+        scopes (outermost first)."""
+        if self._pending:
+            self._place_pending()
+        return self._reads
+
+    def _place_pending(self) -> None:
+        if len(_SCOPES) > SCOPES_KEPT:
+            _SCOPES.clear()
+        known, seen, reads = _SCOPES, self._seen, self._reads
+        for path, stack in self._pending:
+            key = (path, _innermost(stack, known))
+            if key not in seen:  # the chain is built for a first read only
+                seen.add(key)
+                reads.append(Read(path, _scopes(stack, known)))
+        self._pending.clear()
 
     def reads_mark(self) -> int:
         """How many reads are recorded (for :meth:`rewind_reads`)."""
@@ -132,9 +164,10 @@ class ReadRecorder(Design):
     def rewind_reads(self, mark: int) -> None:
         """Forget the reads after ``mark``: an evaluation that stopped is made again from the
         start (the generated code's, by the tree walker), and its reads count once, in order."""
-        del self.reads[mark:]
+        reads = self.reads
+        del reads[mark:]
         self._seen.clear()
-        self._seen.update((r.path, r.scopes[-1] if r.scopes else None) for r in self.reads)
+        self._seen.update((r.path, r.scopes[-1] if r.scopes else None) for r in reads)
 
     @classmethod
     def of(cls, design: Design) -> "ReadRecorder":
@@ -142,10 +175,7 @@ class ReadRecorder(Design):
 
     def __getitem__(self, path: str) -> Value:
         value = self.values[path]
-        key = (path, _innermost(self._declarations, self._known_scopes))
-        if key not in self._seen:  # the chain is built for a first read only
-            self._seen.add(key)
-            self.reads.append(Read(path, _scopes(self._declarations, self._known_scopes)))
+        self._pending.append((path, tuple(self._declarations)))
         return value
 
 

@@ -105,8 +105,10 @@ class Attribution:
     recorded: object | None = None
 
     def __call__(self, design: Design, body, result, options: dict) -> list:
-        from d2gc.tools.repair import attribute
+        from d2gc.tools.repair import attribute, needs_attribution
 
+        if not needs_attribution(result.diagnostics):  # as attribute() answers, without placing the reads
+            return list(result.diagnostics)
         reads = self.recorded.reads if self.recorded is not None else None
         return attribute(design, body, result, search=self.search, reads=reads, **self.limits, **options)
 
