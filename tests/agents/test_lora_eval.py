@@ -31,6 +31,8 @@ def test_an_unknown_model_is_a_usage_error(capsys):
 def test_a_flow_model_with_projector_takes_its_answers_through_the_projector():
     """``NAME+projector``: the flow's label answers made exact by the projector, as ``d2gc design``
     does for a language model's answers; the plain flow keeps the labels' own values."""
+    for name in ("torch", "tokenizers", "safetensors"):  # the projector's (the agents extra)
+        pytest.importorskip(name)
     from argparse import Namespace
 
     from d2gc.agents.flow import Brief, Session, run_flow
