@@ -206,11 +206,7 @@ def _interface(x):
 
 
 _TUPLE_FIELDS = E._TUPLE_FIELDS
-_UNWEIGHED = E._UNWEIGHED
-_resolved_flat = E._resolved_flat
-_weight = E._weight
-_WEIGHED = E._WEIGHED
-_Edge = E.Edge
+_weighed_arguments = E.weighed_arguments
 _MAX_STEPS = _LIMITS.steps
 _EDGE_STEPS = E.EDGE_STEPS
 _TEXT_SIZE = _LIMITS.text_size
@@ -221,40 +217,12 @@ _BUILTIN_FAILURES = E._BUILTIN_FAILURES
 
 
 def _call(ev, fn, F, loc, *args):
-    """:meth:`Evaluator.call_builtin` of a call without keywords (``fn(*args)``): each argument
-    weighed as there (its place among the arguments, a list its length more, a panel, component
-    or interface what it holds), every edge handed over at its current value, the same steps,
-    the same checks of the result, and the same error where the built-in refuses its values; a
-    limit it passes stops the generated code (the tree walker then reports it)."""
+    """:meth:`Evaluator.call_builtin` of a call without keywords (``fn(*args)``): the arguments
+    weighed and resolved by the same :func:`weighed_arguments`, the same steps, the same checks of
+    the result, and the same error where the built-in refuses its values; a limit it passes stops
+    the generated code (the tree walker then reports it)."""
     current = ev.edges.current
-    size = len(args)
-    changed = None
-    for k, a in enumerate(args):
-        kind = type(a)
-        if kind in _UNWEIGHED:  # most arguments: a number, a point, a text
-            pass
-        elif kind is _Edge:
-            if current:
-                now = current.get(a.key, a)
-                if now is not a:
-                    if changed is None:
-                        changed = list(args)
-                    changed[k] = now
-        elif kind is list:
-            flat = _resolved_flat(a, current)
-            if flat is None:  # it holds lists, panels, components or interfaces
-                size += _weight(a, _MAX_STEPS - ev.steps)
-                flat = ev.edges.resolved(a) if current else a
-            else:
-                size += len(a)
-            if flat is not a:
-                if changed is None:
-                    changed = list(args)
-                changed[k] = flat
-        elif kind in _WEIGHED:
-            size += _weight(a, _MAX_STEPS - ev.steps)
-    if changed is not None:
-        args = changed
+    args, size = _weighed_arguments(ev, args, current)
     if fn.context == "panel" and type(F.owner) is _Panel:
         size += _EDGE_STEPS * len(F.owner.edges)  # as call_builtin charges
     if fn.cost:

@@ -185,6 +185,38 @@ def _naming_params(diagnostic: Diagnostic) -> Diagnostic:
     return replace(diagnostic, ctx={**diagnostic.ctx, "params": list(params)}) if params else diagnostic
 
 
+def weighed_arguments(ev: "Evaluator", args, current) -> tuple:
+    """The positional arguments as a built-in receives them, every edge at its current value (moved
+    by a pivot, ...), and their weight in steps: one each, a list of edges and plain values its
+    length more, a list, panel, component or interface what it holds. A new list only where an
+    argument changed. Shared by the tree walker and the generated code, so both charge alike."""
+    size = len(args)
+    changed = None
+    for k, a in enumerate(args):
+        kind = type(a)
+        if kind in _UNWEIGHED:  # most arguments: a number, a point, a text
+            continue
+        now = a
+        if kind is list:
+            flat = _resolved_flat(a, current)
+            if flat is None:  # it holds lists, panels, components or interfaces
+                size += _weight(a, ev.max_steps - ev.steps)
+                now = ev.edges.resolved(a) if current else a
+            else:  # a list of edges and plain values: its weight is its length
+                size += len(a)
+                now = flat
+        elif kind is Edge:
+            if current:
+                now = current.get(a.key, a)
+        elif kind in _WEIGHED:
+            size += _weight(a, ev.max_steps - ev.steps)
+        if now is not a:
+            if changed is None:
+                changed = list(args)
+            changed[k] = now
+    return (args if changed is None else changed), size
+
+
 class Evaluator:
     def __init__(self, design: Design, body: Body, limits: Limits | None = None):
         self.design, self.body = design, body
@@ -609,25 +641,7 @@ class Evaluator:
         """Charge the call's steps (its arguments' size and its own cost) before it runs, hand it
         every edge as it is now (moved by a pivot, ...), and check what it made against the limits."""
         current = self.edges.current
-        size = len(args)
-        for k, a in enumerate(args):
-            kind = type(a)
-            if kind in _UNWEIGHED:  # most arguments: a number, a point, a text
-                continue
-            if kind is list:
-                flat = _resolved_flat(a, current)
-                if flat is not None:  # a list of edges and plain values: its weight is its length
-                    size += len(a)
-                    args[k] = flat
-                    continue
-                size += _weight(a, self.max_steps - self.steps)
-                if current:
-                    args[k] = self.edges.resolved(a)
-            elif kind is Edge:
-                if current:
-                    args[k] = current.get(a.key, a)
-            elif kind in _WEIGHED:
-                size += _weight(a, self.max_steps - self.steps)
+        args, size = weighed_arguments(self, args, current)
         if kwargs:
             size += _weight(list(kwargs.values()), self.max_steps - self.steps)
             if current:
