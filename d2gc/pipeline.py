@@ -175,14 +175,19 @@ def compile_design(design: Design, body: Body, *, library_dirs: Iterable[str | P
         gc.enable()
 
 
+def program_location(program: str | Path | None, library_dirs: Iterable[str | Path]) -> tuple[Path, tuple[Path, ...]]:
+    """The entry file a compile loads (``program``, else the built-in library's entry) and the
+    library roots its imports are looked up in (the program's folder first, when one is given)."""
+    entry = Path(program) if program is not None else library.BUILTIN_LIBRARY / library.ENTRY_FILE
+    return entry, library.library_roots(library_dirs, entry if program is not None else None)
+
+
 def _compile(design: Design, body: Body, library_dirs, program, name: str, limits: Limits | None,
              validate: bool) -> CompileResult:
     if isinstance(program, ProgramText):
         loaded, diagnostics = load_checked_text(program, library.library_roots(library_dirs))
     else:
-        entry = Path(program) if program is not None else library.BUILTIN_LIBRARY / library.ENTRY_FILE
-        roots = library.library_roots(library_dirs, entry if program is not None else None)
-        loaded, diagnostics = load_checked(entry, roots)
+        loaded, diagnostics = load_checked(*program_location(program, library_dirs))
     if has_errors(diagnostics) or loaded.entry is None:
         return CompileResult(None, sorted_diagnostics(diagnostics))
     module = loaded.entry

@@ -155,10 +155,9 @@ def program_inputs(args: argparse.Namespace, inputs: Protected) -> Protected:
     the names cannot say which files they are. The program is the one this process loaded
     (:func:`d2gc.lang.modules.load` reuses it while no file of it changed)."""
     from d2gc.lang import modules as library
+    from d2gc.pipeline import program_location
 
-    entry = Path(args.program) if args.program else library.BUILTIN_LIBRARY / library.ENTRY_FILE
-    roots = library.library_roots(args.library or (), entry if args.program else None)
-    loaded = library.load(entry, roots)
+    loaded = library.load(*program_location(args.program or None, args.library or ()))
     if _PROGRAM_INPUTS and _PROGRAM_INPUTS[0][0] is inputs and _PROGRAM_INPUTS[0][1] is loaded:
         return _PROGRAM_INPUTS[0][2]  # stat'ed once for the batch, like the run's own inputs
     kept = inputs.plus(loaded.paths.values())
