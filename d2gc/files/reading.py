@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import os
 import stat
+import threading
 from collections import OrderedDict
 from dataclasses import dataclass
 from pathlib import Path, PurePath
@@ -137,6 +138,10 @@ def _check_size(path, size: int, limit: int) -> None:
 
 _RECALLED: OrderedDict[str, bytes] = OrderedDict()
 _recalled_bytes = 0
+#: held while the record and its byte count change together: threads read files at once (an
+#: update of the count by one, interleaved with another's, would be lost, and the record
+#: emptied below a count that says it is not)
+_RECALLING = threading.Lock()
 
 
 def remember(path: str | os.PathLike, data: bytes, real: str | None = None) -> None:
@@ -144,15 +149,16 @@ def remember(path: str | os.PathLike, data: bytes, real: str | None = None) -> N
     :data:`RECALL_BUDGET`."""
     global _recalled_bytes
     key = os.path.realpath(path) if real is None else real
-    old = _RECALLED.pop(key, None)
-    _recalled_bytes -= len(old) if old is not None else 0
-    if len(data) > RECALL_BUDGET:
-        return
-    _RECALLED[key] = data
-    _recalled_bytes += len(data)
-    while _recalled_bytes > RECALL_BUDGET:
-        _, dropped = _RECALLED.popitem(last=False)
-        _recalled_bytes -= len(dropped)
+    with _RECALLING:
+        old = _RECALLED.pop(key, None)
+        _recalled_bytes -= len(old) if old is not None else 0
+        if len(data) > RECALL_BUDGET:
+            return
+        _RECALLED[key] = data
+        _recalled_bytes += len(data)
+        while _recalled_bytes > RECALL_BUDGET:
+            _, dropped = _RECALLED.popitem(last=False)
+            _recalled_bytes -= len(dropped)
 
 
 def recall(path: str | os.PathLike) -> bytes | None:

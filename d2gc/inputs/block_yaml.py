@@ -81,15 +81,22 @@ def read(text: str, table: dict[str, Any], resolve: Callable[[str], Any]) -> dic
     ``table`` maps plain scalar texts seen before to their values as ``resolve(text)`` gives
     them, which raises ValueError where the long way would report the scalar. Every reading
     makes its own mappings and lists (the scalars in them are immutable)."""
+    return read_laid_out(text, table, resolve)[0]
+
+
+def read_laid_out(text: str, table: dict[str, Any], resolve: Callable[[str], Any]
+                  ) -> tuple[dict | None, "Layout | None"]:
+    """:func:`read`'s data, with its :class:`Layout` where a template's plan read it (None
+    where the line loop did, or the text is not this subset)."""
     try:
         parts = _SLOT.split(text)
         if len(parts) > 1:
-            data = _planned(parts, text, table, resolve)
-            if data is not None:
-                return data
-        return _structure(text.split("\n"), table, resolve)
+            layout = _planned(parts, text, table, resolve)
+            if layout is not None:
+                return layout.data, layout
+        return _structure(text.split("\n"), table, resolve), None
     except (_NotMine, ValueError, OverflowError):
-        return None
+        return None, None
 
 
 def _line(text: str, table: dict[str, Any], resolve: Callable[[str], Any]) -> tuple[int, int, str | None, Any]:
@@ -202,8 +209,11 @@ _PLANS_MAX = 64
 _ONCE, _NO_PLAN = object(), object()
 
 
-class _Slot:
-    """The placeholder of the ``index``-th v: value in the reading a plan is made from."""
+class Slot:
+    """The placeholder of the ``index``-th v: value: in the reading a plan is made from, and in
+    :meth:`Layout.marked`."""
+
+    __slots__ = ("index",)
 
     def __init__(self, index: int):
         self.index = index
@@ -217,8 +227,34 @@ class _Plan:
         self.build, self.slots = build, slots
 
 
-def _planned(parts: list[str], text: str, table: dict[str, Any], resolve: Callable[[str], Any]) -> dict | None:
-    """The data of the text split at its v: values (``parts``, the texts around them and the
+class Layout:
+    """A text as its template's plan read it: ``data`` is ``plan.build(values)``, ``values`` are
+    its v: values in the text's order and ``raw`` the texts they were read from (what follows
+    each ``v: `` on its line). Every text of one template has the same plan, so a reader of
+    the data may do once per plan what depends only on the texts around the values (which keys
+    there are, where each value is) and read the values alone for each text."""
+
+    __slots__ = ("plan", "raw", "values", "data")
+
+    def __init__(self, plan: _Plan, raw: list[str], values: list, data: dict):
+        self.plan, self.raw, self.values, self.data = plan, raw, values, data
+
+    def marked(self) -> dict:
+        """The plan's data with a :class:`Slot` in each v: value's place."""
+        return self.plan.build([Slot(index) for index in range(self.plan.slots)])
+
+    def __reduce__(self):
+        # a plan's code is generated in this process, for it: a pickled or copied document has
+        # no layout, and its data is read as the line loop reads it
+        return _no_layout, ()
+
+
+def _no_layout() -> None:
+    return None
+
+
+def _planned(parts: list[str], text: str, table: dict[str, Any], resolve: Callable[[str], Any]) -> Layout | None:
+    """The reading of the text split at its v: values (``parts``, the texts around them and the
     values in turn) by its template's plan; None where there is none yet or a value is not one
     the plan reads (the line loop reads the text then)."""
     plans = _PLANS.get(resolve)
@@ -248,11 +284,11 @@ def _forget_met_once(plans: dict[str, Any]) -> None:
         plans.clear()
 
 
-def _filled(plan: _Plan, raw: list[str], table: dict[str, Any], resolve: Callable[[str], Any]) -> dict | None:
+def _filled(plan: _Plan, raw: list[str], table: dict[str, Any], resolve: Callable[[str], Any]) -> Layout | None:
     if len(raw) != plan.slots:
         return None  # a \x00 of the text's own: not the plan's text
     values = _values(raw, table, resolve)
-    return None if values is None else plan.build(values)
+    return None if values is None else Layout(plan, raw, values, plan.build(values))
 
 
 def _values(raw: list[str], table: dict[str, Any], resolve: Callable[[str], Any]) -> list | None:
@@ -260,6 +296,10 @@ def _values(raw: list[str], table: dict[str, Any], resolve: Callable[[str], Any]
     known = _SLOT_VALUES.get(resolve)
     if known is None:
         known = _SLOT_VALUES[resolve] = {}
+    try:  # every text seen before (the common case), in one pass
+        return list(map(known.__getitem__, raw))
+    except KeyError:
+        pass
     values = list(map(known.get, raw, repeat(_UNSEEN)))
     if _UNSEEN in values:
         for index, value in enumerate(values):
@@ -298,7 +338,7 @@ def _plan(parts: list[str], text: str, table: dict[str, Any], resolve: Callable[
         return _NO_PLAN  # "v: " after something else on its line: not a leaf's value
     marked = "".join(part if number % 2 == 0 else f"v: {_PLACEHOLDER}{number // 2}"
                      for number, part in enumerate(parts))
-    slots = {f"{_PLACEHOLDER}{index}": _Slot(index) for index in range(len(raw))}
+    slots = {f"{_PLACEHOLDER}{index}": Slot(index) for index in range(len(raw))}
     try:
         skeleton = _structure(marked.split("\n"), slots, resolve, seen={})
         expected = _structure(text.split("\n"), table, resolve)
@@ -348,7 +388,7 @@ def _literal(node: Any, found: list[int]) -> ast.expr | None:
     if type(node) is list:
         items = [_literal(item, found) for item in node]
         return None if None in items else ast.List(items, ast.Load(), **_AT)
-    if type(node) is _Slot:
+    if type(node) is Slot:
         found.append(node.index)
         return ast.Subscript(ast.Name("v", ast.Load(), **_AT), ast.Constant(node.index, **_AT), ast.Load(), **_AT)
     return ast.Constant(node, **_AT) if type(node) in _LITERAL_SCALARS else None

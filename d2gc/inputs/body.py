@@ -12,6 +12,7 @@ the ones it gives (``d2gc.inputs.body_estimate``) and reported as such (``body-e
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import lru_cache
 from pathlib import Path
 from types import MappingProxyType
 from typing import Callable, Mapping
@@ -212,10 +213,23 @@ def read_body(doc: Document, section: str = "body") -> tuple[Body | None, list[D
     return Body(values, name=_body_name(doc), estimated=estimated), problems
 
 
+#: the measurements a body must have (or have estimated), by name
+_REQUIRED: tuple[str, ...] = tuple(m.name for m in MEASUREMENTS if m.required)
+
+
+def _has_required(values: Mapping[str, float]) -> bool:
+    return all(map(values.__contains__, _REQUIRED))
+
+
+#: per consistency rule: whether it involves required measurements only (which a body that has
+#: every required one has)
+_OF_REQUIRED: tuple[bool, ...] = tuple(set(names) <= set(_REQUIRED) for names, _, _ in _CONSISTENCY)
+
+
 def _completed(doc: Document, given: dict[str, float], pointer: str
                ) -> tuple[dict[str, float], frozenset[str], list[Diagnostic]]:
     """All measurements: the given ones, and estimates for the rest when any required one is left out."""
-    if all(m.name in given for m in MEASUREMENTS if m.required):
+    if _has_required(given):
         return given, frozenset(), []  # GarmentCode's own bodies may leave out vert_bust_line
     from d2gc.inputs.body_estimate import complete  # it builds on this module's tables
 
@@ -249,13 +263,27 @@ def _extra_top_keys(doc: Document, section: str) -> list[Diagnostic]:
 def _body_name(doc: Document) -> str:
     if not doc.path:
         return "body"
-    return Path(doc.path).stem
+    return _stem(doc.path)
+
+
+@lru_cache(maxsize=1024)
+def _stem(path: str) -> str:
+    """``Path(path).stem``, remembered: a body file is read again and again by its name."""
+    return Path(path).stem
 
 
 def _read_measurements(doc: Document, node: dict, pointer: str) -> tuple[dict[str, float], list[Diagnostic]]:
     values: dict[str, float] = {}
     problems: list[Diagnostic] = []
+    plausible = _PLAUSIBLE.get
     for key, value in node.items():
+        bounds = plausible(key)
+        # what the check keeps of a value it finds nothing to say about, without its machinery:
+        # a float or an int (not a bool) within the measurement's range, its tolerance included
+        # (NaN is within nothing)
+        if bounds is not None and type(value) in _PLAIN_NUMBER_TYPES and bounds[0] <= value <= bounds[1]:
+            values[key] = float(value)
+            continue
         if key in DERIVED_BY_NAME:
             continue  # reported once all measurements are known (needs them to recompute)
         spec = BY_NAME.get(key)
@@ -265,9 +293,6 @@ def _read_measurements(doc: Document, node: dict, pointer: str) -> tuple[dict[st
                                  doc.location(pointer_join(pointer, key), key=True), key=key, candidates=close,
                                  hint=f"did you mean {' or '.join(close)}?" if close else
                                  "see `d2gc schema body` for the 26 measurement names"))
-            continue
-        if _plausible(spec, value):  # what the check keeps of it, without its machinery
-            values[key] = float(value)
             continue
         number, found = _checked(spec, value, _UNPLACED)
         if found:  # checked again where the value is, to place what it reports
@@ -280,14 +305,14 @@ def _read_measurements(doc: Document, node: dict, pointer: str) -> tuple[dict[st
 
 #: a location for checking a measurement that is placed only when the check finds a problem
 _UNPLACED = Location()
-#: the types of number :func:`_plausible` tells about (not bool, which the check refuses)
+#: the types of number read without the check (not bool, which the check refuses)
 _PLAIN_NUMBER_TYPES = (float, int)
 
 
-def _plausible(spec: Measurement, value: object) -> bool:
-    """True when :func:`_checked` finds nothing to say about ``value``: a float or an int (not a
-    bool) within the measurement's range, its tolerance included (NaN is within nothing)."""
-    return type(value) in _PLAIN_NUMBER_TYPES and spec.low - RANGE_TOLERANCE <= value <= spec.high + RANGE_TOLERANCE
+#: measurement name -> the bounds within which :func:`_checked` finds nothing to say about a
+#: float or an int (its range, with the check's tolerance)
+_PLAUSIBLE: dict[str, tuple[float, float]] = {
+    m.name: (m.low - RANGE_TOLERANCE, m.high + RANGE_TOLERANCE) for m in MEASUREMENTS}
 
 
 def _checked(spec: Measurement, value: object, loc: Location) -> tuple[float | int | None, list[Diagnostic]]:
@@ -311,7 +336,9 @@ def _plausibility_hint(diag: Diagnostic, spec: Measurement) -> Diagnostic:
 
 def _derived_given(doc: Document, node: dict, pointer: str, values: Mapping[str, float]) -> list[Diagnostic]:
     """Derived values in the file; ``effective`` (the recomputed value) when ``values`` is complete."""
-    complete = all(m.name in values for m in MEASUREMENTS if m.required)
+    if not any(map(DERIVED_BY_NAME.__contains__, node)):
+        return []
+    complete = _has_required(values)
     out = []
     for key in node:
         if key in DERIVED_BY_NAME:
@@ -337,8 +364,9 @@ def _missing(doc: Document, node: dict, pointer: str) -> list[Diagnostic]:
 def _inconsistent(doc: Document, values: Mapping[str, float], pointer: str,
                   estimated: frozenset[str] = frozenset()) -> list[Diagnostic]:
     out = []
-    for names, holds, message in _CONSISTENCY:
-        if all(n in values for n in names) and not holds(values):
+    complete = _has_required(values)
+    for (names, holds, message), of_required in zip(_CONSISTENCY, _OF_REQUIRED):
+        if ((complete and of_required) or all(n in values for n in names)) and not holds(values):
             guessed = [n for n in names if n in estimated]
             where = next((n for n in names if n not in estimated), names[0])
             text = message + (f" ({', '.join(guessed)} estimated from the measurements given)" if guessed else "")

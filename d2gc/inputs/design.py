@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any, Iterator, Mapping
 from d2gc.diagnostics import Diagnostic, Location, make
 from d2gc.inputs.params import BY_PATH, GROUP_PATHS, PARAMS, Param, Value, defaults
 from d2gc.diagnostics.pointers import pointer_join
+from d2gc.inputs import block_yaml
 from d2gc.inputs.source import Document
 from d2gc.inputs.value_checks import check_param, describe, suggest
 
@@ -211,7 +212,20 @@ def read_design(doc: Document) -> tuple[Design | None, list[Diagnostic]]:
     if not isinstance(data, dict) or "design" not in data:
         return None, [make("document-kind-unknown", "expected a top-level `design:` key",
                            Location(file=doc.path, line=1, column=1, pointer=""))]
-    reader = _Reader(doc)
+    layout = doc.layout
+    if layout is not None and layout.data is data:
+        design = _read_planned(layout)
+        if design is not None:
+            return design, []
+    reader = _read(_Reader(doc), data)
+    source_format = "garmentcode" if reader.gc_leaves and reader.gc_leaves == len(reader.given) else "plain"
+    design = Design(reader.values, frozenset(reader.given), reader.pointers, source_format)
+    return design, reader.diagnostics
+
+
+def _read(reader: "_Reader", data: dict) -> "_Reader":
+    """``reader`` after reading the document's top level and its ``design:`` section."""
+    doc = reader.doc
     for key in data:
         if key not in DESIGN_TOP_KEYS:
             reader.diagnostics.append(make(
@@ -223,9 +237,90 @@ def read_design(doc: Document) -> tuple[Design | None, list[Diagnostic]]:
     else:
         data_design = data["design"]
     reader.walk(data_design, "", "/design")
-    source_format = "garmentcode" if reader.gc_leaves and reader.gc_leaves == len(reader.given) else "plain"
-    design = Design(reader.values, frozenset(reader.given), reader.pointers, source_format)
-    return design, reader.diagnostics
+    return reader
+
+
+# --- designs of one template: their v: values checked by the template's plan ------------------
+
+class _Marking(_Reader):
+    """A reader of a template's data with a :class:`block_yaml.Slot` in each v: value's place
+    (:meth:`block_yaml.Layout.marked`): it notes where each parameter's value comes from (a
+    slot, or a value the template itself writes) instead of checking it."""
+
+    def __init__(self, doc: Document):
+        super().__init__(doc)
+        self.sources: list[tuple[Param, Any]] = []
+
+    def checked(self, param: Param, value: Any, pointer: str) -> Value:
+        self.sources.append((param, value))
+        return param.default
+
+
+class _DesignPlan:
+    """What reading a design of one template does, but for checking its v: values: the values
+    its template writes itself (``base``: the defaults with those), which parameters are given and
+    where, the source format; and for each v: value its parameter and the values that passed
+    its check before, by their text (a text's value is always the same, sign and type included)."""
+
+    __slots__ = ("base", "given", "pointers", "source_format", "slots")
+
+    def __init__(self, base: dict[str, Value], given: frozenset[str], pointers: dict[str, str],
+                 source_format: str, slots: list[tuple[int, str, Param, dict[str, Value]]]):
+        self.base, self.given, self.pointers, self.source_format = base, given, pointers, source_format
+        self.slots = slots
+
+    def read(self, layout: block_yaml.Layout) -> Design | None:
+        """The design of ``layout``'s values, None where one of them has a problem (the reader
+        then reads the document the long way, which reports it in its place)."""
+        values, raw, kept = layout.values, layout.raw, self.base.copy()
+        for slot, path, param, passed in self.slots:
+            text = raw[slot]
+            value = passed.get(text, _UNCHECKED)
+            if value is _UNCHECKED:
+                value, problems = check_param(param, values[slot], _UNPLACED)
+                if problems:
+                    return None
+                if len(passed) >= _PASSED_PER_SLOT:
+                    passed.clear()
+                passed[text] = value
+            kept[path] = value
+        return Design(kept, self.given, self.pointers, self.source_format)
+
+
+def _design_plan(layout: block_yaml.Layout) -> _DesignPlan | None:
+    """The plan of ``layout``'s template, None where reading its data finds anything to report
+    that does not depend on the v: values (an unknown key, a malformed leaf, a value the
+    template writes that is refused): the long way reads such designs."""
+    marked = layout.marked()
+    marking = _read(_Marking(Document(None, "", marked)), marked)
+    if marking.diagnostics:
+        return None
+    base, slots = dict(_DEFAULTS), []
+    for param, source in marking.sources:
+        if type(source) is block_yaml.Slot:
+            slots.append((source.index, param.path, param, {}))
+            continue
+        value, problems = check_param(param, source, _UNPLACED)
+        if problems:
+            return None
+        base[param.path] = value
+    source_format = "garmentcode" if marking.gc_leaves and marking.gc_leaves == len(marking.given) else "plain"
+    return _DesignPlan(base, frozenset(marking.given), dict(marking.pointers), source_format, slots)
+
+
+#: block layout plan -> its design plan, or _NO_PLAN where its designs are read the long way
+_DESIGN_PLANS: dict[object, Any] = {}
+_DESIGN_PLANS_MAX, _PASSED_PER_SLOT = 64, 32
+_NO_PLAN = object()
+
+
+def _read_planned(layout: block_yaml.Layout) -> Design | None:
+    plan = _DESIGN_PLANS.get(layout.plan)
+    if plan is None:
+        if len(_DESIGN_PLANS) >= _DESIGN_PLANS_MAX:
+            _DESIGN_PLANS.clear()
+        plan = _DESIGN_PLANS[layout.plan] = _design_plan(layout) or _NO_PLAN
+    return None if plan is _NO_PLAN else plan.read(layout)
 
 
 def iter_leaves(node: Any, prefix: str = "") -> Iterator[tuple[str, Any]]:

@@ -29,40 +29,49 @@ def _loc(design: Design, doc: Document | None, path: str):
     return doc.location(pointer)
 
 
+#: meta.bottom -> the rise parameter it reads (a GodetSkirt's is its base's)
+_RISE_PATHS = {
+    "Skirt2": "skirt.rise", "SkirtCircle": "flare-skirt.rise", "AsymmSkirtCircle": "flare-skirt.rise",
+    "SkirtManyPanels": "flare-skirt.rise", "PencilSkirt": "pencil-skirt.rise", "Pants": "pants.rise",
+    "SkirtLevels": "levels-skirt.rise",
+}
+
+
 def bottom_rise_path(design: Design) -> str | None:
     """The rise parameter the selected bottom reads."""
-    return {
-        "Skirt2": "skirt.rise", "SkirtCircle": "flare-skirt.rise", "AsymmSkirtCircle": "flare-skirt.rise",
-        "SkirtManyPanels": "flare-skirt.rise", "PencilSkirt": "pencil-skirt.rise", "Pants": "pants.rise",
-        "SkirtLevels": "levels-skirt.rise",
-        "GodetSkirt": "skirt.rise" if design["godet-skirt.base"] == "Skirt2" else "pencil-skirt.rise",
-    }.get(design["meta.bottom"])
+    bottom = design.values["meta.bottom"]
+    if bottom == "GodetSkirt":
+        return "skirt.rise" if design.values["godet-skirt.base"] == "Skirt2" else "pencil-skirt.rise"
+    return _RISE_PATHS.get(bottom)
 
 
 def effective_bottom_rise(design: Design) -> float:
+    values = design.values
     path = bottom_rise_path(design)
     if path is None:
         return 1.0
-    if design["meta.upper"] == "FittedShirt":
+    if values["meta.upper"] == "FittedShirt":
         return 1.0
-    return float(design[path])
+    return float(values[path])
 
 
 def _strapless(design: Design, body: Body | None, doc: Document | None) -> Iterator[Diagnostic]:
+    values = design.values
     for prefix in ("", "left."):
-        if prefix and not design["left.enable_asym"]:
+        if prefix and not values["left.enable_asym"]:
             continue
         path = prefix + "shirt.strapless"
         # without an upper garment the flag is simply unused (param-inactive says so)
-        if design[path] and design["meta.upper"] not in (None, "FittedShirt"):
+        if values[path] and values["meta.upper"] not in (None, "FittedShirt"):
             yield make("rule-strapless-needs-fitted-shirt",
-                       f"{path} is true but meta.upper is {design['meta.upper']}; it takes effect as false",
+                       f"{path} is true but meta.upper is {values['meta.upper']}; it takes effect as false",
                        _loc(design, doc, path), params=[path, "meta.upper"], value=True, effective=False)
 
 
 def _asymmetry(design: Design, body: Body | None, doc: Document | None) -> Iterator[Diagnostic]:
-    style = design["collar.component.style"]
-    if design["left.enable_asym"] and style is not None and design["meta.upper"] is not None:
+    values = design.values
+    style = values["collar.component.style"]
+    if values["left.enable_asym"] and style is not None and values["meta.upper"] is not None:
         yield make("rule-asymmetry-drops-collar",
                    f"left.enable_asym is on, so collar.component.style = {style} takes effect as null",
                    _loc(design, doc, "collar.component.style"),
@@ -70,10 +79,11 @@ def _asymmetry(design: Design, body: Body | None, doc: Document | None) -> Itera
 
 
 def _waistband_rise(design: Design, body: Body | None, doc: Document | None) -> Iterator[Diagnostic]:
-    if design["meta.wb"] is None:
+    values = design.values
+    if values["meta.wb"] is None:
         return
-    rise = effective_bottom_rise(design) if design["meta.bottom"] else 1.0
-    width = float(design["waistband.width"])
+    rise = effective_bottom_rise(design) if values["meta.bottom"] else 1.0
+    width = float(values["waistband.width"])
     # At rise 1 the band simply sits from the waist down (its rise is 1 - width): that is how a
     # band is worn and nothing the designer asked for is overridden, so nothing is reported.
     if rise < 1 and rise + width > 1 + 1e-12:
@@ -85,14 +95,15 @@ def _waistband_rise(design: Design, body: Body | None, doc: Document | None) -> 
 
 
 def _cuff_length(design: Design, body: Body | None, doc: Document | None) -> Iterator[Diagnostic]:
-    if design["meta.upper"] is None:
+    values = design.values
+    if values["meta.upper"] is None:
         return
     for prefix in ("", "left."):
-        if prefix and not design["left.enable_asym"]:
+        if prefix and not values["left.enable_asym"]:
             continue
-        if design[prefix + "sleeve.sleeveless"] or design[prefix + "sleeve.cuff.type"] is None:
+        if values[prefix + "sleeve.sleeveless"] or values[prefix + "sleeve.cuff.type"] is None:
             continue
-        cuff, sleeve = float(design[prefix + "sleeve.cuff.cuff_len"]), float(design[prefix + "sleeve.length"])
+        cuff, sleeve = float(values[prefix + "sleeve.cuff.cuff_len"]), float(values[prefix + "sleeve.length"])
         if cuff > 0.7 * sleeve:
             path = prefix + "sleeve.cuff.cuff_len"
             yield make("rule-cuff-length-capped",
@@ -103,73 +114,78 @@ def _cuff_length(design: Design, body: Body | None, doc: Document | None) -> Ite
 
 
 def _armhole_shape(design: Design, body: Body | None, doc: Document | None) -> Iterator[Diagnostic]:
-    if design["meta.upper"] is None:
+    values = design.values
+    if values["meta.upper"] is None:
         return
     for prefix in ("", "left."):
-        if prefix and not design["left.enable_asym"]:
+        if prefix and not values["left.enable_asym"]:
             continue
         path = prefix + "sleeve.armhole_shape"
-        if not design[prefix + "sleeve.sleeveless"] and design[path] != "ArmholeCurve":
+        if not values[prefix + "sleeve.sleeveless"] and values[path] != "ArmholeCurve":
             yield make("rule-armhole-shape-unused",
-                       f"{path} = {design[path]} only applies to sleeveless tops; with sleeves the armhole "
+                       f"{path} = {values[path]} only applies to sleeveless tops; with sleeves the armhole "
                        "takes effect as ArmholeCurve",
                        _loc(design, doc, path), params=[path, prefix + "sleeve.sleeveless"],
-                       value=design[path], effective="ArmholeCurve")
+                       value=values[path], effective="ArmholeCurve")
 
 
 def _fitted_rise(design: Design, body: Body | None, doc: Document | None) -> Iterator[Diagnostic]:
+    values = design.values
     path = bottom_rise_path(design)
-    if design["meta.upper"] == "FittedShirt" and path and float(design[path]) != 1:
+    if values["meta.upper"] == "FittedShirt" and path and float(values[path]) != 1:
         yield make("rule-fitted-shirt-forces-rise",
-                   f"meta.upper is FittedShirt, so {path} = {design[path]:g} takes effect as 1",
-                   _loc(design, doc, path), params=["meta.upper", path], value=design[path], effective=1.0)
+                   f"meta.upper is FittedShirt, so {path} = {values[path]:g} takes effect as 1",
+                   _loc(design, doc, path), params=["meta.upper", path], value=values[path], effective=1.0)
 
 
 def _lone_waistband(design: Design, body: Body | None, doc: Document | None) -> Iterator[Diagnostic]:
-    if design["meta.wb"] and not design["meta.bottom"] and not design["meta.upper"]:
+    values = design.values
+    if values["meta.wb"] and not values["meta.bottom"] and not values["meta.upper"]:
         yield make("rule-lone-waistband", "the design is a waistband alone",
                    _loc(design, doc, "meta.wb"), params=["meta.wb", "meta.bottom", "meta.upper"])
 
 
 def _snug_waistband(design: Design, body: Body | None, doc: Document | None) -> Iterator[Diagnostic]:
-    if design["meta.upper"] or not design["meta.bottom"]:
+    values = design.values
+    if values["meta.upper"] or not values["meta.bottom"]:
         return
-    bottom, wb, waist = design["meta.bottom"], design["meta.wb"], float(design["waistband.waist"])
-    skirt2 = bottom == "Skirt2" or (bottom, design["godet-skirt.base"]) == ("GodetSkirt", "Skirt2") or \
-        (bottom, design["levels-skirt.base"]) == ("SkirtLevels", "Skirt2")
-    if skirt2 and design["skirt.ruffle"] > 1 and (wb is None or waist > 1):
+    bottom, wb, waist = values["meta.bottom"], values["meta.wb"], float(values["waistband.waist"])
+    skirt2 = bottom == "Skirt2" or (bottom, values["godet-skirt.base"]) == ("GodetSkirt", "Skirt2") or \
+        (bottom, values["levels-skirt.base"]) == ("SkirtLevels", "Skirt2")
+    if skirt2 and values["skirt.ruffle"] > 1 and (wb is None or waist > 1):
         yield make("rule-skirt-needs-snug-waistband",
-                   f"a gathered Skirt2 (skirt.ruffle = {design['skirt.ruffle']:g}) without a snug waistband "
+                   f"a gathered Skirt2 (skirt.ruffle = {values['skirt.ruffle']:g}) without a snug waistband "
                    "slides off the body", _loc(design, doc, "skirt.ruffle"),
                    params=["skirt.ruffle", "meta.wb", "waistband.waist"])
-    circle = bottom in CIRCLE_SKIRTS or (bottom == "SkirtLevels" and design["levels-skirt.base"] in CIRCLE_SKIRTS)
-    if circle and (wb is None or waist > 1 or design["waistband.width"] <= 0.25):
+    circle = bottom in CIRCLE_SKIRTS or (bottom == "SkirtLevels" and values["levels-skirt.base"] in CIRCLE_SKIRTS)
+    if circle and (wb is None or waist > 1 or values["waistband.width"] <= 0.25):
         length_path = "levels-skirt.length" if bottom == "SkirtLevels" else "flare-skirt.length"
-        if design[length_path] > 0.5 or design["flare-skirt.suns"] > 0.75:
+        if values[length_path] > 0.5 or values["flare-skirt.suns"] > 0.75:
             yield make("rule-skirt-needs-snug-waistband",
-                       f"a long or full circle skirt ({length_path} = {design[length_path]:g}, "
-                       f"flare-skirt.suns = {design['flare-skirt.suns']:g}) without a snug, wide waistband "
+                       f"a long or full circle skirt ({length_path} = {values[length_path]:g}, "
+                       f"flare-skirt.suns = {values['flare-skirt.suns']:g}) without a snug, wide waistband "
                        "slides off the body", _loc(design, doc, length_path),
                        params=[length_path, "flare-skirt.suns", "meta.wb", "waistband.waist", "waistband.width"])
 
 
 def _sleeve_angle(design: Design, body: Body | None, doc: Document | None) -> Iterator[Diagnostic]:
-    if body is None or design["meta.upper"] is None:
+    values = design.values
+    if body is None or values["meta.upper"] is None:
         return
     slope = body["_shoulder_incl"]
     for prefix in ("", "left."):
-        if prefix and not design["left.enable_asym"]:
+        if prefix and not values["left.enable_asym"]:
             continue
-        if design[prefix + "sleeve.sleeveless"] or _strapless_effective(design, prefix):
+        if values[prefix + "sleeve.sleeveless"] or _strapless_effective(design, prefix):
             continue
         angle_path = prefix + "sleeve.sleeve_angle"
-        angle = float(design[angle_path])
+        angle = float(values[angle_path])
         if angle < slope and angle_path in design.given and angle != 10:
             yield make("rule-sleeve-angle-below-shoulder",
                        f"{angle_path} = {angle:g} is below the body's shoulder slope; it takes effect as "
                        f"{slope:.2f} deg", _loc(design, doc, angle_path), params=[angle_path, "body.shoulder_incl"],
                        value=angle, effective=slope, unit="deg")
-        if design[prefix + "sleeve.standing_shoulder"] and not max(angle, slope) > slope + 5:
+        if values[prefix + "sleeve.standing_shoulder"] and not max(angle, slope) > slope + 5:
             path = prefix + "sleeve.standing_shoulder"
             yield make("rule-standing-shoulder-ignored",
                        f"{path} is on but the sleeve angle {max(angle, slope):.2f} deg is not more than 5 deg above "
@@ -180,7 +196,8 @@ def _sleeve_angle(design: Design, body: Body | None, doc: Document | None) -> It
 
 
 def _strapless_effective(design: Design, prefix: str) -> bool:
-    return bool(design[prefix + "shirt.strapless"]) and design["meta.upper"] == "FittedShirt"
+    values = design.values
+    return bool(values[prefix + "shirt.strapless"]) and values["meta.upper"] == "FittedShirt"
 
 
 RULES: tuple[Rule, ...] = (

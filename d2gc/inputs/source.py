@@ -94,6 +94,9 @@ class Document:
     data: Any
     value_spans: Mapping[str, Span] = field(default_factory=dict)
     key_spans: Mapping[str, Span] = field(default_factory=dict)
+    #: how :mod:`d2gc.inputs.block_yaml` read ``data`` where a template's plan read it: its
+    #: layout (:class:`block_yaml.Layout`, whose ``data`` is this data), else None
+    layout: block_yaml.Layout | None = field(default=None, compare=False, repr=False)
 
     def location(self, pointer: str, *, key: bool = False) -> Location:
         """The location of the value (or key) at ``pointer``, falling back to its parent."""
@@ -700,10 +703,10 @@ def _load_yaml(text: str, path: str | None, is_json: bool) -> tuple[Document | N
 
 def _read_yaml(text: str, path: str | None, is_json: bool) -> tuple[Document | None, list[Diagnostic]]:
     if not is_json and _tree_within_budget(text):
-        data = block_yaml.read(text, _PLAIN_VALUES[False], _block_scalar)
+        data, layout = block_yaml.read_laid_out(text, _PLAIN_VALUES[False], _block_scalar)
         if data is not None:  # nothing to report: the node graph is composed only for a location
             graph = BlockGraph(text, data)
-            return Document(path, text, data, NodeSpans(graph), NodeSpans(graph, keys=True)), []
+            return Document(path, text, data, NodeSpans(graph), NodeSpans(graph, keys=True), layout), []
     crowded = _crowded(text, path, is_json)
     if crowded is not None:
         return None, [crowded]

@@ -25,12 +25,12 @@ GARMENTCODE = sorted(shared_path("garmentcode").glob("**/*.yaml")) if shared_pat
 
 
 def _read_long(text: str, path: str):
-    original = block_yaml.read
-    block_yaml.read = lambda *args: None
+    original = block_yaml.read_laid_out
+    block_yaml.read_laid_out = lambda *args: (None, None)
     try:
         return load_text(text, path)
     finally:
-        block_yaml.read = original
+        block_yaml.read_laid_out = original
 
 
 def _typed(value):

@@ -43,14 +43,14 @@ def _safe_dump(data) -> str:
 def _read_back(text: str) -> tuple[object, bool]:
     """(the data d2gc reads from ``text``, whether the line reader read it)."""
     calls = []
-    original = block_yaml.read
-    block_yaml.read = lambda *args: calls.append(original(*args)) or calls[-1]
+    original = block_yaml.read_laid_out
+    block_yaml.read_laid_out = lambda *args: calls.append(original(*args)) or calls[-1]
     try:
         doc, problems = load_text(text, "design.yaml")
     finally:
-        block_yaml.read = original
+        block_yaml.read_laid_out = original
     assert problems == [] and doc is not None
-    return doc.data, bool(calls) and calls[-1] is not None
+    return doc.data, bool(calls) and calls[-1][0] is not None
 
 
 def _has_empty_collection(value) -> bool:

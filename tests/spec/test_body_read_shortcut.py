@@ -29,7 +29,7 @@ def test_the_plausible_number_shortcut_says_what_the_check_says(measurements):
 
     fast_values, fast_found = read()
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(body_module, "_plausible", lambda spec, value: False)
+        mp.setattr(body_module, "_PLAUSIBLE", {})  # no shortcut: every value checked
         slow_values, slow_found = read()
     assert repr(fast_values) == repr(slow_values)
     assert [(d.code, d.message, d.hint) for d in fast_found] == [(d.code, d.message, d.hint) for d in slow_found]
