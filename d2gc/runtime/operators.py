@@ -18,7 +18,7 @@ API (all pure; failures raise :class:`~d2gc.runtime.geometry.GeometryError`):
 * ``Edge(start, end, curvature=None, label=None, span=None)`` with ``Edge.line / quadratic / cubic /
   arc / arc_from_c / arc_from_angle / arc_through`` constructors and methods ``reversed, reflected,
   translated, rotated, moved, mirrored, with_ends, with_label, made_at, copied, length, point,
-  derivative, tangent, split, split_at, linearize, interior, arc_c``;
+  derivative, tangent, split, split_at, linearize, interior, interior_points, arc_c``;
 * chains: ``chain_from_verts, close_loop, reverse_chain, translate_chain, snap_chain,
   rotate_chain, reflect_chain, extend_chain, chain_cells, chain_linearized, chain_length,
   side_with_cut, dart_shape_side, dart_shape_depth``;
@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import struct
 from dataclasses import dataclass, field
 from typing import Any, Callable, Literal, Sequence
 
@@ -338,10 +339,17 @@ class Edge:
         _, r, _, sweep = circle_geometry(self.start, self.end, *self.curvature.params)
         right = self.curvature.params[2]
         cum, verts, larges = 0.0, [self.start], []
-        for f in fractions:
+        # the last point is the arc's end; it is not computed where an earlier point was (its
+        # computation could fail only as theirs would: the arc's geometry does not depend on t)
+        last, computed = len(fractions) - 1, False
+        for k, f in enumerate(fractions):
             prev, cum = cum, cum + f
             larges.append(abs(math.degrees(sweep) * (cum - prev)) > 180)
-            verts.append(self.point(cum))
+            if k < last or not computed:
+                verts.append(self.point(cum))
+                computed = computed or (cum != 0 and cum != 1)  # edge_point's exact ends
+            else:
+                verts.append(self.end)
         verts[-1] = self.end
         return tuple(Edge.arc(a, b, r, large, right) for a, b, large in zip(verts, verts[1:], larges))
 
@@ -381,17 +389,26 @@ class Edge:
         """GarmentCode's ``lin(e, n)`` as a panel's bounding box and normal use it: n interior
         points (9 on curves, 0 on lines by default), arc-length uniform on Béziers, angle uniform
         on arcs. Computed once per edge value and n (autonorm asks again after every placement)."""
+        return list(self.interior_points(n))
+
+    def interior_points(self, n: int | None = None) -> tuple[Point2, ...]:
+        """:meth:`interior` as the tuple kept for this edge value (not to be changed)."""
+        curvature = self.curvature
         if n is None:
-            n = 0 if self.curvature is None else CURVE_SAMPLES
-        if n <= 0:
-            return []
-        cache = self.__dict__.setdefault("_interiors", {})
+            if curvature is None:
+                return ()
+            n = CURVE_SAMPLES
+        elif n <= 0:
+            return ()
+        cache = self.__dict__.get("_interiors")
+        if cache is None:
+            cache = self.__dict__["_interiors"] = {}
         points = cache.get(n)
         if points is None:
-            by_length = self.curvature is not None and self.curvature.kind != "circle"
-            points = cache[n] = tuple(sample_edge(self.start, self.end, self.curvature, n + 1,
+            by_length = curvature is not None and curvature.kind != "circle"
+            points = cache[n] = tuple(sample_edge(self.start, self.end, curvature, n + 1,
                                                   by_length=by_length)[1:-1])
-        return list(points)
+        return points
 
 
 def _bezier_seg(ctrl: Sequence[Point2]) -> Edge:
@@ -592,8 +609,9 @@ def cut_into_edge(shape: Sequence[Edge], base: Edge, offset: float, right: bool 
     return EdgeCut(before + placed + after, placed, before + after, residual)
 
 
-def _cut_residuals(base: Edge, t0: float, width: float, s1: float, s2: float) -> tuple[float, float]:
-    centre = base.point(t0)
+def _cut_residuals(base: Edge, centre: Point2, t0: float, width: float, s1: float, s2: float
+                   ) -> tuple[float, float]:
+    """The two residuals of the cut's equations; ``centre``: base's point at t0."""
     fwd, back = base.point(t0 + s1), base.point(t0 - s2)
     return norm(sub(fwd, back)) - width, norm(sub(fwd, centre)) - norm(sub(back, centre))
 
@@ -605,8 +623,9 @@ def _solve_cut_params(base: Edge, t0: float, width: float, total: float) -> tupl
     if base.kind == "line":
         return (guess, guess), 0.0
     s = [guess, guess]
+    centre = base.point(t0)  # the same point at every residual
     for _ in range(50):
-        g = _cut_residuals(base, t0, width, *s)
+        g = _cut_residuals(base, centre, t0, width, *s)
         if max(abs(g[0]), abs(g[1])) < 1e-13:
             break
         h = 1e-7
@@ -614,7 +633,7 @@ def _solve_cut_params(base: Edge, t0: float, width: float, total: float) -> tupl
         for k in range(2):
             sp = list(s)
             sp[k] += h
-            gp = _cut_residuals(base, t0, width, *sp)
+            gp = _cut_residuals(base, centre, t0, width, *sp)
             j[0][k], j[1][k] = (gp[0] - g[0]) / h, (gp[1] - g[1]) / h
         det = j[0][0] * j[1][1] - j[0][1] * j[1][0]
         if det == 0:
@@ -622,7 +641,7 @@ def _solve_cut_params(base: Edge, t0: float, width: float, total: float) -> tupl
         d0 = (g[0] * j[1][1] - g[1] * j[0][1]) / det
         d1 = (j[0][0] * g[1] - j[1][0] * g[0]) / det
         s = [min(max(s[0] - d0, 0.0), 1.0), min(max(s[1] - d1, 0.0), 1.0)]
-    g = _cut_residuals(base, t0, width, *s)
+    g = _cut_residuals(base, centre, t0, width, *s)
     return (s[0], s[1]), g[0] ** 2 + g[1] ** 2
 
 
@@ -631,7 +650,7 @@ def _place_shape(shape: Chain, ins: Point2, fin: Point2, right: bool) -> Chain:
     its opening when it lies on the wrong side (bottoms.md §2.8 steps 7-8)."""
     opening = sub(shape[-1].end, shape[0].start)
     angle = signed_angle(opening, sub(fin, ins))
-    placed = snap_chain(rotate_chain(shape, angle), ins)
+    placed = _turned_and_snapped(shape, angle, ins)
     cells = chain_cells(placed)
     mean = (sum(p[0] for p in cells) / len(cells), sum(p[1] for p in cells) / len(cells))
     side = cross(sub(fin, ins), sub(mean, placed[0].start))
@@ -639,6 +658,32 @@ def _place_shape(shape: Chain, ins: Point2, fin: Point2, right: bool) -> Chain:
     if on_right != right:
         placed = reflect_chain(placed, placed[0].start, placed[-1].end)
     return placed
+
+
+def _turned_and_snapped(chain: Chain, angle: float, p: Point2) -> Chain:
+    """``snap_chain(rotate_chain(chain, angle), p)`` without the edges of the steps between:
+    the same sums and products of the ends in the same order, and each step's ends checked in
+    the order the edges it made would check them (the first pair that coincides is reported)."""
+    origin = chain[0].start
+    dx, dy = 0.0 - origin[0], 0.0 - origin[1]  # snap_chain to (0, 0): sub((0, 0), origin)
+    ends = _checked([(s.start[0] + dx, s.start[1] + dy, s.end[0] + dx, s.end[1] + dy) for s in chain])
+    c, s = math.cos(angle), math.sin(angle)  # Edge.rotated about (0, 0)
+    ends = _checked([(c * (sx - 0.0) - s * (sy - 0.0) + 0.0, s * (sx - 0.0) + c * (sy - 0.0) + 0.0,
+                      c * (ex - 0.0) - s * (ey - 0.0) + 0.0, s * (ex - 0.0) + c * (ey - 0.0) + 0.0)
+                     for sx, sy, ex, ey in ends])
+    dx, dy = origin[0] - ends[0][0], origin[1] - ends[0][1]  # snap_chain back to the origin
+    ends = _checked([(sx + dx, sy + dy, ex + dx, ey + dy) for sx, sy, ex, ey in ends])
+    dx, dy = p[0] - ends[0][0], p[1] - ends[0][1]  # snap_chain to p: Edge.translated of each
+    return tuple(Edge((sx + dx, sy + dy), (ex + dx, ey + dy), e.curvature, e.label, e.span, e.key)
+                 for (sx, sy, ex, ey), e in zip(ends, chain))
+
+
+def _checked(ends: list[tuple[float, float, float, float]]) -> list[tuple[float, float, float, float]]:
+    """The ends (sx, sy, ex, ey) of a chain, refused as :class:`Edge` refuses ends that coincide."""
+    for sx, sy, ex, ey in ends:
+        if abs(sx - ex) < SAME_POINT_TOL and abs(sy - ey) < SAME_POINT_TOL:  # same_point
+            raise GeometryError("edge-ends-coincide", x=sx, y=sy)
+    return ends
 
 
 @dataclass(frozen=True)
@@ -794,15 +839,25 @@ def curve_from_tangents(start: Point2, end: Point2, target_tan0: Point2 | None =
 #: Fitted relative controls of :func:`curve_from_tangents` by :func:`_fit_key`, for one compile:
 #: the fit depends on the unit tangents in the edge frame and the initial guess only, and mirrored
 #: or repeated panels ask for the same fit again.
-_FITS: dict[str, tuple[float, ...]] = per_compile_memo()
+_FITS: dict[object, tuple[float, ...]] = per_compile_memo()
+
+_TWO_DOUBLES = struct.Struct("2d").pack
 
 
-def _fit_key(tau0: Point2 | None, tau1: Point2 | None, guess) -> str | None:
-    """The exact inputs of a fit (``repr`` keeps the sign of a zero), or None where the guess is
-    not plain numbers (the fit then runs and reports as it does)."""
+def _fit_key(tau0: Point2 | None, tau1: Point2 | None, guess):
+    """The exact inputs of a fit, or None where the guess is not plain numbers (the fit then runs
+    and reports as it does). Each pair of floats is keyed by its bits (a zero's sign kept); a guess
+    of other numbers by its ``repr`` (which tells 1 from 1.0)."""
     if not isinstance(guess, (tuple, list)) or any(type(x) not in (int, float) for x in guess):
         return None
+    if len(guess) == 2 and type(guess[0]) is float and type(guess[1]) is float:
+        return (_pair_bits(tau0), _pair_bits(tau1), _TWO_DOUBLES(guess[0], guess[1]))
     return repr((tau0, tau1, tuple(guess)))
+
+
+def _pair_bits(p: Point2 | None) -> bytes | None:
+    """The bits of a unit tangent (two floats: :func:`_unit_rel` makes them), None for none."""
+    return None if p is None else _TWO_DOUBLES(p[0], p[1])
 
 
 def _unit_rel(start: Point2, end: Point2, v: Point2 | None) -> Point2 | None:

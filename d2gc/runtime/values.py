@@ -22,6 +22,7 @@ translation, rotation, mirroring, placement by interface, interface projection a
 from __future__ import annotations
 
 import math
+import struct
 from dataclasses import dataclass, field
 from typing import Iterable, Sequence
 
@@ -95,7 +96,7 @@ class EdgeTable:
         for edge in edges:
             changed[edge.key] = self.resolve(edge).with_label(label)
         for panel in self.outlines_of(edges):
-            panel.replace_edges(changed.get(e.key, e) for e in panel.edges)
+            panel._replace_keeping_keys(tuple([changed.get(e.key, e) for e in panel.edges]))
         self.current.update(changed)
 
 
@@ -142,6 +143,8 @@ class Panel:
     _keys: tuple | None = field(default=None, repr=False)  # (outline, its keys), made by holds()
     _box_points: tuple | None = field(default=None, repr=False)  # (outline, its _bpoints)
     _rotated: tuple | None = field(default=None, repr=False)  # (_bpoints, rotation, _rotated_bpoints)
+    _settled: tuple | None = field(default=None, repr=False)  # (outline, rotation, translation) autonorm kept
+    _reversal: tuple | None = field(default=None, repr=False)  # (reversed outline, outline, its _box_points)
 
     kind = "panel"
 
@@ -157,6 +160,16 @@ class Panel:
             for e in self.edges:
                 if e.key not in kept and home.get(e.key) is self:
                     del home[e.key]
+        for e in new:
+            key = e.key
+            current[key] = e
+            home[key] = self
+        self.edges = new
+
+    def _replace_keeping_keys(self, new: tuple[Edge, ...]) -> None:
+        """:meth:`replace_edges` by edges with the keys of the outline's (in any order): no key
+        leaves the outline, so none is dropped from the table."""
+        current, home = self.table.current, self.table.home
         for e in new:
             key = e.key
             current[key] = e
@@ -198,7 +211,7 @@ class Panel:
         points: list[Point2] = []
         for edge in self.edges:
             points.append(edge.start)
-            points.extend(edge.interior(n))
+            points.extend(edge.interior_points(n))
         return points
 
     def bbox2d(self) -> tuple[float, float, float, float]:
@@ -286,7 +299,7 @@ class Panel:
                     box = _box_of(vertices)
                 if _samples_inside(plane, ctrl, box, free):
                     continue
-            points.extend(edge.interior())
+            points.extend(edge.interior_points())
         return points
 
     def _rotated_bpoints(self) -> tuple[list[float], list[float], list[float]]:
@@ -337,15 +350,40 @@ class Panel:
         return (0.0 if abs(mx) < 1e-8 else mx, 0.0 if abs(my) < 1e-8 else my, 0.0 if abs(mz) < 1e-8 else mz)
 
     def autonorm(self) -> None:
+        # the normal is a function of the outline, the rotation and the translation: where
+        # autonorm kept the loop for these very values (mirror asks twice), it keeps it again
+        edges, rotation, t = self.edges, self.rotation, self.translation
+        settled = self._settled
+        if settled is not None and settled[0] is edges and settled[1] is rotation and settled[2] is t:
+            return
         n = self.normal()
         if n[0] != n[0] or n[1] != n[1] or n[2] != n[2]:  # a nan: no orientation to keep
+            self._settled = (edges, rotation, t)
             return
-        t = self.translation
         if sum([n[0] * t[0], n[1] * t[1], n[2] * t[2]]) < 0:
             self.reverse_loop()
+        else:
+            self._settled = (edges, rotation, t)
 
     def reverse_loop(self) -> None:
-        self.replace_edges(edge.reversed() for edge in reversed(self.edges))
+        """Reverse the loop. Reversing a line or an arc twice gives back its very values (the
+        ends swapped back, an arc's ``right`` flipped back; a Bézier's (1 − (1 − u)) need not be
+        u): a loop of those that autonorm turns back gets its earlier edges again, with what they
+        measured and the points its normal came from."""
+        old = self.edges
+        back = self._reversal
+        if back is not None and back[0] is old:
+            new, box = back[1], back[2]
+        else:
+            new, box = tuple(edge.reversed() for edge in reversed(old)), None
+        known = self._box_points
+        self._replace_keeping_keys(new)
+        if box is not None:
+            self._box_points = box
+        if all(e.curvature is None or e.curvature.kind == "circle" for e in old):
+            self._reversal = (new, old, known if known is not None and known[0] is old else None)
+        else:
+            self._reversal = None
 
     # placement (every one followed by autonorm, as in GarmentCode)
     def translate_by(self, v: Vec3) -> None:
@@ -366,11 +404,10 @@ class Panel:
         self.autonorm()
 
     def mirror(self) -> None:
-        self.replace_edges(edge.mirrored(lambda p: (-p[0], p[1])) for edge in self.edges)
+        self._replace_keeping_keys(tuple(edge.mirrored(_mirror_x) for edge in self.edges))
         t = self.translation
         self.translation = (-t[0], t[1], t[2])
-        a, b, c = g.matrix_to_euler_xyz(self.rotation)
-        self.rotate_to(g.euler_xyz_to_matrix(a, -b, -c))
+        self.rotate_to(_mirrored_rotation(self.rotation))
         self.autonorm()
 
     def set_pivot(self, p: Point2, replicate: bool = False) -> None:
@@ -380,9 +417,10 @@ class Panel:
         if shift == (0.0, 0.0):
             return
         dx, dy = shift
-        self.replace_edges([edge._same_edge((edge.start[0] + dx, edge.start[1] + dy),
-                                            (edge.end[0] + dx, edge.end[1] + dy), edge.curvature, edge.label)
-                            for edge in self.edges])
+        self._replace_keeping_keys(tuple([edge._same_edge((edge.start[0] + dx, edge.start[1] + dy),
+                                                          (edge.end[0] + dx, edge.end[1] + dy), edge.curvature,
+                                                          edge.label)
+                                          for edge in self.edges]))
 
     def top_center_pivot(self) -> None:
         pts = [e.start for e in self.edges]
@@ -400,6 +438,31 @@ class Panel:
     def set_label(self, label: str, overwrite: bool) -> None:
         if overwrite or not self.label:
             self.label = label
+
+
+def _mirror_x(p: Point2) -> Point2:
+    return (-p[0], p[1])
+
+
+#: the rotation a mirrored panel gets, by the exact bits of the one it had (mirrored panels of a
+#: garment mostly share one): matrix_to_euler_xyz and back cost more than the lookup
+_MIRRORED: dict[bytes, g.Matrix3] = g.per_compile_memo()
+_NINE_DOUBLES = struct.Struct("9d").pack
+
+
+def _mirrored_rotation(rotation: g.Matrix3) -> g.Matrix3:
+    """The rotation of a panel mirrored left-right (x -> -x): the Euler angles (a, b, c) of its
+    rotation become (a, -b, -c)."""
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rotation
+    if not all(type(x) is float for x in (r00, r01, r02, r10, r11, r12, r20, r21, r22)):
+        a, b, c = g.matrix_to_euler_xyz(rotation)
+        return g.euler_xyz_to_matrix(a, -b, -c)
+    key = _NINE_DOUBLES(r00, r01, r02, r10, r11, r12, r20, r21, r22)
+    mirrored = _MIRRORED.get(key)
+    if mirrored is None:
+        a, b, c = g.matrix_to_euler_xyz(rotation)
+        mirrored = _MIRRORED[key] = g.euler_xyz_to_matrix(a, -b, -c)
+    return mirrored
 
 
 def _box_of(points: Sequence[Sequence[float]]) -> tuple[list[float], list[float], float]:
@@ -598,7 +661,7 @@ def place_by_interface(moved, own: "Interface", other: "Interface", gap: float, 
 
 # --- interfaces and stitching rules ----------------------------------------------------------
 
-@dataclass(eq=False)
+@dataclass(eq=False, slots=True)  # slots: interfaces are copied entry by entry for every stitch
 class Entry:
     """One edge of an interface: ``held`` is the edge as it was given (read through the panel's
     table, :attr:`edge` is its current value)."""
@@ -670,23 +733,29 @@ class Interface:
         return out
 
     def fractions(self) -> list[float]:
-        lengths = self.projected_lengths()
-        total = sum(lengths)
-        if total <= 0:
-            raise GeometryError("interface-without-length")
-        return [x / total for x in lengths]
+        return _fractions_of(self.projected_lengths())
+
+    def _projected_place(self, index: int) -> tuple[int, float] | None:
+        """Where entry ``index`` is in :meth:`projected_lengths` (which runs section by section,
+        in the sections' order), and its section's coefficient; None where no section holds it."""
+        place, count = 0, len(self.entries)
+        for coeff, a, b in self.sections:
+            if a <= index < b:
+                return place + index - a, coeff
+            place += len(range(min(a, count), min(b, count)))  # len(self.entries[a:b])
+        return None
 
     def bbox3d(self) -> tuple[Vec3, Vec3]:
         """The box of every entry's ends and samples in 3D; a curve whose samples cannot be
         extremes (:func:`_samples_inside`, in the box of the ends) is not sampled. On an axis
         its panel is flat in, its samples have its ends' value, and come after its start."""
-        ends = [p for e in self.entries for p in e.panel.to_world_all([e.edge.start, e.edge.end])]
+        held = [(e.panel, e.edge) for e in self.entries]
+        ends = [p for panel, edge in held for p in panel.to_world_all([edge.start, edge.end])]
         box = _box_of(ends) if ends and math.isfinite(sum(map(sum, ends))) else None
         pts = []
-        for e in self.entries:
-            edge = e.edge
-            inner = () if box is not None and _inside_unsampled(edge, e.panel, box) else edge.interior()
-            pts += e.panel.to_world_all([edge.start, *inner, edge.end])
+        for panel, edge in held:
+            inner = () if box is not None and _inside_unsampled(edge, panel, box) else edge.interior_points()
+            pts += panel.to_world_all([edge.start, *inner, edge.end])
         return _bbox(pts)
 
     def substitute(self, index: int, new_edges: Sequence[Edge]) -> None:
@@ -710,23 +779,39 @@ class Rule:
     file: str | None = None
 
 
+def _fractions_of(lengths: list[float]) -> list[float]:
+    """:meth:`Interface.fractions` of its projected lengths."""
+    total = sum(lengths)
+    if total <= 0:
+        raise GeometryError("interface-without-length")
+    return [x / total for x in lengths]
+
+
 def make_rule(a: Interface, b: Interface, span: Span | None, file: str | None) -> Rule:
     a, b = a.copy(), b.copy()
     if not a.entries or not b.entries:
         raise GeometryError("interface-empty", left=len(a.entries), right=len(b.entries))
-    fa, fb = a.fractions(), b.fractions()
+    la = a.projected_lengths()
+    fa = _fractions_of(la)
+    lb = b.projected_lengths()
+    fb = _fractions_of(lb)
     if not (len(fa) == len(fb) and all(abs(x - y) <= MATCH_ATOL + 1e-5 * abs(y) for x, y in zip(fa, fb))):
         tol = min(0.01, min(fa + fb) / 2)
-        _project(a, fb, tol)
-        _project(b, fa, tol)
+        # each projection reads the other's fractions as they were: splitting one interface's
+        # edges leaves every edge value the other reads (a split edge keeps its last value)
+        _project(a, fb, tol, la)
+        _project(b, fa, tol, lb)
     return Rule(a, b, span, file)
 
 
-def _project(interface: Interface, targets: Sequence[float], tol: float) -> None:
-    """bottoms.md §4.3: split entries of ``interface`` so that it has boundaries at ``targets``' sums."""
+def _project(interface: Interface, targets: Sequence[float], tol: float, lengths: list[float]) -> None:
+    """bottoms.md §4.3: split entries of ``interface`` so that it has boundaries at ``targets``' sums.
+    ``lengths``: its :meth:`~Interface.projected_lengths`, kept up to date here as entries are
+    split (only the split entry's changes), so that each split does not measure them all again."""
     a = b = 0
     ci = ca = 0.0
-    current = interface.fractions()
+    lengths = list(lengths)
+    current = _fractions_of(lengths)
     while b < len(interface.entries) and a < len(targets):
         ni, na = min(ci + current[b], 1.0), min(ca + targets[a], 1.0)
         if abs(ni - na) < tol:
@@ -740,8 +825,18 @@ def _project(interface: Interface, targets: Sequence[float], tol: float) -> None
                 x = 1 - x
             pieces = subdivide_by_length(entry.edge, [x, 1 - x])
             entry.panel.splice(entry.held, pieces)
+            place = interface._projected_place(b)
             interface.substitute(b, pieces)
-            current = interface.fractions()
+            if place is None:
+                lengths = interface.projected_lengths()
+            else:
+                # the pieces take the entry's place, in the order substitute puts them, each
+                # measured as projected_lengths measures it (a piece is the current value of its key)
+                at, coeff = place
+                ruffled = abs(coeff - 1) >= 1e-3
+                ordered = reversed(pieces) if entry.flip else pieces
+                lengths[at:at + 1] = [p.length() / coeff if ruffled else p.length() for p in ordered]
+            current = _fractions_of(lengths)
             ci, ca = ci + current[b], na
             a, b = a + 1, b + 1
     if a != len(targets):

@@ -7,6 +7,7 @@ The garment libraries' own built-ins are in :mod:`.bottoms`, :mod:`.sleeves`, :m
 from __future__ import annotations
 
 import math
+import struct
 
 from d2gc.runtime import geometry as g
 from d2gc.runtime import values as v
@@ -211,7 +212,22 @@ def _along(ctx, e, t):
 @builtin("rotation", ["x: angle", "y: angle", "z: angle"], "rotation",
          doc="a rotation from intrinsic XYZ Euler angles (GarmentCode's convention)")
 def _rotation(ctx, x, y, z):
+    if type(x) is float and type(y) is float and type(z) is float:
+        key = _THREE_DOUBLES(x, y, z)
+        rotation = _ROTATIONS.get(key)
+        if rotation is None:
+            rotation = _ROTATIONS[key] = g.euler_xyz_to_matrix(x, y, z)
+        return rotation
     return g.euler_xyz_to_matrix(x, y, z)
+
+
+#: Rotations and arcs through three points by the bits of their arguments (a zero's sign kept),
+#: for one compile: repeated panels (a skirt's gores, say) ask for the same ones again, and the
+#: values are immutable, so one can serve every call.
+_ROTATIONS: dict[bytes, g.Matrix3] = g.per_compile_memo()
+_ARCS_THROUGH: dict[bytes, Curvature] = g.per_compile_memo()
+_THREE_DOUBLES = struct.Struct("3d").pack
+_SIX_DOUBLES = struct.Struct("6d").pack
 
 
 # --- edges -----------------------------------------------------------------------------------
@@ -260,7 +276,14 @@ def _arc(ctx, a, b, radius, large=False, right=True):
 @builtin("arc_through", ["a: point", "b: point", "through: point"], "edge",
          doc="circular arc from a to b through a third point")
 def _arc_through(ctx, a, b, through):
-    return _edge(ctx, a, b, g.arc_from_three_points(a, b, through))
+    coordinates = (*a, *b, *through)
+    if len(coordinates) != 6 or len(a) != 2 or len(b) != 2 or any(type(c) is not float for c in coordinates):
+        return _edge(ctx, a, b, g.arc_from_three_points(a, b, through))
+    key = _SIX_DOUBLES(*coordinates)
+    curvature = _ARCS_THROUGH.get(key)
+    if curvature is None:  # three points on a line raise each time, as they do without the memo
+        curvature = _ARCS_THROUGH[key] = g.arc_from_three_points(a, b, through)
+    return _edge(ctx, a, b, curvature)
 
 
 @builtin("polyline", ["p0: point", "p1: point"], "[edge]", varargs="point",
