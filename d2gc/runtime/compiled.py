@@ -3,9 +3,12 @@
 Each function, panel and component declaration becomes one Python function; its expressions
 become Python expressions that compute the same values with the same operations in the same
 order, calling the evaluator's own methods (:class:`~d2gc.runtime.evaluate.Evaluator`) for
-built-in calls with keywords, member reads and every case off the happy path, and :func:`_call`
-(the evaluator's ``call_builtin`` without keywords, the same steps and checks) for the other
-built-in calls, so the numbers come out bit for bit as the tree walker's. The translation is made in the process that uses it, kept for the
+member reads and every case off the happy path, and :func:`_call` (the evaluator's
+``call_builtin`` without keywords, the same steps and checks; :func:`_call_kw` with plain
+keywords) for built-in calls, written out for each built-in and number of arguments
+(:func:`caller`), so the numbers come out bit for bit as the tree walker's. A function's
+memoised call is a template compiled once per process (:data:`_MEMO_CALL`) around its translated
+body. The translation is made in the process that uses it, kept for the
 entry modules evaluated last (:data:`_UNITS`), and only for what is used again: a module's first
 evaluation in a process is the tree walker's (a single ``d2gc compile`` never translates), and
 a declaration is translated at its :data:`TRANSLATE_AT`-th call, the tree walker making the
@@ -143,6 +146,13 @@ def _member(ev, obj, name, node, frame):
         index = _TUPLE_FIELDS.get(name)
         if index is not None and index < len(obj):
             return obj[index]
+    elif kind is E.Edge:  # as member_of: the edge's end as it is now
+        if name == "start" or name == "end":
+            return getattr(ev.edges.current.get(obj.key, obj), name)
+    elif kind is E.DesignGroup:  # a group passed as a value: a member read before
+        known = ev.design_members.get((obj.prefix, name), E._MISSING)
+        if known is not E._MISSING:
+            return known
     return ev.member_of(node, obj, frame)
 
 
@@ -206,6 +216,7 @@ def _interface(x):
 
 
 _TUPLE_FIELDS = E._TUPLE_FIELDS
+_UNWEIGHED = E._UNWEIGHED
 _weighed_arguments = E.weighed_arguments
 _MAX_STEPS = _LIMITS.steps
 _EDGE_STEPS = E.EDGE_STEPS
@@ -245,19 +256,249 @@ def _call(ev, fn, F, loc, *args):
     return result
 
 
+# built-in callers: _call written out for one built-in and one number of arguments -----------
+
+#: the longest call with a caller of its own (a longer one, rarer, takes _call): the callers are
+#: Python source compiled once per process, and a longer one costs more to compile than it saves
+CALLER_ARITY = 4
+
+#: how a caller weighs one argument, as weighed_arguments does for the kinds most calls are given
+#: (a number, a point, a text; an edge; a list of edges and plain values; an interface; a panel).
+#: The other kinds (a list holding lists or parts, a component, ...) take _call, from the start:
+#: nothing is charged before. An interface's or a panel's weight is _weight's count: all of it
+#: within its budget (the steps left), none past it.
+_WEIGH_ARGUMENT = """\
+        t = type(a{k})
+        if t in _UNWEIGHED:
+            r{k} = a{k}
+        elif t is _Edge:
+            r{k} = current.get(a{k}.key, a{k}) if current else a{k}
+        elif t is list and (r{k} := _resolved_flat(a{k}, current)) is not None:
+            size += len(a{k})
+        elif t is _Interface:
+            r{k} = a{k}
+            if ev.steps <= _MAX_STEPS:
+                size += _EDGE_STEPS * len(a{k}.entries)
+        elif t is _Panel:
+            r{k} = a{k}
+            if ev.steps <= _MAX_STEPS:
+                size += _EDGE_STEPS * len(a{k}.edges)
+        else:
+            return _call(ev, fn, F, loc{given})
+"""
+
+#: the caller of a built-in: what _call reads of fn each time given once (steps_: the arguments'
+#: count plus a fixed cost; panel_: its context is the panel's; cost_: its cost is computed)
+_CALLER = """\
+def make{arity}(fn, impl, steps_, panel_, cost_):
+    def call(ev, F, loc{params}):
+        current = ev.edges.current
+        size = steps_
+{weigh}        if panel_:
+            owner = F.owner
+            if type(owner) is _Panel:
+                size += _EDGE_STEPS * len(owner.edges)
+        if cost_:
+            size += fn.extra_steps(({resolved_tuple}), _NO_KWARGS)
+        steps = ev.steps = ev.steps + size
+        if steps > _MAX_STEPS:
+            raise Bail
+        context = _new(_CallContext)  # as CallContext(ev, F, loc), without a call of __init__
+        context.evaluator = ev
+        context.frame = F
+        context.location = loc
+        try:
+            result = impl(context{resolved})
+        except _BUILTIN_FAILURES as error:
+            raise ev.builtin_failure(fn, error, loc) from None
+        kind = type(result)
+        if kind is int:
+            if not -_INTEGER < result < _INTEGER:
+                raise Bail
+        elif kind is str and len(result) > _TEXT_SIZE:
+            raise Bail
+        if len(current) > _MAX_EDGES:
+            raise Bail
+        return result
+    return call
+"""
+_CALLERS: dict[tuple[int, int], tuple[bi.Builtin, Any]] = {}  # (id(fn), arity) -> (fn, its caller)
+
+
+def _caller_makers() -> list:
+    """For each arity up to CALLER_ARITY, the function that makes callers of that many
+    arguments: their source written and compiled in one go, when this module is imported (a
+    process that evaluates a module a second time), so no translation waits for it."""
+    parts = []
+    for arity in range(CALLER_ARITY + 1):
+        given = "".join(f", a{k}" for k in range(arity))
+        parts.append(_CALLER.format(
+            arity=arity, params=given, resolved="".join(f", r{k}" for k in range(arity)),
+            resolved_tuple="".join(f"r{k}, " for k in range(arity)),
+            weigh="".join(_WEIGH_ARGUMENT.format(k=k, given=given) for k in range(arity))))
+    namespace = dict(_CALLER_NAMES)
+    exec(compile("".join(parts), "<d2gc built-in callers>", "exec"), namespace)
+    return [namespace[f"make{arity}"] for arity in range(CALLER_ARITY + 1)]
+
+
+_CALLER_NAMES = {
+    "_UNWEIGHED": _UNWEIGHED, "_Edge": E.Edge, "_resolved_flat": E._resolved_flat, "_Interface": v.Interface,
+    "_Panel": v.Panel, "_EDGE_STEPS": _EDGE_STEPS, "_call": _call, "_MAX_STEPS": _MAX_STEPS, "Bail": Bail,
+    "_CallContext": _CallContext, "_new": object.__new__, "_BUILTIN_FAILURES": _BUILTIN_FAILURES, "_INTEGER": _INTEGER,
+    "_TEXT_SIZE": _TEXT_SIZE, "_MAX_EDGES": _MAX_EDGES, "_NO_KWARGS": _NO_KWARGS,
+}
+_CALLER_MAKERS = _caller_makers()
+
+
+def caller(fn: bi.Builtin, arity: int):
+    """``caller(ev, F, loc, *args)``: ``_call(ev, fn, F, loc, *args)`` for calls of ``arity``
+    arguments, with the same steps, checks and errors, what ``_call`` looks up on ``fn`` each
+    time (its context, its cost, its implementation) decided once; None past CALLER_ARITY."""
+    if arity > CALLER_ARITY:
+        return None
+    kept = _CALLERS.get((id(fn), arity))
+    if kept is not None and kept[0] is fn:
+        return kept[1]
+    cost = fn.cost
+    fixed = isinstance(cost, int)  # extra_steps gives an int cost itself, and calls anything else
+    made = _CALLER_MAKERS[arity](fn, fn.impl, arity + (cost if fixed else 0), fn.context == "panel",
+                                bool(cost) and not fixed)
+    _CALLERS[(id(fn), arity)] = (fn, made)
+    return made
+
+
+def _call_kw(ev, fn, F, loc, *args, kwargs: dict):
+    """:meth:`Evaluator.call_builtin` of a call with keywords (``fn(*args, **kwargs)``) whose
+    keywords are all numbers, points, text or truth values (most are: a ruffle, a gap, a hint):
+    each weighs one step and is handed over as it is, so call_builtin's weighing of them is their
+    count; any other keyword takes call_builtin itself. The rest is _call's. (The keywords come
+    last, so that the call's arguments are evaluated in their order, as call_builtin's are.)"""
+    for value in kwargs.values():
+        if type(value) not in _UNWEIGHED:
+            return ev.call_builtin(fn, list(args), kwargs, F, loc)
+    current = ev.edges.current
+    args, size = _weighed_arguments(ev, args, current)
+    if ev.steps <= _MAX_STEPS:  # _weight's count within its budget (the steps left), as call_builtin's
+        size += len(kwargs)
+    if fn.context == "panel" and type(F.owner) is _Panel:
+        size += _EDGE_STEPS * len(F.owner.edges)
+    if fn.cost:
+        size += fn.extra_steps(args, kwargs)
+    steps = ev.steps = ev.steps + size
+    if steps > _MAX_STEPS:
+        raise Bail
+    try:
+        result = fn.impl(_CallContext(ev, F, loc), *args, **kwargs)
+    except _BUILTIN_FAILURES as error:
+        raise ev.builtin_failure(fn, error, loc) from None
+    kind = type(result)
+    if kind is int:
+        if not -_INTEGER < result < _INTEGER:
+            raise Bail
+    elif kind is str and len(result) > _TEXT_SIZE:
+        raise Bail
+    if len(current) > _MAX_EDGES:
+        raise Bail
+    return result
+
+
+
 def _permuted(fn, ev, head: tuple, values: tuple, order: tuple):
     """Call ``fn`` with the arguments evaluated in source order (``values``) put in parameter order."""
     return fn(ev, *head, *[_MISS if k < 0 else values[k] for k in order])
+
+
+#: what the memo keys written out use
+_MEMO_KEY_NAMES = {"_memo_key_part": E._memo_key_part, "_TRUE": (bool, True), "_FALSE": (bool, False)}
 
 
 _HELPERS = {
     "_bail": _bail, "_add": _add, "_sub": _sub, "_mul": _mul, "_div": _div, "_neg": _neg, "_index": _index,
     "_member": _member, "_design": _design, "_body": _body, "_point": _point, "_const": _const,
     "_not_module": _not_module, "_range": _range, "_items": _items, "_interface": _interface,
-    "_permuted": _permuted, "_call": _call, "_MISS": _MISS, "_NO_KWARGS": _NO_KWARGS, "_memo_key": E._memo_key,
+    "_permuted": _permuted, "_call": _call, "_call_kw": _call_kw, "_MISS": _MISS, "_NO_KWARGS": _NO_KWARGS,
+    **_MEMO_KEY_NAMES,
     "_plain": E._plain, "_Panel": v.Panel, "_Component": v.Component, "_Frame": E.Frame,
     "MAX_STEPS": _LIMITS.steps, "MAX_DEPTH": _LIMITS.depth,
 }
+
+
+# memoised function calls: _fn_body's code for functions of few parameters ---------------------
+
+#: the most parameters of a function whose memoised call is a template's (one with more, or with
+#: defaults, has its own written by _fn_body): the templates are compiled once per process, and
+#: the library's functions of more parameters are too few to pay for theirs
+MEMO_ARITY = 5
+
+#: a memoised function call, as :func:`_fn_body` writes it (held: the declarations stack's entry,
+#: F: the function's frame, body: the function that evaluates the body)
+_MEMO_CALL = """\
+def memo{arity}(body, decl_id, held, F):
+    key0 = (decl_id, ())
+    def call(ev{params}):
+        d_ = ev.depth + 1
+        if d_ > MAX_DEPTH:
+            raise Bail
+        ev.depth = d_
+        if d_ > ev.deepest:
+            ev.deepest = d_
+        ev.declarations.append(held)
+{key}        if key_ is not None:
+            hit_ = ev.fn_memo.get(key_)
+            if hit_ is not None:
+                value_, steps_, reach_ = hit_
+                s_ = ev.steps = ev.steps + steps_
+                if s_ > MAX_STEPS or d_ + reach_ > MAX_DEPTH:
+                    raise Bail
+                if d_ + reach_ > ev.deepest:
+                    ev.deepest = d_ + reach_
+                ev.depth = d_ - 1
+                ev.declarations.pop()
+                return value_
+        s0_, outer_ = ev.steps, ev.deepest
+        ev.deepest = d_
+        value_ = body(ev, F{params})
+        if key_ is not None and _plain(value_):
+            ev.fn_memo[key_] = (value_, ev.steps - s0_, ev.deepest - d_)
+        if outer_ > ev.deepest:
+            ev.deepest = outer_
+        ev.depth = d_ - 1
+        ev.declarations.pop()
+        return value_
+    return call
+"""
+
+
+def _memo_key_lines(names: list[str], decl_id: str) -> list[str]:
+    """``key_ = _memo_key(decl_id, [names], None)`` written out: a function of no parameters has
+    one key (``key0``); otherwise each part is found here for the arguments most calls are
+    given (a float other than zero is its own part, true and false are _TRUE and _FALSE, as
+    _memo_key_part makes them) and by _memo_key_part for the others (None: no key)."""
+    if not names:
+        return ["key_ = key0"]
+    lines = [f"p{k}_ = {n} if type({n}) is float and {n} != 0.0 else _TRUE if {n} is True else "
+             f"_FALSE if {n} is False else _memo_key_part({n})" for k, n in enumerate(names)]
+    parts = [f"p{k}_" for k in range(len(names))]
+    missing = " or ".join(f"{p} is None" for p in parts)
+    lines.append(f"key_ = None if {missing} else ({decl_id}, ({''.join(p + ', ' for p in parts)}))")
+    return lines
+
+
+def _memo_makers() -> list:
+    """For each arity up to MEMO_ARITY, the function that makes memoised calls of functions of
+    that many parameters, compiled in one go when this module is imported."""
+    parts = []
+    for arity in range(MEMO_ARITY + 1):
+        names = [f"a{k}" for k in range(arity)]
+        key = "".join(" " * 8 + line + "\n" for line in _memo_key_lines(names, "decl_id"))
+        parts.append(_MEMO_CALL.format(arity=arity, params="".join(", " + n for n in names), key=key))
+    namespace = {"MAX_DEPTH": _LIMITS.depth, "MAX_STEPS": _MAX_STEPS, "Bail": Bail, "_plain": E._plain,
+                 **_MEMO_KEY_NAMES}
+    exec(compile("".join(parts), "<d2gc memoised calls>", "exec"), namespace)
+    return [namespace[f"memo{arity}"] for arity in range(MEMO_ARITY + 1)]
+
+
+_MEMO_MAKERS = _memo_makers()
 
 
 # steps ----------------------------------------------------------------------------------------
@@ -631,9 +872,12 @@ class _Writer:
     def call_builtin(self, node, fn: bi.Builtin, head: list, scope) -> str:
         args = head + [self.expr(a, scope) for a in node.args]
         if not node.kwargs:
+            own = caller(fn, len(args))
+            if own is not None:
+                return f"{self.k(own)}(ev, F, {self.loc(node)}{''.join(', ' + a for a in args)})"
             return f"_call(ev, {self.k(fn)}, F, {self.loc(node)}{''.join(', ' + a for a in args)})"
         kwargs = "{" + ", ".join(f"{k.name!r}: {self.expr(k.value, scope)}" for k in node.kwargs) + "}"
-        return f"ev.call_builtin({self.k(fn)}, [{', '.join(args)}], {kwargs}, F, {self.loc(node)})"
+        return f"_call_kw(ev, {self.k(fn)}, F, {self.loc(node)}{''.join(', ' + a for a in args)}, kwargs={kwargs})"
 
     def call_decl(self, node, decl, module: Module, prefix: list, scope) -> str:
         """A call of a declaration with its arguments bound as the evaluator's ``bind`` does:
@@ -736,6 +980,8 @@ class _Writer:
 def _translate(unit: _Unit, decl, module: Module, name: str):
     """Write, compile and return the function of one declaration."""
     kind = {ast.FnDecl: "fn", ast.PanelDecl: "panel", ast.ComponentDecl: "component"}[type(decl)]
+    if kind == "fn" and len(decl.params) <= MEMO_ARITY and all(p.default is None for p in decl.params):
+        return _translate_fn(unit, decl, module, name)
     w = _Writer(unit, module, kind)
     params = _Scope()
     names = [w.bind(p.name, params) for p in decl.params]
@@ -768,6 +1014,22 @@ def _translate(unit: _Unit, decl, module: Module, name: str):
     return fn
 
 
+def _translate_fn(unit: _Unit, decl: ast.FnDecl, module: Module, name: str):
+    """A function of at most MEMO_ARITY parameters, none with a default: its body written and
+    compiled, and the memoised call around it made by the template of its arity
+    (:data:`_MEMO_CALL`): the same code as :func:`_fn_body` writes, compiled once per process."""
+    w = _Writer(unit, module, "fn")
+    params = _Scope()
+    names = [w.bind(p.name, params) for p in decl.params]
+    inner = f"{name}_body"
+    _fn_inner(w, decl, names, inner)
+    source = "\n".join(w.lines) + "\n"
+    exec(compile(source, f"<d2gc {module.file}: {decl.name}>", "exec"), unit.namespace)
+    fn = _MEMO_MAKERS[len(names)](unit.namespace[inner], id(decl), (decl, module), E.Frame(module, "fn"))
+    fn.source = source
+    return fn
+
+
 def _defaults(w: _Writer, decl, names: list[str]) -> None:
     """Defaults of parameters not given, evaluated as the evaluator's ``bind`` does (in a frame of
     their own, after the depth is counted); a parameter without one that is not given stops."""
@@ -793,7 +1055,10 @@ def _fn_body(w: _Writer, decl: ast.FnDecl, names: list[str], name: str) -> None:
     """A function: memoised as :meth:`Evaluator.call_fn` (same keys, replayed steps and depth),
     its body in a second function that returns the value."""
     inner = f"{name}_body"
-    w.emit(1, f"key_ = _memo_key({id(decl)}, [{', '.join(names)}], None)")
+    if not names:
+        w.emit(1, f"key0 = {w.k((id(decl), ()))}")
+    for line in _memo_key_lines(names, str(id(decl))):
+        w.emit(1, line)
     w.emit(1, "if key_ is not None:")
     w.emit(2, "hit_ = ev.fn_memo.get(key_)")
     w.emit(2, "if hit_ is not None:")
@@ -809,6 +1074,11 @@ def _fn_body(w: _Writer, decl: ast.FnDecl, names: list[str], name: str) -> None:
     w.emit(2, "ev.fn_memo[key_] = (value_, ev.steps - s0_, ev.deepest - d_)")
     w.emit(1, "if outer_ > ev.deepest: ev.deepest = outer_")
     _leave(w, 1, "value_")
+    _fn_inner(w, decl, names, inner)
+
+
+def _fn_inner(w: _Writer, decl: ast.FnDecl, names: list[str], inner: str) -> None:
+    """A function's body: the function ``inner(ev, F, *parameters)`` that returns its value."""
     w.emit(0, f"def {inner}(ev, F, {', '.join(names)}):")
     scope = _Scope()
     scope.own = {p.name: var for p, var in zip(decl.params, names)}

@@ -130,7 +130,9 @@ class _Return(Exception):
 
 
 class CallContext:
-    """What a built-in sees of the evaluation: where it was called and what is being built."""
+    """What a built-in sees of the evaluation: where it was called and what is being built.
+    Its three slots are the whole of it: the generated code's built-in callers
+    (:func:`d2gc.runtime.compiled.caller`) fill them without calling ``__init__``."""
 
     __slots__ = ("evaluator", "frame", "location")
 
