@@ -269,34 +269,39 @@ def _svg_arc(
     cpx = radical * (r * y1p / r)
     cpy = radical * -(r * x1p / r)
     center = (cpx + (start[0] + end[0]) / 2, cpy + (start[1] + end[1]) / 2)
-    u1 = (_clip((x1p - cpx) / r), _clip((y1p - cpy) / r))
-    u2 = (_clip((-x1p - cpx) / r), _clip((-y1p - cpy) / r))
-    return center, r, _svg_start_angle(u1), _svg_sweep(u1, u2, bool(large_arc), bool(right))
+    # the transformed end points u1, u2, each coordinate clipped to [-1, 1] (_clip, written out)
+    u1x, u1y = (x1p - cpx) / r, (y1p - cpy) / r
+    u2x, u2y = (-x1p - cpx) / r, (-y1p - cpy) / r
+    u1x = -1.0 if u1x < -1.0 else (1.0 if u1x > 1.0 else u1x)
+    u1y = -1.0 if u1y < -1.0 else (1.0 if u1y > 1.0 else u1y)
+    u2x = -1.0 if u2x < -1.0 else (1.0 if u2x > 1.0 else u2x)
+    u2y = -1.0 if u2y < -1.0 else (1.0 if u2y > 1.0 else u2y)
+    return center, r, _svg_start_angle(u1x, u1y), _svg_sweep(u1x, u1y, u2x, u2y, bool(large_arc), bool(right))
 
 
 def _clip(x: float) -> float:
-    return -1.0 if x < -1 else (1.0 if x > 1 else x)
+    return -1.0 if x < -1.0 else (1.0 if x > 1.0 else x)
 
 
-def _svg_start_angle(u1: Point2) -> float:
+def _svg_start_angle(ux: float, uy: float) -> float:
     """Polar angle (degrees) of the transformed start point, svgpathtools' case analysis."""
-    if u1[1] > 0:
-        return math.degrees(math.acos(u1[0]))
-    if u1[1] < 0:
-        return -math.degrees(math.acos(u1[0]))
-    return 0.0 if u1[0] > 0 else 180.0
+    if uy > 0:
+        return math.degrees(math.acos(ux))
+    if uy < 0:
+        return -math.degrees(math.acos(ux))
+    return 0.0 if ux > 0 else 180.0
 
 
-def _svg_sweep(u1: Point2, u2: Point2, large_arc: bool, sweep: bool) -> float:
+def _svg_sweep(u1x: float, u1y: float, u2x: float, u2y: float, large_arc: bool, sweep: bool) -> float:
     """Signed angular extent (degrees) between the transformed end points, svgpathtools' rules."""
-    det = u1[0] * u2[1] - u1[1] * u2[0]
-    cos = _clip(u1[0] * u2[0] + u1[1] * u2[1])
+    det = u1x * u2y - u1y * u2x
+    cos = _clip(u1x * u2x + u1y * u2y)
     if det > 0:
         delta = math.degrees(math.acos(cos))
     elif det < 0:
         delta = -math.degrees(math.acos(cos))
     else:
-        delta = 0.0 if u1[0] * u2[0] + u1[1] * u2[1] > 0 else 180.0
+        delta = 0.0 if u1x * u2x + u1y * u2y > 0 else 180.0
     if not sweep and delta >= 0:
         delta -= 360.0
     elif large_arc and delta <= 0:
@@ -306,10 +311,21 @@ def _svg_sweep(u1: Point2, u2: Point2, large_arc: bool, sweep: bool) -> float:
 
 def arc_angle(start: Point2, end: Point2, radius: float, large_arc: bool) -> float:
     """Unsigned subtended angle θ of the arc (GarmentCode's length formula of bottoms.md §2.1)."""
-    chord = norm(sub(end, start))
-    r = max(float(radius), chord / 2)
-    theta = 2 * math.asin(min(max(chord / (2 * r), -1.0), 1.0))
-    return 2 * math.pi - theta if large_arc else theta
+    return _arc_radius_angle(start, end, radius, large_arc)[1]
+
+
+def _arc_radius_angle(start: Point2, end: Point2, radius: float, large_arc: bool) -> tuple[float, float]:
+    """(r, θ) of GarmentCode's arc length r·θ: r = ``max(radius, chord / 2)`` and θ =
+    ``2·asin(min(max(chord / (2r), -1), 1))`` (or 2π − that for the large arc); ``b if b > a
+    else a`` is ``max(a, b)`` and ``b if b < a else a`` is ``min(a, b)``, without the calls."""
+    chord = _hypot(end[0] - start[0], end[1] - start[1])  # norm(sub(end, start))
+    half, r = chord / 2, float(radius)
+    r = half if half > r else r
+    ratio = chord / (2 * r)
+    ratio = -1.0 if -1.0 > ratio else ratio
+    ratio = 1.0 if 1.0 < ratio else ratio
+    theta = 2 * math.asin(ratio)
+    return r, (2 * math.pi - theta if large_arc else theta)
 
 
 def arc_from_three_points(start: Point2, end: Point2, q: Point2) -> Curvature:
@@ -451,50 +467,58 @@ def _cubic_gauss(d: tuple[float, ...], a: float, b: float) -> float:
     ``norm(bezier_derivative(ctrl, t))`` at each node of :data:`_GL_NODES` (written out here,
     node by node, with its abscissa and weight) and the same ``sum`` of the weighted values, so
     the same bits, without the calls and the loop (the kernel's hottest code). ``3.0``, not
-    ``3``: the same product (the int is converted exactly), by the float-by-float fast path."""
+    ``3``: the same product (the int is converted exactly), by the float-by-float fast path.
+    The nodes come in pairs ±x: ``mid + half·(−x)`` is ``mid − half·x`` exactly (a product's
+    rounding is symmetric in sign, and subtracting is adding the negation), so each pair's
+    ``half·x`` is taken once."""
     d0x, d0y, d1x, d1y, d2x, d2y = d
     hypot = _hypot
     half, mid = (b - a) / 2, (a + b) / 2
-    t = mid + half * -0.9739065285171717
+    hx = half * 0.9739065285171717
+    t = mid - hx
     s = 1.0 - t
     p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
     v0 = 0.0666713443086881 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    t = mid + half * -0.8650633666889845
-    s = 1.0 - t
-    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v1 = 0.1494513491505806 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    t = mid + half * -0.6794095682990244
-    s = 1.0 - t
-    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v2 = 0.2190863625159820 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    t = mid + half * -0.4333953941292472
-    s = 1.0 - t
-    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v3 = 0.2692667193099963 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    t = mid + half * -0.1488743389816312
-    s = 1.0 - t
-    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v4 = 0.2955242247147529 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    t = mid + half * 0.1488743389816312
-    s = 1.0 - t
-    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v5 = 0.2955242247147529 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    t = mid + half * 0.4333953941292472
-    s = 1.0 - t
-    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v6 = 0.2692667193099963 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    t = mid + half * 0.6794095682990244
-    s = 1.0 - t
-    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v7 = 0.2190863625159820 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    t = mid + half * 0.8650633666889845
-    s = 1.0 - t
-    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v8 = 0.1494513491505806 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    t = mid + half * 0.9739065285171717
+    t = mid + hx
     s = 1.0 - t
     p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
     v9 = 0.0666713443086881 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    hx = half * 0.8650633666889845
+    t = mid - hx
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v1 = 0.1494513491505806 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + hx
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v8 = 0.1494513491505806 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    hx = half * 0.6794095682990244
+    t = mid - hx
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v2 = 0.2190863625159820 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + hx
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v7 = 0.2190863625159820 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    hx = half * 0.4333953941292472
+    t = mid - hx
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v3 = 0.2692667193099963 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + hx
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v6 = 0.2692667193099963 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    hx = half * 0.1488743389816312
+    t = mid - hx
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v4 = 0.2955242247147529 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + hx
+    s = 1.0 - t
+    p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
+    v5 = 0.2955242247147529 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
     return half * sum((v0, v1, v2, v3, v4, v5, v6, v7, v8, v9))
 
 
@@ -548,9 +572,9 @@ def _cubic_cusps(d: tuple[float, ...]) -> tuple[float, ...]:
     for lo, hi in zip(knots, knots[1:]):
         if not g(lo) < 0 < g(hi):
             continue
-        for _ in range(60):
+        for _ in range(60):  # bisection on g, its Horner form written out
             mid = (lo + hi) / 2
-            lo, hi = (mid, hi) if g(mid) < 0 else (lo, mid)
+            lo, hi = (mid, hi) if ((k3 * mid + k2) * mid + k1) * mid + k0 < 0 else (lo, mid)
         t = (lo + hi) / 2
         if width(t) < _CUSP_WIDTH:
             cusps.append(t)
@@ -651,9 +675,9 @@ def edge_point(start: Point2, end: Point2, curvature: Curvature | None, t: float
     exact ends at t = 0 and 1; Bézier: Bernstein with absolute controls). t outside [0, 1]
     extrapolates with the same formula (GarmentCode's cut placement relies on it)."""
     if curvature is None:
-        return lerp_point(start, end, t)
-    _check_curvature(curvature)
-    if curvature.kind == "circle":
+        return (start[0] + t * (end[0] - start[0]), start[1] + t * (end[1] - start[1]))  # lerp_point
+    kind = curvature.kind
+    if kind == "circle":
         if t == 0:
             return (float(start[0]), float(start[1]))
         if t == 1:
@@ -661,6 +685,8 @@ def edge_point(start: Point2, end: Point2, curvature: Curvature | None, t: float
         centre, r, theta, delta = _svg_arc(start, end, *curvature.params)
         angle = math.radians(theta + t * delta)
         return (r * math.cos(angle) + centre[0], r * math.sin(angle) + centre[1])
+    if kind != "quadratic" and kind != "cubic":
+        raise GeometryError("unknown-curve-kind", kind=kind)  # _check_curvature's refusal
     return bezier_point(bezier_controls(start, end, curvature), t)
 
 
@@ -689,11 +715,13 @@ def edge_length(start: Point2, end: Point2, curvature: Curvature | None) -> floa
     """Length of the edge: chord, r·θ for arcs (bottoms.md §2.1), exact arc length for Béziers."""
     if curvature is None:
         return _hypot(end[0] - start[0], end[1] - start[1])  # norm(sub(end, start))
-    _check_curvature(curvature)
-    if curvature.kind == "circle":
+    kind = curvature.kind
+    if kind == "circle":
         radius, large, _ = curvature.params
-        chord = norm(sub(end, start))
-        return max(float(radius), chord / 2) * arc_angle(start, end, radius, large)
+        r, theta = _arc_radius_angle(start, end, radius, large)
+        return r * theta
+    if kind != "quadratic" and kind != "cubic":
+        raise GeometryError("unknown-curve-kind", kind=kind)  # _check_curvature's refusal
     return bezier_length(bezier_controls(start, end, curvature))
 
 
@@ -843,10 +871,11 @@ def sample_edge(
     if n < 1:
         raise GeometryError("sample-count-too-small", n=n)
     if curvature is None:
-        points = [lerp_point(start, end, k / n) for k in range(n + 1)]
+        sx, sy, dx, dy = start[0], start[1], end[0] - start[0], end[1] - start[1]
+        points = [(sx + t * dx, sy + t * dy) for t in [k / n for k in range(n + 1)]]  # lerp_point
         points[0], points[-1] = (float(start[0]), float(start[1])), (float(end[0]), float(end[1]))
         return tuple(points)
-    key = (repr((start, end, curvature.kind, curvature.params)), n, by_length)
+    key = (_sample_key(start, end, curvature), n, by_length)
     points = _SAMPLES.get(key)
     if points is None:
         points = _sample_curve(start, end, curvature, n, by_length)
@@ -854,6 +883,38 @@ def sample_edge(
             _SAMPLES.clear()
         _SAMPLES[key] = points
     return points
+
+
+_SIGNS = (1.0,) * 8
+_FLOAT_ONLY = {float}
+
+
+def _sample_key(start: Point2, end: Point2, curvature: Curvature) -> tuple | str:
+    """What the samples of a curve depend on, exactly: the numbers, with the sign of each where
+    one is zero (so that 0.0 and -0.0 differ: equal floats of equal sign have the same bits),
+    the kind and the arc's flags. Anything else (ints, numpy scalars, parameters not of the kind's shape) is
+    keyed by the ``repr`` of the inputs, which keeps types apart too (and costs some twenty
+    times as much)."""
+    kind, params = curvature.kind, curvature.params
+    try:
+        corners = (start[0], start[1], end[0], end[1])
+        if kind == "circle":
+            radius, large, right = params
+            numbers, flags = (*corners, radius), (large, right)
+        elif kind == "cubic":
+            (u, w), (u2, w2) = params
+            numbers, flags = (*corners, u, w, u2, w2), ()
+        elif kind == "quadratic":
+            ((u, w),) = params
+            numbers, flags = (*corners, u, w), ()
+        else:
+            numbers = ()
+    except (TypeError, ValueError, IndexError):
+        numbers = ()
+    if not numbers or {*map(type, numbers)} != _FLOAT_ONLY:
+        return repr((start, end, kind, params))
+    signs = tuple(map(math.copysign, _SIGNS, numbers)) if 0.0 in numbers else None  # a zero's sign is not in its value
+    return (kind, numbers, signs, flags)
 
 
 def _sample_curve(start: Point2, end: Point2, curvature: Curvature, n: int, by_length: bool
@@ -960,21 +1021,26 @@ Quat = tuple[float, float, float, float]  # scalar last: (x, y, z, w)
 
 def _quat_mul(p: Quat, q: Quat) -> Quat:
     """Hamilton product p·q (scalar last), as scipy composes rotations."""
-    cx = p[1] * q[2] - p[2] * q[1]
-    cy = p[2] * q[0] - p[0] * q[2]
-    cz = p[0] * q[1] - p[1] * q[0]
+    p0, p1, p2, p3 = p
+    q0, q1, q2, q3 = q
+    cx = p1 * q2 - p2 * q1
+    cy = p2 * q0 - p0 * q2
+    cz = p0 * q1 - p1 * q0
     return (
-        p[3] * q[0] + q[3] * p[0] + cx,
-        p[3] * q[1] + q[3] * p[1] + cy,
-        p[3] * q[2] + q[3] * p[2] + cz,
-        p[3] * q[3] - p[0] * q[0] - p[1] * q[1] - p[2] * q[2],
+        p3 * q0 + q3 * p0 + cx,
+        p3 * q1 + q3 * p1 + cy,
+        p3 * q2 + q3 * p2 + cz,
+        p3 * q3 - p0 * q0 - p1 * q1 - p2 * q2,
     )
 
 
 def _axis_quat(axis: int, angle_rad: float) -> Quat:
-    q = [0.0, 0.0, 0.0, math.cos(angle_rad / 2)]
-    q[axis] = math.sin(angle_rad / 2)
-    return tuple(q)  # type: ignore[return-value]
+    half = angle_rad / 2
+    if axis == 0:
+        return (math.sin(half), 0.0, 0.0, math.cos(half))
+    if axis == 1:
+        return (0.0, math.sin(half), 0.0, math.cos(half))
+    return (0.0, 0.0, math.sin(half), math.cos(half))
 
 
 def quat_to_matrix(q: Quat) -> Matrix3:
@@ -982,10 +1048,10 @@ def quat_to_matrix(q: Quat) -> Matrix3:
     x, y, z, w = q
     x2, y2, z2, w2 = x * x, y * y, z * z, w * w
     xy, zw, xz, yw, yz, xw = x * y, z * w, x * z, y * w, y * z, x * w
-    return (
-        (x2 - y2 - z2 + w2, 2 * (xy - zw), 2 * (xz + yw)),
-        (2 * (xy + zw), -x2 + y2 - z2 + w2, 2 * (yz - xw)),
-        (2 * (xz - yw), 2 * (yz + xw), -x2 - y2 + z2 + w2),
+    return (  # 2.0, not 2: the same product (the int is converted exactly), by the float fast path
+        (x2 - y2 - z2 + w2, 2.0 * (xy - zw), 2.0 * (xz + yw)),
+        (2.0 * (xy + zw), -x2 + y2 - z2 + w2, 2.0 * (yz - xw)),
+        (2.0 * (xz - yw), 2.0 * (yz + xw), -x2 - y2 + z2 + w2),
     )
 
 
@@ -1004,7 +1070,8 @@ def matrix_to_quat(m: Sequence[Sequence[float]]) -> Quat:
         q[3] = m[k][j] - m[j][k]
     else:
         q = [m[2][1] - m[1][2], m[0][2] - m[2][0], m[1][0] - m[0][1], 1 + trace]
-    n = math.sqrt(sum(v * v for v in q))
+    q0, q1, q2, q3 = q
+    n = math.sqrt(sum((q0 * q0, q1 * q1, q2 * q2, q3 * q3)))  # a tuple's sum: the same additions
     return (q[0] / n, q[1] / n, q[2] / n, q[3] / n)
 
 
@@ -1051,10 +1118,18 @@ def matrix_to_euler_xyz(m: Sequence[Sequence[float]]) -> tuple[float, float, flo
 
 
 def matmul3(a: Sequence[Sequence[float]], b: Sequence[Sequence[float]]) -> Matrix3:
-    """3×3 matrix product a·b."""
-    # sum() of a tuple, not a generator: the same additions, without a generator per entry
-    return tuple(tuple(sum((a[i][0] * b[0][j], a[i][1] * b[1][j], a[i][2] * b[2][j])) for j in range(3))
-                 for i in range(3))  # type: ignore[return-value]
+    """3×3 matrix product a·b: entry (i, j) is ``sum((a_i0·b_0j, a_i1·b_1j, a_i2·b_2j))``,
+    written out entry by entry (the same products and the same ``sum``, without the loops)."""
+    (a00, a01, a02), (a10, a11, a12), (a20, a21, a22) = a
+    (b00, b01, b02), (b10, b11, b12), (b20, b21, b22) = b
+    return (
+        (sum((a00 * b00, a01 * b10, a02 * b20)), sum((a00 * b01, a01 * b11, a02 * b21)),
+         sum((a00 * b02, a01 * b12, a02 * b22))),
+        (sum((a10 * b00, a11 * b10, a12 * b20)), sum((a10 * b01, a11 * b11, a12 * b21)),
+         sum((a10 * b02, a11 * b12, a12 * b22))),
+        (sum((a20 * b00, a21 * b10, a22 * b20)), sum((a20 * b01, a21 * b11, a22 * b21)),
+         sum((a20 * b02, a21 * b12, a22 * b22))),
+    )
 
 
 def apply3(m: Sequence[Sequence[float]], v: Sequence[float]) -> tuple[float, float, float]:

@@ -98,12 +98,17 @@ def _inverse_hessian_update(hk: Matrix, sk: Vector, yk: Vector, rho: float) -> M
 
 
 def _inverse_hessian_update_2(hk: Matrix, sk: Vector, yk: Vector, rho: float) -> Matrix:
-    """:func:`_inverse_hessian_update` of two variables (a curve fit's), its loops written out:
-    ``(i == j) - x`` is ``1.0 - x`` or ``0.0 - x`` (not ``-x``: the sign of a zero differs), and
-    each :func:`_dot` of :func:`_matmul` starts from 0.0."""
-    s0, s1 = sk
-    y0, y1 = yk
+    """:func:`_inverse_hessian_update` of two variables (a curve fit's)."""
     (h00, h01), (h10, h11) = hk
+    p00, p01, p10, p11 = _hessian_update_2(h00, h01, h10, h11, sk[0], sk[1], yk[0], yk[1], rho)
+    return ((p00, p01), (p10, p11))
+
+
+def _hessian_update_2(h00: float, h01: float, h10: float, h11: float, s0: float, s1: float,
+                      y0: float, y1: float, rho: float) -> tuple[float, float, float, float]:
+    """:func:`_inverse_hessian_update` of two variables, its loops written out, the matrices
+    as their entries (row by row): ``(i == j) - x`` is ``1.0 - x`` or ``0.0 - x`` (not ``-x``:
+    the sign of a zero differs), and each :func:`_dot` of :func:`_matmul` starts from 0.0."""
     a00, a01 = 1.0 - s0 * y0 * rho, 0.0 - s0 * y1 * rho  # I − ρ s yᵀ
     a10, a11 = 0.0 - s1 * y0 * rho, 1.0 - s1 * y1 * rho
     b00, b01 = 1.0 - y0 * s0 * rho, 0.0 - y0 * s1 * rho  # I − ρ y sᵀ
@@ -112,14 +117,14 @@ def _inverse_hessian_update_2(hk: Matrix, sk: Vector, yk: Vector, rho: float) ->
     m10, m11 = 0.0 + h10 * b00 + h11 * b10, 0.0 + h10 * b01 + h11 * b11
     p00, p01 = 0.0 + a00 * m00 + a01 * m10, 0.0 + a00 * m01 + a01 * m11
     p10, p11 = 0.0 + a10 * m00 + a11 * m10, 0.0 + a10 * m01 + a11 * m11
-    return ((p00 + rho * s0 * s0, p01 + rho * s0 * s1), (p10 + rho * s1 * s0, p11 + rho * s1 * s1))
+    return (p00 + rho * s0 * s0, p01 + rho * s0 * s1, p10 + rho * s1 * s0, p11 + rho * s1 * s1)
 
 
-def _gradient(fun: _Counted, x0: Vector, f0: float, step: float) -> Vector:
+def _gradient(fun: Callable[[Vector], float], x0: Vector, f0: float, step: float) -> Vector:
     """Forward differences with absolute step h, divided by the representable (x + h) − x
     (scipy's rule, coordinate by coordinate)."""
     if len(x0) == 2:
-        return _gradient_2(fun, x0, f0, step)
+        return _gradient_2(fun, x0[0], x0[1], f0, step)
     grad = []
     for i, xi in enumerate(x0):
         h = step
@@ -131,29 +136,31 @@ def _gradient(fun: _Counted, x0: Vector, f0: float, step: float) -> Vector:
     return tuple(grad)
 
 
-def _gradient_2(fun: _Counted, x0: Vector, f0: float, step: float) -> Vector:
-    """:func:`_gradient` of two variables (a curve fit's), its loop written out."""
-    x, y = x0
+def _gradient_2(fun: Callable[[Vector], float], x: float, y: float, f0: float, step: float) -> Vector:
+    """:func:`_gradient` at (x, y), its loop written out; ``fun`` is called with each moved point
+    as :func:`_gradient` calls it, and its value taken as a float as :class:`_Counted` does."""
     h = step
     if (x + h) - x == 0:
         h = _SQRT_MACHINE_EPS * (1.0 if x >= 0 else -1.0) * max(1.0, abs(x))
     moved = x + h
-    gx = (fun((moved, y)) - f0) / (moved - x)
+    gx = (float(fun((moved, y))) - f0) / (moved - x)
     h = step
     if (y + h) - y == 0:
         h = _SQRT_MACHINE_EPS * (1.0 if y >= 0 else -1.0) * max(1.0, abs(y))
     moved = y + h
-    return (gx, (fun((x, moved)) - f0) / (moved - y))
+    return (gx, (float(fun((x, moved))) - f0) / (moved - y))
 
 
 def bfgs(fun: Callable[[Vector], float], x0: Sequence[float], *, gtol: float = 1e-5,
          step: float = SQRT_EPS, maxiter: int | None = None) -> MinimizeResult:
     """Minimise ``fun`` (called with a tuple of floats) from ``x0`` the way scipy 1.17's BFGS
     does (see the module docstring)."""
-    f = _Counted(fun)
     xk = tuple(float(v) for v in x0)
     n = len(xk)
     maxiter = 200 * n if maxiter is None else maxiter
+    if n == 2:
+        return _bfgs_2(fun, xk[0], xk[1], gtol, step, maxiter)
+    f = _Counted(fun)
     fk = f(xk)
     gk = _gradient(f, xk, fk, step)
     hk = _identity(n)
@@ -187,121 +194,160 @@ def bfgs(fun: Callable[[Vector], float], x0: Sequence[float], *, gtol: float = 1
     return MinimizeResult(xk, float(fk), k, f.calls, success)
 
 
+def _bfgs_2(fun: Callable[[Vector], float], x: float, y: float, gtol: float, step: float,
+            maxiter: int) -> MinimizeResult:
+    """:func:`bfgs` of two variables (a curve fit's): the point, gradient, search direction and
+    inverse Hessian as separate floats, each vector operation written out in the order of the
+    general loop (:func:`_dot` starts from 0.0; ``b if b > a else a`` is ``max(a, b)``, the
+    first of equal values, without the call). ``fun`` is called at the same points in the same
+    order; its calls are counted here (three per point: the value and the two differences)."""
+    fk = float(fun((x, y)))
+    gx, gy = _gradient_2(fun, x, y, fk, step)
+    evaluations = 3
+    px = py = 0.0
+
+    def evaluate(s: float) -> tuple[float, float, Vector]:
+        """φ(s), φ'(s) and the gradient at (x, y) + s·(px, py), as :func:`_line_search` makes them."""
+        nonlocal evaluations
+        evaluations += 3
+        qx, qy = x + s * px, y + s * py
+        fval = float(fun((qx, qy)))
+        grad = _gradient_2(fun, qx, qy, fval, step)
+        return fval, 0.0 + grad[0] * px + grad[1] * py, grad
+
+    h00, h01, h10, h11 = 1.0, 0.0, 0.0, 1.0
+    f_prev = fk + math.sqrt(0.0 + gx * gx + gy * gy) / 2  # scipy: initial step guess dx ~ 1
+    k, success = 0, True
+    ax, ay = abs(gx), abs(gy)
+    gnorm = ay if ay > ax else ax
+    while gnorm > gtol and k < maxiter:
+        px, py = -(0.0 + h00 * gx + h01 * gy), -(0.0 + h10 * gx + h11 * gy)
+        d0 = 0.0 + gx * px + gy * py
+        search = _dcsrch(evaluate, _first_step(fk, f_prev, d0), fk, d0)
+        if search is None:
+            success = False
+            break
+        alpha, f_new, (nx, ny) = search
+        sx, sy = alpha * px, alpha * py
+        x, y = x + sx, y + sy
+        yx, yy = nx - gx, ny - gy
+        gx, gy = nx, ny
+        f_prev, fk = fk, f_new
+        k += 1
+        ax, ay = abs(gx), abs(gy)
+        gnorm = ay if ay > ax else ax
+        if gnorm <= gtol:
+            break
+        if not math.isfinite(fk):
+            success = False
+            break
+        rho_inv = 0.0 + yx * sx + yy * sy
+        rho = 1000.0 if rho_inv == 0.0 else 1.0 / rho_inv
+        h00, h01, h10, h11 = _hessian_update_2(h00, h01, h10, h11, sx, sy, yx, yy, rho)
+    if k >= maxiter:
+        success = False
+    return MinimizeResult((x, y), float(fk), k, evaluations, success)
+
+
+def _first_step(f0: float, f_prev: float, d0: float) -> float:
+    """scipy's initial trial step of a line search: 1, or less after a small decrease
+    (``v if v < 1.0 else 1.0`` is ``min(1.0, v)``)."""
+    alpha1 = 1.0
+    if d0 != 0:
+        alpha1 = 1.01 * 2 * (f0 - f_prev) / d0
+        alpha1 = alpha1 if alpha1 < 1.0 else 1.0
+        if alpha1 < 0:
+            alpha1 = 1.0
+    return alpha1
+
+
 def _line_search(f: _Counted, xk: Vector, pk: Vector, gk: Vector, f0: float, f_prev: float, step: float):
     """scipy's ``line_search_wolfe1``: strong Wolfe (c1 = 1e-4, c2 = 0.9) by MINPACK-2 dcsrch.
     Returns (alpha, f(x + alpha·p), grad(x + alpha·p)) or None on failure."""
-    last_grad = [gk]
-
-    def phi(s: float) -> float:
-        return f(_axpy(xk, s, pk))
-
-    def derphi(s: float, fval: float) -> float:
-        last_grad[0] = _gradient(f, _axpy(xk, s, pk), fval, step)
-        return _dot(last_grad[0], pk)
+    def evaluate(s: float) -> tuple[float, float, Vector]:
+        x = _axpy(xk, s, pk)
+        fval = f(x)
+        grad = _gradient(f, x, fval, step)
+        return fval, _dot(grad, pk), grad
 
     d0 = _dot(gk, pk)
-    alpha1 = 1.0
-    if d0 != 0:
-        alpha1 = min(1.0, 1.01 * 2 * (f0 - f_prev) / d0)
-        if alpha1 < 0:
-            alpha1 = 1.0
-    search = _Dcsrch(ftol=1e-4, gtol=0.9, xtol=1e-14, stpmin=1e-100, stpmax=1e100)
-    stp, fval, dval, task = alpha1, f0, d0, "START"
-    for _ in range(100):
-        stp, task = search.iterate(stp, fval, dval, task)
+    return _dcsrch(evaluate, _first_step(f0, f_prev, d0), f0, d0)
+
+
+# MINPACK-2 dcsrch's settings in scipy's line_search_wolfe1 (c1, c2, xtol, step bounds) and
+# its constants (extrapolation bounds, bisection factor, required shrink of the bracket)
+_FTOL, _GTOL, _XTOL, _STPMIN, _STPMAX = 1e-4, 0.9, 1e-14, 1e-100, 1e100
+_XTRAPL, _XTRAPU, _P5, _P66 = 1.1, 4.0, 0.5, 0.66
+#: dcsrch's evaluations before it gives up (scipy's maxiter of the line search, 100 passes
+#: through its loop, the first of which only starts the search)
+_SEARCH_POINTS = 100
+
+
+def _dcsrch(evaluate: Callable[[float], tuple], stp: float, finit: float, ginit: float):
+    """Moré-Thuente line search (MINPACK-2 ``dcsrch``) from the step ``stp``, for φ(0) = finit,
+    φ'(0) = ginit: ``evaluate(s)`` gives (φ(s), φ'(s), extra). Returns (s, φ(s), extra) at a
+    point of sufficient decrease and curvature, or None where dcsrch reports an error or a
+    warning, or gives up. The search state lives in local variables, one pass of dcsrch's
+    reverse-communication loop per evaluation, the same tests and updates in the same order."""
+    if not math.isfinite(stp) or stp < _STPMIN or stp > _STPMAX or ginit >= 0:
+        return None
+    brackt, stage = False, 1
+    gtest = _FTOL * ginit
+    curvature_bound = _GTOL * (-ginit)
+    width = _STPMAX - _STPMIN
+    width1 = width / _P5
+    stx, fx, gx = 0.0, finit, ginit
+    sty, fy, gy = 0.0, finit, ginit
+    stmin, stmax = 0.0, stp + _XTRAPU * stp
+    for _ in range(_SEARCH_POINTS - 1):
+        f, g, extra = evaluate(stp)
+        ftest = finit + stp * gtest
+        if stage == 1 and f <= ftest and g >= 0:
+            stage = 2
+        if f <= ftest and abs(g) <= curvature_bound:
+            return stp, f, extra
+        if _search_warning(stp, f, g, ftest, gtest, brackt, stmin, stmax):
+            return None
+        if stage == 1 and f <= fx and f > ftest:
+            # modified function psi(stp) = f − f0 − stp·gtest until a Wolfe point is bracketed
+            gt = gtest
+            fm, fxm, fym = f - stp * gt, fx - stx * gt, fy - sty * gt
+            gm, gxm, gym = g - gt, gx - gt, gy - gt
+            stx, fxm, gxm, sty, fym, gym, stp, brackt = _dcstep(
+                stx, fxm, gxm, sty, fym, gym, stp, fm, gm, brackt, stmin, stmax)
+            fx, fy = fxm + stx * gt, fym + sty * gt
+            gx, gy = gxm + gt, gym + gt
+        else:
+            stx, fx, gx, sty, fy, gy, stp, brackt = _dcstep(
+                stx, fx, gx, sty, fy, gy, stp, f, g, brackt, stmin, stmax)
+        if brackt:
+            if abs(sty - stx) >= _P66 * width1:
+                stp = stx + _P5 * (sty - stx)
+            width1 = width
+            width = abs(sty - stx)
+            stmin, stmax = (sty if sty < stx else stx), (sty if sty > stx else stx)
+        else:
+            stmin = stp + _XTRAPL * (stp - stx)
+            stmax = stp + _XTRAPU * (stp - stx)
+        stp = _STPMIN if _STPMIN > stp else stp  # min(max(stp, stpmin), stpmax)
+        stp = _STPMAX if _STPMAX < stp else stp
+        if brackt and (stp <= stmin or stp >= stmax or stmax - stmin <= _XTOL * stmax):
+            stp = stx
         if not math.isfinite(stp):
             return None
-        if task != "FG":
-            break
-        fval = phi(stp)
-        dval = derphi(stp, fval)
-    else:
-        return None
-    if task.startswith(("ERROR", "WARN")):
-        return None
-    return stp, fval, last_grad[0]
+    evaluate(stp)  # dcsrch's last point, which it never examines (scipy evaluates it too)
+    return None
 
 
-class _Dcsrch:
-    """Moré-Thuente line search (MINPACK-2 ``dcsrch``), driven by reverse communication."""
-
-    XTRAPL, XTRAPU, P5, P66 = 1.1, 4.0, 0.5, 0.66
-
-    def __init__(self, ftol: float, gtol: float, xtol: float, stpmin: float, stpmax: float):
-        self.ftol, self.gtol, self.xtol = ftol, gtol, xtol
-        self.stpmin, self.stpmax = stpmin, stpmax
-
-    def iterate(self, stp: float, f: float, g: float, task: str) -> tuple[float, str]:
-        if task == "START":
-            return self._start(stp, f, g)
-        ftest = self.finit + stp * self.gtest
-        if self.stage == 1 and f <= ftest and g >= 0:
-            self.stage = 2
-        task = self._warning(stp, f, g, ftest)
-        if f <= ftest and abs(g) <= self.gtol * (-self.ginit):
-            task = "CONVERGENCE"
-        if task.startswith(("WARN", "CONV")):
-            return stp, task
-        self._step(stp, f, g, ftest)
-        return self._next_step(), "FG"
-
-    def _start(self, stp: float, f: float, g: float) -> tuple[float, str]:
-        if stp < self.stpmin or stp > self.stpmax or g >= 0:
-            return stp, "ERROR"
-        self.brackt, self.stage = False, 1
-        self.finit, self.ginit = f, g
-        self.gtest = self.ftol * self.ginit
-        self.width = self.stpmax - self.stpmin
-        self.width1 = self.width / self.P5
-        self.stx, self.fx, self.gx = 0.0, f, g
-        self.sty, self.fy, self.gy = 0.0, f, g
-        self.stmin, self.stmax = 0.0, stp + self.XTRAPU * stp
-        self.stp = stp
-        return stp, "FG"
-
-    def _warning(self, stp: float, f: float, g: float, ftest: float) -> str:
-        task = "FG"
-        if self.brackt and (stp <= self.stmin or stp >= self.stmax):
-            task = "WARNING: ROUNDING ERRORS PREVENT PROGRESS"
-        if self.brackt and self.stmax - self.stmin <= self.xtol * self.stmax:
-            task = "WARNING: XTOL TEST SATISFIED"
-        if stp == self.stpmax and f <= ftest and g <= self.gtest:
-            task = "WARNING: STP = STPMAX"
-        if stp == self.stpmin and (f > ftest or g >= self.gtest):
-            task = "WARNING: STP = STPMIN"
-        return task
-
-    def _step(self, stp: float, f: float, g: float, ftest: float) -> None:
-        self.stp = stp
-        if self.stage == 1 and f <= self.fx and f > ftest:
-            # modified function psi(stp) = f − f0 − stp·gtest until a Wolfe point is bracketed
-            gt = self.gtest
-            fm, fxm, fym = f - stp * gt, self.fx - self.stx * gt, self.fy - self.sty * gt
-            gm, gxm, gym = g - gt, self.gx - gt, self.gy - gt
-            self.stx, fxm, gxm, self.sty, fym, gym, self.stp, self.brackt = _dcstep(
-                self.stx, fxm, gxm, self.sty, fym, gym, stp, fm, gm, self.brackt, self.stmin, self.stmax)
-            self.fx, self.fy = fxm + self.stx * gt, fym + self.sty * gt
-            self.gx, self.gy = gxm + gt, gym + gt
-        else:
-            self.stx, self.fx, self.gx, self.sty, self.fy, self.gy, self.stp, self.brackt = _dcstep(
-                self.stx, self.fx, self.gx, self.sty, self.fy, self.gy, stp, f, g, self.brackt,
-                self.stmin, self.stmax)
-
-    def _next_step(self) -> float:
-        if self.brackt:
-            if abs(self.sty - self.stx) >= self.P66 * self.width1:
-                self.stp = self.stx + self.P5 * (self.sty - self.stx)
-            self.width1 = self.width
-            self.width = abs(self.sty - self.stx)
-            self.stmin, self.stmax = min(self.stx, self.sty), max(self.stx, self.sty)
-        else:
-            self.stmin = self.stp + self.XTRAPL * (self.stp - self.stx)
-            self.stmax = self.stp + self.XTRAPU * (self.stp - self.stx)
-        self.stp = min(max(self.stp, self.stpmin), self.stpmax)
-        if (self.brackt and (self.stp <= self.stmin or self.stp >= self.stmax)) or (
-                self.brackt and self.stmax - self.stmin <= self.xtol * self.stmax):
-            self.stp = self.stx
-        return self.stp
+def _search_warning(stp: float, f: float, g: float, ftest: float, gtest: float, brackt: bool,
+                    stmin: float, stmax: float) -> bool:
+    """Whether dcsrch stops with a warning at this point (rounding errors prevent progress,
+    the bracket is within xtol, or the step is pinned at a bound)."""
+    if brackt and (stp <= stmin or stp >= stmax or stmax - stmin <= _XTOL * stmax):
+        return True
+    if stp == _STPMAX and f <= ftest and g <= gtest:
+        return True
+    return stp == _STPMIN and (f > ftest or g >= gtest)
 
 
 def _dcstep(stx, fx, dx, sty, fy, dy, stp, fp, dp, brackt, stpmin, stpmax):
