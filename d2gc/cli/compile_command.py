@@ -250,7 +250,9 @@ class _Writer:
                                 inputs=program_inputs(args, protected(self.inputs)).plus([job.path]),
                                 records=[design_record(job.name, self.checked.design, self.checked.compile_body,
                                                        self.checked.allowance)],
-                                options=print_options(args, self.checked.allowance, edges))
+                                options=print_options(args, self.checked.allowance, edges),
+                                # a namespace made without the parser (the API, tests) asks for none
+                                durable=getattr(args, "durable", False))
         self.diagnostics = [d for d in outcome.diagnostics if d.code.startswith(OUTPUT_CODES)]
         self.written = outcome.written
         return unknown + [d for d in outcome.diagnostics if not d.code.startswith(OUTPUT_CODES)]
@@ -343,6 +345,10 @@ def configure_compile(p: argparse.ArgumentParser) -> None:
     p.add_argument("--program", help="compile with this garment program instead of the library's garment.d2g")
     p.add_argument("--allow-invalid", action="store_true",
                    help="write patterns that fail validation too, marked invalid (for debugging)")
+    p.add_argument("--durable", action="store_true",
+                   help="sync each written file to disk before it replaces the old one, so that it survives a "
+                        "power cut (slower; by default the files are build outputs, written atomically but "
+                        "not synced, as a compiler's are)")
     p.add_argument("--diagnostics", choices=("text", "json"), default="text", help="diagnostics format")
     p.add_argument("--no-repair", dest="repair", action="store_false",
                    help="do not search for the design parameters behind errors that name none "

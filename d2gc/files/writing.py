@@ -5,8 +5,11 @@ Every file d2gc writes goes through :func:`write_file` with the folder it must s
 name is not a plain file name, when it resolves outside that folder (``..``, a link to a
 folder elsewhere), when it is one of the run's inputs, or when it is a device, a pipe, a
 folder or a link: each is :class:`~d2gc.files.reading.FileRefused` with the code the
-caller reports. Files are written to a temporary file in the target's folder, flushed, then
-renamed over the target, so a reader sees the old file or the new one, never a part. A new
+caller reports. Files are written to a temporary file in the target's folder, then renamed
+over the target, so a reader sees the old file or the new one, never a part. By default the
+bytes are also synced to disk before the rename (``durable``), so that a file the user made
+survives a power cut whole; a build output that a compile makes again (``d2gc compile``'s
+files, :func:`d2gc.pattern.emit.write_outputs`) skips that unless asked, as compilers do. A new
 file gets mode 0644 less the umask (not 0666 less it: under a umask of 0 that would let every
 user of a shared CI machine rewrite a pattern between its writing and its use); a replaced
 file keeps its read and write bits (see :func:`output_mode`).
@@ -78,7 +81,7 @@ class Protected:
     def _identities(self) -> dict[tuple[int, int], str]:
         if self._by_identity is None:
             self._by_identity = {}
-            for path in self.paths:
+            for path in dict.fromkeys(self.paths):  # a path named twice (--body and the body beside) once
                 try:
                     st = os.stat(path)
                 except (OSError, ValueError):
@@ -109,45 +112,93 @@ def protected(inputs: "Iterable[str | os.PathLike] | Protected") -> Protected:
     return inputs if isinstance(inputs, Protected) else Protected(inputs)
 
 
-def check_target(target: str | os.PathLike, folder: str | os.PathLike,
-                 inputs: Iterable[str | os.PathLike] | Protected = (), *,
-                 named_by_user: bool = False) -> os.stat_result | None:
-    """Refuse a target outside ``folder``, over an input, through a link, or onto a non-file;
-    and, unless the person running d2gc typed it (``-o FILE``), a name that is not plain.
-    Returns the target's ``lstat`` (a regular file's), or None when nothing is there yet."""
-    target = os.fspath(target)
-    name = os.path.basename(target)
-    if not named_by_user and name != safe_name(name, ""):
-        raise FileRefused("output-path-refused", f"{target}: {name!r} is not a plain file name", target)
-    real_folder = os.path.realpath(folder)
-    st, real = _look(target, folder, real_folder)
-    if not _within(real, real_folder):
-        raise FileRefused("output-path-refused", f"{target} lies outside the output folder "
-                          f"{os.fspath(folder)}", target, folder=os.fspath(folder))
-    _check_folders(target, folder)
-    return _check_existing(target, real, protected(inputs), st)
-
-
 #: what :func:`_look` gives when it did not ``lstat`` the target
 _NOT_LOOKED = object()
 
 
-def _look(target: str, folder: str | os.PathLike, real_folder: str) -> tuple[Any, str]:
-    """The target's ``lstat`` (None when nothing is there, _NOT_LOOKED when not taken) and its
-    resolved path. A target right in the folder that is not a link resolves to the folder's
-    resolved path and its own name: the folders need not be walked again."""
+def check_target(target: str | os.PathLike, folder: str | os.PathLike,
+                 inputs: Iterable[str | os.PathLike] | Protected = (), *,
+                 named_by_user: bool = False, real_folder: str | None = None,
+                 looked: Any = _NOT_LOOKED) -> os.stat_result | None:
+    """Refuse a target outside ``folder``, over an input, through a link, or onto a non-file;
+    and, unless the person running d2gc typed it (``-o FILE``), a name that is not plain.
+    Returns the target's ``lstat`` (a regular file's), or None when nothing is there yet.
+    A caller writing several files into one folder passes ``real_folder``, the folder's
+    ``os.path.realpath``, so that it is resolved once, and ``looked``, the target's ``lstat``
+    when it has just taken it (None: nothing was there; see :func:`look_at`)."""
+    target = os.fspath(target)
     name = os.path.basename(target)
-    if os.path.dirname(target) != os.fspath(folder) or name in ("", ".", ".."):
-        return _NOT_LOOKED, os.path.realpath(target)
+    if not named_by_user and name != safe_name(name, ""):
+        raise FileRefused("output-path-refused", f"{target}: {name!r} is not a plain file name", target)
+    if real_folder is None:
+        real_folder = os.path.realpath(folder)
+    st, real, folders_checked = _look(target, folder, real_folder, looked)
+    if not _within(real, real_folder):
+        raise FileRefused("output-path-refused", f"{target} lies outside the output folder "
+                          f"{os.fspath(folder)}", target, folder=os.fspath(folder))
+    if not folders_checked:
+        _check_folders(target, folder)
+    return _check_existing(target, real, protected(inputs), st)
+
+
+def look_at(target: str | os.PathLike) -> os.stat_result | None:
+    """The target's ``lstat``, None when nothing is there; OSError when it cannot be looked at."""
     try:
-        st = os.lstat(target)
+        return os.lstat(target)
     except (FileNotFoundError, NotADirectoryError):
-        return None, os.path.join(real_folder, name)
+        return None
+
+
+def _look(target: str, folder: str | os.PathLike, real_folder: str, looked: Any = _NOT_LOOKED
+          ) -> tuple[Any, str, bool]:
+    """The target's ``lstat`` (None when nothing is there, _NOT_LOOKED when not taken), its
+    resolved path, and whether the folders between ``folder`` and the target are known to be no
+    links. A target below the folder (no ``..`` on the way) whose folders on the way are no links
+    and which is no link itself resolves to the folder's resolved path and the names on the way:
+    the folder need not be resolved again (``os.path.realpath`` looks at each folder above it)."""
+    name = os.path.basename(target)
+    if name in ("", ".", ".."):
+        return _NOT_LOOKED, os.path.realpath(target), False
+    between = _folders_between(target, os.fspath(folder))
+    if between is None:
+        return _NOT_LOOKED, os.path.realpath(target), False
+    if between and any(map(_is_link, between)):  # the slow way, for its messages
+        return _NOT_LOOKED, os.path.realpath(target), False
+    try:
+        st = os.lstat(target) if looked is _NOT_LOOKED else looked
+    except (FileNotFoundError, NotADirectoryError):
+        st = None
     except (OSError, ValueError):  # _check_existing looks again and reports it
-        return _NOT_LOOKED, os.path.realpath(target)
-    if stat.S_ISLNK(st.st_mode):
-        return st, os.path.realpath(target)
-    return st, os.path.join(real_folder, name)
+        return _NOT_LOOKED, os.path.realpath(target), True
+    if st is not None and stat.S_ISLNK(st.st_mode):
+        return st, os.path.realpath(target), True
+    # the names from the folder down: the last folder on the way, then the target's name
+    tail = os.path.join(between[-1][len(os.fspath(folder).rstrip(os.sep)) + 1:], name) if between else name
+    return st, os.path.join(real_folder, tail), True
+
+
+def _folders_between(target: str, folder: str) -> list[str] | None:
+    """The folders from ``folder`` (excluded) down to the target's own folder, outermost first,
+    when the target's path is ``folder`` followed by plain names; None when it is not (``..``,
+    ``.``, another spelling of the folder): its real path is then looked up."""
+    parent = os.path.dirname(target)
+    if parent == folder:
+        return []
+    prefix = folder.rstrip(os.sep) + os.sep if folder not in ("", ".") else ""
+    if not prefix or not parent.startswith(prefix):
+        return None
+    names = parent[len(prefix):].split(os.sep)
+    if any(part in ("", ".", "..") for part in names):
+        return None
+    return [prefix + os.sep.join(names[:k + 1]) for k in range(len(names))]
+
+
+def _is_link(path: str) -> bool:
+    """``Path(path).is_symlink()``: False for what cannot be looked at."""
+    try:
+        return stat.S_ISLNK(os.lstat(path).st_mode)
+    except (OSError, ValueError):
+        return False
 
 
 def _check_folders(target: str, folder: str | os.PathLike) -> None:
@@ -195,20 +246,25 @@ def _check_existing(target: str, real: str, inputs: Protected, st: Any = _NOT_LO
 
 
 def write_file(target: str | os.PathLike, data: bytes, *, folder: str | os.PathLike,
-               inputs: Iterable[str | os.PathLike] | Protected = (), named_by_user: bool = False) -> Path:
+               inputs: Iterable[str | os.PathLike] | Protected = (), named_by_user: bool = False,
+               durable: bool = True, real_folder: str | None = None, looked: Any = _NOT_LOOKED) -> Path:
     """Write ``data`` to ``target`` inside ``folder`` (created as needed), atomically, mode
-    0644; :class:`FileRefused` when :func:`check_target` refuses it or the system fails."""
+    0644; :class:`FileRefused` when :func:`check_target` refuses it or the system fails.
+    ``durable``: synced to disk before it replaces the target (see :func:`replace_atomically`);
+    ``real_folder`` and ``looked``: what the caller knows already (see :func:`check_target`)."""
     # as a Path spells them (the messages and the returned path do); strings from here on
     path, folder, inputs = _as_path(target), _as_path(folder), protected(inputs)
     target = os.fspath(path)
-    existing = check_target(target, folder, inputs, named_by_user=named_by_user)
+    existing = check_target(target, folder, inputs, named_by_user=named_by_user, real_folder=real_folder,
+                            looked=looked)
     try:
         try:
-            replace_atomically(target, data, mode=_mode_for(existing))
+            replace_atomically(target, data, mode=_mode_for(existing), durable=durable)
         except (FileNotFoundError, NotADirectoryError):  # no folder there yet (or a file in its place)
             os.makedirs(os.path.dirname(target) or ".", exist_ok=True)
-            existing = check_target(target, folder, inputs, named_by_user=named_by_user)  # a link may have raced
-            replace_atomically(target, data, mode=_mode_for(existing))
+            existing = check_target(target, folder, inputs, named_by_user=named_by_user,  # a link may have raced
+                                    real_folder=real_folder)
+            replace_atomically(target, data, mode=_mode_for(existing), durable=durable)
     except OSError as exc:
         raise FileRefused("output-write-failed", f"cannot write {target}: {exc.strerror or exc}", target) from None
     return path
@@ -242,8 +298,10 @@ def _mode_for(existing: os.stat_result | None) -> int:
 def replace_atomically(target: str | os.PathLike, data: bytes, *, mode: int, durable: bool = True) -> None:
     """Write ``data`` beside ``target`` under a name no other writer picks, then rename it over
     ``target``: a reader sees the old file or the new one, never a part. ``durable`` syncs the
-    bytes to disk before the rename (outputs); a cache that can be rebuilt skips it. No checks
-    of the target: callers check first (:func:`write_file`)."""
+    bytes to disk before the rename, so that after a crash the target holds the old bytes or the
+    new ones, never an empty or partial file (files the user made: designs, bodies, reports);
+    what can be made again skips it (the library cache; compile outputs unless asked). No
+    checks of the target: callers check first (:func:`write_file`)."""
     target = os.fspath(target)
     fd, tmp = _create_temporary(target)
     try:

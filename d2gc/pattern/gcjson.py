@@ -447,7 +447,10 @@ def _universal_translation(panel: Panel) -> tuple[float, float, float]:
     rot = reader_rotation(panel.rotation)
     (r10, r11, _), t1 = rot[1], panel.translation[1]
     heights = [float(r10 * x + r11 * y + t1) for x, y in sides]  # the world y of each, as _to_world gives it
-    best = max(range(len(sides)), key=lambda i: (heights[i], -i))  # first maximum
+    best = 0  # the first maximum: max() keeps an item until a later one is greater (>), as here
+    for i in (1, 2, 3):
+        if heights[i] > heights[best]:
+            best = i
     return _to_world(rot, panel.translation, sides[best])
 
 
@@ -481,7 +484,9 @@ def _reader_rotation(a: float, b: float, c: float):
 
 def _to_world(rot, translation, point) -> tuple[float, float, float]:
     x, y = point
-    return tuple(float(rot[i][0] * x + rot[i][1] * y + translation[i]) for i in range(3))
+    (r00, r01, _), (r10, r11, _), (r20, r21, _) = rot
+    return (float(r00 * x + r01 * y + translation[0]), float(r10 * x + r11 * y + translation[1]),
+            float(r20 * x + r21 * y + translation[2]))
 
 
 # ----------------------------------------------------------------------------- reading

@@ -6,7 +6,7 @@ vertices are shifted by its integer part only), vertices are listed along the lo
 edge's index in that list is the id stitches refer to. Panels come in construction order
 (depth first), stitches as each component's children's stitches followed by its own rules
 (GarmentCode's order is arbitrary; ours is defined). Every panel, edge and stitch carries
-the program location that made it.
+the program location that made it. Lowering reads the component tree and changes nothing in it.
 """
 
 from __future__ import annotations
@@ -57,10 +57,9 @@ def _unique_panels(root: v.Component) -> list[v.Panel]:
 
 
 def _panel(runtime: v.Panel, ids: dict[int, tuple[str, int]]) -> Panel | None:
-    first = runtime.edges[0].start
-    runtime.set_pivot(first, replicate=True)
-    vertices, endpoints = _loop(runtime.edges)
-    if not _all_finite([*chain.from_iterable(vertices), *runtime.translation]):
+    translation, ends = _pivoted(runtime)
+    vertices, endpoints = _loop(ends)
+    if not _all_finite([*chain.from_iterable(vertices), *translation]):
         return None
     name = runtime.name
     edges = []
@@ -71,24 +70,41 @@ def _panel(runtime: v.Panel, ids: dict[int, tuple[str, int]]) -> Panel | None:
         name=name,
         vertices=tuple(vertices),
         edges=tuple(edges),
-        translation=tuple(map(float, runtime.translation)),
+        translation=tuple(map(float, translation)),
         rotation=_euler_angles(runtime.rotation),
         label=runtime.label or None,
         provenance=runtime.span,
     )
 
 
-def _loop(edges) -> tuple[list[tuple[float, float]], list[tuple[int, int]]]:
-    """The vertices along the outline and each edge's (start, end) indices into them: an edge
-    that starts where the previous one ended shares its vertex (the previous edge's end is
-    kept), and a loop that closes on its first vertex ends there."""
-    vertices: list[tuple[float, float]] = [edges[0].start]
+def _pivoted(runtime: v.Panel) -> tuple[tuple[float, float, float], list[tuple[tuple, tuple]]]:
+    """The panel's translation and its edges' (start, end) once the origin is moved to the first
+    vertex, as ``runtime.set_pivot(first, replicate=True)`` moves them (the translation is the
+    first vertex in the world, the outline shifts by the vertex's integer part, the same
+    operations), without changing the runtime panel or making its edges again."""
+    edges = runtime.edges
+    first = edges[0].start
+    translation = runtime.to_world(first)
+    dx, dy = -float(math.trunc(first[0])), -float(math.trunc(first[1]))
+    if (dx, dy) == (0.0, 0.0):
+        return translation, [(e.start, e.end) for e in edges]
+    return translation, [((e.start[0] + dx, e.start[1] + dy), (e.end[0] + dx, e.end[1] + dy)) for e in edges]
+
+
+def _loop(ends: list[tuple[tuple, tuple]]) -> tuple[list[tuple[float, float]], list[tuple[int, int]]]:
+    """The vertices along the outline and each edge's (start, end) indices into them, from each
+    edge's ends: an edge that starts where the previous one ended shares its vertex (the previous
+    edge's end is kept), and a loop that closes on its first vertex ends there."""
+    vertices: list[tuple[float, float]] = [ends[0][0]]
     endpoints: list[tuple[int, int]] = []
-    for edge in edges:
-        if vertices[-1] != edge.start:
-            vertices.append(edge.start)
-        vertices.append(edge.end)
-        endpoints.append((len(vertices) - 2, len(vertices) - 1))
+    last = 0  # the index of vertices[-1]
+    for start, end in ends:
+        if vertices[-1] != start:
+            vertices.append(start)
+            last += 1
+        vertices.append(end)
+        last += 1
+        endpoints.append((last - 1, last))
     if len(vertices) > 1 and vertices[-1] == vertices[0]:
         vertices.pop()
         endpoints[-1] = (endpoints[-1][0], 0)
@@ -133,25 +149,24 @@ def _stitches(root: v.Component, ids: dict[int, tuple[str, int]], diagnostics: l
     stitches: list[Stitch] = []
     used: dict[tuple[str, int], Location | None] = {}
     for rule in _rules(root):
+        span = rule.span
         for ea, eb in zip(rule.a.entries, rule.b.entries):
-            refs = []
-            for entry in (ea, eb):
-                ref = ids.get(entry.edge.key)
-                if ref is None:
-                    diagnostics.append(make(
-                        "stitch-edge-missing", f"a stitch uses an edge of panel {entry.panel.name!r} that is not "
-                        "in its outline", rule.span, panel=entry.panel.name))
-                refs.append(ref)
-            if None in refs:
+            # an entry's edge is the current value of the edge it holds, which has that edge's key
+            ref_a, ref_b = ids.get(ea.held.key), ids.get(eb.held.key)
+            if ref_a is None or ref_b is None:
+                for entry, ref in ((ea, ref_a), (eb, ref_b)):
+                    if ref is None:
+                        diagnostics.append(make(
+                            "stitch-edge-missing", f"a stitch uses an edge of panel {entry.panel.name!r} that is "
+                            "not in its outline", span, panel=entry.panel.name))
                 continue
-            for ref in refs:
+            for ref in (ref_a, ref_b):
                 if ref in used:
                     diagnostics.append(make(
                         "stitch-edge-twice", f"edge {ref[1]} of panel {ref[0]!r} is stitched twice",
-                        rule.span, panel=ref[0], edge=ref[1], first=_loc_json(used[ref])))
-                used[ref] = rule.span
-            stitches.append(Stitch(EdgeRef(*refs[0]), EdgeRef(*refs[1]), ea.right_wrong or eb.right_wrong,
-                                   rule.span))
+                        span, panel=ref[0], edge=ref[1], first=_loc_json(used[ref])))
+                used[ref] = span
+            stitches.append(Stitch(EdgeRef(*ref_a), EdgeRef(*ref_b), ea.right_wrong or eb.right_wrong, span))
     return stitches
 
 

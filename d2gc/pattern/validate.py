@@ -440,14 +440,12 @@ def _curve_samples(curves: list[tuple[geometry.Point2, geometry.Point2, Any]]) -
         for i, samples in zip(arcs, _arc_samples(setups, [curves[i] for i in arcs])):
             out[i] = samples
     for order, (members, controls) in by_order.items():
-        try:
-            ctrl = np.array(controls, dtype=float)  # (curves, order + 1, 2)
-        except ValueError:  # a point that is not a pair: the kernel takes what it reads of it
-            ctrl = None
-        if ctrl is None or ctrl.shape[1:] != (order + 1, 2):
+        ctrl = _pairs_array([*chain.from_iterable(controls)])  # every curve's controls, end to end
+        if ctrl is None:  # a point that is not a pair: the kernel takes what it reads of it
             for i in members:
                 out[i] = _kernel_samples(*curves[i])
             continue
+        ctrl = ctrl.reshape(len(controls), order + 1, 2)
         weights = _bernstein(order)
         points = weights[0] * ctrl[:, 0:1]
         for k in range(1, order + 1):
@@ -466,7 +464,8 @@ def _arc_samples(setups: list, curves: list) -> np.ndarray:
     angle ``(theta + t * delta) * pi / 180``, ``r * cos + cx`` and ``r * sin + cy``, with the
     exact ends; the angles and the products are array operations (IEEE's, one at a time), the
     cosines and sines Python's (libm's, as the kernel's)."""
-    setup = np.array([(cx, cy, r, theta, delta) for (cx, cy), r, theta, delta in setups], dtype=float)
+    setup = np.fromiter(chain.from_iterable([(cx, cy, r, theta, delta) for (cx, cy), r, theta, delta in setups]),
+                        float, 5 * len(setups)).reshape(-1, 5)  # a flat list converts faster than rows
     cx, cy, r, theta, delta = (setup[:, k:k + 1] for k in range(5))
     angles = ((theta + _SAMPLE_TS[1:-1] * delta) * _RADIANS_PER_DEGREE).ravel().tolist()
     inner = (len(setups), CURVE_SAMPLES - 1)
@@ -474,8 +473,11 @@ def _arc_samples(setups: list, curves: list) -> np.ndarray:
     count = len(angles)
     points[:, 1:-1, 0] = r * np.fromiter(map(math.cos, angles), float, count).reshape(inner) + cx
     points[:, 1:-1, 1] = r * np.fromiter(map(math.sin, angles), float, count).reshape(inner) + cy
-    points[:, 0] = [(float(start[0]), float(start[1])) for start, _, _ in curves]
-    points[:, -1] = [(float(end[0]), float(end[1])) for _, end, _ in curves]
+    coordinates = 2 * len(curves)  # the exact ends, through flat lists as above
+    points[:, 0] = np.fromiter(chain.from_iterable([(float(start[0]), float(start[1])) for start, _, _ in curves]),
+                               float, coordinates).reshape(-1, 2)
+    points[:, -1] = np.fromiter(chain.from_iterable([(float(end[0]), float(end[1])) for _, end, _ in curves]),
+                                float, coordinates).reshape(-1, 2)
     return points
 
 
@@ -515,33 +517,57 @@ def _sample_outlines(panels: list[Panel]) -> list[_Outline]:
         spans.append((start, len(index)))
         offset += len(vertices)
     samples = _curve_samples(curves)
-    rings = np.concatenate([every, *samples])[index] if samples else every[index]
+    rows = np.fromiter(index, np.intp, len(index))  # a list index is converted slower, item by item
+    rings = np.concatenate([every, *samples])[rows] if samples else every[rows]
     following = np.arange(1, len(rings) + 1)  # the index of each ring point's successor in its ring
     following[[b - 1 for _, b in spans]] = [a for a, _ in spans]
     # the sum of cross(a, b) over each ring's sides, term by term as a[0] * b[1] - a[1] * b[0], in order
     successors = rings[following]
-    terms = (rings[:, 0] * successors[:, 1] - rings[:, 1] * successors[:, 0]).tolist()
-    xs, ys = rings.T.tolist()
+    terms = rings[:, 0] * successors[:, 1] - rings[:, 1] * successors[:, 0]
+    sums = _ring_sums(np.column_stack((terms, rings)), spans)  # per ring: the terms', the x's, the y's
     simple = _simple_rings(rings, spans)
-    return [_Outline(panel, vertices, {k: samples[j] for k, j in mine.items()}, rings[a:b], 0.5 * sum(terms[a:b]),
-                     _rotation_matrix(panel.rotation), is_simple, (sum(xs[a:b]) / (b - a), sum(ys[a:b]) / (b - a)))
-            for panel, vertices, mine, (a, b), is_simple in zip(panels, vertex_arrays, curved, spans, simple)]
+    return [_Outline(panel, vertices, {k: samples[j] for k, j in mine.items()}, rings[a:b], 0.5 * cross,
+                     _rotation_matrix(panel.rotation), is_simple, (x / (b - a), y / (b - a)))
+            for panel, vertices, mine, (a, b), is_simple, (cross, x, y)
+            in zip(panels, vertex_arrays, curved, spans, simple, sums)]
+
+
+def _ring_sums(values: np.ndarray, spans: list[tuple[int, int]]) -> list[list[float]]:
+    """For each span (a, b) of the rows of ``values``, each column's ``sum(column[a:b].tolist())``,
+    bit for bit: Python's sum adds the floats one by one to 0.0, in order, and so does a running
+    sum (``np.cumsum``, sequential, unlike ``np.sum``'s pairwise one) along a row that holds 0.0
+    and then the span's values, padded with zeros after them (read before the padding)."""
+    sizes = [b - a for a, b in spans]
+    rows = np.zeros((len(spans), max(sizes) + 1, values.shape[1]))
+    which = np.repeat(np.arange(len(spans)), sizes)
+    at = np.arange(len(values)) - np.repeat([a - 1 for a, _ in spans], sizes)  # 1 + the place in its span
+    rows[which, at] = values
+    return np.cumsum(rows, axis=1)[np.arange(len(spans)), sizes].tolist()
 
 
 def _vertex_arrays(panels: list[Panel]) -> tuple[list[np.ndarray], np.ndarray]:
     """Each panel's vertices' x and y as an (n, 2) float array (a straight edge's samples are
     its ends), and all of them end to end: one conversion when every vertex is a pair of numbers."""
     counts = [len(p.vertices) for p in panels]
-    try:
-        every = np.array([*chain.from_iterable(p.vertices for p in panels)], dtype=float)
-    except (TypeError, ValueError, OverflowError):
-        every = None
-    if every is None or every.shape != (sum(counts), 2):
+    every = _pairs_array([*chain.from_iterable(p.vertices for p in panels)])
+    if every is None:
         each = [np.array([(float(p[0]), float(p[1])) for p in panel.vertices], dtype=float).reshape(-1, 2)
                 for panel in panels]
         return each, np.concatenate(each)
     ends = np.cumsum(counts).tolist()
     return [every[end - count:end] for count, end in zip(counts, ends)], every
+
+
+def _pairs_array(points: list) -> np.ndarray | None:
+    """``np.array(points, dtype=float)`` of points that are all pairs, shape (n, 2), through the flat
+    list of their coordinates (numpy converts a flat list of numbers faster than nested ones);
+    None when a point is not a pair or a coordinate not a number."""
+    try:
+        if {*map(len, points)} != {2}:
+            return None
+        return np.fromiter(chain.from_iterable(points), float, 2 * len(points)).reshape(-1, 2)
+    except (TypeError, ValueError, OverflowError):
+        return None
 
 
 def _simple_rings(rings: np.ndarray, spans: list[tuple[int, int]]) -> list[bool]:

@@ -219,3 +219,19 @@ def test_panel_outline_and_stitch_shortcuts_say_what_the_long_way_says(pattern):
         mp.setattr(validate, "_plain_curvatures", lambda panel: False)
         mp.setattr(validate, "_check_outline", lambda outline: list(validate._outline_problems(outline)))
         assert _validate(pattern) == fast
+
+
+_summand = st.one_of(st.floats(-1e6, 1e6), st.sampled_from([0.0, -0.0, 0.1, 1e16, -1e16, 1e-300, 3.0]))
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.lists(st.tuples(_summand, _summand, _summand), min_size=1, max_size=30), min_size=1, max_size=6))
+def test_ring_sums_in_arrays_are_pythons_sums_bit_for_bit(rings):
+    values = np.array([row for ring in rings for row in ring], dtype=float).reshape(-1, 3)
+    spans, start = [], 0
+    for ring in rings:
+        spans.append((start, start + len(ring)))
+        start += len(ring)
+    columns = values.T.tolist()
+    expected = [[sum(column[a:b]) for column in columns] for a, b in spans]
+    assert repr(validate._ring_sums(values, spans)) == repr(expected)

@@ -100,3 +100,19 @@ def test_the_verdict_and_bytes_do_not_see_last_bit_differences(tmp_path):
     assert len(first.written) == 3
     for a, b in zip(first.written, second.written):
         assert a.read_bytes() == b.read_bytes(), a.name
+
+
+def test_write_outputs_looks_at_each_target_and_the_folder_once(tmp_path, monkeypatch):
+    within = tmp_path / "out"
+    write_outputs(two_squares(), within / "two", ["json", "svg"], within=within)  # the files exist now
+    looked, resolved = [], []
+    real_lstat, real_realpath = os.lstat, os.path.realpath
+    monkeypatch.setattr(os, "lstat", lambda p, *a, **k: looked.append(os.fspath(p)) or real_lstat(p, *a, **k))
+    monkeypatch.setattr(os.path, "realpath", lambda p, *a, **k: resolved.append(os.fspath(p)) or
+                        real_realpath(p, *a, **k))
+    result = write_outputs(two_squares(), within / "two", ["json", "svg"], within=within)
+    assert result.ok and len(result.written) == 2
+    assert resolved == [str(within)]
+    for target in result.written:
+        assert looked.count(str(target)) == 1
+    assert looked.count(str(within / "two")) == 2  # the folder on the way, once for each file

@@ -190,3 +190,49 @@ def test_an_output_folder_that_is_a_file_is_a_write_failure(tmp_path):
     refusal = _refusal(writing.write_file, tmp_path / "out" / "x.json", b"{}", folder=tmp_path)
     assert refusal.code == "output-write-failed" and "File exists" in refusal.message
     assert (tmp_path / "out").read_text() == "a file"
+
+
+def _layout(tmp_path):
+    """An output folder with a subfolder of each kind: a plain one, a link to a folder inside, a
+    link to a folder outside, a file where a folder would be, and a link to an input."""
+    out, away = tmp_path / "out", tmp_path / "away"
+    (out / "plain" / "deeper").mkdir(parents=True)
+    (out / "real").mkdir()
+    away.mkdir()
+    (out / "inner").symlink_to(out / "real")
+    (out / "outer").symlink_to(away)
+    (out / "file").write_text("a file")
+    (out / "plain" / "kept.json").write_text("old")
+    given = tmp_path / "design.yaml"
+    given.write_text("design: {}")
+    (out / "plain" / "given.json").symlink_to(given)
+    (out / "plain" / "twin.json").hardlink_to(given)
+    return out, given
+
+
+@pytest.mark.parametrize("where, expected", [
+    ("plain/new.json", None),
+    ("plain/deeper/new.json", None),
+    ("missing/deeper/new.json", None),
+    ("plain/kept.json", "file"),
+    ("file/new.json", None),  # not a folder: the write fails, the check has nothing to refuse
+    ("inner/new.json", ("output-path-refused", "is a link; outputs are not written through linked folders")),
+    ("inner/deeper/new.json", ("output-path-refused", "is a link; outputs are not written through linked folders")),
+    ("outer/new.json", ("output-path-refused", "lies outside the output folder")),
+    ("plain/given.json", ("output-path-refused", "lies outside the output folder")),  # a link to the input
+    ("plain/twin.json", ("output-overwrites-input", "refusing to overwrite the input file")),
+    ("plain/../../escape.json", ("output-path-refused", "lies outside the output folder")),
+])
+def test_a_target_below_the_output_folder_is_judged_by_every_folder_on_the_way(tmp_path, where, expected):
+    out, given = _layout(tmp_path)
+    target = out / where
+    for real_folder in (None, os.path.realpath(out)):  # resolved here, or once by a caller for many files
+        for looked in ((), (writing.look_at(target),) if "file/" not in where else ()):
+            kwargs = {"real_folder": real_folder, **({"looked": looked[0]} if looked else {})}
+            if isinstance(expected, tuple):
+                refusal = _refusal(writing.check_target, target, out, [given], **kwargs)
+                assert (refusal.code, expected[1] in refusal.message) == (expected[0], True), refusal.message
+            else:
+                found = writing.check_target(target, out, [given], **kwargs)
+                assert (found is not None and stat.S_ISREG(found.st_mode)) if expected else found is None
+

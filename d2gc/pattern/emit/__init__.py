@@ -9,13 +9,15 @@ design gives the same bytes on any machine.
 :func:`write_outputs` validates the pattern, renders every requested format, and only then
 writes, each file atomically (a temporary file in the target folder, then ``os.replace``),
 so a failure never leaves a half-written file; it never overwrites one of the pattern's
-input files.
+input files. The files are build outputs, made again by compiling again: they are not synced
+to disk one by one (``fsync``) unless ``durable`` asks for it (``d2gc compile --durable``).
 """
 
 from __future__ import annotations
 
 import os
 import re
+import stat
 from dataclasses import dataclass, field
 from itertools import chain
 from operator import attrgetter
@@ -23,7 +25,7 @@ from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping
 
 from d2gc.files.reading import FileRefused
-from d2gc.files.writing import Protected, protected, safe_name, write_file
+from d2gc.files.writing import Protected, look_at, protected, safe_name, write_file
 from d2gc.pattern import gcjson
 from d2gc.pattern.ir import Pattern
 from d2gc.pattern.precision import emitted_pattern
@@ -133,7 +135,7 @@ class WriteResult:
 def write_outputs(pattern: Pattern, out_dir: str | os.PathLike, formats: Iterable[str], *,
                   allow_invalid: bool = False, inputs: Iterable[str | os.PathLike] = (),
                   records: Iterable[Emitted] = (), within: str | os.PathLike | None = None,
-                  options: Mapping[str, Mapping[str, Any]] | None = None) -> WriteResult:
+                  options: Mapping[str, Mapping[str, Any]] | None = None, durable: bool = False) -> WriteResult:
     """Validate, render and atomically write ``formats`` of ``pattern`` into ``out_dir``.
 
     An invalid pattern is refused (nothing written) unless ``allow_invalid``; then it is written
@@ -146,6 +148,10 @@ def write_outputs(pattern: Pattern, out_dir: str | os.PathLike, formats: Iterabl
     ``options`` are each format's render options (the print options: docs/print.md); an invalid
     pattern's drawings and print files are marked invalid too. A format whose extra is not
     installed is refused before anything is written.
+    Each file is written atomically: a reader sees the old file or the new one, never a part.
+    ``durable`` also syncs each file to disk before it replaces the old one, so that it survives
+    a power cut whole; without it (the default: the files are made again by compiling again, as
+    a compiler's are) a crash right after the write may leave an older or an empty file.
     """
     formats = list(dict.fromkeys(formats))
     unknown = [f for f in formats if f not in EMITTERS]
@@ -173,10 +179,11 @@ def write_outputs(pattern: Pattern, out_dir: str | os.PathLike, formats: Iterabl
     files = [EMITTERS[f].emit(pattern, **options.get(f, {})) for f in formats] + list(records)
     targets = [Path(out_dir) / f.file_name for f in files]
     kept = protected(inputs).plus(_provenance_files(pattern))
-    clashes = _input_clashes(targets, kept)
+    looks = [_look(target) for target in targets]
+    clashes = _input_clashes(targets, looks, kept)
     if clashes:
         return WriteResult(diagnostics=diagnostics + clashes)
-    written, problems = _write_all(Path(out_dir), zip(targets, files), Path(within or out_dir), kept)
+    written, problems = _write_all(zip(targets, files, looks), Path(within or out_dir), kept, durable)
     return WriteResult(written=tuple(written), diagnostics=diagnostics + problems)
 
 
@@ -204,18 +211,39 @@ def _provenance_files(pattern: Pattern) -> list[str]:
 _PROVENANCE = attrgetter("provenance")
 
 
-def _input_clashes(targets: list[Path], inputs: Protected) -> list[Diagnostic]:
+def _look(target: Path) -> dict[str, Any]:
+    """The target's ``lstat`` as :func:`write_file` takes it (``looked``), or nothing when it cannot
+    be looked at (the writer looks again and reports why): each target is looked at once."""
+    try:
+        return {"looked": look_at(target)}
+    except (OSError, ValueError):
+        return {}
+
+
+def _input_clashes(targets: list[Path], looks: list[dict[str, Any]], inputs: Protected) -> list[Diagnostic]:
+    """The targets that are inputs (links followed), before anything is written."""
     return [make("output-overwrites-input", f"refusing to overwrite input file {target}",
                  Location(file=str(target)), path=str(target))
-            for target in targets if inputs.match(target) is not None]
+            for target, look in zip(targets, looks) if _input_at(target, look, inputs) is not None]
 
 
-def _write_all(out_dir: Path, items, within: Path, inputs: list) -> tuple[list[Path], list[Diagnostic]]:
-    """Write each file through the safe-output layer, confined to ``within`` (the -o folder)."""
+def _input_at(target: Path, look: dict[str, Any], inputs: Protected) -> str | None:
+    """``inputs.match(target)`` from the target's ``lstat`` (a link is followed)."""
+    st = look.get("looked")
+    if st is None or stat.S_ISLNK(st.st_mode):
+        return inputs.match(target) if "looked" not in look or st is not None else None
+    return inputs.match_stat(st)
+
+
+def _write_all(items, within: Path, inputs: Protected, durable: bool) -> tuple[list[Path], list[Diagnostic]]:
+    """Write each file through the safe-output layer, confined to ``within`` (the -o folder, resolved
+    once for them all)."""
     written, problems = [], []
-    for target, emitted in items:
+    real_within = os.path.realpath(within)
+    for target, emitted, look in items:
         try:
-            written.append(write_file(target, emitted.data, folder=within, inputs=inputs))
+            written.append(write_file(target, emitted.data, folder=within, inputs=inputs, durable=durable,
+                                      real_folder=real_within, **look))
         except FileRefused as refusal:
             problems.append(make(refusal.code, refusal.message, Location(file=refusal.path), path=refusal.path))
     return written, problems
