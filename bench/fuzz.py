@@ -167,12 +167,14 @@ def run_one(ctx: _Context, index: int) -> dict:
 def compiled_alike(first, second) -> bool:
     """Whether two compiles of one design gave the same diagnostics and the same JSON bytes. The
     diagnostics are compared as values, every field (their whole ctx too, so at least what their
-    JSON holds), without writing them out; the patterns by the bytes written."""
+    JSON holds), without writing them out; the patterns by the bytes written (the first's, as
+    :func:`d2gc.tools.space.classify` wrote them for its round trip)."""
     from d2gc.pattern import gcjson
+    from d2gc.tools.space import pattern_text
 
     if list(first.diagnostics) != list(second.diagnostics):
         return False
-    return (gcjson.dumps(first.pattern) if first.pattern else "") == \
+    return (pattern_text(first.pattern) if first.pattern else "") == \
         (gcjson.dumps(second.pattern) if second.pattern else "")
 
 

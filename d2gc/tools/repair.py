@@ -35,6 +35,7 @@ import itertools
 import math
 import time
 from dataclasses import dataclass, field, replace
+from types import MappingProxyType
 from typing import Any, Callable, Iterable, Mapping, NamedTuple
 
 from d2gc.diagnostics import Diagnostic, Location
@@ -118,6 +119,36 @@ _SCOPES: dict[tuple[int, int], tuple] = {}
 SCOPES_KEPT = 4096
 
 
+class _StackScopes:
+    """The innermost scope and the chain of scopes (:func:`_innermost`, :func:`_scopes`) of
+    declaration stacks, each worked out once per stack of the same entries: the reads of one
+    declaration see the same stack. Keyed by the entries' identities, which hold while the
+    stacks asked about are alive (the recorder's pending reads hold them)."""
+
+    __slots__ = ("known", "by_stack")
+
+    def __init__(self, known: dict):
+        self.known = known
+        self.by_stack: dict[tuple[int, ...], tuple[Scope | None, tuple[Scope, ...]]] = {}
+
+    def of(self, stack) -> tuple[Scope | None, tuple[Scope, ...]]:
+        key = tuple(map(id, stack))
+        found = self.by_stack.get(key)
+        if found is None:
+            chain = _scopes(stack, self.known)
+            found = self.by_stack[key] = (chain[-1] if chain else None, chain)
+        return found
+
+
+def plain_fields(design: Design) -> tuple:
+    """A design's values, given, pointers and source format, its mappings as plain dicts:
+    copying a dict behind a mapping proxy (``proxy.copy()``) is many times faster than
+    ``dict(proxy)``, which a new design's ``__post_init__`` would do."""
+    values, pointers = design.values, design.pointers
+    return (values.copy() if type(values) is MappingProxyType else values, design.given,
+            pointers.copy() if type(pointers) is MappingProxyType else pointers, design.source_format)
+
+
 class ReadRecorder(Design):
     """A design that records each first read of a parameter in each declaration (``reads``).
 
@@ -149,12 +180,14 @@ class ReadRecorder(Design):
     def _place_pending(self) -> None:
         if len(_SCOPES) > SCOPES_KEPT:
             _SCOPES.clear()
-        known, seen, reads = _SCOPES, self._seen, self._reads
+        seen, reads = self._seen, self._reads
+        scopes_of = _StackScopes(_SCOPES).of
         for path, stack in self._pending:
-            key = (path, _innermost(stack, known))
-            if key not in seen:  # the chain is built for a first read only
+            innermost, chain = scopes_of(stack)
+            key = (path, innermost)
+            if key not in seen:
                 seen.add(key)
-                reads.append(Read(path, _scopes(stack, known)))
+                reads.append(Read(path, chain))
         self._pending.clear()
 
     def reads_mark(self) -> int:
@@ -171,7 +204,7 @@ class ReadRecorder(Design):
 
     @classmethod
     def of(cls, design: Design) -> "ReadRecorder":
-        return cls(design.values, design.given, design.pointers, design.source_format)
+        return cls(*plain_fields(design))
 
     def __getitem__(self, path: str) -> Value:
         value = self.values[path]
@@ -414,9 +447,14 @@ def attributed_hint(params: list[str], where: list[Scope]) -> str:
     return f"{_params_read(params, where)}, most relevant first; `d2gc compile` searches for a value that builds"
 
 
+#: the facts the repair adds to an error's ctx, in this order
+ENRICHED_KEYS = ("params", "suggestions", "repair_search")
+
+
 def _enriched(error: Diagnostic, params: list[str], suggestions: list[dict], hint: str, search: dict) -> Diagnostic:
     ctx: dict[str, Any] = dict(error.ctx)
-    ctx.update(params=list(params), suggestions=suggestions, repair_search=search)
+    # a tuple is what freezing the ctx makes of a list, and is kept as it is (not walked again)
+    ctx.update(zip(ENRICHED_KEYS, (tuple(params), suggestions, search)))
     return replace(error, ctx=ctx, hint=f"{hint}. {error.hint}" if error.hint else hint)
 
 
@@ -437,10 +475,22 @@ class NamedParameters:
         from d2gc.inputs.mentions import named_parameters
 
         named = named_parameters(diagnostic)
+        self._keep(diagnostic, named)
+        return named
+
+    def _keep(self, diagnostic: Diagnostic, named: tuple[str, ...]) -> None:
         if len(self.known) >= self.size:
             self.known.clear()
         self.known[id(diagnostic)] = (diagnostic, named)
-        return named
+
+    def alike(self, diagnostics: list[Diagnostic]) -> None:
+        """Note that these diagnostics name the same parameters, and find them once, in the
+        first: for diagnostics that differ only in facts, message and place that name none."""
+        if not diagnostics or len(diagnostics) > self.size:
+            return
+        named = self(diagnostics[0])
+        for diagnostic in diagnostics[1:]:
+            self._keep(diagnostic, named)
 
 
 #: the parameters a diagnostic names (:class:`NamedParameters`), shared by the repair step and classify
@@ -578,5 +628,14 @@ def _read_params(tiers: list[list[str]]) -> list[str]:
 
 def _enrich_unnamed(diagnostics, params, suggestions, hint, report) -> list[Diagnostic]:
     """Every error enriched: called only where :func:`needs_attribution` holds, so none of
-    them names a parameter (asking each again would repeat the scan of its message and ctx)."""
-    return [_enriched(d, params, suggestions, hint, report) if d.is_error else d for d in diagnostics]
+    them names a parameter (asking each again would repeat the scan of its message and ctx).
+
+    The enriched errors then name the same parameters, those of the facts added (the same for
+    all, placed after each error's own facts, which name none): they are found once
+    (:meth:`NamedParameters.alike`) for whoever asks next (the fuzz run's classify)."""
+    params = tuple(params)  # one tuple, shared by the frozen ctx of every error
+    out = [_enriched(d, params, suggestions, hint, report) if d.is_error else d for d in diagnostics]
+    # where an error has some of those facts already, its own facts' order differs
+    if not any(key in d.ctx for d in diagnostics if d.is_error for key in ENRICHED_KEYS):
+        named_by.alike([d for d in out if d.is_error])
+    return out

@@ -59,7 +59,9 @@ class RecordingDesign(Design):
 
     @classmethod
     def of(cls, design: Design) -> "RecordingDesign":
-        return cls(design.values, design.given, design.pointers, design.source_format)
+        from d2gc.tools.repair import plain_fields
+
+        return cls(*plain_fields(design))
 
     def __getitem__(self, path: str) -> Value:
         self.reads.add(path)
@@ -183,8 +185,33 @@ def classify(result, *, revalidate: bool = True) -> tuple[str, tuple[str, ...], 
     recheck = [d for d in validate_pattern(emitted_pattern(pattern)) if d.is_error] if revalidate else []
     if recheck:
         return INVALID_AS_VALID, tuple(sorted({d.code for d in recheck})), (), "validation fails on re-check"
-    back, problems = gcjson.read_pattern(gcjson.dumps(pattern), name=pattern.name)
+    back, problems = gcjson.read_pattern(pattern_text.keep(pattern, gcjson.dumps(pattern)), name=pattern.name)
     if back != pattern or any(d.is_error for d in problems):
         return INVALID_AS_VALID, tuple(sorted({d.code for d in problems if d.is_error})), (), \
             "the JSON does not read back equal"
     return VALID, (), (), None
+
+
+class _LastText:
+    """The JSON text :func:`classify` wrote for its round trip, kept with its pattern (so that the
+    pattern's identity is not reused while kept; patterns are frozen): the fuzz run's
+    determinism check compares the bytes of that pattern without writing it again."""
+
+    def __init__(self):
+        self.pattern, self.text = None, ""
+
+    def keep(self, pattern, text: str) -> str:
+        self.pattern, self.text = pattern, text
+        return text
+
+    def __call__(self, pattern) -> str:
+        """``gcjson.dumps(pattern)``: the text kept, when it is this pattern's."""
+        if pattern is self.pattern:
+            return self.text
+        from d2gc.pattern import gcjson
+
+        return gcjson.dumps(pattern)
+
+
+#: the JSON text of a pattern (:class:`_LastText`): classify keeps it, the fuzz run reads it
+pattern_text = _LastText()

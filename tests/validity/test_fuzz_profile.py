@@ -222,3 +222,21 @@ def test_classify_catches_a_pattern_reported_valid_that_fails_the_re_validation(
     broken = replace(result.pattern, panels=(replace(panel, vertices=bow_tie), *result.pattern.panels[1:]))
     reported_ok = CompileResult(broken, list(result.diagnostics))
     assert classify(reported_ok) == (INVALID_AS_VALID, ("pattern-self-intersection",), (), "validation fails on re-check")
+
+
+def test_the_determinism_check_reads_the_text_classify_wrote_and_writes_the_second(fuzz, monkeypatch):
+    from dataclasses import replace
+
+    from d2gc.pipeline import CompileResult
+
+    built, rebuilt = _valid_pants(), _valid_pants()  # classified: each one's text written once
+    written = []
+    dumps = gcjson.dumps
+    monkeypatch.setattr(gcjson, "dumps", lambda pattern, **kw: written.append(pattern) or dumps(pattern, **kw))
+    assert classify(built, revalidate=False)[0] == VALID and written == [built.pattern]
+    assert fuzz.compiled_alike(built, rebuilt) and written == [built.pattern, rebuilt.pattern]
+    panel = rebuilt.pattern.panels[0]
+    moved = replace(panel, translation=(panel.translation[0] + 1e-9, *panel.translation[1:]))
+    shifted = CompileResult(replace(rebuilt.pattern, panels=(moved, *rebuilt.pattern.panels[1:])), rebuilt.diagnostics)
+    assert not fuzz.compiled_alike(built, shifted)
+    assert fuzz.compiled_alike(shifted, shifted) and written[-2:] == [shifted.pattern] * 2  # not kept: written
