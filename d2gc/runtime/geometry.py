@@ -12,7 +12,7 @@ compiler is measured against GarmentCode's own output:
   available through :func:`arc_c_from_radius` / :func:`arc_radius_from_c`;
 * **Bézier** edges with control points relative to the chord, Bernstein evaluation with absolute
   controls, exact arc length (quadratic closed form of bottoms.md §2.1, cubic by adaptive Gauss-Legendre to
-  ~1e-12) and the inverse arc length ("ilength");
+  ~1e-12, or to 2**-50 of the length on curves over 11 m) and the inverse arc length ("ilength");
 * **rotations**: intrinsic XYZ Euler angles in degrees, composed and extracted exactly like scipy
   1.17's ``Rotation.from_euler('XYZ')`` / ``as_euler('XYZ')`` (quaternion method, bottoms.md §10.3).
 
@@ -41,6 +41,15 @@ ARC_HALF_CIRCLE_TOL = 1e-3
 #: Target accuracy of arc-length integration and inversion (cm).
 LENGTH_TOL = 1e-12
 ILENGTH_TOL = 1e-12
+#: The tolerances relative to the length measured, where that is coarser: four units in the
+#: last place of a length, about the rounding of the sums that estimate it. Below about
+#: 1,100 cm (1e-12 / 2**-50) the absolute tolerances above are the coarser ones and apply
+#: alone; on longer curves they are finer than floating point resolves, so rounding alone
+#: would keep the quadrature splitting and Newton stepping.
+LENGTH_REL_TOL = 2.0 ** -50
+#: Most halvings of an interval in adaptive quadrature (garment curves need 4 or 5): one
+#: integral evaluates at most 2**(depth + 2) - 1 rules on any input.
+MAX_QUADRATURE_DEPTH = 12
 
 
 @dataclass(frozen=True, slots=True)
@@ -223,6 +232,8 @@ def arc_c_from_radius(start: Point2, end: Point2, radius: float, large_arc: bool
     ``h = 0`` when |r² − ℓ0²/4| < 1e-3; a radius below half the chord (beyond that tolerance)
     has no arc and is refused here (GarmentCode would produce NaN)."""
     chord = norm(sub(end, start))
+    if chord == 0:  # c is in chord lengths: an arc needs two distinct ends
+        raise GeometryError("arc-degenerate-chord", x=start[0], y=start[1])
     disc = radius * radius - chord * chord / 4
     if abs(disc) < ARC_HALF_CIRCLE_TOL:
         h = 0.0
@@ -248,20 +259,24 @@ def _svg_arc(
     start: Point2, end: Point2, radius: float, large_arc: bool, right: bool
 ) -> tuple[Point2, float, float, float]:
     """svgpathtools' ``Arc._parameterize`` for a circle (rx = ry, no rotation), same operation
-    order so that points agree to the last bits: (centre, radius, theta_deg, delta_deg)."""
-    if same_point(start, end, 0.0):
-        raise GeometryError("arc-degenerate-chord", x=start[0], y=start[1])
+    order so that points agree to the last bits: (centre, radius, theta_deg, delta_deg).
+    Where svgpathtools would divide by zero (no chord, or a chord or radius whose square
+    underflows) the arc is refused instead."""
     x1p = (start[0] - end[0]) / 2
     y1p = (start[1] - end[1]) / 2
     r = float(radius)
     if r <= 0 or not math.isfinite(r):
         raise GeometryError("arc-bad-radius", radius=r)
     r2 = r * r
+    if r2 == 0:
+        raise GeometryError("arc-bad-radius", radius=r)
     check = (x1p * x1p) / r2 + (y1p * y1p) / r2
     if check > 1:
         r = r * math.sqrt(check)
         r2 = r * r
     tmp = r2 * (y1p * y1p) + r2 * (x1p * x1p)
+    if tmp == 0:
+        raise GeometryError("arc-degenerate-chord", x=start[0], y=start[1])
     radicand = (r2 * r2 - tmp) / tmp
     radical = math.sqrt(radicand) if radicand >= 0 else 0.0
     if bool(large_arc) == bool(right):
@@ -454,11 +469,20 @@ def _integrate(f: Callable[[float], float], a: float, b: float, tol: float, dept
     above): the same numbers as recomputing it, a third less work."""
     if whole is None:
         whole = _gauss(f, a, b)
+        tol = _resolvable(tol, whole)
     mid = (a + b) / 2
     left, right = _gauss(f, a, mid), _gauss(f, mid, b)
-    if abs(left + right - whole) <= tol or depth >= 30:
+    if abs(left + right - whole) <= tol or depth >= MAX_QUADRATURE_DEPTH:
         return left + right
     return _integrate(f, a, mid, tol / 2, depth + 1, left) + _integrate(f, mid, b, tol / 2, depth + 1, right)
+
+
+def _resolvable(tol: float, estimate: float) -> float:
+    """``tol``, or :data:`LENGTH_REL_TOL` of the length ``estimate`` where that is coarser (a
+    NaN estimate keeps ``tol``): the split test of the rules' difference is then one that
+    rounding lets pass on a curve of any size."""
+    floor = LENGTH_REL_TOL * abs(estimate)
+    return floor if floor > tol else tol
 
 
 def _cubic_gauss(d: tuple[float, ...], a: float, b: float) -> float:
@@ -527,9 +551,12 @@ def _cubic_integrate(d: tuple[float, ...], a: float, b: float, tol: float, depth
     """:func:`_integrate` specialised to :func:`_cubic_gauss` (same splitting, same bits)."""
     if whole is None:
         whole = _cubic_gauss(d, a, b)
+        floor = LENGTH_REL_TOL * abs(whole)  # _resolvable, written out in the hottest code
+        if floor > tol:
+            tol = floor
     mid = (a + b) / 2
     left, right = _cubic_gauss(d, a, mid), _cubic_gauss(d, mid, b)
-    if abs(left + right - whole) <= tol or depth >= 30:
+    if abs(left + right - whole) <= tol or depth >= MAX_QUADRATURE_DEPTH:
         return left + right
     return (_cubic_integrate(d, a, mid, tol / 2, depth + 1, left)
             + _cubic_integrate(d, mid, b, tol / 2, depth + 1, right))
@@ -640,7 +667,11 @@ def clear_caches() -> None:
 
 def _cubic_length(ctrl: Sequence[Point2], t0: float, t1: float) -> float:
     key = (ctrl[0], ctrl[1], ctrl[2], ctrl[3], t0, t1)
-    value = _LENGTHS.get(key)
+    try:
+        value = _LENGTHS.get(key)
+    except TypeError:  # end points given as lists (any sequence of two numbers is a point)
+        key = (*map(tuple, ctrl), t0, t1)
+        value = _LENGTHS.get(key)
     if value is None:
         d = _cubic_differences(ctrl)
         knots = [t0, *(t for t in _cubic_cusps(d) if t0 < t < t1), t1]
@@ -653,7 +684,8 @@ def _cubic_length(ctrl: Sequence[Point2], t0: float, t1: float) -> float:
 
 
 def bezier_length(ctrl: Sequence[Point2], t0: float = 0.0, t1: float = 1.0) -> float:
-    """Arc length of a quadratic (closed form) or cubic (quadrature to ~1e-12) over [t0, t1]."""
+    """Arc length of a quadratic (closed form) or cubic (quadrature to ~1e-12, see
+    :data:`LENGTH_REL_TOL`) over [t0, t1]."""
     if t1 == t0:
         return 0.0
     if len(ctrl) == 3:
@@ -756,11 +788,12 @@ def _invert_length(ctrl: Sequence[Point2], s: float, total: float, curve: tuple 
     """Safeguarded Newton on L(t) − s = 0 (monotone L), bracketed by bisection. ``curve`` is
     :func:`_length_functions` of ``ctrl`` where the caller inverts the same curve again."""
     length_to, speed_at = _length_functions(ctrl) if curve is None else curve
+    tol = _resolvable(ILENGTH_TOL, total)
     lo, hi = 0.0, 1.0
     t = s / total
     for _ in range(100):
         err = length_to(t) - s
-        if abs(err) <= ILENGTH_TOL:
+        if abs(err) <= tol:
             return t
         if err > 0:
             hi = t

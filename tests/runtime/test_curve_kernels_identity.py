@@ -127,9 +127,28 @@ def _outcome(function, *args, **options):
         return type(error).__name__, str(error)
 
 
+#: Where the previous arc set-up (svgpathtools' parametrisation) divided by zero, the arc is now
+#: refused (no chord, or a chord or radius whose square underflows): the functions built on it
+#: and the reasons they may refuse for instead.
+_ARC_SETUP_USERS = {"_svg_arc", "circle_geometry", "edge_point", "edge_derivative", "sample_edge"}
+_DIVISION_NOW_REFUSED = {"arc-degenerate-chord", "arc-bad-radius"}
+#: The previous cubic length memo could not key end points given as lists.
+_UNHASHABLE = ("TypeError", "unhashable type: 'list'")
+
+
+def _tuples(args):
+    return tuple(tuple(a) if isinstance(a, list) else a for a in args)
+
+
 def _same(name, *args, **options):
-    assert _outcome(getattr(geo, name), *args, **options) == _outcome(getattr(ref_geo, name), *args, **options), \
-        (name, args)
+    new = _outcome(getattr(geo, name), *args, **options)
+    old = _outcome(getattr(ref_geo, name), *args, **options)
+    if old[0] == "ZeroDivisionError" and name in _ARC_SETUP_USERS:  # now a diagnostic, not a crash
+        assert new[0] == "GeometryError" and new[1] in _DIVISION_NOW_REFUSED, (name, args, new)
+        return
+    if old == _UNHASHABLE:  # now the result of the same points given as tuples
+        old = _outcome(getattr(ref_geo, name), *_tuples(args), **options)
+    assert new == old, (name, args)
 
 
 def _coordinate(rng: random.Random) -> float:
