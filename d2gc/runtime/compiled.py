@@ -12,7 +12,10 @@ body. The translation is made in the process that uses it, kept for the
 entry modules evaluated last (:data:`_UNITS`), and only for what is used again: a module's first
 evaluation in a process is the tree walker's (a single ``d2gc compile`` never translates), and
 a declaration is translated at its :data:`TRANSLATE_AT`-th call, the tree walker making the
-calls before (with the same evaluator, so the two mix within one evaluation).
+calls before (with the same evaluator, so the two mix within one evaluation). The tree walker
+counts every call it makes (``Evaluator.calls``, kept per module by
+:func:`~d2gc.runtime.evaluate.calls_of`), nested ones included, so whatever the first evaluation
+ran is translated when next called and a second evaluation of the same garment runs no tree walker.
 
 The translation is only the happy path. Whatever would stop the tree walker (a diagnostic, a
 limit, a run-time error) and whatever the translation does not cover stops the generated code
@@ -577,8 +580,12 @@ class _Static:
 class _Unit:
     """The generated functions of the modules one entry reaches, in one namespace."""
 
-    def __init__(self):
+    def __init__(self, calls: dict[int, int]):
         self.namespace: dict[str, Any] = dict(_HELPERS)
+        # the calls made of each declaration, by id: the tree walker counts them (each evaluator's
+        # call_decl), in the first evaluation of the module and in every call the generated code
+        # leaves to it, however deep, so a declaration that ran once is translated when next called
+        self.calls = calls
         self.names: dict[int, str] = {}  # id(decl) -> its function's name
         self.count = 0
         self.constants: dict[int, str] = {}  # id(object) -> its name in the namespace
@@ -595,19 +602,19 @@ class _Unit:
 
     def function(self, decl, module: Module, now: bool = False) -> str:
         """The name of ``decl``'s function. It is translated at its TRANSLATE_AT-th call in the
-        process (``now``: at its first); until then, and for good where Python does not compile
-        its source (nesting too deep for the parser, say), the tree walker runs it."""
+        process (``now``: at its first), counting the tree walker's calls of it (:attr:`calls`);
+        until then, and for good where Python does not compile its source (nesting too deep for
+        the parser, say), the tree walker runs it."""
         name = self.names.get(id(decl))
         if name is None:
             self.count += 1
             name = self.names[id(decl)] = f"{type(decl).__name__[0].lower()}{self.count}_{_ident(decl.name)}"
             self.kept.append(decl)
-            calls = [0]
+            calls, key = self.calls, id(decl)
 
             def until_translated(ev, *args, name=name, decl=decl, module=module):
-                calls[0] += 1
-                if calls[0] < TRANSLATE_AT and not now:
-                    return _by_tree(ev, decl, module, args)
+                if not now and calls.get(key, 0) + 1 < TRANSLATE_AT:
+                    return _by_tree(ev, decl, module, args)  # which counts this call
                 try:
                     real = _translate(self, decl, module, name)
                 except Exception:  # noqa: BLE001 - Python refuses the source: the tree walker's, always
@@ -1126,7 +1133,7 @@ def unit_of(module: Module) -> _Unit:
         return kept[1]
     while len(_UNITS) >= UNITS_KEPT:
         del _UNITS[next(iter(_UNITS))]
-    unit = _Unit()
+    unit = _Unit(E.calls_of(module))
     _UNITS[id(module)] = (module, unit)
     return unit
 
@@ -1154,6 +1161,7 @@ def evaluate_compiled(module: Module, design, body, entry: str):
         return None  # the tree walker reports these
     unit = unit_of(module)
     evaluator = E.Evaluator(design, body)
+    evaluator.calls = unit.calls
     build = unit.namespace[unit.function(decl, module, now=True)]
     evaluator.depth = -1  # the entry is not a call: its body runs at depth 0
     try:

@@ -248,6 +248,10 @@ class Evaluator:
         # the declarations being evaluated, outermost first: (declaration, its module); read by
         # a design that records where each parameter is read (repair.ReadRecorder)
         self.declarations: list[tuple[Any, Module]] = []
+        # the calls of each declaration this evaluator ran, by id(decl): the module's count in the
+        # process (calls_of) where evaluate gives it, which decides when the generated code
+        # translates a declaration (d2gc.runtime.compiled.TRANSLATE_AT)
+        self.calls: dict[int, int] = {}
         attach = getattr(design, "attach_evaluator", None)
         # a design that is told where each read happens (attach_evaluator) must see every read,
         # so its values are read from it each time instead of being remembered here
@@ -689,6 +693,9 @@ class Evaluator:
         return self.abort("eval-error", f"{fn.name}: cannot use these values ({error})", location)
 
     def call_decl(self, decl, module: Module, args, kwargs, frame: Frame, location: Location):
+        calls = self.calls
+        key = id(decl)
+        calls[key] = calls.get(key, 0) + 1
         self.depth += 1
         if self.depth > self.deepest:
             self.deepest = self.depth
@@ -1058,9 +1065,21 @@ def _json_numbers(numbers: dict) -> dict:
             for k, x in numbers.items()}
 
 
-#: the modules evaluated in this process (the generated code is used from a module's second evaluation)
-_EVALUATED: "weakref.WeakSet[Module]" = weakref.WeakSet()
+#: the modules evaluated in this process (the generated code is used from a module's second
+#: evaluation), each with the calls the tree walker made of each declaration it reaches, by id
+#: (the module holds the declarations, so their ids are not reused while it lives)
+_EVALUATED: "weakref.WeakKeyDictionary[Module, dict[int, int]]" = weakref.WeakKeyDictionary()
 _DEFAULT_LIMITS = Limits()
+
+
+def calls_of(module: Module) -> dict[int, int]:
+    """The calls the tree walker made in this process of each declaration ``module`` reaches, by
+    id(decl): the generated code translates a declaration the tree walker ran before when it is
+    next called, however deep the tree walker ran it."""
+    calls = _EVALUATED.get(module)
+    if calls is None:
+        calls = _EVALUATED[module] = {}
+    return calls
 
 
 def translation_usable(module: Module, design: Design, limits: Limits | None) -> bool:
@@ -1074,7 +1093,7 @@ def translation_usable(module: Module, design: Design, limits: Limits | None) ->
         return False
     if module in _EVALUATED:
         return True
-    _EVALUATED.add(module)
+    _EVALUATED[module] = {}
     return False
 
 
@@ -1111,6 +1130,8 @@ def evaluate(module: Module, design: Design, body: Body, *, entry: str = "Garmen
                 return done
             _rewind_reads(design, mark)
         evaluator = Evaluator(design, body, limits)  # the generated code has its own
+        if limits is None or limits == _DEFAULT_LIMITS:  # calls counted for the generated code's use
+            evaluator.calls = calls_of(module)
         return evaluator.run(module, entry), list(evaluator.reported.values())
     except EvalAbort as abort:
         v.release_table(evaluator.edges)  # what it built is read no more

@@ -122,6 +122,34 @@ def test_a_declaration_is_translated_at_its_translate_at_th_call(monkeypatch):
         assert hasattr(unit.namespace[name], "source") == (k == 2)  # 3 calls a round: the 8th in the third
 
 
+def test_every_declaration_the_first_evaluation_ran_is_translated_in_the_second_however_deep(monkeypatch):
+    """The tree walker counts the calls it makes, nested ones included, so the second evaluation
+    of a module runs generated code only: no declaration waits for its caller's translation."""
+    monkeypatch.setattr(compiled, "TRANSLATE_AT", 2)  # as in use
+    module = _program("fn c(x: length) -> length = x + 1 cm\n"
+                      "fn b(x: length) -> length = 2 * c(x)\n"
+                      "fn a(x: length) -> length = b(x) + c(x)\n"
+                      "component Inner() { let w = a(3 cm) }\n"
+                      "component Garment() { let p = Inner()\n  let q = a(1 cm) }")
+    design, body = default_design(), default_body()
+    walked = []
+    original = E.Evaluator.call_decl
+    E.Evaluator.call_decl = lambda self, decl, *rest: walked.append(decl.name) or original(self, decl, *rest)
+    try:
+        first, _ = E.evaluate(module, design, body)
+        assert sorted(set(walked)) == ["Inner", "a", "b", "c"]
+        walked.clear()
+        second, _ = E.evaluate(module, design, body)
+    finally:
+        E.Evaluator.call_decl = original
+    assert walked == []
+    unit = compiled.unit_of(module)
+    for name in ("Inner", "a", "b", "c"):
+        assert hasattr(unit.namespace[unit.names[id(module.defs[name])]], "source"), name
+    assert first.members["q"] == second.members["q"] == 6.0
+    assert first.children[0].members == second.children[0].members == {"w": 12.0}
+
+
 @pytest.mark.slow
 def test_generated_code_builds_every_corpus_garment_of_the_tree_walker(shared):
     module = _library_module()
@@ -204,6 +232,31 @@ component Garment() {
   let c = if 1 > 2 then fail("not evaluated") else 3
   let d = 1 and "x"
 }""",
+    "grouping": """fn kind(x: any) -> text = match x {
+  1 | 2 => "small"
+  _ => "other"
+}
+component Garment() {
+  let t = true
+  let f = false
+  let a = not (t and f)
+  let b = (not t) and f
+  let c = (t or f) and f
+  let d = t or (f and f)
+  let e = (1 == 1) == (2 == 3)
+  let g = (1 < 2) == t
+  let h = (if t then 1 else 2) + (if f then 10 else 20)
+  let i = if (if f then t else f) then "a" else if t then "b" else "c"
+  let j = (if t then f else t) == f
+  let k = not (if t then f else t)
+  let l = (match 2 { 1 | 2 => 5
+    _ => 6 }) * 2
+  let m = (kind(1) == "small") and (kind(3) == "other")
+  let n = if match 3 { 3 => t
+    _ => f } then (match 1 { 1 => "x"
+    _ => "y" }) else "z"
+  let o = not (t or t) or not f
+}""",
     "matches": """fn kind(x: any) -> text = match x {
   1 => "one"
   true => "true"
@@ -262,6 +315,8 @@ def test_generated_code_keeps_the_semantics_of_each_construct(name):
     root, diagnostics = fast
     assert repr(root.members) == repr(tree_root.members)
     assert repr(diagnostics) == repr(tree_diagnostics)
+    unit = compiled.unit_of(module)  # by generated code, not the tree walker it falls back to
+    assert hasattr(unit.namespace[unit.names[id(module.defs["Garment"])]], "source")
 
 
 def test_integer_and_float_results_stay_apart():
