@@ -489,61 +489,63 @@ def _cubic_gauss(d: tuple[float, ...], a: float, b: float) -> float:
     """:func:`_gauss` of the speed |B'(t)| of a cubic whose control differences are
     ``d = (d0x, d0y, d1x, d1y, d2x, d2y)``: the same operations in the same order as
     ``norm(bezier_derivative(ctrl, t))`` at each node of :data:`_GL_NODES` (written out here,
-    node by node, with its abscissa and weight) and the same ``sum`` of the weighted values, so
-    the same bits, without the calls and the loop (the kernel's hottest code). ``3.0``, not
-    ``3``: the same product (the int is converted exactly), by the float-by-float fast path.
-    The nodes come in pairs ±x: ``mid + half·(−x)`` is ``mid − half·x`` exactly (a product's
-    rounding is symmetric in sign, and subtracting is adding the negation), so each pair's
-    ``half·x`` is taken once."""
+    node by node, with its abscissa and weight), so the same bits, without the calls and the
+    loop (the kernel's hottest code). ``3.0``, not ``3``: the same product (the int is
+    converted exactly), by the float-by-float fast path. The nodes come in pairs ±x:
+    ``mid + half·(−x)`` is ``mid − half·x`` exactly (a product's rounding is symmetric in
+    sign, and subtracting is adding the negation), so each pair's ``half·x`` is taken once.
+    The weighted values are added in node order as they come, which is what ``sum`` of them
+    does (from ``0 + v0``, and ``0 + v0`` is ``v0``: a weighted speed is never ``-0.0``), with
+    no tuple and no call."""
     d0x, d0y, d1x, d1y, d2x, d2y = d
     hypot = _hypot
     half, mid = (b - a) / 2, (a + b) / 2
-    hx = half * 0.9739065285171717
-    t = mid - hx
+    h0 = half * 0.9739065285171717
+    h1 = half * 0.8650633666889845
+    h2 = half * 0.6794095682990244
+    h3 = half * 0.4333953941292472
+    h4 = half * 0.1488743389816312
+    t = mid - h0
     s = 1.0 - t
     p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v0 = 0.0666713443086881 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    t = mid + hx
+    total = 0.0666713443086881 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid - h1
     s = 1.0 - t
     p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v9 = 0.0666713443086881 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    hx = half * 0.8650633666889845
-    t = mid - hx
+    total += 0.1494513491505806 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid - h2
     s = 1.0 - t
     p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v1 = 0.1494513491505806 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    t = mid + hx
+    total += 0.2190863625159820 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid - h3
     s = 1.0 - t
     p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v8 = 0.1494513491505806 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    hx = half * 0.6794095682990244
-    t = mid - hx
+    total += 0.2692667193099963 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid - h4
     s = 1.0 - t
     p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v2 = 0.2190863625159820 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    t = mid + hx
+    total += 0.2955242247147529 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + h4
     s = 1.0 - t
     p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v7 = 0.2190863625159820 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    hx = half * 0.4333953941292472
-    t = mid - hx
+    total += 0.2955242247147529 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + h3
     s = 1.0 - t
     p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v3 = 0.2692667193099963 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    t = mid + hx
+    total += 0.2692667193099963 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + h2
     s = 1.0 - t
     p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v6 = 0.2692667193099963 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    hx = half * 0.1488743389816312
-    t = mid - hx
+    total += 0.2190863625159820 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + h1
     s = 1.0 - t
     p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v4 = 0.2955242247147529 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    t = mid + hx
+    total += 0.1494513491505806 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    t = mid + h0
     s = 1.0 - t
     p, q, r = 3.0 * s * s, 6.0 * s * t, 3.0 * t * t
-    v5 = 0.2955242247147529 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
-    return half * sum((v0, v1, v2, v3, v4, v5, v6, v7, v8, v9))
+    total += 0.0666713443086881 * hypot(p * d0x + q * d1x + r * d2x, p * d0y + q * d1y + r * d2y)
+    return half * total
 
 
 def _cubic_integrate(d: tuple[float, ...], a: float, b: float, tol: float, depth: int = 0,
@@ -556,10 +558,64 @@ def _cubic_integrate(d: tuple[float, ...], a: float, b: float, tol: float, depth
             tol = floor
     mid = (a + b) / 2
     left, right = _cubic_gauss(d, a, mid), _cubic_gauss(d, mid, b)
-    if abs(left + right - whole) <= tol or depth >= MAX_QUADRATURE_DEPTH:
-        return left + right
+    both = left + right
+    if abs(both - whole) <= tol or depth >= MAX_QUADRATURE_DEPTH:
+        return both
     return (_cubic_integrate(d, a, mid, tol / 2, depth + 1, left)
             + _cubic_integrate(d, mid, b, tol / 2, depth + 1, right))
+
+
+def _cubic_integrate_from_zero(d: tuple[float, ...], b: float, tol: float, starts: dict) -> float:
+    """:func:`_cubic_integrate` over [0, b], with the rules over [0, x] kept in ``starts`` (the
+    curve's memo, :func:`_rules_from_zero`): Newton's iterates and the curve's total length
+    integrate from 0 again and again, and an interval [0, x] of one call is often the whole or
+    a left half of another's (t and t/2 when inverting at k/n and 2k/n). The same rule over
+    the same interval is the same number, so the memo changes no bit."""
+    whole = starts.get(b)
+    if whole is None:
+        whole = _remembered(starts, b, _cubic_gauss(d, 0.0, b))
+    floor = LENGTH_REL_TOL * abs(whole)
+    if floor > tol:
+        tol = floor
+    return _cubic_spine(d, b, tol, 0, whole, starts)
+
+
+def _cubic_spine(d: tuple[float, ...], b: float, tol: float, depth: int, whole: float, starts: dict) -> float:
+    """:func:`_cubic_integrate` ``(d, 0.0, b, tol, depth, whole)``, its left halves (which start at
+    0 too) looked up in ``starts``. ``b / 2`` is ``(0.0 + b) / 2``: adding 0.0 changes no
+    number but -0.0, and b is never zero (zero-length intervals are not integrated)."""
+    mid = b / 2
+    left = starts.get(mid)
+    if left is None:
+        left = _remembered(starts, mid, _cubic_gauss(d, 0.0, mid))
+    right = _cubic_gauss(d, mid, b)
+    both = left + right
+    if abs(both - whole) <= tol or depth >= MAX_QUADRATURE_DEPTH:
+        return both
+    return (_cubic_spine(d, mid, tol / 2, depth + 1, left, starts)
+            + _cubic_integrate(d, mid, b, tol / 2, depth + 1, right))
+
+
+def _remembered(starts: dict, end: float, rule: float) -> float:
+    if len(starts) >= _CACHE_LIMIT:
+        starts.clear()
+    starts[end] = rule
+    return rule
+
+
+def _rules_from_zero(d: tuple[float, ...]) -> dict | None:
+    """The memo of rules over [0, x] of the cubic with control differences ``d``, for one
+    compile; None unless the differences are floats (numpy scalars compare and hash as the
+    floats they equal but compute numpy scalars: a memo shared with them would hand a caller
+    the other type). Callers use it only for float ends, for the same reason."""
+    if {*map(type, d)} != _FLOAT_ONLY:
+        return None
+    starts = _STARTS.get(d)
+    if starts is None:
+        if len(_STARTS) >= _CACHE_LIMIT:
+            _STARTS.clear()
+        starts = _STARTS[d] = {}
+    return starts
 
 
 #: A local minimum of the speed narrower than this (in t: the speed over its curvature there)
@@ -639,6 +695,8 @@ _LENGTHS: dict[tuple, float] = {}
 _SAMPLES: dict[tuple, tuple[Point2, ...]] = {}
 #: Memo of :func:`_cubic_cusps` by control differences.
 _CUSPS: dict[tuple, tuple[float, ...]] = {}
+#: Memo of the ten-point rules over [0, x] of each cubic (by control differences), by x.
+_STARTS: dict[tuple, dict[float, float]] = {}
 _CACHE_LIMIT = 200_000
 
 
@@ -661,6 +719,7 @@ def clear_caches() -> None:
     _SAMPLES.clear()
     _PARAMS.clear()
     _CUSPS.clear()
+    _STARTS.clear()
     for memo in _MEMOS:
         memo.clear()
 
@@ -675,8 +734,13 @@ def _cubic_length(ctrl: Sequence[Point2], t0: float, t1: float) -> float:
     if value is None:
         d = _cubic_differences(ctrl)
         knots = [t0, *(t for t in _cubic_cusps(d) if t0 < t < t1), t1]
-        value = _cubic_integrate(d, t0, t1, LENGTH_TOL) if len(knots) == 2 else \
-            sum(_cubic_integrate(d, a, b, LENGTH_TOL) for a, b in zip(knots, knots[1:]))
+        if len(knots) > 2:
+            value = sum(_cubic_integrate(d, a, b, LENGTH_TOL) for a, b in zip(knots, knots[1:]))
+        elif t0 == 0 and type(t0) is float and type(t1) is float \
+                and (starts := _rules_from_zero(d)) is not None:  # -0.0 computes as 0.0 here
+            value = _cubic_integrate_from_zero(d, t1, LENGTH_TOL, starts)
+        else:
+            value = _cubic_integrate(d, t0, t1, LENGTH_TOL)
         if len(_LENGTHS) >= _CACHE_LIMIT:
             _LENGTHS.clear()
         _LENGTHS[key] = value
@@ -821,12 +885,15 @@ def _cubic_length_to(ctrl: Sequence[Point2]) -> Callable[[float], float]:
     unmemoised: Newton's iterates are new parameters)."""
     d = _cubic_differences(ctrl)
     cusps = _cubic_cusps(d)
+    starts = _rules_from_zero(d)
 
     def length_to(t: float) -> float:
         if t == 0.0:
             return 0.0
         inside = [c for c in cusps if 0.0 < c < t] if cusps else cusps
         if not inside:
+            if starts is not None and type(t) is float:
+                return _cubic_integrate_from_zero(d, t, LENGTH_TOL, starts)
             return _cubic_integrate(d, 0.0, t, LENGTH_TOL)
         knots = [0.0, *inside, t]
         return sum(_cubic_integrate(d, a, b, LENGTH_TOL) for a, b in zip(knots, knots[1:]))

@@ -254,6 +254,32 @@ def test_bezier_lengths_and_their_inverses_are_the_previous_kernels_bit_for_bit(
         _same("sample_edge", start, end, curvature, 5)
 
 
+def test_cubic_gauss_rule_is_the_previous_rule_bit_for_bit():
+    """The written-out ten-point rule of a cubic's speed against the frozen rule and against
+    the general rule of ``norm(bezier_derivative)``, over intervals anywhere in [0, 1] and
+    control differences of any size (zeros, huge and tiny ones, overflow to inf)."""
+    rng = random.Random(12)
+    for k in range(20000):
+        scale = 10.0 ** rng.uniform(-300, 300) if k % 4 == 0 else 10.0 ** rng.uniform(-3, 3)
+        d = tuple(rng.choice([0.0, -0.0, rng.uniform(-1, 1) * scale]) for _ in range(6))
+        a = rng.random()
+        b = a + (1 - a) * rng.random() ** rng.choice([1, 8])
+        controls = ((0.0, 0.0), (d[0], d[1]), (d[0] + d[2], d[1] + d[3]),
+                    (d[0] + d[2] + d[4], d[1] + d[3] + d[5]))
+        new = geo._cubic_gauss(d, a, b)
+        assert new.hex() == ref_geo._cubic_gauss(d, a, b).hex(), (d, a, b)
+        if all(math.isfinite(v) for c in controls for v in c) and _differences(controls) == d:
+            def speed(t, controls=controls):
+                return ref_geo.norm(ref_geo.bezier_derivative(controls, t))
+            general = ref_geo._gauss(speed, a, b)
+            assert new.hex() == general.hex(), (d, a, b)
+
+
+def _differences(controls):
+    (x0, y0), (x1, y1), (x2, y2), (x3, y3) = controls
+    return (x1 - x0, y1 - y0, x2 - x1, y2 - y1, x3 - x2, y3 - y2)
+
+
 def test_cubic_cusps_are_the_previous_search_bit_for_bit():
     """Control differences of cubics that run back along their chord (cusps, needle-thin dips)
     and of ordinary ones."""
@@ -277,6 +303,30 @@ def _variants(rng: random.Random, value: float):
         out.append(int(value))
     out.append(np.float64(value))
     return rng.choice(out)
+
+
+def test_lengths_from_zero_are_the_previous_kernels_with_the_memos_kept():
+    """Lengths from 0, their inverses and arc-length samples of a few cubics, asked again and
+    again at related parameters (t, t/2, k/n) without clearing the memos between calls, with
+    numpy scalars and ints mixed in: the results and their types are the previous kernels'."""
+    rng = random.Random(21)
+    geo.clear_caches()
+    ref_geo.clear_caches()
+    shapes = [_bezier(rng) for _ in range(40)]
+    shapes = [s for s in shapes if s[2].kind == "cubic"][:12]
+    for _ in range(3000):
+        start, end, curvature = rng.choice(shapes)
+        if rng.random() < 0.2:
+            start = tuple(_variants(rng, v) for v in start)
+        n = rng.choice([2, 4, 5, 8, 10, 20])
+        k = rng.randint(1, n)
+        t = rng.choice([k / n, k / (2 * n), rng.random(), 1.0])
+        t = rng.choice([t, t, t, np.float64(t)])
+        _same("edge_length_between", start, end, curvature, rng.choice([0.0, -0.0, 0, np.float64(0.0)]), t)
+        total = geo.edge_length(start, end, curvature)
+        if math.isfinite(total):
+            _same("edge_inverse_length", start, end, curvature, total * k / n)
+        _same("sample_edge", start, end, curvature, n, by_length=True)
 
 
 def test_memoised_samples_are_those_of_the_inputs_given():
