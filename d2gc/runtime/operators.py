@@ -809,31 +809,54 @@ def curve_from_tangents(start: Point2, end: Point2, target_tan0: Point2 | None =
         raise GeometryError("curve-fit-without-tangents")
     tau0 = _unit_rel(start, end, target_tan0)
     tau1 = _unit_rel(start, end, target_tan1)
-    # the targets as complex numbers, made once (the fit evaluates the objective some twenty times)
-    target0 = complex(*tau0) if tau0 is not None else None
-    target1 = complex(*tau1) if tau1 is not None else None
-
-    def objective(p: Sequence[float]) -> float:
-        # GarmentCode's _fit_tangents on svgpathtools complex numbers: unit tangent B'(t)/|B'(t)|
-        # and |τ − τ*|² via complex abs (libm hypot), term by term in the same order
-        total = 0.0
-        if target0 is not None:
-            d = complex(2 * p[0], 2 * p[1])
-            unit = d / abs(d)
-            total += abs(unit - target0) ** 2
-        if target1 is not None:
-            d = complex(2 * (1 - p[0]), 2 * (0 - p[1]))
-            unit = d / abs(d)
-            total += abs(unit - target1) ** 2
-        return total
-
     key = _fit_key(tau0, tau1, initial_guess)
     control = _FITS.get(key) if key is not None else None
     if control is None:
-        control = bfgs(objective, initial_guess).x
+        control = bfgs(_fit_objective(tau0, tau1), initial_guess).x
         if key is not None:
             _FITS[key] = control
     return Edge(start, end, Curvature.quadratic(*control))
+
+
+def _fit_objective(tau0: Point2 | None, tau1: Point2 | None) -> Callable[[Sequence[float]], float]:
+    """GarmentCode's ``_fit_tangents`` objective for the unit targets (at least one given), on
+    svgpathtools complex numbers: the unit tangent B'(t)/|B'(t)| at each end and |τ − τ*|² by
+    complex abs (libm hypot), term by term in the same order, the sum from 0.0.
+
+    Specialised per fit (a fit evaluates it dozens of times): the targets made complex once,
+    no test per call of which are given. The derivative B'(0) = 2·(x, y) of the relative control
+    is made as ``2.0 * x + 2j * y`` and B'(1) = 2·((1, 0) − (x, y)) as ``2.0 - B'(0)``, without
+    the costly ``complex()`` call: each component is the same float (2·(1 − x) is 2 − 2·x, the
+    doubling exact) up to the sign of a zero, which neither |d| nor d/|d| − τ* then |·| can see;
+    where a component is not finite the term is NaN either way. Any further coordinates of ``p``
+    are ignored, as GarmentCode's objective ignores them."""
+    if tau1 is None:
+        return _start_tangent_objective(complex(*tau0))
+    if tau0 is None:
+        return _end_tangent_objective(complex(*tau1))
+    return _two_tangent_objective(complex(*tau0), complex(*tau1))
+
+
+def _start_tangent_objective(target0: complex) -> Callable[[Sequence[float]], float]:
+    def objective(p: Sequence[float]) -> float:
+        d = 2.0 * p[0] + 2j * p[1]  # B'(0)
+        return 0.0 + abs(d / abs(d) - target0) ** 2.0
+    return objective
+
+
+def _end_tangent_objective(target1: complex) -> Callable[[Sequence[float]], float]:
+    def objective(p: Sequence[float]) -> float:
+        d = 2.0 - (2.0 * p[0] + 2j * p[1])  # B'(1)
+        return 0.0 + abs(d / abs(d) - target1) ** 2.0
+    return objective
+
+
+def _two_tangent_objective(target0: complex, target1: complex) -> Callable[[Sequence[float]], float]:
+    def objective(p: Sequence[float]) -> float:
+        d0 = 2.0 * p[0] + 2j * p[1]
+        d1 = 2.0 - d0
+        return 0.0 + abs(d0 / abs(d0) - target0) ** 2.0 + abs(d1 / abs(d1) - target1) ** 2.0
+    return objective
 
 
 #: Fitted relative controls of :func:`curve_from_tangents` by :func:`_fit_key`, for one compile:

@@ -4,6 +4,7 @@ objective) against their general formulation: the same operations, so the same b
 from __future__ import annotations
 
 import math
+import random
 
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -88,3 +89,85 @@ def test_a_curve_fit_is_the_minimum_of_garmentcodes_objective(start, end, tan0, 
     tau0, tau1 = ops._unit_rel(start, end, tan0), ops._unit_rel(start, end, tan1)
     expected = opt.bfgs(_reference_objective(tau0, tau1), guess).x
     assert repr(edge.curvature) == repr(ops.Curvature.quadratic(*expected))
+
+
+def _frozen_objective(start, end, tan0, tan1):
+    """curve_from_tangents' objective as of commit b9ba2a2, frozen (one closure for every case,
+    the targets tested at each call, int constants mixed into the float arithmetic)."""
+    tau0, tau1 = ops._unit_rel(start, end, tan0), ops._unit_rel(start, end, tan1)
+    target0 = complex(*tau0) if tau0 is not None else None
+    target1 = complex(*tau1) if tau1 is not None else None
+
+    def objective(p):
+        total = 0.0
+        if target0 is not None:
+            d = complex(2 * p[0], 2 * p[1])
+            unit = d / abs(d)
+            total += abs(unit - target0) ** 2
+        if target1 is not None:
+            d = complex(2 * (1 - p[0]), 2 * (0 - p[1]))
+            unit = d / abs(d)
+            total += abs(unit - target1) ** 2
+        return total
+    return objective
+
+
+def _outcome(fun, p):
+    try:
+        return repr(fun(p))
+    except ZeroDivisionError as error:
+        return f"ZeroDivisionError: {error}"
+
+
+_TANGENT_CASES = ((True, False), (False, True), (True, True))
+_AWKWARD = (0.0, -0.0, 1.0, -1.0, 0.5, 1.0 + 2.0 ** -52, 1.0 - 2.0 ** -53, 1e-300, -1e-300, 5e-324,
+            2.2250738585072014e-308, 1e300, -1e300, 2.0 ** 1022, 2.0 ** 1023, -(2.0 ** 1023), 1.7e308,
+            math.inf, -math.inf, math.nan)
+
+
+def test_the_fit_objective_is_the_frozen_one_bit_for_bit():
+    """Thousands of random fits, each evaluated at random and awkward points (zero derivative,
+    subnormals, overflow to infinity, NaN): the same value or the same error."""
+    rng = random.Random(20261224)
+    for case in range(3000):
+        use0, use1 = _TANGENT_CASES[case % 3]
+        start = (rng.uniform(-60, 60), rng.uniform(-60, 60))
+        end = (rng.uniform(-60, 60), rng.uniform(-60, 60))
+        tan0 = (rng.uniform(-1, 1), rng.uniform(-1, 1)) if use0 else None
+        tan1 = (rng.uniform(-1, 1), rng.uniform(-1, 1)) if use1 else None
+        try:
+            tau0, tau1 = ops._unit_rel(start, end, tan0), ops._unit_rel(start, end, tan1)
+        except GeometryError:
+            continue
+        fast, frozen = ops._fit_objective(tau0, tau1), _frozen_objective(start, end, tan0, tan1)
+        points = [(rng.uniform(-2, 2), rng.uniform(-2, 2)) for _ in range(8)]
+        if case < 150:  # every pair of awkward coordinates
+            points += [(x, y) for x in _AWKWARD for y in _AWKWARD]
+        points += [(rng.choice(_AWKWARD), rng.choice(_AWKWARD)) for _ in range(4)]
+        points += [(rng.choice(_AWKWARD), rng.uniform(-2, 2)), (rng.uniform(-2, 2), rng.choice(_AWKWARD))]
+        points += [(1.0, 0.0), (0.0, 0.0), (rng.gauss(0, 1e-9), rng.gauss(0, 1e-9))]
+        for p in points:
+            assert _outcome(fast, p) == _outcome(frozen, p), (tau0, tau1, p)
+
+
+def test_curve_fits_are_those_of_the_frozen_objective_bit_for_bit():
+    """Whole fits (every point the minimiser asks for) against the frozen objective."""
+    rng = random.Random(1056)
+    for case in range(1500):
+        use0, use1 = _TANGENT_CASES[case % 3]
+        start, end = (rng.uniform(-60, 60), rng.uniform(-60, 60)), (rng.uniform(-60, 60), rng.uniform(-60, 60))
+        tan0 = (rng.uniform(-1, 1), rng.uniform(-1, 1)) if use0 else None
+        tan1 = (rng.uniform(-1, 1), rng.uniform(-1, 1)) if use1 else None
+        guess = (rng.uniform(0.1, 0.9), rng.uniform(-0.4, 0.4))
+        ops._FITS.clear()
+        try:
+            edge = ops.curve_from_tangents(start, end, tan0, tan1, guess)
+        except (GeometryError, ZeroDivisionError) as error:
+            edge = type(error).__name__
+        try:
+            expected = ops.Curvature.quadratic(*opt.bfgs(_frozen_objective(start, end, tan0, tan1), guess).x)
+        except (GeometryError, ZeroDivisionError) as error:
+            expected = type(error).__name__
+        got = edge if isinstance(edge, str) else edge.curvature
+        assert repr(got) == repr(expected)
+    ops._FITS.clear()
