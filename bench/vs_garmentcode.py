@@ -6,7 +6,9 @@ pattern, write its specification JSON into a temporary folder.
 - ``warm``: each system in its own long-lived worker process (d2gc in this venv, GarmentCode in
   its own, ``--gc-python``), fed one case at a time over a pipe (JSON lines). CPU time is taken
   inside the worker (``time.process_time`` around the work), wall time outside (request to
-  answer). Each worker first builds one case of each stratum unmeasured. Cases alternate A/B,
+  answer). Each worker first builds ``--warmup`` other designs of each stratum unmeasured (drawn
+  apart from the cases: a long-lived process, such as a dataset generator's, has met every kind of
+  garment before, but not the design it is timed on). Cases alternate A/B,
   B/A, so neither system always runs on a cache the other just cooled. The ratio of a case is GarmentCode's time
   over d2gc's in the same round; a stratum's ratio is the median of its cases' ratios.
 - ``cold``: one design, the whole process, ``--cold-runs`` times each, alternating: d2gc is
@@ -226,6 +228,14 @@ def draw(strata: dict[str, list[Path]], n: int, seed: int) -> dict[str, list[Pat
             for s, folders in strata.items()}
 
 
+def warmup_draw(strata: dict[str, list[Path]], plan: dict[str, list[Path]], n: int, seed: int) -> dict[str, list[Path]]:
+    """``n`` cases per stratum that the measured ``plan`` does not hold: the designs a warm worker
+    builds before it is measured, so that it has met the stratum's kinds of garment without having
+    built the very designs it is timed on."""
+    rest = {s: [f for f in folders if f not in set(plan[s])] for s, folders in strata.items()}
+    return draw(rest, n, seed + 1)
+
+
 # ---------------------------------------------------------------- statistics
 
 def quantile(values: list[float], q: float) -> float | None:
@@ -286,16 +296,17 @@ def gc_env(gc_src: Path) -> dict:
     return env
 
 
-def run_warm(plan: dict[str, list[Path]], args, scratch: Path) -> tuple[dict, dict]:
+def run_warm(plan: dict[str, list[Path]], warmup: dict[str, list[Path]], args,
+             scratch: Path) -> tuple[dict, dict]:
     workers = {"d2gc": Worker("d2gc", sys.executable, dict(os.environ), scratch / "d2gc-worker.log"),
                "garmentcode": Worker("garmentcode", str(args.gc_python), gc_env(args.gc_src),
                                      scratch / "garmentcode-worker.log")}
     try:
-        # a long-lived worker has built every kind of garment before: one unmeasured build per stratum
-        for stratum, folders in plan.items():
-            for system, worker in workers.items():
-                if folders:
-                    worker.build(folders[0], scratch / "warmup" / system / stratum)
+        # a long-lived worker has built garments of each stratum before: other designs, unmeasured
+        for stratum, folders in warmup.items():
+            for number, folder in enumerate(folders):
+                for system, worker in workers.items():
+                    worker.build(folder, scratch / "warmup" / system / f"{stratum}-{number}")
         rows, turn = [], 0
         for round_no in range(args.rounds):
             for stratum, folders in plan.items():
@@ -510,6 +521,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("mode", choices=("warm", "cold", "batch", "all"), help="what to measure")
     p.add_argument("--cases", type=int, default=10, help="cases per stratum for warm, drawn from (default 10)")
     p.add_argument("--rounds", type=int, default=1, help="warm: times each case is built by each system (default 1)")
+    p.add_argument("--warmup", type=int, default=10,
+                   help="warm: other designs per stratum each worker builds, unmeasured, before the cases (default 10)")
     p.add_argument("--cold-cases", type=int, default=1, help="cold: cases per stratum (default 1)")
     p.add_argument("--cold-runs", type=int, default=3, help="cold: whole-process runs per case and system (default 3)")
     p.add_argument("--batch-size", type=int, default=40, help="batch: designs in one invocation (default 40)")
@@ -524,6 +537,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     args = p.parse_args(argv)
     if min(args.cases, args.rounds, args.cold_cases, args.cold_runs, args.batch_size, args.batch_runs) < 1:
         p.error("counts must be at least 1")
+    if args.warmup < 0:
+        p.error("--warmup must be 0 or more")
     return args
 
 
@@ -564,7 +579,9 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory(prefix="vs-garmentcode-") as tmp:
         scratch = Path(tmp)
         if args.mode in ("warm", "all"):
-            summary["warm"], venvs = run_warm(plan, args, scratch)
+            warmup = warmup_draw(strata, plan, args.warmup, args.seed)
+            summary["warmup"] = {s: [f"{f.parent.name}/{f.name}" for f in folders] for s, folders in warmup.items()}
+            summary["warm"], venvs = run_warm(plan, warmup, args, scratch)
             summary["versions"].update(venvs)
             print_strata("warm, per design in a long-lived worker", summary["warm"], sys.stdout)
         args.scratch = scratch
