@@ -360,3 +360,21 @@ def _dcstep(stx, fx, dx, sty, fy, dy, stp, fp, dp, brackt, stpmin, stpmax):
             sty, fy, dy = stx, fx, dx
         stx, fx, dx = stp, fp, dp
     return stx, fx, dx, sty, fy, dy, stpf, brackt
+
+
+def fit_objective(tau0, tau1):
+    """curve_from_tangents' objective as of commit b9ba2a2 (GarmentCode's _fit_tangents): one
+    closure for every case, the targets tested at each call."""
+    target0 = complex(*tau0) if tau0 is not None else None
+    target1 = complex(*tau1) if tau1 is not None else None
+
+    def objective(p):
+        total = 0.0
+        if target0 is not None:
+            d = complex(2 * p[0], 2 * p[1])
+            total += abs(d / abs(d) - target0) ** 2
+        if target1 is not None:
+            d = complex(2 * (1 - p[0]), 2 * (0 - p[1]))
+            total += abs(d / abs(d) - target1) ** 2
+        return total
+    return objective

@@ -16,23 +16,6 @@ from d2gc.runtime import geometry as geo
 from d2gc.runtime import optimize as opt
 
 
-def _fit_objective(tau0, tau1):
-    """curve_from_tangents' objective (GarmentCode's _fit_tangents)."""
-    target0 = complex(*tau0) if tau0 is not None else None
-    target1 = complex(*tau1) if tau1 is not None else None
-
-    def objective(p):
-        total = 0.0
-        if target0 is not None:
-            d = complex(2 * p[0], 2 * p[1])
-            total += abs(d / abs(d) - target0) ** 2
-        if target1 is not None:
-            d = complex(2 * (1 - p[0]), 2 * (0 - p[1]))
-            total += abs(d / abs(d) - target1) ** 2
-        return total
-    return objective
-
-
 def _unit(rng: random.Random):
     angle = rng.uniform(-math.pi, math.pi)
     return (math.cos(angle), math.sin(angle))
@@ -42,7 +25,7 @@ def _random_fit(rng: random.Random):
     kind = rng.randrange(3)
     tau0 = _unit(rng) if kind != 2 else None
     tau1 = _unit(rng) if kind != 1 else None
-    return _fit_objective(tau0, tau1), (rng.uniform(0.05, 0.95), rng.uniform(-0.5, 0.5))
+    return ref_opt.fit_objective(tau0, tau1), (rng.uniform(0.05, 0.95), rng.uniform(-0.5, 0.5))
 
 
 def _random_smooth(rng: random.Random, n: int):

@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 import random
 
+import reference_optimize as ref_opt  # tests/runtime is on sys.path: the test file's folder
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -92,24 +93,8 @@ def test_a_curve_fit_is_the_minimum_of_garmentcodes_objective(start, end, tan0, 
 
 
 def _frozen_objective(start, end, tan0, tan1):
-    """curve_from_tangents' objective as of commit b9ba2a2, frozen (one closure for every case,
-    the targets tested at each call, int constants mixed into the float arithmetic)."""
-    tau0, tau1 = ops._unit_rel(start, end, tan0), ops._unit_rel(start, end, tan1)
-    target0 = complex(*tau0) if tau0 is not None else None
-    target1 = complex(*tau1) if tau1 is not None else None
-
-    def objective(p):
-        total = 0.0
-        if target0 is not None:
-            d = complex(2 * p[0], 2 * p[1])
-            unit = d / abs(d)
-            total += abs(unit - target0) ** 2
-        if target1 is not None:
-            d = complex(2 * (1 - p[0]), 2 * (0 - p[1]))
-            unit = d / abs(d)
-            total += abs(unit - target1) ** 2
-        return total
-    return objective
+    """curve_from_tangents' objective as of commit b9ba2a2, frozen (reference_optimize)."""
+    return ref_opt.fit_objective(ops._unit_rel(start, end, tan0), ops._unit_rel(start, end, tan1))
 
 
 def _outcome(fun, p):
