@@ -1062,8 +1062,6 @@ def _fn_body(w: _Writer, decl: ast.FnDecl, names: list[str], name: str) -> None:
     """A function: memoised as :meth:`Evaluator.call_fn` (same keys, replayed steps and depth),
     its body in a second function that returns the value."""
     inner = f"{name}_body"
-    if not names:
-        w.emit(1, f"key0 = {w.k((id(decl), ()))}")
     for line in _memo_key_lines(names, str(id(decl))):
         w.emit(1, line)
     w.emit(1, "if key_ is not None:")

@@ -1093,7 +1093,7 @@ def translation_usable(module: Module, design: Design, limits: Limits | None) ->
         return False
     if module in _EVALUATED:
         return True
-    _EVALUATED[module] = {}
+    calls_of(module)  # evaluated from now on
     return False
 
 

@@ -88,20 +88,11 @@ def _identity(n: int) -> Matrix:
 
 def _inverse_hessian_update(hk: Matrix, sk: Vector, yk: Vector, rho: float) -> Matrix:
     """scipy's BFGS update H ← (I − ρ s yᵀ) H (I − ρ y sᵀ) + ρ s sᵀ, its products in its order."""
-    if len(sk) == 2:
-        return _inverse_hessian_update_2(hk, sk, yk, rho)
     n = range(len(sk))
     a1 = tuple([tuple([(i == j) - sk[i] * yk[j] * rho for j in n]) for i in n])
     a2 = tuple([tuple([(i == j) - yk[i] * sk[j] * rho for j in n]) for i in n])
     product = _matmul(a1, _matmul(hk, a2))
     return tuple([tuple([product[i][j] + rho * sk[i] * sk[j] for j in n]) for i in n])
-
-
-def _inverse_hessian_update_2(hk: Matrix, sk: Vector, yk: Vector, rho: float) -> Matrix:
-    """:func:`_inverse_hessian_update` of two variables (a curve fit's)."""
-    (h00, h01), (h10, h11) = hk
-    p00, p01, p10, p11 = _hessian_update_2(h00, h01, h10, h11, sk[0], sk[1], yk[0], yk[1], rho)
-    return ((p00, p01), (p10, p11))
 
 
 def _hessian_update_2(h00: float, h01: float, h10: float, h11: float, s0: float, s1: float,
@@ -123,8 +114,6 @@ def _hessian_update_2(h00: float, h01: float, h10: float, h11: float, s0: float,
 def _gradient(fun: Callable[[Vector], float], x0: Vector, f0: float, step: float) -> Vector:
     """Forward differences with absolute step h, divided by the representable (x + h) − x
     (scipy's rule, coordinate by coordinate)."""
-    if len(x0) == 2:
-        return _gradient_2(fun, x0[0], x0[1], f0, step)
     grad = []
     for i, xi in enumerate(x0):
         h = step

@@ -154,17 +154,13 @@ class Panel:
         key. An edge key the outline no longer holds keeps its last value in the table and stops
         following the panel."""
         new = tuple(edges)
-        current, home = self.table.current, self.table.home
+        home = self.table.home
         if [e.key for e in new] != [e.key for e in self.edges]:
             kept = {e.key for e in new}
             for e in self.edges:
                 if e.key not in kept and home.get(e.key) is self:
                     del home[e.key]
-        for e in new:
-            key = e.key
-            current[key] = e
-            home[key] = self
-        self.edges = new
+        self._replace_keeping_keys(new)
 
     def _replace_keeping_keys(self, new: tuple[Edge, ...]) -> None:
         """:meth:`replace_edges` by edges with the keys of the outline's (in any order): no key

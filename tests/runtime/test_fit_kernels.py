@@ -47,7 +47,7 @@ def test_the_two_variable_gradient_is_the_loops(x, step):
         return _bowl(p)
 
     f0 = _bowl(x)
-    fast = opt._gradient(fun, x, f0, step)
+    fast = opt._gradient_2(fun, x[0], x[1], f0, step)
     seen, calls[:] = list(calls), []
     assert repr(fast) == repr(_reference_gradient(fun, x, f0, step))
     assert repr(seen) == repr(calls)  # the same points, in the same order
