@@ -124,7 +124,9 @@ def _body(path: str | None):
 def _check_text(name: str, text: str) -> None:
     """Refuse a text argument that is not UTF-8: its bytes decode, as Python decodes a command
     line, to lone surrogates, which no model request, transcript or design file can carry."""
-    if any("\ud800" <= character <= "\udfff" for character in text):
+    from d2gc.inputs.source import LONE_SURROGATE
+
+    if not text.isascii() and LONE_SURROGATE.search(text):
         raise UsageError(f"{name} is not UTF-8 text: write it in UTF-8")
 
 

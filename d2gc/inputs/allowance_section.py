@@ -16,13 +16,12 @@ are checked against it then (:func:`d2gc.pattern.emit.printing.resolve_edge_allo
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass
 from typing import Any
 
 from d2gc.diagnostics import Diagnostic, make
 from d2gc.diagnostics.pointers import pointer_join
-from d2gc.inputs.source import Document
+from d2gc.inputs.source import LONE_SURROGATE, Document
 from d2gc.inputs.value_checks import describe, is_number, suggest
 
 SECTION = "allowance"
@@ -102,7 +101,7 @@ def _edges(doc: Document, node: Any, pointer: str, problems: list[Diagnostic]) -
     out = []
     for key in node:
         at = pointer_join(pointer, str(key))
-        if isinstance(key, str) and _LONE_SURROGATE.search(key):
+        if isinstance(key, str) and LONE_SURROGATE.search(key):
             problems.append(_invalid(doc, at, f"the edge name {key!r} holds a lone surrogate (from a JSON escape), "
                                               "which no panel or edge name holds and no file can", key=True))
             continue
@@ -114,10 +113,6 @@ def _edges(doc: Document, node: Any, pointer: str, problems: list[Diagnostic]) -
         elif cm is not None:
             out.append(EdgeAllowance(named[0], named[1], cm, at))
     return tuple(out)
-
-
-#: a UTF-16 surrogate on its own: a JSON escape makes one, UTF-8 text (and so YAML) cannot hold it
-_LONE_SURROGATE = re.compile("[\ud800-\udfff]")
 
 
 def _edge_name(key: Any) -> tuple[str, int | str] | None:

@@ -218,9 +218,13 @@ def read_design(doc: Document) -> tuple[Design | None, list[Diagnostic]]:
         if design is not None:
             return design, []
     reader = _read(_Reader(doc), data)
-    source_format = "garmentcode" if reader.gc_leaves and reader.gc_leaves == len(reader.given) else "plain"
-    design = Design(reader.values, frozenset(reader.given), reader.pointers, source_format)
+    design = Design(reader.values, frozenset(reader.given), reader.pointers, _source_format(reader))
     return design, reader.diagnostics
+
+
+def _source_format(reader) -> str:
+    """"garmentcode" where every given parameter was read from a GarmentCode leaf, else "plain"."""
+    return "garmentcode" if reader.gc_leaves and reader.gc_leaves == len(reader.given) else "plain"
 
 
 def _read(reader: "_Reader", data: dict) -> "_Reader":
@@ -304,8 +308,7 @@ def _design_plan(layout: block_yaml.Layout) -> _DesignPlan | None:
         if problems:
             return None
         base[param.path] = value
-    source_format = "garmentcode" if marking.gc_leaves and marking.gc_leaves == len(marking.given) else "plain"
-    return _DesignPlan(base, frozenset(marking.given), dict(marking.pointers), source_format, slots)
+    return _DesignPlan(base, frozenset(marking.given), dict(marking.pointers), _source_format(marking), slots)
 
 
 #: block layout plan -> its design plan, or _NO_PLAN where its designs are read the long way

@@ -651,7 +651,7 @@ def load_text(text: str, path: str | None = None) -> tuple[Document | None, list
     if not text.strip():
         what = "the file is empty" if not text else "the document is empty (whitespace only)"
         return None, [make("file-empty", what, Location(file=path))]
-    surrogate = None if text.isascii() else _LONE_SURROGATE.search(text)
+    surrogate = None if text.isascii() else LONE_SURROGATE.search(text)
     if surrogate is not None:  # text from a caller, not a file: a file's bytes decode to none
         return None, [_surrogate_problem(text, surrogate.start(), path)]
     is_json = (path or "").lower().endswith(".json") or text.lstrip().startswith(("{", "["))
@@ -663,7 +663,7 @@ def load_text(text: str, path: str | None = None) -> tuple[Document | None, list
 
 
 #: a UTF-16 surrogate on its own: a str may hold one, UTF-8 (and so YAML) cannot
-_LONE_SURROGATE = re.compile("[\ud800-\udfff]")
+LONE_SURROGATE = re.compile("[\ud800-\udfff]")
 
 
 def _surrogate_problem(text: str, index: int, path: str | None) -> Diagnostic:
